@@ -1,0 +1,164 @@
+// The one place ptgraph creates DDS entities (Fast DDS). Components never see this: the runtime
+// binds their ports to Writer/Reader objects made here.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "idl/msgs/bounds.hpp"
+#include "idl/msgs/traits.hpp"
+#include "idl/pubsub_traits.hpp"
+
+namespace ptg::dds {
+
+// Where a participant's traffic may go. kHost never opens a socket that can leave the machine
+// (shared memory only); kLan adds UDPv4 on the configured interfaces.
+enum class Reach { kHost, kLan };
+
+struct ParticipantConfig {
+  std::uint32_t domain = 0;
+  std::string name = "ptgraph";
+  Reach reach = Reach::kLan;
+  // kLan: IPv4 addresses of the interfaces to use; empty uses every interface.
+  std::vector<std::string> interfaces;
+  // kLan: unicast discovery peers (IPv4 addresses); empty uses multicast discovery.
+  std::vector<std::string> peers;
+  // Socket buffers: large samples from Cyclone peers need at least 4 MiB (DEPENDENCIES.md).
+  std::uint32_t socket_buffer_bytes = 4U << 20U;
+};
+
+// Loopback only, unicast discovery: for tests and the self-check, which must not send anything
+// to the machine's other interfaces.
+ParticipantConfig loopback_config(std::uint32_t domain, std::string name);
+
+struct TopicQos {
+  bool reliable = true;
+  std::int32_t depth = 10;        // KEEP_LAST depth of writer and reader history
+  bool transient_local = false;   // late joiners get the last `depth` samples
+};
+
+struct SampleMeta {
+  std::int64_t source_timestamp_ns = 0;  // writer's clock at write()
+  std::int64_t reception_timestamp_ns = 0;
+};
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Participant;
+
+namespace detail {
+
+// The type-erased entities under Writer<T> and Reader<T>.
+struct TypeHandle {
+  std::string_view name;
+  std::function<std::unique_ptr<eprosima::fastdds::dds::TopicDataType>()> make_pubsub_type;
+};
+
+class UntypedWriter {
+ public:
+  virtual ~UntypedWriter() = default;
+  virtual bool write(const void* sample) = 0;
+  virtual std::size_t matched_readers() const = 0;
+  virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) = 0;
+};
+
+class UntypedReader {
+ public:
+  virtual ~UntypedReader() = default;
+  virtual std::size_t matched_writers() const = 0;
+};
+
+using UntypedCallback = std::function<void(const void* sample, const SampleMeta&)>;
+
+template <class T>
+TypeHandle type_handle() {
+  return {msgs::type_name<T>(), []() -> std::unique_ptr<eprosima::fastdds::dds::TopicDataType> {
+            return std::make_unique<typename msgs::reflect::PubSubTypeOf<T>::type>();
+          }};
+}
+
+}  // namespace detail
+
+template <msgs::Reflected T>
+class Writer {
+ public:
+  // false when DDS refused the sample (e.g. history full of unacknowledged samples).
+  // Throws std::invalid_argument when a bounded sequence is over its bound.
+  bool write(const T& sample) {
+    if (auto error = msgs::bound_violation(sample)) {
+      throw std::invalid_argument(std::string(msgs::type_name<T>()) + "." + *error);
+    }
+    return impl_->write(&sample);
+  }
+  std::size_t matched_readers() const { return impl_->matched_readers(); }
+  // Reliable topics: true once every matched reader acknowledged every sample written.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+    return impl_->wait_for_acknowledgments(timeout);
+  }
+
+ private:
+  friend class Participant;
+  explicit Writer(std::unique_ptr<detail::UntypedWriter> impl) : impl_(std::move(impl)) {}
+  std::unique_ptr<detail::UntypedWriter> impl_;
+};
+
+template <msgs::Reflected T>
+class Reader {
+ public:
+  std::size_t matched_writers() const { return impl_->matched_writers(); }
+
+ private:
+  friend class Participant;
+  explicit Reader(std::unique_ptr<detail::UntypedReader> impl) : impl_(std::move(impl)) {}
+  std::unique_ptr<detail::UntypedReader> impl_;
+};
+
+// One DDS domain participant. Writers and readers keep it alive: they may outlive this object.
+class Participant {
+ public:
+  explicit Participant(const ParticipantConfig& config);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  template <msgs::Reflected T>
+  Writer<T> make_writer(const std::string& topic, const TopicQos& qos = {}) {
+    return Writer<T>(make_untyped_writer(detail::type_handle<T>(), topic, qos));
+  }
+
+  // `on_sample` runs on a DDS thread, one sample at a time per reader.
+  template <msgs::Reflected T>
+  Reader<T> make_reader(const std::string& topic, const TopicQos& qos,
+                        std::function<void(const T&, const SampleMeta&)> on_sample) {
+    auto callback = [f = std::move(on_sample)](const void* s, const SampleMeta& meta) {
+      f(*static_cast<const T*>(s), meta);
+    };
+    return Reader<T>(make_untyped_reader(
+        detail::type_handle<T>(), topic, qos, [] { return std::make_shared<T>(); }, callback));
+  }
+
+  const ParticipantConfig& config() const;
+
+  struct Impl;  // the Fast DDS entities; opaque outside participant.cpp
+
+ private:
+  std::unique_ptr<detail::UntypedWriter> make_untyped_writer(const detail::TypeHandle& type,
+                                                             const std::string& topic,
+                                                             const TopicQos& qos);
+  std::unique_ptr<detail::UntypedReader> make_untyped_reader(
+      const detail::TypeHandle& type, const std::string& topic, const TopicQos& qos,
+      std::function<std::shared_ptr<void>()> make_sample, detail::UntypedCallback callback);
+
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace ptg::dds

@@ -1,0 +1,54 @@
+// Compile-time facts about catalog types, derived from the generated field lists.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include "idl/reflect.hpp"
+
+namespace ptg::msgs {
+
+template <class T>
+concept Reflected = reflect::StructInfo<std::remove_cvref_t<T>>::kReflected;
+
+template <class T>
+concept ReflectedEnum = reflect::EnumInfo<std::remove_cvref_t<T>>::kReflected;
+
+// A message that travels on a topic: a catalog struct whose first field is the header.
+template <class T>
+concept TopicMessage = Reflected<T> && reflect::StructInfo<std::remove_cvref_t<T>>::kTopic;
+
+// The DDS type name, "ptg::msg::Detections".
+template <Reflected T>
+constexpr std::string_view type_name() {
+  return reflect::StructInfo<T>::kName;
+}
+
+template <class T>
+struct IsFixedString : std::false_type {};
+template <std::size_t N>
+struct IsFixedString<eprosima::fastrtps::fixed_string<N>> : std::true_type {
+  static constexpr std::size_t kCapacity = N;
+};
+
+template <class T>
+struct IsVector : std::false_type {};
+template <class T, class A>
+struct IsVector<std::vector<T, A>> : std::true_type {};
+
+template <class T>
+struct IsArray : std::false_type {};
+template <class T, std::size_t N>
+struct IsArray<std::array<T, N>> : std::true_type {};
+
+template <class T>
+concept Scalar = std::is_arithmetic_v<T> || ReflectedEnum<T>;
+
+template <class T>
+concept StringLike = std::is_same_v<T, std::string> || IsFixedString<T>::value;
+
+}  // namespace ptg::msgs

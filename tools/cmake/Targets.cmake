@@ -1,0 +1,44 @@
+# Helpers for ptgraph's own targets: warnings as errors on our code only (generated code and
+# third-party headers are compiled without -Werror), one include root for the whole tree.
+
+add_library(ptg_warnings INTERFACE)
+target_compile_options(ptg_warnings INTERFACE -Wall -Wextra -Werror -Wpedantic -Wshadow
+                                              -Wnon-virtual-dtor -Wold-style-cast)
+# GCC 12 reports -Wrestrict inside libstdc++'s string concatenation at -O2/-O3 where there is no
+# overlap (GCC bug 105329, fixed in GCC 13).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(ptg_warnings INTERFACE -Wno-restrict)
+endif()
+
+# Sources include each other relative to the repository root ("graph/dds/participant.hpp"),
+# generated code relative to ${PTG_GENERATED_DIR} ("idl/fastdds/perception.h").
+set(PTG_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
+
+# ptg_library(NAME SOURCES... [DEPS targets...]): a static library of our own code.
+function(ptg_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ptg_warnings ${ARG_PRIVATE_DEPS})
+endfunction()
+
+# ptg_executable(NAME SOURCES... [DEPS targets...])
+function(ptg_executable name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ptg_warnings ${ARG_DEPS})
+endfunction()
+
+# ptg_test(NAME SOURCES... [DEPS targets...] [LABELS labels...] [TIMEOUT s]): a GoogleTest
+# executable registered with ctest. Label "sanitize" marks the tests CI also runs under ASan+UBSan.
+function(ptg_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  ptg_executable(${name} SOURCES ${ARG_SOURCES} DEPS ${ARG_DEPS} ptg::dep::gtest_main)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
+  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+                       ENVIRONMENT "PTG_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+endfunction()

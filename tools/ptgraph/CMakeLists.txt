@@ -1,0 +1,10 @@
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty
+                OUTPUT_VARIABLE PTG_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE git_result)
+if(NOT git_result EQUAL 0 OR PTG_GIT_DESCRIBE STREQUAL "")
+  set(PTG_GIT_DESCRIBE "unknown")
+endif()
+configure_file(version.hpp.in ${PTG_GENERATED_DIR}/tools/ptgraph/version.hpp @ONLY)
+
+ptg_executable(ptgraph SOURCES main.cpp DEPS ptg_selfcheck)
+target_include_directories(ptgraph PRIVATE ${PTG_GENERATED_DIR})

@@ -1,0 +1,147 @@
+// ptgraph: the command-line front end of the dataflow graph.
+#include <charconv>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "graph/selfcheck/selfcheck.hpp"
+#include "tools/ptgraph/version.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitUsage = 1;
+
+constexpr std::string_view kHelp = R"(NAME
+    ptgraph - run and check ptgraph dataflow graphs
+
+SYNOPSIS
+    ptgraph --version
+    ptgraph --help
+    ptgraph selfcheck [--messages N] [--timeout-ms MS] [--domain D]
+
+DESCRIPTION
+    ptgraph tracks people and robots with many cameras on several computers: typed components
+    exchange IDL messages over DDS, and a YAML graph file places each component on a host.
+
+    This build provides the commands below. Graph validation, planning and running
+    (validate, plan, run) are not built yet.
+
+COMMANDS
+    selfcheck
+        Starts a second ptgraph process, sends it N Heartbeat messages over DDS (shared-memory
+        transport, as between two processes of one host), and checks that each echo comes back
+        with the same counter and send time, from the other process. Prints the round-trip
+        time. Touches no network interface.
+
+        --messages N     messages to send (default 20, 1..100000)
+        --timeout-ms MS  for discovery and for the echoes (default 10000)
+        --domain D       DDS domain id, 1..232 (default: 100 + pid % 100)
+
+OPTIONS
+    --version   print the version, the git revision and the build type
+    --help      print this page
+
+EXIT STATUS
+    0   success
+    1   failure (the self-check failed) or a usage error, with the reason on stderr
+
+ENVIRONMENT
+    FASTRTPS_DEFAULT_PROFILES_FILE   Fast DDS XML profiles; ptgraph sets every QoS it relies on
+                                     in code, so profiles are not needed.
+
+SEE ALSO
+    README.md, ../shared/DESIGN.md
+)";
+
+std::optional<std::uint64_t> parse_uint(std::string_view s) {
+  std::uint64_t v = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc{} || ptr != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+int usage_error(const std::string& what) {
+  std::cerr << "ptgraph: " << what << "\nTry 'ptgraph --help'.\n";
+  return kExitUsage;
+}
+
+std::string self_executable(const char* argv0) {
+  std::error_code ec;
+  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(argv0) : p.string();
+}
+
+int selfcheck(const std::vector<std::string_view>& args, const char* argv0) {
+  ptg::graph::SelfCheckOptions options;
+  options.executable = self_executable(argv0);
+  bool echo = false;
+  std::string topic;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const auto arg = args[i];
+    auto value = [&](std::uint64_t lo, std::uint64_t hi) -> std::optional<std::uint64_t> {
+      if (i + 1 >= args.size()) return std::nullopt;
+      auto v = parse_uint(args[++i]);
+      if (!v || *v < lo || *v > hi) return std::nullopt;
+      return v;
+    };
+    if (arg == "--echo") {
+      echo = true;
+    } else if (arg == "--topic" && i + 1 < args.size()) {
+      topic = std::string(args[++i]);
+    } else if (arg == "--messages") {
+      auto v = value(1, 100000);
+      if (!v) return usage_error("--messages expects a number in 1..100000");
+      options.messages = static_cast<std::uint32_t>(*v);
+    } else if (arg == "--timeout-ms") {
+      auto v = value(100, 600000);
+      if (!v) return usage_error("--timeout-ms expects milliseconds in 100..600000");
+      options.timeout = std::chrono::milliseconds(*v);
+    } else if (arg == "--domain") {
+      auto v = value(1, 232);
+      if (!v) return usage_error("--domain expects a DDS domain id in 1..232");
+      options.domain = static_cast<std::uint32_t>(*v);
+    } else {
+      return usage_error("selfcheck: unknown option '" + std::string(arg) + "'");
+    }
+  }
+  if (echo) {
+    if (topic.empty() || options.domain == 0) {
+      return usage_error("selfcheck --echo needs --topic and --domain");
+    }
+    return ptg::graph::run_selfcheck_echo(options.domain, topic, options.messages,
+                                          options.timeout, std::cerr);
+  }
+  return ptg::graph::run_selfcheck(options, std::cout) == 0 ? kExitOk : kExitFailed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string_view> args(argv + 1, argv + argc);
+  if (args.empty()) return usage_error("missing command");
+  const auto command = args.front();
+  const std::vector<std::string_view> rest(args.begin() + 1, args.end());
+  try {
+    if (command == "--help" || command == "-h" || command == "help") {
+      std::cout << kHelp;
+      return kExitOk;
+    }
+    if (command == "--version") {
+      std::cout << "ptgraph " << ptg::tools::kVersion << " (" << ptg::tools::kGitDescribe << ", "
+                << ptg::tools::kBuildType << ")\n";
+      return kExitOk;
+    }
+    if (command == "selfcheck") return selfcheck(rest, argv[0]);
+  } catch (const std::exception& e) {
+    std::cerr << "ptgraph: " << e.what() << "\n";
+    return kExitFailed;
+  }
+  return usage_error("unknown command '" + std::string(command) + "'");
+}
