@@ -4,4 +4,7 @@
 ptg_library(ptg_dds SOURCES dds/participant.cpp DEPS ptg_msgs ptg_msgs_pubsub ptg::dep::fastdds)
 
 # `ptgraph selfcheck`: a message to another process and back.
-ptg_library(ptg_selfcheck SOURCES selfcheck/selfcheck.cpp PRIVATE_DEPS ptg_dds)
+ptg_library(ptg_selfcheck SOURCES selfcheck/selfcheck.cpp PRIVATE_DEPS ptg_dds ptg_process)
+
+# Child processes: the self-check's echo, `run --local`, multi-process tests.
+ptg_library(ptg_process SOURCES process/child_process.cpp)

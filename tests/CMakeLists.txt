@@ -1,1 +1,8 @@
-# tests
+# Tests. Label "sanitize": also run under ASan + UBSan by CI (tools/test).
+add_library(ptg_test_support INTERFACE)
+target_include_directories(ptg_test_support INTERFACE ${PROJECT_SOURCE_DIR})
+
+add_subdirectory(msgs)
+add_subdirectory(graph)
+add_subdirectory(tools)
+add_subdirectory(interop)

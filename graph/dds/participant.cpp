@@ -3,6 +3,9 @@
 #include <map>
 #include <mutex>
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -13,9 +16,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 
 namespace ptg::dds {
 
@@ -23,6 +23,8 @@ namespace fdds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 
 namespace {
+
+constexpr std::uint32_t kHeartbeatPeriodNs = 100'000'000;
 
 std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
   return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 +
@@ -43,6 +45,7 @@ fdds::DomainParticipantQos participant_qos(const ParticipantConfig& config) {
     udp->sendBufferSize = config.socket_buffer_bytes;
     udp->receiveBufferSize = config.socket_buffer_bytes;
     for (const auto& address : config.interfaces) udp->interfaceWhiteList.push_back(address);
+    udp->maxInitialPeersRange = config.participants_per_peer;
     transport.user_transports.push_back(udp);
     auto& builtin = qos.wire_protocol().builtin;
     for (const auto& peer : config.peers) {
@@ -168,9 +171,8 @@ class FastWriter final : public detail::UntypedWriter {
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
     const auto s = timeout.count() / 1000;
     const auto ns = (timeout.count() % 1000) * 1'000'000;
-    return writer_->wait_for_acknowledgments(
-               eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(s),
-                                              static_cast<std::uint32_t>(ns))) ==
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+               static_cast<std::int32_t>(s), static_cast<std::uint32_t>(ns))) ==
            ReturnCode_t::RETCODE_OK;
   }
 
@@ -200,8 +202,8 @@ class FastReader final : public detail::UntypedReader, public fdds::DataReaderLi
     fdds::SampleInfo info;
     while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      callback_(sample_.get(), SampleMeta{to_ns(info.source_timestamp),
-                                          to_ns(info.reception_timestamp)});
+      callback_(sample_.get(),
+                SampleMeta{to_ns(info.source_timestamp), to_ns(info.reception_timestamp)});
     }
   }
 
@@ -221,18 +223,23 @@ class FastReader final : public detail::UntypedReader, public fdds::DataReaderLi
 
 }  // namespace
 
-Participant::Participant(const ParticipantConfig& config)
-    : impl_(std::make_shared<Impl>(config)) {}
+Participant::Participant(const ParticipantConfig& config) : impl_(std::make_shared<Impl>(config)) {}
 
 Participant::~Participant() = default;
 
-const ParticipantConfig& Participant::config() const { return impl_->config; }
+const ParticipantConfig& Participant::config() const {
+  return impl_->config;
+}
 
 std::unique_ptr<detail::UntypedWriter> Participant::make_untyped_writer(
     const detail::TypeHandle& type, const std::string& topic, const TopicQos& qos) {
   auto* t = impl_->topic(type, topic);
   fdds::DataWriterQos wqos = impl_->publisher->get_default_datawriter_qos();
   apply(qos, wqos);
+  // Fast DDS heartbeats every 3 s by default: a lost sample, or the last acknowledgement, would
+  // wait that long. At 30 fps a repair should come within a few frames.
+  wqos.reliable_writer_qos().times.heartbeatPeriod =
+      eprosima::fastrtps::Duration_t(0, kHeartbeatPeriodNs);
   auto* writer = impl_->publisher->create_datawriter(t, wqos);
   if (writer == nullptr) {
     throw DdsError("cannot create writer on topic '" + topic + "' (" + std::string(type.name) +

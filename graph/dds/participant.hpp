@@ -29,6 +29,9 @@ struct ParticipantConfig {
   std::vector<std::string> interfaces;
   // kLan: unicast discovery peers (IPv4 addresses); empty uses multicast discovery.
   std::vector<std::string> peers;
+  // kLan with peers: how many participants per peer address discovery probes. Fast DDS numbers
+  // participants per process from 0 and only probes ids below this (its default is 4).
+  std::uint32_t participants_per_peer = 32;
   // Socket buffers: large samples from Cyclone peers need at least 4 MiB (DEPENDENCIES.md).
   std::uint32_t socket_buffer_bytes = 4U << 20U;
 };
@@ -39,8 +42,8 @@ ParticipantConfig loopback_config(std::uint32_t domain, std::string name);
 
 struct TopicQos {
   bool reliable = true;
-  std::int32_t depth = 10;        // KEEP_LAST depth of writer and reader history
-  bool transient_local = false;   // late joiners get the last `depth` samples
+  std::int32_t depth = 10;       // KEEP_LAST depth of writer and reader history
+  bool transient_local = false;  // late joiners get the last `depth` samples
 };
 
 struct SampleMeta {

@@ -1,7 +1,5 @@
 #include "graph/selfcheck/selfcheck.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,9 +11,8 @@
 #include <vector>
 
 #include "graph/dds/participant.hpp"
+#include "graph/process/child_process.hpp"
 #include "idl/msgs/header.hpp"
-
-extern char** environ;  // NOLINT: POSIX, for posix_spawn
 
 namespace ptg::graph {
 
@@ -38,7 +35,9 @@ dds::ParticipantConfig host_config(std::uint32_t domain, const std::string& name
   return config;
 }
 
-constexpr dds::TopicQos kQos{.reliable = true, .depth = 1000, .transient_local = false};
+// Transient local: "matched" on the writer's side does not mean the reader has matched the
+// writer yet, and a volatile reader drops what was written before it did.
+constexpr dds::TopicQos kQos{.reliable = true, .depth = 100000, .transient_local = true};
 
 template <class Pred>
 bool wait_until(std::chrono::milliseconds timeout, Pred pred) {
@@ -50,41 +49,6 @@ bool wait_until(std::chrono::milliseconds timeout, Pred pred) {
   return true;
 }
 
-// The echo process, started with posix_spawn and reaped (or killed) on every path.
-class EchoProcess {
- public:
-  EchoProcess(const std::string& exe, const std::vector<std::string>& args) {
-    std::vector<char*> argv;
-    std::vector<std::string> storage{exe};
-    storage.insert(storage.end(), args.begin(), args.end());
-    for (auto& s : storage) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, exe.c_str(), nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
-  }
-  ~EchoProcess() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  EchoProcess(const EchoProcess&) = delete;
-  EchoProcess& operator=(const EchoProcess&) = delete;
-
-  pid_t pid() const { return pid_; }
-  // Exit status, or -1 when it had to be killed after `timeout`.
-  int wait(std::chrono::milliseconds timeout) {
-    int status = 0;
-    const bool exited = wait_until(timeout, [&] { return waitpid(pid_, &status, WNOHANG) > 0; });
-    if (!exited) return -1;
-    reaped_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-};
-
 }  // namespace
 
 int run_selfcheck(const SelfCheckOptions& options, std::ostream& out) {
@@ -95,14 +59,11 @@ int run_selfcheck(const SelfCheckOptions& options, std::ostream& out) {
       << options.messages << " messages, shared-memory transport\n";
 
   // Started before this process opens any DDS resource, so that it inherits none of them.
-  EchoProcess echo(options.executable,
-                   {"selfcheck", "--echo", "--domain", std::to_string(domain), "--topic", topic,
-                    "--messages", std::to_string(options.messages), "--timeout-ms",
-                    std::to_string(options.timeout.count())});
-  if (echo.pid() <= 0) {
-    out << "selfcheck: FAILED: cannot start '" << options.executable << "'\n";
-    return 1;
-  }
+  ChildProcess echo({.executable = options.executable,
+                     .args = {"selfcheck", "--echo", "--domain", std::to_string(domain), "--topic",
+                              topic, "--messages", std::to_string(options.messages), "--timeout-ms",
+                              std::to_string(options.timeout.count())},
+                     .output = std::nullopt});
   const auto echo_pid = static_cast<std::uint32_t>(echo.pid());
 
   dds::Participant participant(host_config(domain, "ptgraph-selfcheck"));
@@ -121,8 +82,8 @@ int run_selfcheck(const SelfCheckOptions& options, std::ostream& out) {
           errors.push_back("echo of unknown or repeated counter " + std::to_string(m.counter()));
         } else if (it->second != m.send_time_ns()) {
           errors.push_back("echo of counter " + std::to_string(m.counter()) +
-                           " carries send time " + std::to_string(m.send_time_ns()) +
-                           ", sent " + std::to_string(it->second));
+                           " carries send time " + std::to_string(m.send_time_ns()) + ", sent " +
+                           std::to_string(it->second));
           sent_at.erase(it);
         } else if (m.pid() != echo_pid || m.host() != "echo") {
           errors.push_back("echo of counter " + std::to_string(m.counter()) + " from pid " +
@@ -137,14 +98,14 @@ int run_selfcheck(const SelfCheckOptions& options, std::ostream& out) {
       });
   auto ping = participant.make_writer<msg::Heartbeat>(topic + "/ping", kQos);
 
-  if (!wait_until(options.timeout, [&] {
-        return ping.matched_readers() > 0 && pong.matched_writers() > 0;
-      })) {
-    out << "selfcheck: FAILED: the echo process (pid " << echo_pid
-        << ") was not discovered within " << options.timeout.count() << " ms\n";
+  if (!wait_until(options.timeout,
+                  [&] { return ping.matched_readers() > 0 && pong.matched_writers() > 0; })) {
+    out << "selfcheck: FAILED: the echo process (pid " << echo_pid << ") was not discovered within "
+        << options.timeout.count() << " ms\n";
     return 1;
   }
 
+  // One ping at a time, so that the round trip is the transport's, not a queue's.
   msgs::Stamper stamper("selfcheck", "none");
   for (std::uint32_t i = 0; i < options.messages; ++i) {
     msg::Heartbeat m;
@@ -161,12 +122,10 @@ int run_selfcheck(const SelfCheckOptions& options, std::ostream& out) {
       out << "selfcheck: FAILED: DDS refused ping " << i << "\n";
       return 1;
     }
-  }
-  {
     std::unique_lock lock(mutex);
-    cv.wait_for(lock, options.timeout, [&] { return sent_at.empty() || !errors.empty(); });
+    if (!cv.wait_for(lock, options.timeout, [&] { return !sent_at.contains(i); })) break;
   }
-  const int echo_status = echo.wait(options.timeout);
+  const int echo_status = echo.wait_for(options.timeout).value_or(-1);
 
   std::lock_guard lock(mutex);
   for (const auto& e : errors) out << "selfcheck: wrong echo: " << e << "\n";

@@ -10,10 +10,10 @@
 namespace ptg::graph {
 
 struct SelfCheckOptions {
-  std::string executable;          // this program, started again as the echo process
+  std::string executable;  // this program, started again as the echo process
   std::uint32_t messages = 20;
   std::chrono::milliseconds timeout{10000};
-  std::uint32_t domain = 0;        // 0: picked from the process id, so that runs don't meet
+  std::uint32_t domain = 0;  // 0: picked from the process id, so that runs don't meet
 };
 
 // The pinging side: starts `executable selfcheck --echo ...`, sends `messages` heartbeats,

@@ -182,9 +182,9 @@ class Parser {
       while (peek().text != ";") field.push_back(next());
       const Token semicolon = next();
       std::size_t name_at = field.size();
-      while (name_at > 0 && (field[name_at - 1].text == "]" || field[name_at - 1].text == "[" ||
-                             std::isdigit(static_cast<unsigned char>(
-                                 field[name_at - 1].text[0])) != 0)) {
+      while (name_at > 0 &&
+             (field[name_at - 1].text == "]" || field[name_at - 1].text == "[" ||
+              std::isdigit(static_cast<unsigned char>(field[name_at - 1].text[0])) != 0)) {
         --name_at;
       }
       if (name_at < 2) fail(semicolon, "expected 'type name;' in struct " + def.qualified);
@@ -246,7 +246,8 @@ std::string emit_reflect(const Catalog& cat, const std::vector<std::string>& hea
   o << "\nnamespace ptg::msgs::reflect {\n\n"
        "// What a visitor learns of a field besides its value.\n"
        "struct Field {\n  std::string_view name;\n"
-       "  std::size_t max_size;  // bound of a sequence<T, N>; 0: unbounded or not a sequence\n};\n\n"
+       "  std::size_t max_size;  // bound of a sequence<T, N>; 0: unbounded or not a "
+       "sequence\n};\n\n"
        "// Primary template: T is not a catalog struct.\n"
        "template <class T>\nstruct StructInfo {\n  static constexpr bool kReflected = false;\n};\n"
        "template <class T>\nstruct EnumInfo {\n  static constexpr bool kReflected = false;\n};\n\n";
@@ -256,8 +257,7 @@ std::string emit_reflect(const Catalog& cat, const std::vector<std::string>& hea
       << "  static constexpr bool kReflected = true;\n"
       << "  static constexpr std::string_view kName = \"" << s.qualified << "\";\n"
       << "  static constexpr bool kTopic = " << (is_topic(s) ? "true" : "false") << ";\n"
-      << "  static constexpr std::array<std::string_view, " << s.fields.size()
-      << "> kFields = {";
+      << "  static constexpr std::array<std::string_view, " << s.fields.size() << "> kFields = {";
     for (std::size_t i = 0; i < s.fields.size(); ++i) {
       o << (i != 0 ? ", " : "") << '"' << s.fields[i] << '"';
     }
@@ -318,8 +318,8 @@ std::string emit_pubsub(const Catalog& cat, const std::vector<std::string>& head
        "// The fastddsgen TopicDataType of a catalog type.\n"
        "template <class T>\nstruct PubSubTypeOf;\n";
   for (const auto& s : cat.structs) {
-    o << "template <>\nstruct PubSubTypeOf<::" << s.qualified << "> {\n  using type = ::"
-      << s.qualified << "PubSubType;\n};\n";
+    o << "template <>\nstruct PubSubTypeOf<::" << s.qualified
+      << "> {\n  using type = ::" << s.qualified << "PubSubType;\n};\n";
   }
   o << "\n}  // namespace ptg::msgs::reflect\n";
   return o.str();
@@ -359,7 +359,8 @@ int main(int argc, char** argv) {
       headers.push_back(std::string(argv[2]) + path.stem().string() + ".h");
     }
     for (const auto& s : cat.structs) {
-      if (!seen.insert(s.qualified).second) throw ParseError("struct defined twice: " + s.qualified);
+      if (!seen.insert(s.qualified).second)
+        throw ParseError("struct defined twice: " + s.qualified);
     }
     const std::filesystem::path out_dir(argv[1]);
     std::filesystem::create_directories(out_dir);

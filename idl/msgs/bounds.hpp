@@ -34,8 +34,8 @@ void find_bound_violation(const T& value, std::size_t max_size, const std::strin
     }
   } else if constexpr (Reflected<T>) {
     reflect::for_each_field(value, [&](const reflect::Field& f, const auto& field) {
-      find_bound_violation(field, f.max_size, path.empty() ? std::string(f.name)
-                                                           : path + "." + std::string(f.name),
+      find_bound_violation(field, f.max_size,
+                           path.empty() ? std::string(f.name) : path + "." + std::string(f.name),
                            error);
     });
   }

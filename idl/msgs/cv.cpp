@@ -17,11 +17,11 @@ struct Encoding {
 };
 
 constexpr std::array<Encoding, 6> kEncodings = {{{"rgb8", CV_8UC3},
-                                                  {"bgr8", CV_8UC3},
-                                                  {"mono8", CV_8UC1},
-                                                  {"mono16", CV_16UC1},
-                                                  {"16UC1", CV_16UC1},
-                                                  {"32FC1", CV_32FC1}}};
+                                                 {"bgr8", CV_8UC3},
+                                                 {"mono8", CV_8UC1},
+                                                 {"mono16", CV_16UC1},
+                                                 {"16UC1", CV_16UC1},
+                                                 {"32FC1", CV_32FC1}}};
 
 [[noreturn]] void fail(std::string_view type, const std::string& what) {
   throw std::invalid_argument(std::string(type) + ": " + what);
@@ -106,8 +106,7 @@ cv::Mat view(msg::DepthImage& m) {
   return checked_view("DepthImage", m, m.data().size(), m.data().data());
 }
 cv::Mat view(const msg::DepthImage& m) {
-  return checked_view("DepthImage", m, m.data().size(),
-                      const_cast<std::uint8_t*>(m.data().data()));
+  return checked_view("DepthImage", m, m.data().size(), const_cast<std::uint8_t*>(m.data().data()));
 }
 cv::Mat view(msg::ImageRgb8FullHd& m) {
   return plain_view("ImageRgb8FullHd", m, CV_8UC3, 1920, 1080);
@@ -115,14 +114,18 @@ cv::Mat view(msg::ImageRgb8FullHd& m) {
 cv::Mat view(msg::ImageMono8FullHd& m) {
   return plain_view("ImageMono8FullHd", m, CV_8UC1, 1920, 1080);
 }
-cv::Mat view(msg::DepthVga& m) { return plain_view("DepthVga", m, CV_16UC1, 640, 480); }
-cv::Mat view(msg::DepthKinect2& m) { return plain_view("DepthKinect2", m, CV_16UC1, 512, 424); }
+cv::Mat view(msg::DepthVga& m) {
+  return plain_view("DepthVga", m, CV_16UC1, 640, 480);
+}
+cv::Mat view(msg::DepthKinect2& m) {
+  return plain_view("DepthKinect2", m, CV_16UC1, 512, 424);
+}
 
 msg::Image make_image(int width, int height, std::string_view encoding) {
   const int cv_type = cv_type_of(encoding);
   if (width <= 0 || height <= 0) {
-    fail("Image", "width " + std::to_string(width) + " x height " + std::to_string(height) +
-                      " is empty");
+    fail("Image",
+         "width " + std::to_string(width) + " x height " + std::to_string(height) + " is empty");
   }
   msg::Image m;
   m.width(static_cast<std::uint32_t>(width));
@@ -150,8 +153,8 @@ msg::DepthImage to_depth_image(const cv::Mat& mat, float depth_scale) {
   } else if (mat.type() == CV_32FC1) {
     encoding = "32FC1";
   } else {
-    fail("DepthImage", "cv::Mat type " + cv::typeToString(mat.type()) +
-                           " is neither CV_16UC1 nor CV_32FC1");
+    fail("DepthImage",
+         "cv::Mat type " + cv::typeToString(mat.type()) + " is neither CV_16UC1 nor CV_32FC1");
   }
   auto m = filled_from<msg::DepthImage>(mat, encoding);
   m.depth_scale(mat.type() == CV_16UC1 ? depth_scale : 1.0F);

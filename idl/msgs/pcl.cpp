@@ -16,8 +16,7 @@ std::size_t checked_size(const msg::PointCloud& in, bool need_rgb) {
   if (p.x().size() != n || p.y().size() != n || p.z().size() != n) {
     throw std::invalid_argument("PointCloud: width x height is " + std::to_string(n) +
                                 " but points.x/y/z hold " + std::to_string(p.x().size()) + "/" +
-                                std::to_string(p.y().size()) + "/" +
-                                std::to_string(p.z().size()));
+                                std::to_string(p.y().size()) + "/" + std::to_string(p.z().size()));
   }
   if (need_rgb && !in.rgb().empty() && in.rgb().size() != 3 * n) {
     throw std::invalid_argument("PointCloud: rgb holds " + std::to_string(in.rgb().size()) +
@@ -85,7 +84,9 @@ void to_pcl(const msg::PointCloud& in, pcl::PointCloud<pcl::PointXYZRGBA>& out) 
   }
 }
 
-msg::PointCloud from_pcl(const pcl::PointCloud<pcl::PointXYZ>& in) { return header_from(in); }
+msg::PointCloud from_pcl(const pcl::PointCloud<pcl::PointXYZ>& in) {
+  return header_from(in);
+}
 
 msg::PointCloud from_pcl(const pcl::PointCloud<pcl::PointXYZRGBA>& in) {
   auto m = header_from(in);

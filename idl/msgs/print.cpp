@@ -29,8 +29,8 @@ bool needs_quotes(std::string_view v) {
   if (v.front() == ' ' || v.back() == ' ') return true;
   static constexpr std::string_view kSpecial = ":#{}[],&*!|>'\"%@`\n\t\\";
   if (v.find_first_of(kSpecial) != std::string_view::npos) return true;
-  static constexpr std::array<std::string_view, 8> kWords = {"true",  "false", "null", "yes",
-                                                             "no",    "on",    "off",  "~"};
+  static constexpr std::array<std::string_view, 8> kWords = {"true", "false", "null", "yes",
+                                                             "no",   "on",    "off",  "~"};
   for (auto w : kWords) {
     if (v == w) return true;
   }
@@ -42,11 +42,21 @@ bool needs_quotes(std::string_view v) {
 
 }  // namespace
 
-void append_scalar(std::string& out, double v) { append_float(out, v); }
-void append_scalar(std::string& out, float v) { append_float(out, v); }
-void append_scalar(std::string& out, bool v) { out += v ? "true" : "false"; }
-void append_scalar(std::string& out, std::int64_t v) { out += std::to_string(v); }
-void append_scalar(std::string& out, std::uint64_t v) { out += std::to_string(v); }
+void append_scalar(std::string& out, double v) {
+  append_float(out, v);
+}
+void append_scalar(std::string& out, float v) {
+  append_float(out, v);
+}
+void append_scalar(std::string& out, bool v) {
+  out += v ? "true" : "false";
+}
+void append_scalar(std::string& out, std::int64_t v) {
+  out += std::to_string(v);
+}
+void append_scalar(std::string& out, std::uint64_t v) {
+  out += std::to_string(v);
+}
 
 void append_char(std::string& out, char v) {
   append_string(out, std::string_view(&v, v == '\0' ? 0 : 1));
@@ -60,10 +70,18 @@ void append_string(std::string& out, std::string_view v) {
   out += '"';
   for (const char c : v) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           std::array<char, 8> hex{};
@@ -77,8 +95,7 @@ void append_string(std::string& out, std::string_view v) {
   out += '"';
 }
 
-void append_bytes(std::string& out, const std::uint8_t* data, std::size_t size,
-                  std::size_t shown) {
+void append_bytes(std::string& out, const std::uint8_t* data, std::size_t size, std::size_t shown) {
   out += "<" + std::to_string(size) + " bytes";
   if (shown != 0) out += ":";
   std::array<char, 4> hex{};

@@ -35,8 +35,7 @@ void append_scalar(std::string& out, std::int64_t v);
 void append_scalar(std::string& out, std::uint64_t v);
 void append_char(std::string& out, char v);
 void append_string(std::string& out, std::string_view v);  // quoted when YAML needs it
-void append_bytes(std::string& out, const std::uint8_t* data, std::size_t size,
-                  std::size_t shown);
+void append_bytes(std::string& out, const std::uint8_t* data, std::size_t size, std::size_t shown);
 
 class Printer {
  public:
@@ -53,7 +52,7 @@ class Printer {
       return Scalar<E> || std::is_same_v<E, char> || std::is_same_v<E, std::uint8_t>;
     } else if constexpr (Reflected<T>) {
       return []<class... F>(std::tuple<F...>*) {
-        return ((Scalar<F> || StringLike<F>) && ...);
+        return ((Scalar<F> || TextLike<F>)&&...);
       }(static_cast<typename reflect::StructInfo<T>::FieldTypes*>(nullptr));
     } else {
       return false;
@@ -84,13 +83,12 @@ class Printer {
       append_string(out_, v);
     } else if constexpr (IsFixedString<T>::value) {
       append_string(out_, std::string_view(v.c_str()));
-    } else if constexpr (IsArray<T>::value && std::is_same_v<typename T::value_type, char>) {
+    } else if constexpr (IsArray<T>::value && std::is_same_v<ElementType<T>, char>) {
       // Fixed char arrays of plain types hold NUL-terminated text.
       std::size_t n = 0;
       while (n < v.size() && v[n] != '\0') ++n;
       append_string(out_, std::string_view(v.data(), n));
-    } else if constexpr ((IsVector<T>::value || IsArray<T>::value) &&
-                         std::is_same_v<typename T::value_type, std::uint8_t>) {
+    } else if constexpr (std::is_same_v<ElementType<T>, std::uint8_t>) {
       append_bytes(out_, v.data(), v.size(), std::min<std::size_t>(shown(v.size()), 16));
     } else if constexpr (IsVector<T>::value || IsArray<T>::value) {
       out_ += '[';
@@ -99,8 +97,8 @@ class Printer {
         if (i != 0) out_ += ", ";
         value_inline(v[i]);
       }
-      if (n < v.size()) out_ += (n != 0 ? ", ... (" : "... (") + std::to_string(v.size() - n) +
-                                " more)";
+      if (n < v.size())
+        out_ += (n != 0 ? ", ... (" : "... (") + std::to_string(v.size() - n) + " more)";
       out_ += ']';
     } else if constexpr (Reflected<T>) {
       out_ += '{';

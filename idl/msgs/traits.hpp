@@ -45,10 +45,26 @@ struct IsArray : std::false_type {};
 template <class T, std::size_t N>
 struct IsArray<std::array<T, N>> : std::true_type {};
 
+// Element type of a vector or array, void for anything else (usable in if constexpr conditions).
+template <class T>
+struct ElementOf {
+  using type = void;
+};
+template <class T>
+requires(IsVector<T>::value || IsArray<T>::value) struct ElementOf<T> {
+  using type = typename T::value_type;
+};
+template <class T>
+using ElementType = typename ElementOf<T>::type;
+
 template <class T>
 concept Scalar = std::is_arithmetic_v<T> || ReflectedEnum<T>;
 
 template <class T>
 concept StringLike = std::is_same_v<T, std::string> || IsFixedString<T>::value;
+
+// Text of any kind, including the NUL-terminated char arrays of plain types.
+template <class T>
+concept TextLike = StringLike<T> ||(IsArray<T>::value&& std::is_same_v<ElementType<T>, char>);
 
 }  // namespace ptg::msgs

@@ -115,8 +115,8 @@ int selfcheck(const std::vector<std::string_view>& args, const char* argv0) {
     if (topic.empty() || options.domain == 0) {
       return usage_error("selfcheck --echo needs --topic and --domain");
     }
-    return ptg::graph::run_selfcheck_echo(options.domain, topic, options.messages,
-                                          options.timeout, std::cerr);
+    return ptg::graph::run_selfcheck_echo(options.domain, topic, options.messages, options.timeout,
+                                          std::cerr);
   }
   return ptg::graph::run_selfcheck(options, std::cout) == 0 ? kExitOk : kExitFailed;
 }

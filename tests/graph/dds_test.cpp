@@ -1,0 +1,125 @@
+// graph/dds on its own: typed writers and readers between two participants of this process.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "graph/dds/participant.hpp"
+#include "idl/msgs/header.hpp"
+
+namespace ptg {
+namespace {
+
+std::uint32_t test_domain() {
+  return 100 + static_cast<std::uint32_t>(getpid()) % 100;
+}
+
+std::string unique_topic(const std::string& name) {
+  return "ptg/test/" + std::to_string(getpid()) + "/" + name;
+}
+
+template <class T>
+class Collector {
+ public:
+  void add(const T& m) {
+    std::lock_guard lock(mutex_);
+    received_.push_back(m);
+    cv_.notify_all();
+  }
+  std::vector<T> wait_for(std::size_t n) {
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, std::chrono::seconds(10), [&] { return received_.size() >= n; });
+    return received_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<T> received_;
+};
+
+void wait_matched(const auto& writer) {
+  for (int i = 0; i < 500 && writer.matched_readers() == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+class Dds : public ::testing::TestWithParam<dds::Reach> {};
+
+TEST_P(Dds, SamplesArriveInOrderWithTheirContents) {
+  auto config = dds::loopback_config(test_domain(), "test");
+  config.reach = GetParam();
+  dds::Participant a(config);
+  dds::Participant b(config);
+  Collector<msg::Tracks> got;
+  const dds::TopicQos qos{.reliable = true, .depth = 100, .transient_local = true};
+  const auto topic = unique_topic(GetParam() == dds::Reach::kHost ? "tracks_shm" : "tracks_udp");
+  auto reader = b.make_reader<msg::Tracks>(
+      topic, qos, [&](const msg::Tracks& m, const dds::SampleMeta&) { got.add(m); });
+  auto writer = a.make_writer<msg::Tracks>(topic, qos);
+  wait_matched(writer);
+  msgs::Stamper stamper("tracker", "world");
+  for (int k = 0; k < 20; ++k) {
+    msg::Tracks t;
+    stamper.stamp(t, 1000 + k);
+    t.items().resize(static_cast<std::size_t>(k % 3));
+    for (auto& track : t.items()) track.id(static_cast<std::uint32_t>(k));
+    ASSERT_TRUE(writer.write(t));
+  }
+  const auto received = got.wait_for(20);
+  ASSERT_EQ(received.size(), 20U);
+  for (std::size_t k = 0; k < received.size(); ++k) {
+    EXPECT_EQ(received[k].header().seq(), k);
+    EXPECT_EQ(received[k].header().stamp_ns(), 1000 + static_cast<std::int64_t>(k));
+    EXPECT_EQ(received[k].items().size(), k % 3);
+    for (const auto& track : received[k].items()) EXPECT_EQ(track.id(), k);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Transports, Dds, ::testing::Values(dds::Reach::kHost, dds::Reach::kLan),
+                         [](const auto& p) {
+                           return p.param == dds::Reach::kHost ? "SharedMemory" : "Udp";
+                         });
+
+TEST(DdsErrors, SecondTypeOnOneTopicIsRefused) {
+  dds::Participant p(dds::loopback_config(test_domain(), "test"));
+  const auto topic = unique_topic("mixed");
+  auto w = p.make_writer<msg::Tracks>(topic);
+  try {
+    auto w2 = p.make_writer<msg::Detections>(topic);
+    FAIL();
+  } catch (const dds::DdsError& e) {
+    EXPECT_STREQ(e.what(), ("topic '" + topic +
+                            "' already has type ptg::msg::Tracks, cannot also carry "
+                            "ptg::msg::Detections")
+                               .c_str());
+  }
+}
+
+TEST(DdsErrors, OverBoundSampleIsRefusedBeforeTheWire) {
+  dds::Participant p(dds::loopback_config(test_domain(), "test"));
+  auto w = p.make_writer<msg::HumanClouds>(unique_topic("clouds"));
+  msg::HumanClouds clouds;
+  clouds.items().resize(17);
+  EXPECT_THROW(w.write(clouds), std::invalid_argument);
+  clouds.items().resize(16);
+  EXPECT_TRUE(w.write(clouds));
+}
+
+TEST(DdsErrors, BadPeerAddressNamesIt) {
+  auto config = dds::loopback_config(test_domain(), "test");
+  config.peers = {"not-an-address"};
+  try {
+    dds::Participant p(config);
+    FAIL();
+  } catch (const dds::DdsError& e) {
+    EXPECT_STREQ(e.what(), "participant 'test': peer 'not-an-address' is not an IPv4 address");
+  }
+}
+
+}  // namespace
+}  // namespace ptg

@@ -1,0 +1,6 @@
+ptg_test(msgs_roundtrip_test SOURCES roundtrip_test.cpp
+         DEPS ptg_msgs ptg_msgs_pubsub ptg_test_support LABELS "msgs;sanitize" TIMEOUT 600)
+ptg_test(msgs_print_test SOURCES print_test.cpp DEPS ptg_msgs ptg_test_support
+         LABELS "msgs;sanitize")
+ptg_test(msgs_cv_test SOURCES cv_test.cpp DEPS ptg_msgs_cv LABELS "msgs;sanitize")
+ptg_test(msgs_pcl_test SOURCES pcl_test.cpp DEPS ptg_msgs_pcl ptg::dep::pcl LABELS "msgs")

@@ -1,0 +1,18 @@
+# The ptgraph command line: what the README promises.
+add_test(NAME ptgraph_version COMMAND ptgraph --version)
+set_tests_properties(ptgraph_version PROPERTIES LABELS "tools;sanitize"
+                     PASS_REGULAR_EXPRESSION "^ptgraph [0-9]+\\.[0-9]+\\.[0-9]+ \\(")
+add_test(NAME ptgraph_help COMMAND ptgraph --help)
+set_tests_properties(ptgraph_help PROPERTIES LABELS "tools"
+                     PASS_REGULAR_EXPRESSION "SYNOPSIS.*selfcheck.*EXIT STATUS")
+add_test(NAME ptgraph_unknown_command COMMAND ptgraph frobnicate)
+set_tests_properties(ptgraph_unknown_command PROPERTIES LABELS "tools" WILL_FAIL TRUE)
+add_test(NAME ptgraph_unknown_command_message COMMAND ptgraph frobnicate)
+set_tests_properties(ptgraph_unknown_command_message PROPERTIES LABELS "tools"
+                     PASS_REGULAR_EXPRESSION "unknown command 'frobnicate'")
+add_test(NAME ptgraph_selfcheck_bad_option COMMAND ptgraph selfcheck --messages 0)
+set_tests_properties(ptgraph_selfcheck_bad_option PROPERTIES LABELS "tools"
+                     PASS_REGULAR_EXPRESSION "--messages expects a number in 1..100000")
+add_test(NAME ptgraph_selfcheck COMMAND ptgraph selfcheck --messages 200)
+set_tests_properties(ptgraph_selfcheck PROPERTIES LABELS "tools;runtime;sanitize" TIMEOUT 60
+                     PASS_REGULAR_EXPRESSION "selfcheck: OK: 200/200 messages")
