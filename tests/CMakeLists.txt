@@ -2,6 +2,7 @@
 add_library(ptg_test_support INTERFACE)
 target_include_directories(ptg_test_support INTERFACE ${PROJECT_SOURCE_DIR})
 
+add_subdirectory(idl)
 add_subdirectory(msgs)
 add_subdirectory(graph)
 add_subdirectory(tools)

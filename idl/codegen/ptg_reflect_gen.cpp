@@ -9,6 +9,7 @@
 // The accepted subset: modules, structs, enums, fields of any type with optional array
 // dimensions, // and /* */ comments, and preprocessor lines (skipped). Anything else is an error
 // naming file:line.
+#include <algorithm>
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
@@ -29,6 +30,7 @@ struct Token {
 
 struct StructDef {
   std::string qualified;  // ptg::msg::Name
+  std::string file;       // stem of the IDL file that declares it
   std::vector<std::string> fields;
   std::vector<std::string> field_types;  // first token of the type, e.g. "Header", "sequence"
   std::vector<std::string> max_sizes;    // bound of an outer sequence<T, N>, "0" if unbounded
@@ -174,6 +176,7 @@ class Parser {
 
   void parse_struct() {
     StructDef def;
+    def.file = std::filesystem::path(file_).stem().string();
     def.qualified = qualify(identifier());
     expect("{");
     while (peek().text != "}") {
@@ -302,6 +305,22 @@ std::string emit_reflect(const Catalog& cat, const std::vector<std::string>& hea
   };
   o << "// Every struct of the catalog, in declaration order.\n";
   type_list("AllStructs", false);
+  o << "// The structs of each IDL file.\nnamespace by_file {\n";
+  std::vector<std::string> files;
+  for (const auto& s : cat.structs) {
+    if (std::find(files.begin(), files.end(), s.file) == files.end()) files.push_back(s.file);
+  }
+  for (const auto& f : files) {
+    o << "using " << f << " = std::tuple<";
+    bool first = true;
+    for (const auto& s : cat.structs) {
+      if (s.file != f) continue;
+      o << (first ? "" : ",\n    ") << "::" << s.qualified;
+      first = false;
+    }
+    o << ">;\n";
+  }
+  o << "}  // namespace by_file\n";
   o << "// The structs that start with a header: the ones that travel on topics.\n";
   type_list("TopicTypes", true);
   o << "\n}  // namespace ptg::msgs::reflect\n";

@@ -5,7 +5,7 @@ ptg_executable(interop_cyclone_peer SOURCES cyclone_peer.cpp DEPS ptg_msgs_cyclo
 target_compile_options(interop_cyclone_peer PRIVATE -Wno-old-style-cast -Wno-pedantic
                        -Wno-missing-field-initializers)
 
-ptg_test(interop_test SOURCES interop_test.cpp DEPS ptg_process LABELS "interop;sanitize"
+ptg_test(interop_test SOURCES interop_test.cpp DEPS ptg_process LABELS "interop;sanitize" FASTDDS
          TIMEOUT 300)
 target_compile_definitions(interop_test PRIVATE
   PTG_FAST_PEER="$<TARGET_FILE:interop_fast_peer>"

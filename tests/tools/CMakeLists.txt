@@ -16,3 +16,7 @@ set_tests_properties(ptgraph_selfcheck_bad_option PROPERTIES LABELS "tools"
 add_test(NAME ptgraph_selfcheck COMMAND ptgraph selfcheck --messages 200)
 set_tests_properties(ptgraph_selfcheck PROPERTIES LABELS "tools;runtime;sanitize" TIMEOUT 60
                      PASS_REGULAR_EXPRESSION "selfcheck: OK: 200/200 messages")
+foreach(t ptgraph_version ptgraph_help ptgraph_unknown_command ptgraph_unknown_command_message
+          ptgraph_selfcheck_bad_option ptgraph_selfcheck)
+  ptg_test_environment(${t} FASTDDS)
+endforeach()

@@ -30,15 +30,37 @@ function(ptg_executable name)
   target_link_libraries(${name} PRIVATE ptg_warnings ${ARG_DEPS})
 endfunction()
 
-# ptg_test(NAME SOURCES... [DEPS targets...] [LABELS labels...] [TIMEOUT s]): a GoogleTest
-# executable registered with ctest. Label "sanitize" marks the tests CI also runs under ASan+UBSan.
+# ptg_test_environment(TEST [FASTDDS]): the environment every test runs with. Under the sanitizer
+# build: leaks and UB abort the test. FASTDDS: the test loads Fast DDS, whose Debian build
+# (2.9.1) deletes a StatisticsReaderImpl through a base of another size; ASan cannot suppress
+# that one report by location, so the new/delete size check is off for those tests only.
+function(ptg_test_environment test)
+  cmake_parse_arguments(ARG "FASTDDS" "" "" ${ARGN})
+  set(env "PTG_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+  if(PTG_SANITIZE)
+    set(asan "detect_leaks=1:abort_on_error=1:strict_string_checks=1")
+    if(ARG_FASTDDS)
+      string(APPEND asan ":new_delete_type_mismatch=0")
+    endif()
+    list(APPEND env "ASAN_OPTIONS=${asan}" "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  endif()
+  set_tests_properties(${test} PROPERTIES ENVIRONMENT "${env}")
+endfunction()
+
+# ptg_test(NAME SOURCES... [DEPS targets...] [LABELS labels...] [TIMEOUT s] [FASTDDS]): a
+# GoogleTest executable registered with ctest. Label "sanitize" marks the tests CI also runs under
+# ASan + UBSan.
 function(ptg_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "FASTDDS" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   ptg_executable(${name} SOURCES ${ARG_SOURCES} DEPS ${ARG_DEPS} ptg::dep::gtest_main)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
   add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
-  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
-                       ENVIRONMENT "PTG_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+  if(ARG_FASTDDS)
+    ptg_test_environment(${name} FASTDDS)
+  else()
+    ptg_test_environment(${name})
+  endif()
 endfunction()
