@@ -1,5 +1,7 @@
 #include "graph/dds/participant.hpp"
 
+#include <atomic>
+#include <iostream>
 #include <map>
 #include <mutex>
 
@@ -202,10 +204,21 @@ class FastReader final : public detail::UntypedReader, public fdds::DataReaderLi
     fdds::SampleInfo info;
     while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      callback_(sample_.get(),
-                SampleMeta{to_ns(info.source_timestamp), to_ns(info.reception_timestamp)});
+      // An exception must not unwind into Fast DDS's receive thread: count it, tell once.
+      try {
+        callback_(sample_.get(),
+                  SampleMeta{to_ns(info.source_timestamp), to_ns(info.reception_timestamp)});
+      } catch (const std::exception& e) {
+        if (callback_errors_++ == 0) {
+          std::cerr << "ptgraph: reader on topic '" << reader->get_topicdescription()->get_name()
+                    << "': sample handler failed: " << e.what()
+                    << " (further failures are only counted)\n";
+        }
+      }
     }
   }
+
+  std::size_t callback_errors() const override { return callback_errors_.load(); }
 
   std::size_t matched_writers() const override {
     fdds::SubscriptionMatchedStatus status;
@@ -217,6 +230,7 @@ class FastReader final : public detail::UntypedReader, public fdds::DataReaderLi
   std::shared_ptr<Participant::Impl> owner_;
   fdds::DataReader* reader_ = nullptr;
   std::mutex take_mutex_;  // one sample at a time per reader, whatever thread delivers
+  std::atomic<std::size_t> callback_errors_{0};
   std::shared_ptr<void> sample_;
   detail::UntypedCallback callback_;
 };

@@ -78,6 +78,7 @@ class UntypedReader {
  public:
   virtual ~UntypedReader() = default;
   virtual std::size_t matched_writers() const = 0;
+  virtual std::size_t callback_errors() const = 0;
 };
 
 using UntypedCallback = std::function<void(const void* sample, const SampleMeta&)>;
@@ -118,6 +119,8 @@ template <msgs::Reflected T>
 class Reader {
  public:
   std::size_t matched_writers() const { return impl_->matched_writers(); }
+  // Samples whose handler threw; the reader goes on with the next sample.
+  std::size_t callback_errors() const { return impl_->callback_errors(); }
 
  private:
   friend class Participant;

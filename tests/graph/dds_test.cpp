@@ -110,6 +110,30 @@ TEST(DdsErrors, OverBoundSampleIsRefusedBeforeTheWire) {
   EXPECT_TRUE(w.write(clouds));
 }
 
+TEST(DdsErrors, ThrowingHandlerIsCountedAndTheReaderGoesOn) {
+  dds::Participant p(dds::loopback_config(test_domain(), "test"));
+  const auto topic = unique_topic("throwing");
+  const dds::TopicQos qos{.reliable = true, .depth = 10, .transient_local = true};
+  Collector<msg::Heartbeat> got;
+  auto reader = p.make_reader<msg::Heartbeat>(topic, qos,
+                                              [&](const msg::Heartbeat& m, const dds::SampleMeta&) {
+                                                if (m.counter() % 2 == 0)
+                                                  throw std::runtime_error("even counter");
+                                                got.add(m);
+                                              });
+  auto writer = p.make_writer<msg::Heartbeat>(topic, qos);
+  wait_matched(writer);
+  for (std::uint64_t i = 0; i < 4; ++i) {
+    msg::Heartbeat m;
+    m.counter(i);
+    ASSERT_TRUE(writer.write(m));
+  }
+  const auto received = got.wait_for(2);
+  ASSERT_EQ(received.size(), 2U);
+  EXPECT_EQ(received[1].counter(), 3U);
+  EXPECT_EQ(reader.callback_errors(), 2U);
+}
+
 TEST(DdsErrors, BadPeerAddressNamesIt) {
   auto config = dds::loopback_config(test_domain(), "test");
   config.peers = {"not-an-address"};

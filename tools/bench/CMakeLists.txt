@@ -1,0 +1,2 @@
+# Benchmarks: figures and ratios against a reference measured in the same run.
+ptg_executable(ptg_bench_msgs SOURCES msgs_bench.cpp DEPS ptg_msgs ptg_msgs_cv)
