@@ -185,9 +185,9 @@ class FastWriter final : public detail::UntypedWriter {
 
 class FastReader final : public detail::UntypedReader, public fdds::DataReaderListener {
  public:
-  FastReader(std::shared_ptr<Participant::Impl> owner,
-             std::function<std::shared_ptr<void>()> make_sample, detail::UntypedCallback callback)
-      : owner_(std::move(owner)), sample_(make_sample()), callback_(std::move(callback)) {}
+  FastReader(std::shared_ptr<Participant::Impl> owner, std::shared_ptr<void> sample,
+             detail::UntypedCallback callback)
+      : owner_(std::move(owner)), sample_(std::move(sample)), callback_(std::move(callback)) {}
   ~FastReader() override {
     if (reader_ != nullptr) {
       reader_->set_listener(nullptr);
@@ -264,11 +264,11 @@ std::unique_ptr<detail::UntypedWriter> Participant::make_untyped_writer(
 
 std::unique_ptr<detail::UntypedReader> Participant::make_untyped_reader(
     const detail::TypeHandle& type, const std::string& topic, const TopicQos& qos,
-    std::function<std::shared_ptr<void>()> make_sample, detail::UntypedCallback callback) {
+    std::shared_ptr<void> sample, detail::UntypedCallback callback) {
   auto* t = impl_->topic(type, topic);
   fdds::DataReaderQos rqos = impl_->subscriber->get_default_datareader_qos();
   apply(qos, rqos);
-  auto reader = std::make_unique<FastReader>(impl_, std::move(make_sample), std::move(callback));
+  auto reader = std::make_unique<FastReader>(impl_, std::move(sample), std::move(callback));
   auto* r = impl_->subscriber->create_datareader(t, rqos, reader.get());
   if (r == nullptr) {
     throw DdsError("cannot create reader on topic '" + topic + "' (" + std::string(type.name) +

@@ -148,8 +148,8 @@ class Participant {
     auto callback = [f = std::move(on_sample)](const void* s, const SampleMeta& meta) {
       f(*static_cast<const T*>(s), meta);
     };
-    return Reader<T>(make_untyped_reader(
-        detail::type_handle<T>(), topic, qos, [] { return std::make_shared<T>(); }, callback));
+    return Reader<T>(
+        make_untyped_reader(detail::type_handle<T>(), topic, qos, std::make_shared<T>(), callback));
   }
 
   const ParticipantConfig& config() const;
@@ -160,9 +160,11 @@ class Participant {
   std::unique_ptr<detail::UntypedWriter> make_untyped_writer(const detail::TypeHandle& type,
                                                              const std::string& topic,
                                                              const TopicQos& qos);
-  std::unique_ptr<detail::UntypedReader> make_untyped_reader(
-      const detail::TypeHandle& type, const std::string& topic, const TopicQos& qos,
-      std::function<std::shared_ptr<void>()> make_sample, detail::UntypedCallback callback);
+  std::unique_ptr<detail::UntypedReader> make_untyped_reader(const detail::TypeHandle& type,
+                                                             const std::string& topic,
+                                                             const TopicQos& qos,
+                                                             std::shared_ptr<void> sample,
+                                                             detail::UntypedCallback callback);
 
   std::shared_ptr<Impl> impl_;
 };

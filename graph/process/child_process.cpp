@@ -4,13 +4,12 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>  // environ (GNU)
 
 #include <cerrno>
 #include <system_error>
 #include <thread>
 #include <utility>
-
-extern char** environ;  // POSIX: the environment handed to the child
 
 namespace ptg::graph {
 
