@@ -227,31 +227,19 @@ int run(bool writer, std::uint32_t domain, const std::string& topic_name, std::u
     }
     dds_return_loan(r, samples, n);
   }
-  // Stay a moment so that the last acknowledgements reach the writer: a writer waiting for
-  // them would otherwise wait until this reader's lease runs out.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  std::cout << "cyclone reader: received " << good.size() << "/" << count << " intact, " << bad
-            << " wrong\n";
-  return good.size() == count && bad == 0 ? 0 : 1;
+  interop::let_acknowledgements_out();
+  return interop::reader_verdict("cyclone reader", good.size(), count, bad);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 7) {
-    std::cerr << "usage: cyclone_peer writer|reader detections|tracks DOMAIN TOPIC COUNT "
-                 "TIMEOUT_MS\n";
-    return 2;
-  }
-  const std::string role = argv[1];
-  const std::string type = argv[2];
-  const auto domain = static_cast<std::uint32_t>(std::stoul(argv[3]));
-  const std::string topic = argv[4];
-  const auto count = static_cast<std::uint32_t>(std::stoul(argv[5]));
-  const std::chrono::milliseconds timeout(std::stol(argv[6]));
-  const bool writer = role == "writer";
-  if (type == "detections") return run<DetectionsType>(writer, domain, topic, count, timeout);
-  if (type == "tracks") return run<TracksType>(writer, domain, topic, count, timeout);
-  std::cerr << "cyclone_peer: unknown type " << type << "\n";
+  const auto args = interop::parse_peer_args(argc, argv);
+  if (!args) return 2;
+  const auto& a = *args;
+  if (a.type == "detections")
+    return run<DetectionsType>(a.writer, a.domain, a.topic, a.count, a.timeout);
+  if (a.type == "tracks") return run<TracksType>(a.writer, a.domain, a.topic, a.count, a.timeout);
+  std::cerr << "cyclone_peer: unknown type " << a.type << "\n";
   return 2;
 }

@@ -129,31 +129,20 @@ int run(bool writer, std::uint32_t domain, const std::string& topic, std::uint32
   std::unique_lock lock(mutex);
   cv.wait_until(lock, deadline, [&] { return good.size() == count; });
   lock.unlock();
-  // Stay a moment so that the last acknowledgements reach the writer: a writer waiting for
-  // them would otherwise wait until this reader's lease runs out.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  interop::let_acknowledgements_out();
   lock.lock();
-  std::cout << "fast reader: received " << good.size() << "/" << count << " intact, " << bad
-            << " wrong\n";
-  return good.size() == count && bad == 0 ? 0 : 1;
+  return interop::reader_verdict("fast reader", good.size(), count, bad);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 7) {
-    std::cerr << "usage: fast_peer writer|reader detections|tracks DOMAIN TOPIC COUNT TIMEOUT_MS\n";
-    return 2;
-  }
-  const std::string role = argv[1];
-  const std::string type = argv[2];
-  const auto domain = static_cast<std::uint32_t>(std::stoul(argv[3]));
-  const std::string topic = argv[4];
-  const auto count = static_cast<std::uint32_t>(std::stoul(argv[5]));
-  const std::chrono::milliseconds timeout(std::stol(argv[6]));
-  const bool writer = role == "writer";
-  if (type == "detections") return run<msg::Detections>(writer, domain, topic, count, timeout);
-  if (type == "tracks") return run<msg::Tracks>(writer, domain, topic, count, timeout);
-  std::cerr << "fast_peer: unknown type " << type << "\n";
+  const auto args = interop::parse_peer_args(argc, argv);
+  if (!args) return 2;
+  const auto& a = *args;
+  if (a.type == "detections")
+    return run<msg::Detections>(a.writer, a.domain, a.topic, a.count, a.timeout);
+  if (a.type == "tracks") return run<msg::Tracks>(a.writer, a.domain, a.topic, a.count, a.timeout);
+  std::cerr << "fast_peer: unknown type " << a.type << "\n";
   return 2;
 }

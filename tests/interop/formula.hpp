@@ -3,8 +3,12 @@
 // could hide a wire-format mismatch.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
+#include <iostream>
+#include <optional>
 #include <string>
+#include <thread>
 
 namespace ptg::interop {
 
@@ -68,6 +72,45 @@ inline TrackValues track(std::uint32_t k, std::uint32_t i) {
           0.9F,
           0.5 * k,
           0.033 * i};
+}
+
+// The command line both peers share:
+//   PEER writer|reader detections|tracks DOMAIN TOPIC COUNT TIMEOUT_MS
+struct PeerArgs {
+  bool writer = false;
+  std::string type;
+  std::uint32_t domain = 0;
+  std::string topic;
+  std::uint32_t count = 0;
+  std::chrono::milliseconds timeout{0};
+};
+
+inline std::optional<PeerArgs> parse_peer_args(int argc, char** argv) {
+  const std::string role = argc == 7 ? argv[1] : "";
+  if (role != "writer" && role != "reader") {
+    std::cerr << "usage: " << argv[0]
+              << " writer|reader detections|tracks DOMAIN TOPIC COUNT TIMEOUT_MS\n";
+    return std::nullopt;
+  }
+  return PeerArgs{role == "writer",
+                  argv[2],
+                  static_cast<std::uint32_t>(std::stoul(argv[3])),
+                  argv[4],
+                  static_cast<std::uint32_t>(std::stoul(argv[5])),
+                  std::chrono::milliseconds(std::stol(argv[6]))};
+}
+
+// The reader's verdict, printed for the test to check.
+inline int reader_verdict(const char* who, std::size_t good, std::uint32_t count,
+                          std::uint32_t bad) {
+  std::cout << who << ": received " << good << "/" << count << " intact, " << bad << " wrong\n";
+  return good == count && bad == 0 ? 0 : 1;
+}
+
+// Stay a moment so that the last acknowledgements reach the writer: a writer waiting for them
+// would otherwise wait until this reader's lease runs out.
+inline void let_acknowledgements_out() {
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
 }
 
 }  // namespace ptg::interop
