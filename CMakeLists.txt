@@ -37,6 +37,7 @@ if(PTG_BUILD_TESTS)
 endif()
 
 add_subdirectory(idl)
+add_subdirectory(components)
 add_subdirectory(graph)
 add_subdirectory(tools)
 if(PTG_BUILD_TESTS)

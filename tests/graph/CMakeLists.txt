@@ -1,1 +1,5 @@
 ptg_test(graph_dds_test SOURCES dds_test.cpp DEPS ptg_dds LABELS "runtime;sanitize" TIMEOUT 300 FASTDDS)
+ptg_test(graph_loader_test SOURCES loader_test.cpp DEPS ptg_graph LABELS "graph;sanitize")
+ptg_test(graph_golden_test SOURCES golden_test.cpp
+         DEPS ptg_graph "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>" LABELS "graph;sanitize")
+target_compile_definitions(graph_golden_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

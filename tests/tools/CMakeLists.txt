@@ -20,3 +20,7 @@ foreach(t ptgraph_version ptgraph_help ptgraph_unknown_command ptgraph_unknown_c
           ptgraph_selfcheck_bad_option ptgraph_selfcheck)
   ptg_test_environment(${t} FASTDDS)
 endforeach()
+ptg_test(ptgraph_cli_test SOURCES cli_test.cpp DEPS ptg_process LABELS "tools;graph")
+target_compile_definitions(ptgraph_cli_test PRIVATE PTG_PTGRAPH="$<TARGET_FILE:ptgraph>"
+                           PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(ptgraph_cli_test ptgraph)

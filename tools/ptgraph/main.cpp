@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "graph/selfcheck/selfcheck.hpp"
+#include "tools/ptgraph/graph_commands.hpp"
 #include "tools/ptgraph/version.hpp"
 
 namespace {
@@ -24,16 +25,38 @@ constexpr std::string_view kHelp = R"(NAME
 SYNOPSIS
     ptgraph --version
     ptgraph --help
+    ptgraph validate FILE
+    ptgraph plan FILE [--json]
+    ptgraph components [--markdown]
     ptgraph selfcheck [--messages N] [--timeout-ms MS] [--domain D]
 
 DESCRIPTION
     ptgraph tracks people and robots with many cameras on several computers: typed components
     exchange IDL messages over DDS, and a YAML graph file places each component on a host.
 
-    This build provides the commands below. Graph validation, planning and running
-    (validate, plan, run) are not built yet.
+    This build checks and plans graph files and runs the DDS self-check. Running a graph
+    (run, status), `dot` and `schema` are not built yet.
 
 COMMANDS
+    validate FILE
+        Loads FILE (with its include: files and replicate: blocks), checks it against the
+        registered component contracts, and plans its placement. Every error and warning is
+        printed as FILE:LINE:COLUMN: error: KEY: MESSAGE, with a hint. Checks: top-level keys,
+        component types, params (unknown, mistyped, out of range, not among the choices,
+        missing), ports (unknown, required input unconnected), topics (two writers where one
+        is allowed, two types), hosts (undeclared, missing), duplicate names, include cycles,
+        cycles without a feedback edge, forbidden types crossing hosts (lan.forbid), and the
+        LAN budget (lan.budget_mbps). Warnings: topics nobody reads or nobody writes.
+
+    plan FILE [--json]
+        The placement: each host's components; each topic's type, transport (in-process or
+        LAN), estimated Mbit/s and route; the LAN traffic per host pair against the budget.
+        Diagnostics go to stderr. --json prints the plan as JSON for scripts.
+
+    components [--markdown]
+        Every registered component type with its ports, params (type, default, unit, range or
+        choices) and whether it is runnable in this build.
+
     selfcheck
         Starts a second ptgraph process, sends it N Heartbeat messages over DDS (shared-memory
         transport, as between two processes of one host), and checks that each echo comes back
@@ -49,8 +72,9 @@ OPTIONS
     --help      print this page
 
 EXIT STATUS
-    0   success
-    1   failure (the self-check failed) or a usage error, with the reason on stderr
+    0   success; for validate and plan: the graph is valid (warnings allowed)
+    1   usage error (unknown option, missing or unreadable FILE) or a failed self-check
+    2   the graph is invalid: the errors are on stderr
 
 ENVIRONMENT
     FASTRTPS_DEFAULT_PROFILES_FILE   Fast DDS XML profiles; ptgraph sets every QoS it relies on
@@ -139,6 +163,9 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (command == "selfcheck") return selfcheck(rest, argv[0]);
+    if (command == "validate") return ptg::tools::validate_command(rest);
+    if (command == "plan") return ptg::tools::plan_command(rest);
+    if (command == "components") return ptg::tools::components_command(rest);
   } catch (const std::exception& e) {
     std::cerr << "ptgraph: " << e.what() << "\n";
     return kExitFailed;

@@ -1,0 +1,131 @@
+// A component type's static contract (DESIGN section 2): typed ports, typed params with units and
+// limits, and a traffic model per output. The graph tools derive validation, planning, the JSON
+// Schema and the docs from it. Plain C++: no DDS, no YAML.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace ptg::component {
+
+using ParamValue = std::variant<bool, std::int64_t, double, std::string>;
+enum class ParamKind { kBool, kInt, kDouble, kString };
+
+const char* kind_name(ParamKind kind);  // "bool", "int", "double", "string"
+std::string to_string(const ParamValue& value);
+
+struct ParamSpec {
+  std::string name;
+  ParamKind kind = ParamKind::kDouble;
+  std::optional<ParamValue> default_value;  // nullopt: the graph must set it
+  std::string unit;                         // "Hz", "m", "px", "" for none
+  std::optional<double> min;                // inclusive, numbers only
+  std::optional<double> max;
+  std::vector<std::string> choices;  // strings only; empty: any
+  std::string doc;                   // one line
+};
+
+// A component's params after validation: every declared param, with defaults applied.
+class Params {
+ public:
+  Params() = default;
+  explicit Params(std::map<std::string, ParamValue> values) : values_(std::move(values)) {}
+  bool has(const std::string& name) const { return values_.contains(name); }
+  double number(const std::string& name) const;  // int or double; throws std::out_of_range
+  std::int64_t integer(const std::string& name) const;
+  bool flag(const std::string& name) const;
+  const std::string& text(const std::string& name) const;
+  const std::map<std::string, ParamValue>& values() const { return values_; }
+
+ private:
+  const ParamValue& at(const std::string& name) const;
+  std::map<std::string, ParamValue> values_;
+};
+
+// Estimated traffic of one output.
+struct Traffic {
+  double bytes_per_message = 0;
+  double messages_per_second = 0;
+  double mbit_per_second() const { return bytes_per_message * messages_per_second * 8e-6; }
+};
+
+// Messages per second arriving on each input port, from the writers' models.
+using InputRates = std::map<std::string, double>;
+using TrafficModel = std::function<Traffic(const Params&, const InputRates&)>;
+
+struct PortSpec {
+  std::string name;
+  std::string message_type;  // catalog short name: "Detections", "PointCloud"
+  bool required = true;      // inputs only
+  std::string doc;
+  TrafficModel traffic;  // outputs only
+};
+
+struct Range {
+  double min;
+  double max;
+};
+
+class Contract {
+ public:
+  Contract(std::string type, std::string doc);
+
+  Contract& input(std::string name, std::string message_type, std::string doc);
+  Contract& optional_input(std::string name, std::string message_type, std::string doc);
+  Contract& output(std::string name, std::string message_type, TrafficModel traffic,
+                   std::string doc);
+
+  Contract& param(std::string name, double default_value, std::string unit, Range range,
+                  std::string doc);
+  Contract& param(std::string name, std::int64_t default_value, std::string unit, Range range,
+                  std::string doc);
+  Contract& param(std::string name, bool default_value, std::string doc);
+  Contract& param(std::string name, std::string default_value, std::vector<std::string> choices,
+                  std::string doc);
+  Contract& required_param(std::string name, ParamKind kind, std::string unit, std::string doc);
+
+  // Registered for its contract only: graphs using it validate and plan, `run` refuses it.
+  Contract& not_runnable(std::string reason);
+
+  const std::string& type() const { return type_; }
+  const std::string& doc() const { return doc_; }
+  const std::vector<PortSpec>& inputs() const { return inputs_; }
+  const std::vector<PortSpec>& outputs() const { return outputs_; }
+  const std::vector<ParamSpec>& params() const { return params_; }
+  bool runnable() const { return !not_runnable_reason_; }
+  const std::string& not_runnable_reason() const;
+
+  const PortSpec* find_input(const std::string& name) const;
+  const PortSpec* find_output(const std::string& name) const;
+  const ParamSpec* find_param(const std::string& name) const;
+
+ private:
+  void check_new_name(const std::string& name, const char* what) const;
+
+  std::string type_;
+  std::string doc_;
+  std::vector<PortSpec> inputs_;
+  std::vector<PortSpec> outputs_;
+  std::vector<ParamSpec> params_;
+  std::optional<std::string> not_runnable_reason_;
+};
+
+// Traffic models for the common cases.
+namespace traffic {
+// A fixed message size at the rate given by a param (e.g. "fps").
+TrafficModel at_param_rate(double bytes_per_message, std::string rate_param);
+// Image-like: width_param x height_param x bytes_per_pixel (+ header) at rate_param.
+TrafficModel image(std::string width_param, std::string height_param, double bytes_per_pixel,
+                   std::string rate_param);
+// One message of about `bytes_per_message` per message arriving on `input`.
+TrafficModel per_input_message(double bytes_per_message, std::string input);
+// A fixed size at a fixed rate (heartbeats, status).
+TrafficModel fixed(double bytes_per_message, double messages_per_second);
+}  // namespace traffic
+
+}  // namespace ptg::component

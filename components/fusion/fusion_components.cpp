@@ -1,0 +1,22 @@
+// Contract of the cross-camera user fusion (seed 001). Not built yet.
+#include "components/api/registry.hpp"
+
+namespace ptg::component {
+namespace {
+
+Contract fusion_users() {
+  return Contract("fusion.users",
+                  "users of several cameras matched at 0.4 m, concatenated, voxel-filtered")
+      .input("users", "HumanClouds", "per-camera user clouds, world frame")
+      .output("fused", "HumanClouds", traffic::per_input_message(192 + 4 * 4000 * 12, "users"),
+              "one cloud per person")
+      .param("correspondence_m", 0.4, "m", {0.05, 2}, "centroids closer than this are one person")
+      .param("voxel_m", 0.005, "m", {0.001, 0.1}, "voxel grid of the fused cloud")
+      .not_runnable("the user fusion is not built yet (issue 7)");
+}
+
+}  // namespace
+
+PTG_REGISTER_COMPONENT(fusion_users)
+
+}  // namespace ptg::component

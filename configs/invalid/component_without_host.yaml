@@ -1,0 +1,6 @@
+graph: bad
+hosts: [master]
+components:
+  tracker:
+    type: tracker.people
+    inputs: { detections: detections }

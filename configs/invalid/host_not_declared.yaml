@@ -1,0 +1,7 @@
+graph: bad
+hosts: [master, client1]
+components:
+  tracker:
+    type: tracker.people
+    host: cleint1
+    inputs: { detections: detections }

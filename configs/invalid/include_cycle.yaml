@@ -1,0 +1,3 @@
+graph: bad
+hosts: [master]
+include: include_cycle_overlay.yaml

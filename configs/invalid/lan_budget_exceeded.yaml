@@ -1,0 +1,16 @@
+graph: bad
+hosts: [master, client1]
+lan:
+  budget_mbps: 1
+  forbid: []
+components:
+  kinect1:
+    type: sim.rgbd
+    host: client1
+    params: { scenario: configs/scenarios/doorway.yaml, fps: 15 }
+    outputs: { depth: kinect1/depth }
+  heads:
+    type: detector.topview_heads
+    host: master
+    inputs: { depth: kinect1/depth }
+    outputs: { detections: detections }

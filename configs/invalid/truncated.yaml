@@ -1,0 +1,2 @@
+graph: bad
+hosts: [master

@@ -1,0 +1,8 @@
+graph: bad
+hosts: [master]
+components:
+  tracker:
+    type: tracker.people
+    host: master
+    inputs: { detections: detections }
+    outputs: { track: tracks }

@@ -1,0 +1,4 @@
+graph: bad
+hosts: [master]
+hostz: [client1]
+components: {}

@@ -1,0 +1,62 @@
+// A graph file as written, after includes and replication, before any check against the
+// component registry. Every value keeps where it came from.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "graph/model/diagnostics.hpp"
+
+namespace ptg::graph {
+
+template <class T>
+struct Located {
+  T value{};
+  SourceLocation where;
+};
+
+// A param as the YAML scalar it was written as; typed by the validator against the contract.
+struct ParamLiteral {
+  std::string name;
+  SourceLocation name_where;
+  std::string text;
+  SourceLocation where;
+  bool quoted = false;    // "30" is a string, 30 a number
+  bool is_scalar = true;  // false for a sequence or mapping, which no param accepts
+};
+
+// An input or output bound to a topic: `cloud: kinect1/points`, or for an input
+// `tracks: { topic: tracks, feedback: true }` to declare a deliberate cycle.
+struct PortBinding {
+  std::string port;
+  SourceLocation port_where;
+  std::string topic;
+  SourceLocation topic_where;
+  bool feedback = false;
+};
+
+struct ComponentDecl {
+  std::string name;
+  SourceLocation where;  // of the name
+  Located<std::string> type;
+  std::optional<Located<std::string>> host;
+  std::vector<ParamLiteral> params;
+  std::vector<PortBinding> inputs;
+  std::vector<PortBinding> outputs;
+  std::optional<Located<std::string>> restart;  // never | on-failure
+  std::optional<int> replica;                   // i of a replicate: block
+};
+
+struct GraphDocument {
+  std::optional<Located<std::string>> name;
+  Located<long> domain{0, {}};
+  std::vector<Located<std::string>> hosts;
+  std::optional<Located<double>> lan_budget_mbps;
+  std::optional<std::vector<Located<std::string>>> lan_forbid;  // nullopt: the default list
+  std::vector<ComponentDecl> components;
+  std::vector<std::string> files;  // the top file first, then every included file
+  bool parsed_all = true;          // false: a file could not be read or parsed (reported)
+};
+
+}  // namespace ptg::graph

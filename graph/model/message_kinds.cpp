@@ -1,0 +1,50 @@
+#include "graph/model/message_kinds.hpp"
+
+#include <algorithm>
+#include <tuple>
+
+#include "idl/msgs/traits.hpp"
+
+namespace ptg::graph {
+
+namespace {
+template <class... T>
+std::vector<std::string> short_names(std::tuple<T...>*) {
+  std::vector<std::string> names;
+  (
+      [&] {
+        const std::string full(msgs::type_name<T>());
+        names.push_back(full.substr(full.rfind(':') + 1));
+      }(),
+      ...);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+}  // namespace
+
+const std::vector<std::string>& topic_message_types() {
+  static const std::vector<std::string> kNames =
+      short_names(static_cast<msgs::reflect::TopicTypes*>(nullptr));
+  return kNames;
+}
+
+bool is_topic_message_type(const std::string& name) {
+  const auto& names = topic_message_types();
+  return std::binary_search(names.begin(), names.end(), name);
+}
+
+const std::vector<std::string>& default_forbidden_types() {
+  static const std::vector<std::string> kForbidden = {
+      "DepthImage",       "DepthKinect2",    "DepthVga",   "Image",
+      "ImageMono8FullHd", "ImageRgb8FullHd", "PointCloud", "ToFFrame"};
+  return kForbidden;
+}
+
+bool allows_several_writers(const std::string& type) {
+  static const std::vector<std::string> kShared = {"Detections",  "HostStatus", "Heartbeat",
+                                                   "HumanClouds", "Skeletons",  "TagDetections",
+                                                   "Transform",   "Transforms"};
+  return std::find(kShared.begin(), kShared.end(), type) != kShared.end();
+}
+
+}  // namespace ptg::graph

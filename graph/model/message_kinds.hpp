@@ -1,0 +1,22 @@
+// What the graph tools know of each catalog message type: that it exists, whether it is heavy
+// (forbidden across hosts by default) and whether a topic of it may have several writers.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace ptg::graph {
+
+// Short names of the catalog's topic types ("Detections", "ImageRgb8FullHd"), sorted.
+const std::vector<std::string>& topic_message_types();
+bool is_topic_message_type(const std::string& name);
+
+// Images, depth images, point clouds, ToF frames and their plain variants.
+const std::vector<std::string>& default_forbidden_types();
+
+// Types several components may write to one topic: per-camera results fused downstream
+// (Detections, TagDetections, HumanClouds, Skeletons), transforms, and health. Every other
+// topic has a single writer.
+bool allows_several_writers(const std::string& type);
+
+}  // namespace ptg::graph

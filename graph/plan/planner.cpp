@@ -1,0 +1,269 @@
+#include "graph/plan/planner.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <set>
+
+namespace ptg::graph {
+
+const char* transport_name(Transport t) {
+  return t == Transport::kLan ? "LAN" : "in-process";
+}
+
+namespace {
+
+std::string mbps_text(double v) {
+  std::array<char, 32> buf{};
+  std::snprintf(buf.data(), buf.size(), v >= 10 ? "%.0f" : v >= 0.1 ? "%.2f" : "%.4f", v);
+  return buf.data();
+}
+
+// Traffic of every output of every component, inputs first (Kahn order; what is left in a
+// reported cycle is computed with the rates known so far).
+std::map<std::pair<std::size_t, std::string>, component::Traffic> output_traffic(
+    const ResolvedGraph& g) {
+  const std::size_t n = g.components.size();
+  std::vector<std::size_t> pending(n, 0);
+  std::vector<std::vector<std::size_t>> next(n);
+  for (const auto& [name, topic] : g.topics) {
+    for (const auto& r : topic.readers) {
+      if (r.feedback) continue;
+      for (const auto& w : topic.writers) {
+        ++pending[r.component];
+        next[w.component].push_back(r.component);
+      }
+    }
+  }
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (pending[i] == 0) order.push_back(i);
+  }
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    for (const auto r : next[order[k]]) {
+      if (--pending[r] == 0) order.push_back(r);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (pending[i] != 0) order.push_back(i);
+  }
+
+  std::map<std::pair<std::size_t, std::string>, component::Traffic> traffic;
+  std::map<std::string, double> topic_rate;
+  for (const auto i : order) {
+    const auto& c = g.components[i];
+    if (c.contract == nullptr) continue;
+    component::InputRates rates;
+    for (const auto& [name, topic] : g.topics) {
+      for (const auto& r : topic.readers) {
+        if (r.component == i) rates[r.port] += topic_rate[name];
+      }
+    }
+    for (const auto& port : c.contract->outputs()) {
+      component::Traffic t;
+      try {
+        if (port.traffic) t = port.traffic(c.params, rates);
+      } catch (const std::exception&) {
+        // A model reading a param that failed validation: already reported, count nothing.
+      }
+      traffic[{i, port.name}] = t;
+      for (const auto& [name, topic] : g.topics) {
+        for (const auto& w : topic.writers) {
+          if (w.component == i && w.port == port.name) topic_rate[name] += t.messages_per_second;
+        }
+      }
+    }
+  }
+  return traffic;
+}
+
+}  // namespace
+
+Plan make_plan(const ResolvedGraph& g, Diagnostics& diags, const SourceLocation& budget_where) {
+  Plan plan;
+  plan.budget_mbit_per_second = g.lan_budget_mbps;
+  for (const auto& h : g.hosts) {
+    HostPlan hp{h, {}};
+    for (const auto& c : g.components) {
+      if (c.host == h) hp.components.push_back(c.name);
+    }
+    plan.hosts.push_back(std::move(hp));
+  }
+
+  const auto traffic = output_traffic(g);
+  std::map<std::pair<std::string, std::string>, LinkPlan> links;
+  for (const auto& [name, topic] : g.topics) {
+    TopicPlan tp;
+    tp.topic = name;
+    tp.type = topic.type;
+    std::set<std::string> reader_hosts;
+    for (const auto& r : topic.readers) {
+      if (!g.components[r.component].host.empty())
+        reader_hosts.insert(g.components[r.component].host);
+    }
+    tp.reader_hosts.assign(reader_hosts.begin(), reader_hosts.end());
+    const bool forbidden = g.forbidden_types.contains(topic.type);
+    for (const auto& w : topic.writers) {
+      const auto& writer = g.components[w.component];
+      if (writer.host.empty()) continue;
+      if (std::find(tp.writer_hosts.begin(), tp.writer_hosts.end(), writer.host) ==
+          tp.writer_hosts.end()) {
+        tp.writer_hosts.push_back(writer.host);
+      }
+      const auto it = traffic.find({w.component, w.port});
+      const component::Traffic t = it == traffic.end() ? component::Traffic{} : it->second;
+      tp.bytes_per_message = std::max(tp.bytes_per_message, t.bytes_per_message);
+      tp.messages_per_second += t.messages_per_second;
+      tp.mbit_per_second += t.mbit_per_second();
+      for (const auto& rh : reader_hosts) {
+        if (rh == writer.host) continue;
+        tp.transport = Transport::kLan;
+        tp.lan_mbit_per_second += t.mbit_per_second();
+        auto& link = links[{writer.host, rh}];
+        link.from = writer.host;
+        link.to = rh;
+        link.mbit_per_second += t.mbit_per_second();
+        if (std::find(link.topics.begin(), link.topics.end(), name) == link.topics.end()) {
+          link.topics.push_back(name);
+        }
+        if (!forbidden) continue;
+        tp.forbidden_crossing = true;
+        for (const auto& r : topic.readers) {
+          const auto& reader = g.components[r.component];
+          if (reader.host != rh) continue;
+          diags.error(r.where, "components." + reader.name + ".inputs." + r.port,
+                      "topic '" + name + "' (" + topic.type + ", " +
+                          mbps_text(t.mbit_per_second()) + " Mbit/s) would cross the LAN from " +
+                          writer.host + " to " + rh + ": " + topic.type +
+                          " may not leave its host (lan.forbid)",
+                      "run " + reader.name + " on " + writer.host + ", next to its writer " +
+                          writer.name + ", and send its results instead");
+        }
+      }
+    }
+    plan.topics.push_back(std::move(tp));
+  }
+  for (auto& [pair, link] : links) {
+    plan.lan_mbit_per_second += link.mbit_per_second;
+    plan.links.push_back(std::move(link));
+  }
+  std::sort(plan.links.begin(), plan.links.end(), [](const LinkPlan& a, const LinkPlan& b) {
+    return a.mbit_per_second > b.mbit_per_second;
+  });
+  if (plan.lan_mbit_per_second > plan.budget_mbit_per_second) {
+    std::string table;
+    for (const auto& l : plan.links) {
+      table +=
+          "\n    " + l.from + " -> " + l.to + ": " + mbps_text(l.mbit_per_second) + " Mbit/s (";
+      for (std::size_t i = 0; i < l.topics.size(); ++i) table += (i ? ", " : "") + l.topics[i];
+      table += ")";
+    }
+    diags.error(budget_where, "lan.budget_mbps",
+                "the LAN carries an estimated " + mbps_text(plan.lan_mbit_per_second) +
+                    " Mbit/s, over the budget of " + mbps_text(plan.budget_mbit_per_second) +
+                    " Mbit/s:" + table,
+                "move the heaviest readers next to their writers, or raise lan.budget_mbps");
+  }
+  return plan;
+}
+
+std::string plan_table(const Plan& plan) {
+  std::string out;
+  out += "hosts\n";
+  for (const auto& h : plan.hosts) {
+    out += "  " + h.host + ":";
+    for (const auto& c : h.components) out += " " + c;
+    out += h.components.empty() ? " (none)\n" : "\n";
+  }
+  std::size_t width = 5;
+  for (const auto& t : plan.topics) width = std::max(width, t.topic.size());
+  std::array<char, 512> line{};
+  std::snprintf(line.data(), line.size(), "\ntopics\n  %-*s  %-16s %-10s %10s  %s\n",
+                static_cast<int>(width), "topic", "type", "transport", "Mbit/s",
+                "writer -> readers");
+  out += line.data();
+  for (const auto& t : plan.topics) {
+    std::string route;
+    for (std::size_t i = 0; i < t.writer_hosts.size(); ++i)
+      route += (i ? "," : "") + t.writer_hosts[i];
+    route += " ->";
+    for (const auto& r : t.reader_hosts) route += " " + r;
+    if (t.reader_hosts.empty()) route += " (no reader)";
+    if (t.forbidden_crossing) route += "  FORBIDDEN";
+    std::snprintf(line.data(), line.size(), "  %-*s  %-16s %-10s %10s  %s\n",
+                  static_cast<int>(width), t.topic.c_str(), t.type.c_str(),
+                  transport_name(t.transport), mbps_text(t.mbit_per_second).c_str(), route.c_str());
+    out += line.data();
+  }
+  out += "\nLAN\n";
+  for (const auto& l : plan.links) {
+    out += "  " + l.from + " -> " + l.to + ": " + mbps_text(l.mbit_per_second) + " Mbit/s\n";
+  }
+  out += "  total " + mbps_text(plan.lan_mbit_per_second) + " of " +
+         mbps_text(plan.budget_mbit_per_second) + " Mbit/s budget\n";
+  return out;
+}
+
+namespace {
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      std::array<char, 8> buf{};
+      std::snprintf(buf.data(), buf.size(), "\\u%04x", c);
+      out += buf.data();
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+std::string json_list(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + json_string(items[i]);
+  return out + "]";
+}
+std::string json_number(double v) {
+  std::array<char, 32> buf{};
+  std::snprintf(buf.data(), buf.size(), "%.6g", v);
+  return buf.data();
+}
+}  // namespace
+
+std::string plan_json(const Plan& plan) {
+  std::string out = "{\n  \"hosts\": [";
+  for (std::size_t i = 0; i < plan.hosts.size(); ++i) {
+    out += std::string(i ? "," : "") + "\n    {\"host\": " + json_string(plan.hosts[i].host) +
+           ", \"components\": " + json_list(plan.hosts[i].components) + "}";
+  }
+  out += "\n  ],\n  \"topics\": [";
+  for (std::size_t i = 0; i < plan.topics.size(); ++i) {
+    const auto& t = plan.topics[i];
+    out += std::string(i ? "," : "") + "\n    {\"topic\": " + json_string(t.topic) +
+           ", \"type\": " + json_string(t.type) +
+           ", \"transport\": " + json_string(transport_name(t.transport)) +
+           ", \"writer_hosts\": " + json_list(t.writer_hosts) +
+           ", \"reader_hosts\": " + json_list(t.reader_hosts) +
+           ", \"bytes_per_message\": " + json_number(t.bytes_per_message) +
+           ", \"messages_per_second\": " + json_number(t.messages_per_second) +
+           ", \"mbit_per_second\": " + json_number(t.mbit_per_second) +
+           ", \"lan_mbit_per_second\": " + json_number(t.lan_mbit_per_second) +
+           ", \"forbidden_crossing\": " + (t.forbidden_crossing ? "true" : "false") + "}";
+  }
+  out += "\n  ],\n  \"links\": [";
+  for (std::size_t i = 0; i < plan.links.size(); ++i) {
+    const auto& l = plan.links[i];
+    out += std::string(i ? "," : "") + "\n    {\"from\": " + json_string(l.from) +
+           ", \"to\": " + json_string(l.to) +
+           ", \"mbit_per_second\": " + json_number(l.mbit_per_second) +
+           ", \"topics\": " + json_list(l.topics) + "}";
+  }
+  out += "\n  ],\n  \"lan_mbit_per_second\": " + json_number(plan.lan_mbit_per_second) +
+         ",\n  \"budget_mbit_per_second\": " + json_number(plan.budget_mbit_per_second) + "\n}\n";
+  return out;
+}
+
+}  // namespace ptg::graph

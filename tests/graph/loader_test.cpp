@@ -1,0 +1,208 @@
+// The graph loader on what users really write (anchors, includes, replicate) and on garbage:
+// one clear error each, never a crash. Also run under ASan (label sanitize).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "graph/loader/loader.hpp"
+
+namespace ptg {
+namespace {
+
+namespace fs = std::filesystem;
+
+graph::GraphDocument load(const std::string& text, graph::Diagnostics& d) {
+  return graph::load_graph_text(text, "test.yaml", d);
+}
+
+std::string errors_of(const std::string& text) {
+  graph::Diagnostics d;
+  load(text, d);
+  return d.format();
+}
+
+TEST(Loader, ReadsEverySectionWithLocations) {
+  graph::Diagnostics d;
+  const auto doc = load(
+      "graph: g\n"
+      "dds: { domain: 7 }\n"
+      "hosts: [master, client1]\n"
+      "lan: { budget_mbps: 50, forbid: [Image] }\n"
+      "components:\n"
+      "  tracker:\n"
+      "    type: tracker.people\n"
+      "    host: master\n"
+      "    params: { rate_hz: 15, association: \"greedy\" }\n"
+      "    inputs:\n"
+      "      detections: { topic: dets, feedback: true }\n"
+      "    outputs: { tracks: tracks }\n",
+      d);
+  ASSERT_FALSE(d.has_errors()) << d.format();
+  EXPECT_EQ(doc.name->value, "g");
+  EXPECT_EQ(doc.domain.value, 7);
+  ASSERT_EQ(doc.hosts.size(), 2U);
+  EXPECT_EQ(doc.hosts[1].where.line, 3);
+  EXPECT_EQ(doc.hosts[1].where.column, 17);
+  EXPECT_DOUBLE_EQ(doc.lan_budget_mbps->value, 50);
+  ASSERT_EQ(doc.components.size(), 1U);
+  const auto& c = doc.components[0];
+  EXPECT_EQ(c.type.value, "tracker.people");
+  EXPECT_EQ(c.type.where.line, 7);
+  EXPECT_EQ(c.type.where.column, 11);
+  ASSERT_EQ(c.params.size(), 2U);
+  EXPECT_FALSE(c.params[0].quoted);
+  EXPECT_TRUE(c.params[1].quoted);
+  ASSERT_EQ(c.inputs.size(), 1U);
+  EXPECT_EQ(c.inputs[0].topic, "dets");
+  EXPECT_TRUE(c.inputs[0].feedback);
+  EXPECT_EQ(c.outputs[0].topic, "tracks");
+}
+
+TEST(Loader, AnchorsAndAliasesShareSettings) {
+  graph::Diagnostics d;
+  const auto doc = load(
+      "graph: g\n"
+      "hosts: [a]\n"
+      "components:\n"
+      "  t1: &tracker { type: tracker.people, host: a, params: { rate_hz: 10 } }\n"
+      "  t2: *tracker\n",
+      d);
+  ASSERT_FALSE(d.has_errors()) << d.format();
+  ASSERT_EQ(doc.components.size(), 2U);
+  EXPECT_EQ(doc.components[1].type.value, "tracker.people");
+  EXPECT_EQ(doc.components[1].params[0].text, "10");
+}
+
+TEST(Loader, ReplicateSubstitutesTheIndexEverywhere) {
+  graph::Diagnostics d;
+  const auto doc = load(
+      "graph: g\n"
+      "hosts: [c3, c4]\n"
+      "replicate:\n"
+      "  - count: 2\n"
+      "    start: 3\n"
+      "    components:\n"
+      "      cam{i}:\n"
+      "        type: sim.tof\n"
+      "        host: c{i}\n"
+      "        params: { seed: \"{i}\", scenario: \"s{i}.yaml\" }\n"
+      "        outputs: { frame: \"tof{i}/frame\" }\n",
+      d);
+  ASSERT_FALSE(d.has_errors()) << d.format();
+  ASSERT_EQ(doc.components.size(), 2U);
+  EXPECT_EQ(doc.components[1].name, "cam4");
+  EXPECT_EQ(doc.components[1].host->value, "c4");
+  EXPECT_EQ(doc.components[1].outputs[0].topic, "tof4/frame");
+  EXPECT_EQ(doc.components[1].params[0].text, "4");
+  EXPECT_FALSE(doc.components[1].params[0].quoted) << "quoted only for YAML's sake";
+  EXPECT_EQ(doc.components[1].params[1].text, "s4.yaml");
+  EXPECT_EQ(doc.components[1].replica, 4);
+}
+
+TEST(Loader, UnknownPlaceholderIsAnError) {
+  EXPECT_NE(errors_of("graph: g\nhosts: [a]\nreplicate:\n  - count: 2\n    components:\n"
+                      "      cam{j}: { type: sim.tof, host: a }\n")
+                .find("unknown placeholder '{j}' in a replicate block"),
+            std::string::npos);
+}
+
+class LoaderFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("ptg_loader_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name, std::ios::binary) << text;
+    return dir_ / name;
+  }
+  fs::path dir_;
+};
+
+TEST_F(LoaderFiles, IncludeMergesAnOverlay) {
+  write("rig.yaml", "hosts: [client1]\ncomponents:\n  cam: { type: sim.tof, host: client1 }\n");
+  const auto top = write("top.yaml", "graph: g\nhosts: [master]\ninclude: rig.yaml\n");
+  graph::Diagnostics d;
+  const auto doc = graph::load_graph_file(top, d);
+  ASSERT_FALSE(d.has_errors()) << d.format();
+  EXPECT_EQ(doc.hosts.size(), 2U);
+  ASSERT_EQ(doc.components.size(), 1U);
+  EXPECT_EQ(doc.components[0].where.file, (dir_ / "rig.yaml").string());
+  EXPECT_EQ(doc.files.size(), 2U);
+}
+
+TEST_F(LoaderFiles, MissingIncludeNamesTheIncludeLine) {
+  const auto top = write("top.yaml", "graph: g\nhosts: [a]\ninclude: [gone.yaml]\n");
+  graph::Diagnostics d;
+  graph::load_graph_file(top, d);
+  EXPECT_NE(d.format().find("top.yaml:3:11: error: include: cannot open"), std::string::npos)
+      << d.format();
+}
+
+TEST_F(LoaderFiles, BadInputGivesOneClearErrorEach) {
+  struct Case {
+    std::string name;
+    std::string text;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"empty.yaml", "", "the file is empty"},
+      {"scalar.yaml", "just a string\n", "expected a mapping"},
+      {"latin1.yaml", "graph: caf\xe9\n", "1:11: error: not UTF-8: byte 0xe9"},
+      {"overlong.yaml", "graph: \xc0\xaf\n", "not UTF-8: byte 0xc0"},
+      {"tabs.yaml", "graph: g\n\thosts: [a]\n", "2:1: error: tab in indentation"},
+      {"nested.yaml", std::string(100000, '['), "brackets nested deeper than 32 levels"},
+      {"deep_block.yaml",
+       [] {
+         std::string s;
+         for (int i = 0; i < 200; ++i) s += std::string(static_cast<std::size_t>(i), ' ') + "a:\n";
+         return s;
+       }(),
+       "nested deeper than 32 levels"},
+      {"truncated.yaml", "graph: g\ncomponents: {a: {type: x", "not valid YAML"},
+      {"dupkey.yaml", "graph: a\ngraph: b\nhosts: [x]\n", "2:1: error: graph: duplicate key"},
+      {"nul.yaml", std::string("graph: g\0\n", 10), "not valid YAML"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    graph::Diagnostics d;
+    graph::load_graph_file(write(c.name, c.text), d);
+    ASSERT_TRUE(d.has_errors());
+    EXPECT_NE(d.format().find(c.expected), std::string::npos) << d.format();
+    EXPECT_LE(d.errors(), 2U) << "one clear error, not a cascade:\n" << d.format();
+  }
+}
+
+TEST_F(LoaderFiles, HugeFileIsRefusedUnread) {
+  const auto big = write("big.yaml", "graph: g\n# " + std::string(10U << 20U, 'x') + "\n");
+  graph::Diagnostics d;
+  graph::load_graph_file(big, d);
+  EXPECT_NE(d.format().find("more than the 1048576 a graph file may have"), std::string::npos)
+      << d.format();
+}
+
+TEST_F(LoaderFiles, DirectoryAndMissingFile) {
+  graph::Diagnostics d;
+  graph::load_graph_file(dir_, d);
+  graph::load_graph_file(dir_ / "nothing.yaml", d);
+  const auto text = d.format();
+  EXPECT_NE(text.find("is a directory, expected a graph file"), std::string::npos) << text;
+  EXPECT_NE(text.find("nothing.yaml': no such file"), std::string::npos) << text;
+}
+
+TEST(Diagnostics, ClosestNameIsAPlausibleTypo) {
+  const std::vector<std::string> names = {"tracker.people", "counter.flow", "sim.rgbd"};
+  EXPECT_EQ(graph::closest("tracker.peopel", names), "tracker.people");
+  EXPECT_EQ(graph::closest("sim.rgb", names), "sim.rgbd");
+  EXPECT_EQ(graph::closest("camera", names), "");
+  EXPECT_EQ(graph::suggestion("xyz", {"a", "b"}), "expected one of: a, b");
+}
+
+}  // namespace
+}  // namespace ptg

@@ -1,0 +1,87 @@
+// `ptgraph validate` and `plan` as a user runs them: exit status 0 valid, 2 invalid, 1 usage.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "graph/process/child_process.hpp"
+
+namespace ptg {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+  int status = -1;
+  std::string output;
+};
+
+Run ptgraph(std::vector<std::string> args) {
+  const auto log = fs::temp_directory_path() / ("ptg_cli_" + std::to_string(getpid()) + ".log");
+  graph::ChildProcess p({.executable = PTG_PTGRAPH, .args = std::move(args), .output = log});
+  Run r;
+  r.status = p.wait_for(std::chrono::seconds(60)).value_or(-1);
+  std::ifstream in(log);
+  std::stringstream s;
+  s << in.rdbuf();
+  r.output = s.str();
+  fs::remove(log);
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override { fs::current_path(PTG_SOURCE_DIR); }
+};
+
+TEST_F(Cli, ValidGraphExitsZeroWithASummary) {
+  const auto r = ptgraph({"validate", "configs/graphs/demo.yaml"});
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("configs/graphs/demo.yaml: valid: 6 components on 3 hosts"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST_F(Cli, InvalidGraphExitsTwoWithEveryError) {
+  const auto r = ptgraph({"validate", "configs/invalid/mistyped_param.yaml"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("7:24: error: components.tracker.params.rate_hz"), std::string::npos);
+  EXPECT_NE(r.output.find("7:42: error: components.tracker.params.max_tracks"), std::string::npos);
+  EXPECT_NE(r.output.find("invalid: 2 error(s), 1 warning(s)"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, UsageErrorsExitOne) {
+  EXPECT_EQ(ptgraph({"validate"}).status, 1);
+  EXPECT_EQ(ptgraph({"validate", "configs/graphs/no_such_graph.yaml"}).status, 1);
+  EXPECT_EQ(ptgraph({"validate", "configs"}).status, 1);
+  EXPECT_EQ(ptgraph({"plan", "configs/graphs/demo.yaml", "extra"}).status, 1);
+  EXPECT_EQ(ptgraph({"components", "--bogus"}).status, 1);
+}
+
+TEST_F(Cli, PlanJsonNamesEveryTopic) {
+  const auto r = ptgraph({"plan", "configs/graphs/demo.yaml", "--json"});
+  EXPECT_EQ(r.status, 0) << r.output;
+  for (const char* topic : {"\"detections\"", "\"kinect1/points\"", "\"tracks\""}) {
+    EXPECT_NE(r.output.find(std::string("{\"topic\": ") + topic), std::string::npos) << topic;
+  }
+  EXPECT_NE(r.output.find("\"budget_mbit_per_second\": 100"), std::string::npos);
+}
+
+TEST_F(Cli, ComponentsShowsWhatIsNotRunnable) {
+  const auto r = ptgraph({"components"});
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.output.find("tracker.people  (not runnable: the tracker is not built yet (issue 6))"),
+            std::string::npos)
+      << r.output.substr(0, 2000);
+  const auto md = ptgraph({"components", "--markdown"});
+  EXPECT_NE(md.output.find("### `detector.ground_based`"), std::string::npos);
+  EXPECT_NE(md.output.find("| param | `voxel_m` | double | 0.06 | m | 0.01..0.5 |"),
+            std::string::npos)
+      << md.output.substr(0, 2000);
+}
+
+}  // namespace
+}  // namespace ptg

@@ -1,0 +1,165 @@
+#include "tools/ptgraph/graph_commands.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "components/api/registry.hpp"
+#include "graph/check.hpp"
+
+namespace ptg::tools {
+
+namespace {
+
+constexpr int kValid = 0;
+constexpr int kUsage = 1;
+constexpr int kInvalid = 2;
+
+using Checked = graph::CheckedGraph;
+
+Checked check(const std::filesystem::path& file) {
+  return graph::check_graph_file(file, component::builtin_registry());
+}
+
+int usage(const std::string& what) {
+  std::cerr << "ptgraph: " << what << "\nTry 'ptgraph --help'.\n";
+  return kUsage;
+}
+
+// The one FILE argument of a command, checked to be a readable file.
+bool graph_file_arg(const std::vector<std::string_view>& args, std::size_t index,
+                    std::filesystem::path& file, int& status) {
+  if (index >= args.size()) {
+    status = usage("missing graph FILE");
+    return false;
+  }
+  file = std::filesystem::path(args[index]);
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) {
+    std::cerr << "ptgraph: " << file.string() << ": no such file\n";
+    status = kUsage;
+    return false;
+  }
+  if (std::filesystem::is_directory(file, ec)) {
+    std::cerr << "ptgraph: " << file.string() << ": is a directory, expected a graph file\n";
+    status = kUsage;
+    return false;
+  }
+  return true;
+}
+
+std::string summary(const Checked& c) {
+  char line[256];
+  const auto n = [](std::size_t count, const char* what) {
+    return std::to_string(count) + " " + what + (count == 1 ? "" : "s");
+  };
+  std::snprintf(line, sizeof line, "%s on %s, %s, LAN %.1f of %.0f Mbit/s",
+                n(c.graph.components.size(), "component").c_str(),
+                n(c.graph.hosts.size(), "host").c_str(), n(c.graph.topics.size(), "topic").c_str(),
+                c.plan.lan_mbit_per_second, c.plan.budget_mbit_per_second);
+  return line;
+}
+
+}  // namespace
+
+int validate_command(const std::vector<std::string_view>& args) {
+  std::filesystem::path file;
+  int status = kValid;
+  if (!graph_file_arg(args, 0, file, status)) return status;
+  if (args.size() > 1) return usage("validate: unexpected argument '" + std::string(args[1]) + "'");
+  const auto c = check(file);
+  std::cerr << c.diagnostics.format();
+  if (c.diagnostics.has_errors()) {
+    std::cerr << file.string() << ": invalid: " << c.diagnostics.errors() << " error(s), "
+              << c.diagnostics.warnings() << " warning(s)\n";
+    return kInvalid;
+  }
+  std::cout << file.string() << ": valid: " << summary(c);
+  if (c.diagnostics.warnings() != 0) std::cout << ", " << c.diagnostics.warnings() << " warning(s)";
+  std::cout << "\n";
+  return kValid;
+}
+
+int plan_command(const std::vector<std::string_view>& args) {
+  std::filesystem::path file;
+  int status = kValid;
+  bool json = false;
+  std::vector<std::string_view> rest;
+  for (const auto a : args) {
+    if (a == "--json") {
+      json = true;
+    } else {
+      rest.push_back(a);
+    }
+  }
+  if (!graph_file_arg(rest, 0, file, status)) return status;
+  if (rest.size() > 1) return usage("plan: unexpected argument '" + std::string(rest[1]) + "'");
+  const auto c = check(file);
+  std::cerr << c.diagnostics.format();
+  std::cout << (json ? graph::plan_json(c.plan) : graph::plan_table(c.plan));
+  return c.diagnostics.has_errors() ? kInvalid : kValid;
+}
+
+int components_command(const std::vector<std::string_view>& args) {
+  bool markdown = false;
+  for (const auto a : args) {
+    if (a == "--markdown") {
+      markdown = true;
+    } else {
+      return usage("components: unknown option '" + std::string(a) + "'");
+    }
+  }
+  const auto& registry = component::builtin_registry();
+  for (const auto& type : registry.types()) {
+    const auto& c = *registry.find(type);
+    const std::string state =
+        c.runnable() ? "runnable" : "not runnable: " + c.not_runnable_reason();
+    if (markdown) {
+      std::cout << "### `" << c.type() << "`\n\n"
+                << c.doc() << " (" << state << ")\n\n"
+                << "| | name | type | default | unit | range / choices | doc |\n"
+                << "|---|---|---|---|---|---|---|\n";
+    } else {
+      std::cout << c.type() << "  (" << state << ")\n    " << c.doc() << "\n";
+    }
+    auto port_line = [&](const char* dir, const component::PortSpec& p) {
+      const std::string opt = (std::string(dir) == "in" && !p.required) ? " (optional)" : "";
+      if (markdown) {
+        std::cout << "| " << dir << " | `" << p.name << "` | " << p.message_type << opt
+                  << " | | | | " << p.doc << " |\n";
+      } else {
+        std::cout << "    " << dir << "  " << p.name << ": " << p.message_type << opt << "  -- "
+                  << p.doc << "\n";
+      }
+    };
+    for (const auto& p : c.inputs()) port_line("in", p);
+    for (const auto& p : c.outputs()) port_line("out", p);
+    for (const auto& p : c.params()) {
+      std::string limits;
+      if (p.min && p.max) {
+        const auto bound = [&](double v) {
+          return p.kind == component::ParamKind::kInt
+                     ? component::to_string(static_cast<std::int64_t>(v))
+                     : component::to_string(v);
+        };
+        limits = bound(*p.min) + ".." + bound(*p.max);
+      }
+      for (std::size_t i = 0; i < p.choices.size(); ++i) limits += (i ? "|" : "") + p.choices[i];
+      const std::string def =
+          p.default_value ? component::to_string(*p.default_value) : "(required)";
+      if (markdown) {
+        std::cout << "| param | `" << p.name << "` | " << component::kind_name(p.kind) << " | "
+                  << def << " | " << p.unit << " | " << limits << " | " << p.doc << " |\n";
+      } else {
+        std::cout << "    param " << p.name << ": " << component::kind_name(p.kind) << " = " << def
+                  << (p.unit.empty() ? "" : " " + p.unit)
+                  << (limits.empty() ? "" : "  [" + limits + "]") << "  -- " << p.doc << "\n";
+      }
+    }
+    std::cout << "\n";
+  }
+  return 0;
+}
+
+}  // namespace ptg::tools

@@ -1,0 +1,13 @@
+// ptgraph's commands over graph files: validate, plan, components.
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+namespace ptg::tools {
+
+int validate_command(const std::vector<std::string_view>& args);
+int plan_command(const std::vector<std::string_view>& args);
+int components_command(const std::vector<std::string_view>& args);
+
+}  // namespace ptg::tools
