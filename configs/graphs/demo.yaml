@@ -36,4 +36,6 @@ components:
     host: master
     params: { zones: configs/zones/doorway.yaml }
     inputs: { tracks: tracks }
-    outputs: { events: flow/events, count: flow/count }
+    outputs:   # read by the operators' dashboard, outside this graph
+      events: { topic: flow/events, external: true }
+      count: { topic: flow/count, external: true }

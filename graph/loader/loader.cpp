@@ -544,17 +544,18 @@ class FileLoader {
           if (o == "topic") {
             b.topic = scalar(opt.second, pkey + ".topic", replica);
             b.topic_where = at(opt.second.Mark());
-          } else if (o == "feedback" && inputs) {
-            const std::string flag = scalar(opt.second, pkey + ".feedback");
+          } else if ((o == "feedback" && inputs) || o == "external") {
+            const std::string flag = scalar(opt.second, pkey + "." + o);
             if (flag != "true" && flag != "false") {
-              diags_.error(at(opt.second.Mark()), pkey + ".feedback",
+              diags_.error(at(opt.second.Mark()), pkey + "." + o,
                            "expected true or false, got '" + flag + "'");
             }
-            b.feedback = flag == "true";
+            (o == "feedback" ? b.feedback : b.external) = flag == "true";
           } else {
-            diags_.error(at(opt.first.Mark()), pkey + "." + o, "unknown key",
-                         suggestion(o, inputs ? std::vector<std::string>{"topic", "feedback"}
-                                              : std::vector<std::string>{"topic"}));
+            diags_.error(
+                at(opt.first.Mark()), pkey + "." + o, "unknown key",
+                suggestion(o, inputs ? std::vector<std::string>{"topic", "feedback", "external"}
+                                     : std::vector<std::string>{"topic", "external"}));
           }
         }
         if (b.topic.empty()) {

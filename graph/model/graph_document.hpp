@@ -26,14 +26,17 @@ struct ParamLiteral {
   bool is_scalar = true;  // false for a sequence or mapping, which no param accepts
 };
 
-// An input or output bound to a topic: `cloud: kinect1/points`, or for an input
-// `tracks: { topic: tracks, feedback: true }` to declare a deliberate cycle.
+// An input or output bound to a topic: `cloud: kinect1/points`, or as a mapping
+// `tracks: { topic: tracks, feedback: true }` (an input closing a deliberate cycle) or
+// `tracks: { topic: tracks, external: true }` (read or written by programs outside the graph:
+// a robot controller, a UI, the spy), which silences the unread/unwritten warnings.
 struct PortBinding {
   std::string port;
   SourceLocation port_where;
   std::string topic;
   SourceLocation topic_where;
   bool feedback = false;
+  bool external = false;
 };
 
 struct ComponentDecl {

@@ -34,6 +34,7 @@ struct Topic {
   std::string type;  // message type short name; "" when no contract gave one
   std::vector<Endpoint> writers;
   std::vector<Endpoint> readers;
+  bool external = false;  // some binding said programs outside the graph use it
 };
 
 struct ResolvedGraph {

@@ -115,6 +115,7 @@ Plan make_plan(const ResolvedGraph& g, Diagnostics& diags, const SourceLocation&
       tp.bytes_per_message = std::max(tp.bytes_per_message, t.bytes_per_message);
       tp.messages_per_second += t.messages_per_second;
       tp.mbit_per_second += t.mbit_per_second();
+      tp.mbit_per_second_by_writer[writer.name] += t.mbit_per_second();
       for (const auto& rh : reader_hosts) {
         if (rh == writer.host) continue;
         tp.transport = Transport::kLan;

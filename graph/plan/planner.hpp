@@ -3,6 +3,7 @@
 // its budget are errors, reported before anything starts.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@ struct TopicPlan {
   double mbit_per_second = 0;                   // produced, all writers together
   double lan_mbit_per_second = 0;               // sent over the LAN (one copy per remote host)
   bool forbidden_crossing = false;
+  std::map<std::string, double> mbit_per_second_by_writer;  // component name -> its share
 };
 
 struct HostPlan {

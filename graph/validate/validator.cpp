@@ -247,6 +247,7 @@ class Validator {
                    "give one of them another topic name");
       return;
     }
+    topic.external = topic.external || b.external;
     (writer ? topic.writers : topic.readers).push_back({index, b.port, b.topic_where, b.feedback});
   }
 
@@ -265,6 +266,7 @@ class Validator {
         }
       }
       // One warning per topic, at its first writer or reader.
+      if (topic.external) continue;
       if (topic.readers.empty() && !topic.writers.empty()) {
         const auto& w = topic.writers.front();
         diags_.warning(w.where,

@@ -1,12 +1,19 @@
 #include "tools/ptgraph/graph_commands.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <memory>
+#include <sstream>
 #include <string>
 
 #include "components/api/registry.hpp"
 #include "graph/check.hpp"
+#include "graph/plan/dot.hpp"
 
 namespace ptg::tools {
 
@@ -61,6 +68,26 @@ std::string summary(const Checked& c) {
   return line;
 }
 
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path != nullptr ? path : "/usr/bin:/bin");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    if (!dir.empty() && access((dir + "/" + program).c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
+std::string shell_quoted(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+struct PipeCloser {
+  void operator()(FILE* f) const { pclose(f); }
+};
+
 }  // namespace
 
 int validate_command(const std::vector<std::string_view>& args) {
@@ -99,6 +126,53 @@ int plan_command(const std::vector<std::string_view>& args) {
   std::cerr << c.diagnostics.format();
   std::cout << (json ? graph::plan_json(c.plan) : graph::plan_table(c.plan));
   return c.diagnostics.has_errors() ? kInvalid : kValid;
+}
+
+int dot_command(const std::vector<std::string_view>& args) {
+  bool svg = false;
+  std::string out_file;
+  std::vector<std::string_view> rest;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--svg") {
+      svg = true;
+    } else if (args[i] == "-o" && i + 1 < args.size()) {
+      out_file = std::string(args[++i]);
+    } else {
+      rest.push_back(args[i]);
+    }
+  }
+  std::filesystem::path file;
+  int status = kValid;
+  if (!graph_file_arg(rest, 0, file, status)) return status;
+  if (rest.size() > 1) return usage("dot: unexpected argument '" + std::string(rest[1]) + "'");
+  const auto c = check(file);
+  std::cerr << c.diagnostics.format();
+  // An invalid graph is drawn too: its forbidden crossings are what the picture is for.
+  const int result = c.diagnostics.has_errors() ? kInvalid : kValid;
+  const std::string dot = graph::to_dot(c.graph, c.plan);
+  if (!svg) {
+    if (out_file.empty()) {
+      std::cout << dot;
+    } else {
+      std::ofstream(out_file) << dot;
+    }
+    return result;
+  }
+  if (!on_path("dot")) {
+    std::cerr << "ptgraph: --svg needs Graphviz's dot, which is not installed.\n"
+                 "  Install it with: apt-get install graphviz   (or drop --svg and render the\n"
+                 "  printed DOT text elsewhere)\n";
+    return kUsage;
+  }
+  const std::string command =
+      "dot -Tsvg" + (out_file.empty() ? std::string() : " -o " + shell_quoted(out_file));
+  std::cout.flush();
+  const std::unique_ptr<FILE, PipeCloser> pipe(popen(command.c_str(), "w"));
+  if (!pipe || std::fwrite(dot.data(), 1, dot.size(), pipe.get()) != dot.size()) {
+    std::cerr << "ptgraph: cannot run '" << command << "'\n";
+    return kUsage;
+  }
+  return result;
 }
 
 int components_command(const std::vector<std::string_view>& args) {

@@ -9,5 +9,6 @@ namespace ptg::tools {
 int validate_command(const std::vector<std::string_view>& args);
 int plan_command(const std::vector<std::string_view>& args);
 int components_command(const std::vector<std::string_view>& args);
+int dot_command(const std::vector<std::string_view>& args);
 
 }  // namespace ptg::tools

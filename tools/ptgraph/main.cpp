@@ -28,14 +28,15 @@ SYNOPSIS
     ptgraph validate FILE
     ptgraph plan FILE [--json]
     ptgraph components [--markdown]
+    ptgraph dot FILE [--svg] [-o OUT]
     ptgraph selfcheck [--messages N] [--timeout-ms MS] [--domain D]
 
 DESCRIPTION
     ptgraph tracks people and robots with many cameras on several computers: typed components
     exchange IDL messages over DDS, and a YAML graph file places each component on a host.
 
-    This build checks and plans graph files and runs the DDS self-check. Running a graph
-    (run, status), `dot` and `schema` are not built yet.
+    This build checks, plans and draws graph files and runs the DDS self-check. Running a
+    graph (run, status) is not built yet.
 
 COMMANDS
     validate FILE
@@ -52,6 +53,13 @@ COMMANDS
         The placement: each host's components; each topic's type, transport (in-process or
         LAN), estimated Mbit/s and route; the LAN traffic per host pair against the budget.
         Diagnostics go to stderr. --json prints the plan as JSON for scripts.
+
+    dot FILE [--svg] [-o OUT]
+        The graph as a Graphviz picture: one box per host, a node per component (yellow: not
+        runnable in this build), an edge per writer -> reader labelled with the topic, its type
+        and estimated Mbit/s. Edges crossing the LAN are blue; forbidden crossings red. Prints
+        DOT; --svg renders SVG with Graphviz's dot (apt-get install graphviz). Writes to OUT
+        with -o. An invalid graph is drawn too, and the exit status is 2.
 
     components [--markdown]
         Every registered component type with its ports, params (type, default, unit, range or
@@ -166,6 +174,7 @@ int main(int argc, char** argv) {
     if (command == "validate") return ptg::tools::validate_command(rest);
     if (command == "plan") return ptg::tools::plan_command(rest);
     if (command == "components") return ptg::tools::components_command(rest);
+    if (command == "dot") return ptg::tools::dot_command(rest);
   } catch (const std::exception& e) {
     std::cerr << "ptgraph: " << e.what() << "\n";
     return kExitFailed;
