@@ -153,11 +153,17 @@ Plan make_plan(const ResolvedGraph& g, Diagnostics& diags, const SourceLocation&
   });
   if (plan.lan_mbit_per_second > plan.budget_mbit_per_second) {
     std::string table;
-    for (const auto& l : plan.links) {
+    constexpr std::size_t kShown = 8;  // the heaviest links; the plan has them all
+    for (std::size_t i = 0; i < plan.links.size() && i < kShown; ++i) {
+      const auto& l = plan.links[i];
       table +=
           "\n    " + l.from + " -> " + l.to + ": " + mbps_text(l.mbit_per_second) + " Mbit/s (";
-      for (std::size_t i = 0; i < l.topics.size(); ++i) table += (i ? ", " : "") + l.topics[i];
+      for (std::size_t k = 0; k < l.topics.size(); ++k) table += (k ? ", " : "") + l.topics[k];
       table += ")";
+    }
+    if (plan.links.size() > kShown) {
+      table += "\n    ... " + std::to_string(plan.links.size() - kShown) +
+               " more host pairs (ptgraph plan lists them all)";
     }
     diags.error(budget_where, "lan.budget_mbps",
                 "the LAN carries an estimated " + mbps_text(plan.lan_mbit_per_second) +

@@ -83,5 +83,24 @@ TEST_F(Cli, ComponentsShowsWhatIsNotRunnable) {
       << md.output.substr(0, 2000);
 }
 
+TEST_F(Cli, DotDrawsHostsAsClustersAndForbiddenEdgesRed) {
+  const auto dot = ptgraph({"dot", "configs/invalid/forbidden_crossing.yaml"});
+  EXPECT_EQ(dot.status, 2) << "an invalid graph is drawn, and still invalid";
+  EXPECT_NE(dot.output.find("subgraph \"cluster_client1\""), std::string::npos) << dot.output;
+  EXPECT_NE(dot.output.find("\"kinect1\" -> \"detector1\" [label=\"kinect1/points\\nPointCloud, "
+                            "1106 Mbit/s\", color=red"),
+            std::string::npos)
+      << dot.output;
+  if (access("/usr/bin/dot", X_OK) != 0) GTEST_SKIP() << "Graphviz is not installed";
+  const auto svg = ptgraph({"dot", "configs/graphs/or_supervision.yaml", "--svg"});
+  EXPECT_EQ(svg.status, 0) << svg.output.substr(0, 500);
+  EXPECT_NE(svg.output.find("<svg"), std::string::npos);
+  for (const char* host : {"master", "client1", "tof6", "marker"}) {
+    EXPECT_NE(svg.output.find(std::string("<title>cluster_") + host + "</title>"),
+              std::string::npos)
+        << host;
+  }
+}
+
 }  // namespace
 }  // namespace ptg

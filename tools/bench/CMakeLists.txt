@@ -1,2 +1,4 @@
 # Benchmarks: figures and ratios against a reference measured in the same run.
 ptg_executable(ptg_bench_msgs SOURCES msgs_bench.cpp DEPS ptg_msgs ptg_msgs_cv)
+ptg_executable(ptg_bench_graph SOURCES graph_bench.cpp
+               DEPS ptg_graph ptg::dep::yaml "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>")

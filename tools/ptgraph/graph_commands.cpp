@@ -14,6 +14,7 @@
 #include "components/api/registry.hpp"
 #include "graph/check.hpp"
 #include "graph/plan/dot.hpp"
+#include "graph/schema/schema.hpp"
 
 namespace ptg::tools {
 
@@ -173,6 +174,12 @@ int dot_command(const std::vector<std::string_view>& args) {
     return kUsage;
   }
   return result;
+}
+
+int schema_command(const std::vector<std::string_view>& args) {
+  if (!args.empty()) return usage("schema: unexpected argument '" + std::string(args[0]) + "'");
+  std::cout << graph::graph_json_schema(component::builtin_registry());
+  return kValid;
 }
 
 int components_command(const std::vector<std::string_view>& args) {

@@ -29,6 +29,7 @@ SYNOPSIS
     ptgraph plan FILE [--json]
     ptgraph components [--markdown]
     ptgraph dot FILE [--svg] [-o OUT]
+    ptgraph schema
     ptgraph selfcheck [--messages N] [--timeout-ms MS] [--domain D]
 
 DESCRIPTION
@@ -60,6 +61,14 @@ COMMANDS
         and estimated Mbit/s. Edges crossing the LAN are blue; forbidden crossings red. Prints
         DOT; --svg renders SVG with Graphviz's dot (apt-get install graphviz). Writes to OUT
         with -o. An invalid graph is drawn too, and the exit status is 2.
+
+    schema
+        Prints a JSON Schema (2020-12) of graph files, generated from the registered
+        components: with it, an editor's YAML language server completes and checks component
+        types, params (type, range, choices) and ports. Put it next to your graphs and add
+        `# yaml-language-server: $schema=graph.schema.json` as a graph's first line. What ties
+        values together (declared hosts, one writer per topic, cycles, includes, LAN traffic)
+        only `ptgraph validate` checks.
 
     components [--markdown]
         Every registered component type with its ports, params (type, default, unit, range or
@@ -175,6 +184,7 @@ int main(int argc, char** argv) {
     if (command == "plan") return ptg::tools::plan_command(rest);
     if (command == "components") return ptg::tools::components_command(rest);
     if (command == "dot") return ptg::tools::dot_command(rest);
+    if (command == "schema") return ptg::tools::schema_command(rest);
   } catch (const std::exception& e) {
     std::cerr << "ptgraph: " << e.what() << "\n";
     return kExitFailed;

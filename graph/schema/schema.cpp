@@ -1,0 +1,183 @@
+#include "graph/schema/schema.hpp"
+
+#include <array>
+#include <charconv>
+#include <cstdio>
+
+#include "graph/model/message_kinds.hpp"
+
+namespace ptg::graph {
+
+namespace {
+
+using component::ParamKind;
+
+std::string str(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      std::array<char, 8> buf{};
+      std::snprintf(buf.data(), buf.size(), "\\u%04x", c);
+      out += buf.data();
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string num(double v) {
+  std::array<char, 32> buf{};
+  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return {buf.data(), ec == std::errc{} ? end : buf.data()};
+}
+
+std::string list(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + str(items[i]);
+  return out + "]";
+}
+
+std::string param_schema(const component::ParamSpec& p, bool in_template) {
+  std::string doc = p.doc + (p.unit.empty() ? "" : " [" + p.unit + "]");
+  std::string s = "{";
+  switch (p.kind) {
+    case ParamKind::kBool:
+      s += "\"type\": \"boolean\"";
+      break;
+    case ParamKind::kString:
+      s += "\"type\": \"string\"";
+      if (!p.choices.empty()) s += ", \"enum\": " + list(p.choices);
+      break;
+    case ParamKind::kInt:
+    case ParamKind::kDouble:
+      s += std::string("\"type\": \"") + (p.kind == ParamKind::kInt ? "integer" : "number") + "\"";
+      if (p.min) s += ", \"minimum\": " + num(*p.min);
+      if (p.max) s += ", \"maximum\": " + num(*p.max);
+      break;
+  }
+  if (p.default_value) {
+    const auto& v = *p.default_value;
+    std::string def;
+    if (const auto* b = std::get_if<bool>(&v)) def = *b ? "true" : "false";
+    if (const auto* i = std::get_if<std::int64_t>(&v)) def = std::to_string(*i);
+    if (const auto* d = std::get_if<double>(&v)) def = num(*d);
+    if (const auto* t = std::get_if<std::string>(&v)) def = str(*t);
+    s += ", \"default\": " + def;
+  }
+  s += ", \"description\": " + str(doc) + "}";
+  if (!in_template || p.kind == ParamKind::kString) return s;
+  // In a replicate block a value may be a placeholder, quoted for YAML's sake: "{i}".
+  return "{\"anyOf\": [" + s + ", {\"type\": \"string\", \"pattern\": \"\\\\{i\\\\}\"}]}";
+}
+
+std::string ports_schema(const std::vector<component::PortSpec>& ports, const char* binding,
+                         bool inputs) {
+  std::string s = "{\"type\": \"object\", \"additionalProperties\": false, \"properties\": {";
+  std::vector<std::string> required;
+  for (std::size_t i = 0; i < ports.size(); ++i) {
+    const auto& p = ports[i];
+    s += std::string(i ? ", " : "") + str(p.name) + ": {\"$ref\": \"#/$defs/" + binding +
+         "\", \"description\": " + str(p.message_type + ": " + p.doc) + "}";
+    if (inputs && p.required) required.push_back(p.name);
+  }
+  s += "}";
+  if (!required.empty()) s += ", \"required\": " + list(required);
+  return s + "}";
+}
+
+// What a component of one type must look like, as the `then` of an if/then on its type.
+std::string type_schema(const component::Contract& c, bool in_template) {
+  std::string s = "{\"properties\": {";
+  s += "\"params\": {\"type\": \"object\", \"additionalProperties\": false, \"properties\": {";
+  std::vector<std::string> required_params;
+  for (std::size_t i = 0; i < c.params().size(); ++i) {
+    const auto& p = c.params()[i];
+    s += std::string(i ? ", " : "") + str(p.name) + ": " + param_schema(p, in_template);
+    if (!p.default_value) required_params.push_back(p.name);
+  }
+  s += "}";
+  if (!required_params.empty()) s += ", \"required\": " + list(required_params);
+  s += "}, \"inputs\": " + ports_schema(c.inputs(), "input_binding", true);
+  s += ", \"outputs\": " + ports_schema(c.outputs(), "output_binding", false) + "}";
+  std::vector<std::string> required;
+  if (!required_params.empty()) required.push_back("params");
+  for (const auto& p : c.inputs()) {
+    if (p.required) {
+      required.push_back("inputs");
+      break;
+    }
+  }
+  if (!required.empty()) s += ", \"required\": " + list(required);
+  return s + "}";
+}
+
+std::string component_schema(const component::Registry& registry, bool in_template) {
+  std::string s =
+      "{\"type\": \"object\", \"required\": [\"type\", \"host\"], \"additionalProperties\": false,"
+      " \"properties\": {"
+      "\"type\": {\"enum\": " +
+      list(registry.types()) +
+      ", \"description\": \"component type (ptgraph components)\"}, "
+      "\"host\": {\"type\": \"string\", \"description\": \"one of hosts:\"}, "
+      "\"restart\": {\"enum\": [\"never\", \"on-failure\"]}, "
+      "\"params\": {\"type\": \"object\"}, \"inputs\": {\"type\": \"object\"}, "
+      "\"outputs\": {\"type\": \"object\"}}, \"allOf\": [";
+  const auto types = registry.types();
+  for (std::size_t i = 0; i < types.size(); ++i) {
+    const auto& c = *registry.find(types[i]);
+    s += std::string(i ? ", " : "") +
+         "{\"if\": {\"properties\": {\"type\": {\"const\": " + str(c.type()) +
+         "}}, \"required\": [\"type\"]}, \"then\": " + type_schema(c, in_template) + "}";
+  }
+  return s + "]}";
+}
+
+}  // namespace
+
+std::string graph_json_schema(const component::Registry& registry) {
+  std::string s = "{\n";
+  s += "  \"$schema\": \"https://json-schema.org/draft/2020-12/schema\",\n";
+  s += "  \"$id\": \"urn:ptgraph:graph-file\",\n";
+  s += "  \"title\": \"ptgraph graph file\",\n";
+  s += "  \"description\": \"Generated by `ptgraph schema` from the component registry.\",\n";
+  s += "  \"type\": \"object\",\n  \"additionalProperties\": false,\n";
+  s += "  \"properties\": {\n";
+  s +=
+      "    \"graph\": {\"type\": \"string\", \"minLength\": 1, \"description\": \"graph name\"},\n";
+  s += "    \"dds\": {\"type\": \"object\", \"additionalProperties\": false, \"properties\": "
+       "{\"domain\": {\"type\": \"integer\", \"minimum\": 0, \"maximum\": 232}}},\n";
+  s += "    \"include\": {\"anyOf\": [{\"type\": \"string\"}, {\"type\": \"array\", \"items\": "
+       "{\"type\": \"string\"}}], \"description\": \"graph files merged into this one\"},\n";
+  s += "    \"hosts\": {\"anyOf\": [{\"type\": \"string\"}, {\"type\": \"array\", \"items\": "
+       "{\"type\": \"string\"}, \"uniqueItems\": true}]},\n";
+  s += "    \"lan\": {\"type\": \"object\", \"additionalProperties\": false, \"properties\": {"
+       "\"budget_mbps\": {\"type\": \"number\", \"exclusiveMinimum\": 0}, "
+       "\"forbid\": {\"type\": \"array\", \"items\": {\"enum\": " +
+       list(topic_message_types()) + "}}}},\n";
+  s += "    \"components\": {\"type\": \"object\", \"additionalProperties\": "
+       "{\"$ref\": \"#/$defs/component\"}},\n";
+  s += "    \"replicate\": {\"type\": \"array\", \"items\": {\"type\": \"object\", "
+       "\"additionalProperties\": false, \"required\": [\"count\", \"components\"], "
+       "\"properties\": {\"count\": {\"type\": \"integer\", \"minimum\": 1, \"maximum\": 1024}, "
+       "\"start\": {\"type\": \"integer\"}, \"components\": {\"type\": \"object\", "
+       "\"additionalProperties\": {\"$ref\": \"#/$defs/component_template\"}}}}}\n";
+  s += "  },\n  \"$defs\": {\n";
+  s += "    \"input_binding\": {\"anyOf\": [{\"type\": \"string\", \"minLength\": 1}, "
+       "{\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"topic\"], "
+       "\"properties\": {\"topic\": {\"type\": \"string\", \"minLength\": 1}, "
+       "\"feedback\": {\"type\": \"boolean\"}, \"external\": {\"type\": \"boolean\"}}}]},\n";
+  s += "    \"output_binding\": {\"anyOf\": [{\"type\": \"string\", \"minLength\": 1}, "
+       "{\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"topic\"], "
+       "\"properties\": {\"topic\": {\"type\": \"string\", \"minLength\": 1}, "
+       "\"external\": {\"type\": \"boolean\"}}}]},\n";
+  s += "    \"component\": " + component_schema(registry, false) + ",\n";
+  s += "    \"component_template\": " + component_schema(registry, true) + "\n";
+  s += "  }\n}\n";
+  return s;
+}
+
+}  // namespace ptg::graph
