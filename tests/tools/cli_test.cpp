@@ -83,6 +83,18 @@ TEST_F(Cli, ComponentsShowsWhatIsNotRunnable) {
       << md.output.substr(0, 2000);
 }
 
+TEST_F(Cli, RunRefusesContractOnlyComponentsByName) {
+  const auto r = ptgraph({"run", "configs/graphs/demo.yaml", "--host", "client1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("cannot run components.kinect1 (sim.rgbd): the simulator is not built "
+                          "yet (issue 5)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("components.tracker"), std::string::npos) << "tracker is on master";
+  EXPECT_EQ(ptgraph({"run", "configs/graphs/demo.yaml"}).status, 1);
+  EXPECT_EQ(ptgraph({"run", "configs/graphs/demo.yaml", "--host", "nowhere"}).status, 1);
+}
+
 TEST_F(Cli, DotDrawsHostsAsClustersAndForbiddenEdgesRed) {
   const auto dot = ptgraph({"dot", "configs/invalid/forbidden_crossing.yaml"});
   EXPECT_EQ(dot.status, 2) << "an invalid graph is drawn, and still invalid";

@@ -9,6 +9,12 @@ target_compile_options(ptg_warnings INTERFACE -Wall -Wextra -Werror -Wpedantic -
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(ptg_warnings INTERFACE -Wno-restrict)
 endif()
+# Sanitizer instrumentation makes GCC's -Wmaybe-uninitialized report std::variant and
+# std::optional members that are initialised (the GCC manual warns of false positives with
+# -fsanitize). The Release build keeps the warning.
+if(PTG_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(ptg_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 
 # Sources include each other relative to the repository root ("graph/dds/participant.hpp"),
 # generated code relative to ${PTG_GENERATED_DIR} ("idl/fastdds/perception.h").

@@ -11,5 +11,6 @@ int plan_command(const std::vector<std::string_view>& args);
 int components_command(const std::vector<std::string_view>& args);
 int dot_command(const std::vector<std::string_view>& args);
 int schema_command(const std::vector<std::string_view>& args);
+int run_command(const std::vector<std::string_view>& args);
 
 }  // namespace ptg::tools

@@ -30,14 +30,15 @@ SYNOPSIS
     ptgraph components [--markdown]
     ptgraph dot FILE [--svg] [-o OUT]
     ptgraph schema
+    ptgraph run FILE (--host NAME | --local)
     ptgraph selfcheck [--messages N] [--timeout-ms MS] [--domain D]
 
 DESCRIPTION
     ptgraph tracks people and robots with many cameras on several computers: typed components
     exchange IDL messages over DDS, and a YAML graph file places each component on a host.
 
-    This build checks, plans and draws graph files and runs the DDS self-check. Running a
-    graph (run, status) is not built yet.
+    This build checks, plans and draws graph files and runs the DDS self-check. The runtime
+    that runs a graph is not built yet, nor is any component's algorithm: `run` only checks.
 
 COMMANDS
     validate FILE
@@ -69,6 +70,11 @@ COMMANDS
         `# yaml-language-server: $schema=graph.schema.json` as a graph's first line. What ties
         values together (declared hosts, one writer per topic, cycles, includes, LAN traffic)
         only `ptgraph validate` checks.
+
+    run FILE (--host NAME | --local)
+        Checks FILE like validate, then refuses, by name, every component placed on NAME (or
+        on any host with --local) whose type is registered for its contract only. The
+        runtime itself is not built yet (issue 4), so nothing is started in any case.
 
     components [--markdown]
         Every registered component type with its ports, params (type, default, unit, range or
@@ -185,6 +191,7 @@ int main(int argc, char** argv) {
     if (command == "components") return ptg::tools::components_command(rest);
     if (command == "dot") return ptg::tools::dot_command(rest);
     if (command == "schema") return ptg::tools::schema_command(rest);
+    if (command == "run") return ptg::tools::run_command(rest);
   } catch (const std::exception& e) {
     std::cerr << "ptgraph: " << e.what() << "\n";
     return kExitFailed;
