@@ -15,3 +15,6 @@ ptg_library(ptg_graph
           validate/validator.cpp plan/planner.cpp plan/dot.cpp schema/schema.cpp check.cpp
   DEPS ptg_component_api
   PRIVATE_DEPS ptg_msgs ptg::dep::yaml)
+
+# Runtime execution: thread pool, strands, drop-oldest input ports (issue 4, in progress).
+ptg_library(ptg_runtime SOURCES runtime/executor.cpp DEPS ptg::dep::threads)

@@ -107,7 +107,8 @@ int run_selfcheck(const SelfCheckOptions& options, std::ostream& out) {
 
   // One ping at a time, so that the round trip is the transport's, not a queue's.
   msgs::Stamper stamper("selfcheck", "none");
-  for (std::uint32_t i = 0; i < options.messages; ++i) {
+  std::uint32_t sent = 0;
+  for (std::uint32_t i = 0; i < options.messages; ++i, ++sent) {
     msg::Heartbeat m;
     m.host("ping");
     m.pid(pid);
@@ -123,15 +124,18 @@ int run_selfcheck(const SelfCheckOptions& options, std::ostream& out) {
       return 1;
     }
     std::unique_lock lock(mutex);
-    if (!cv.wait_for(lock, options.timeout, [&] { return !sent_at.contains(i); })) break;
+    if (!cv.wait_for(lock, options.timeout, [&] { return !sent_at.contains(i); })) {
+      ++sent;
+      break;  // the first lost ping ends the check
+    }
   }
   const int echo_status = echo.wait_for(options.timeout).value_or(-1);
 
   std::lock_guard lock(mutex);
   for (const auto& e : errors) out << "selfcheck: wrong echo: " << e << "\n";
   if (!sent_at.empty()) {
-    out << "selfcheck: FAILED: " << sent_at.size() << " of " << options.messages
-        << " pings never came back\n";
+    out << "selfcheck: FAILED: ping " << sent_at.begin()->first << " never came back within "
+        << options.timeout.count() << " ms (" << sent << " of " << options.messages << " sent)\n";
     return 1;
   }
   if (!errors.empty()) return 1;

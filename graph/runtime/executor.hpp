@@ -1,0 +1,158 @@
+// Execution for the runtime (issue 4): a thread pool sized to the cores, strands that run one
+// component's callbacks one at a time and in order, and input ports whose bounded queues drop
+// the oldest message when the component is slower than its input, counting every drop. A slow
+// component never blocks a fast one: it only loses its own oldest inputs.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace ptg::runtime {
+
+class ThreadPool {
+ public:
+  // 0: one thread per core (std::thread::hardware_concurrency, at least 1).
+  explicit ThreadPool(std::size_t threads = 0);
+  ~ThreadPool();  // finishes the queued jobs, then joins
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  void post(std::function<void()> job);
+  std::size_t threads() const { return workers_.size(); }
+
+ private:
+  void work();
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::function<void()>> jobs_;
+  bool stopping_ = false;
+  std::vector<std::thread> workers_;
+};
+
+// Tasks posted to one strand run one at a time, in the order posted, on the pool's threads.
+// A strand hands its thread back after a few tasks so that one busy strand cannot starve others.
+class Strand : public std::enable_shared_from_this<Strand> {
+ public:
+  static std::shared_ptr<Strand> create(ThreadPool& pool) {
+    return std::shared_ptr<Strand>(new Strand(pool));
+  }
+  void post(std::function<void()> task);
+
+ private:
+  explicit Strand(ThreadPool& pool) : pool_(pool) {}
+  void run_batch();
+
+  static constexpr int kBatch = 8;
+  ThreadPool& pool_;
+  std::mutex mutex_;
+  std::deque<std::function<void()>> tasks_;
+  bool scheduled_ = false;
+};
+
+struct PortCounters {
+  std::uint64_t received = 0;  // messages offered to the port
+  std::uint64_t handled = 0;   // messages the handler returned from
+  std::uint64_t dropped = 0;   // oldest messages dropped because the queue was full
+  std::uint64_t failed = 0;    // messages whose handler threw
+};
+
+// An input port of a component: a queue of at most `depth` messages, drained on the
+// component's strand. Messages are shared and immutable: readers in one process share one copy.
+template <class Message>
+class InputPort : public std::enable_shared_from_this<InputPort<Message>> {
+ public:
+  using Handler = std::function<void(const Message&)>;
+  using ErrorHandler = std::function<void(const std::string& what)>;
+
+  static std::shared_ptr<InputPort> create(std::shared_ptr<Strand> strand, std::size_t depth,
+                                           Handler handler, ErrorHandler on_error = {}) {
+    return std::shared_ptr<InputPort>(
+        new InputPort(std::move(strand), depth, std::move(handler), std::move(on_error)));
+  }
+
+  // Never blocks: when the queue is full its oldest message is dropped and counted.
+  void deliver(Message message) {
+    bool schedule = false;
+    {
+      std::lock_guard lock(mutex_);
+      ++counters_.received;
+      if (queue_.size() >= depth_) {
+        queue_.pop_front();
+        ++counters_.dropped;
+      }
+      queue_.push_back(std::move(message));
+      if (!drain_scheduled_) drain_scheduled_ = schedule = true;
+    }
+    if (schedule) post_drain();
+  }
+
+  PortCounters counters() const {
+    std::lock_guard lock(mutex_);
+    return counters_;
+  }
+
+ private:
+  InputPort(std::shared_ptr<Strand> strand, std::size_t depth, Handler handler,
+            ErrorHandler on_error)
+      : strand_(std::move(strand)),
+        depth_(depth == 0 ? 1 : depth),
+        handler_(std::move(handler)),
+        on_error_(std::move(on_error)) {}
+
+  // One message per strand task, so that the component's other ports take turns with this one.
+  void post_drain() {
+    strand_->post([self = this->shared_from_this()] { self->drain_one(); });
+  }
+
+  void drain_one() {
+    std::optional<Message> message;
+    {
+      std::lock_guard lock(mutex_);
+      if (queue_.empty()) {
+        drain_scheduled_ = false;
+        return;
+      }
+      message.emplace(std::move(queue_.front()));
+      queue_.pop_front();
+    }
+    bool ok = true;
+    try {
+      handler_(*message);
+    } catch (const std::exception& e) {
+      ok = false;
+      if (on_error_) on_error_(e.what());
+    } catch (...) {
+      ok = false;
+      if (on_error_) on_error_("unknown exception");
+    }
+    bool more = false;
+    {
+      std::lock_guard lock(mutex_);
+      ++(ok ? counters_.handled : counters_.failed);
+      more = !queue_.empty();
+      if (!more) drain_scheduled_ = false;
+    }
+    if (more) post_drain();
+  }
+
+  std::shared_ptr<Strand> strand_;
+  const std::size_t depth_;
+  Handler handler_;
+  ErrorHandler on_error_;
+  mutable std::mutex mutex_;
+  std::deque<Message> queue_;
+  bool drain_scheduled_ = false;
+  PortCounters counters_;
+};
+
+}  // namespace ptg::runtime
