@@ -17,4 +17,5 @@ ptg_library(ptg_graph
   PRIVATE_DEPS ptg_msgs ptg::dep::yaml)
 
 # Runtime execution: thread pool, strands, drop-oldest input ports (issue 4, in progress).
-ptg_library(ptg_runtime SOURCES runtime/executor.cpp DEPS ptg::dep::threads)
+ptg_library(ptg_runtime SOURCES runtime/executor.cpp runtime/transform_buffer.cpp
+            DEPS ptg::dep::threads ptg::dep::eigen)

@@ -11,3 +11,5 @@ ptg_test(graph_registry_test SOURCES registry_test.cpp
          DEPS ptg_graph "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>" LABELS "graph;sanitize")
 ptg_test(runtime_executor_test SOURCES executor_test.cpp DEPS ptg_runtime
          LABELS "runtime;sanitize")
+ptg_test(runtime_transform_test SOURCES transform_buffer_test.cpp DEPS ptg_runtime
+         LABELS "runtime;sanitize")
