@@ -96,6 +96,7 @@ Plan make_plan(const ResolvedGraph& g, Diagnostics& diags, const SourceLocation&
     TopicPlan tp;
     tp.topic = name;
     tp.type = topic.type;
+    tp.external = topic.external;
     std::set<std::string> reader_hosts;
     for (const auto& r : topic.readers) {
       if (!g.components[r.component].host.empty())
@@ -195,7 +196,7 @@ std::string plan_table(const Plan& plan) {
       route += (i ? "," : "") + t.writer_hosts[i];
     route += " ->";
     for (const auto& r : t.reader_hosts) route += " " + r;
-    if (t.reader_hosts.empty()) route += " (no reader)";
+    if (t.reader_hosts.empty()) route += t.external ? " (outside the graph)" : " (no reader)";
     if (t.forbidden_crossing) route += "  FORBIDDEN";
     std::snprintf(line.data(), line.size(), "  %-*s  %-16s %-10s %10s  %s\n",
                   static_cast<int>(width), t.topic.c_str(), t.type.c_str(),
@@ -258,7 +259,8 @@ std::string plan_json(const Plan& plan) {
            ", \"messages_per_second\": " + json_number(t.messages_per_second) +
            ", \"mbit_per_second\": " + json_number(t.mbit_per_second) +
            ", \"lan_mbit_per_second\": " + json_number(t.lan_mbit_per_second) +
-           ", \"forbidden_crossing\": " + (t.forbidden_crossing ? "true" : "false") + "}";
+           ", \"forbidden_crossing\": " + (t.forbidden_crossing ? "true" : "false") +
+           ", \"external\": " + (t.external ? "true" : "false") + "}";
   }
   out += "\n  ],\n  \"links\": [";
   for (std::size_t i = 0; i < plan.links.size(); ++i) {

@@ -28,6 +28,7 @@ struct TopicPlan {
   double mbit_per_second = 0;                   // produced, all writers together
   double lan_mbit_per_second = 0;               // sent over the LAN (one copy per remote host)
   bool forbidden_crossing = false;
+  bool external = false;  // also read or written outside the graph
   std::map<std::string, double> mbit_per_second_by_writer;  // component name -> its share
 };
 
