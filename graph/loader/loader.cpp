@@ -64,10 +64,7 @@ bool check_text(const std::string& text, const std::string& file, const LoadLimi
       ++line;
       column = 1;
       at_line_start = true;
-      comment = false;
-      if (quote == '\'' || quote == '"') {
-        // quoted scalars may span lines
-      }
+      comment = false;  // a quoted scalar may go on over the line break
       continue;
     }
     if (at_line_start && c == '\t') {

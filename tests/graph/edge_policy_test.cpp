@@ -1,0 +1,37 @@
+#include <gtest/gtest.h>
+
+#include "graph/model/message_kinds.hpp"
+#include "graph/runtime/edge_policy.hpp"
+
+namespace ptg::runtime {
+namespace {
+
+TEST(EdgePolicy, QosFollowsTheMessageKind) {
+  for (const auto& heavy : graph::default_forbidden_types()) {
+    const auto q = default_qos(heavy);
+    EXPECT_FALSE(q.reliable) << heavy;
+    EXPECT_LE(q.depth, 2) << heavy;
+  }
+  EXPECT_TRUE(default_qos("Transforms").transient_local);
+  EXPECT_TRUE(default_qos("CameraInfo").transient_local);
+  const auto detections = default_qos("Detections");
+  EXPECT_TRUE(detections.reliable);
+  EXPECT_FALSE(detections.transient_local);
+  EXPECT_FALSE(default_qos("Heartbeat").reliable);
+  for (const auto& type : graph::topic_message_types()) {
+    EXPECT_GE(default_qos(type).depth, 1) << type;
+  }
+}
+
+TEST(EdgePolicy, TopicNamesCarryGraphAndHostLocalHost) {
+  EXPECT_EQ(dds_topic_name("or_supervision", "detections"), "ptg/or_supervision/detections");
+  EXPECT_EQ(dds_topic_name("or_supervision", "kinect1/points", "client1"),
+            "ptg/or_supervision/client1/kinect1/points");
+  EXPECT_NE(dds_topic_name("rig_a", "kinect1/points", "client1"),
+            dds_topic_name("rig_b", "kinect1/points", "client1"));
+  EXPECT_NE(dds_topic_name("rig", "kinect1/points", "client1"),
+            dds_topic_name("rig", "kinect1/points", "client2"));
+}
+
+}  // namespace
+}  // namespace ptg::runtime
