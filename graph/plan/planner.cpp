@@ -1,5 +1,7 @@
 #include "graph/plan/planner.hpp"
 
+#include "graph/model/json.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -212,66 +214,37 @@ std::string plan_table(const Plan& plan) {
   return out;
 }
 
-namespace {
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      std::array<char, 8> buf{};
-      std::snprintf(buf.data(), buf.size(), "\\u%04x", c);
-      out += buf.data();
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-std::string json_list(const std::vector<std::string>& items) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + json_string(items[i]);
-  return out + "]";
-}
-std::string json_number(double v) {
-  std::array<char, 32> buf{};
-  std::snprintf(buf.data(), buf.size(), "%.6g", v);
-  return buf.data();
-}
-}  // namespace
-
 std::string plan_json(const Plan& plan) {
   std::string out = "{\n  \"hosts\": [";
   for (std::size_t i = 0; i < plan.hosts.size(); ++i) {
-    out += std::string(i ? "," : "") + "\n    {\"host\": " + json_string(plan.hosts[i].host) +
-           ", \"components\": " + json_list(plan.hosts[i].components) + "}";
+    out += std::string(i ? "," : "") + "\n    {\"host\": " + json::quote(plan.hosts[i].host) +
+           ", \"components\": " + json::list(plan.hosts[i].components) + "}";
   }
   out += "\n  ],\n  \"topics\": [";
   for (std::size_t i = 0; i < plan.topics.size(); ++i) {
     const auto& t = plan.topics[i];
-    out += std::string(i ? "," : "") + "\n    {\"topic\": " + json_string(t.topic) +
-           ", \"type\": " + json_string(t.type) +
-           ", \"transport\": " + json_string(transport_name(t.transport)) +
-           ", \"writer_hosts\": " + json_list(t.writer_hosts) +
-           ", \"reader_hosts\": " + json_list(t.reader_hosts) +
-           ", \"bytes_per_message\": " + json_number(t.bytes_per_message) +
-           ", \"messages_per_second\": " + json_number(t.messages_per_second) +
-           ", \"mbit_per_second\": " + json_number(t.mbit_per_second) +
-           ", \"lan_mbit_per_second\": " + json_number(t.lan_mbit_per_second) +
+    out += std::string(i ? "," : "") + "\n    {\"topic\": " + json::quote(t.topic) +
+           ", \"type\": " + json::quote(t.type) +
+           ", \"transport\": " + json::quote(transport_name(t.transport)) +
+           ", \"writer_hosts\": " + json::list(t.writer_hosts) +
+           ", \"reader_hosts\": " + json::list(t.reader_hosts) +
+           ", \"bytes_per_message\": " + json::number(t.bytes_per_message) +
+           ", \"messages_per_second\": " + json::number(t.messages_per_second) +
+           ", \"mbit_per_second\": " + json::number(t.mbit_per_second) +
+           ", \"lan_mbit_per_second\": " + json::number(t.lan_mbit_per_second) +
            ", \"forbidden_crossing\": " + (t.forbidden_crossing ? "true" : "false") +
            ", \"external\": " + (t.external ? "true" : "false") + "}";
   }
   out += "\n  ],\n  \"links\": [";
   for (std::size_t i = 0; i < plan.links.size(); ++i) {
     const auto& l = plan.links[i];
-    out += std::string(i ? "," : "") + "\n    {\"from\": " + json_string(l.from) +
-           ", \"to\": " + json_string(l.to) +
-           ", \"mbit_per_second\": " + json_number(l.mbit_per_second) +
-           ", \"topics\": " + json_list(l.topics) + "}";
+    out += std::string(i ? "," : "") + "\n    {\"from\": " + json::quote(l.from) +
+           ", \"to\": " + json::quote(l.to) +
+           ", \"mbit_per_second\": " + json::number(l.mbit_per_second) +
+           ", \"topics\": " + json::list(l.topics) + "}";
   }
-  out += "\n  ],\n  \"lan_mbit_per_second\": " + json_number(plan.lan_mbit_per_second) +
-         ",\n  \"budget_mbit_per_second\": " + json_number(plan.budget_mbit_per_second) + "\n}\n";
+  out += "\n  ],\n  \"lan_mbit_per_second\": " + json::number(plan.lan_mbit_per_second) +
+         ",\n  \"budget_mbit_per_second\": " + json::number(plan.budget_mbit_per_second) + "\n}\n";
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cstdio>
 
+#include "graph/model/json.hpp"
 #include "graph/model/message_kinds.hpp"
 
 namespace ptg::graph {
@@ -11,35 +12,6 @@ namespace ptg::graph {
 namespace {
 
 using component::ParamKind;
-
-std::string str(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      std::array<char, 8> buf{};
-      std::snprintf(buf.data(), buf.size(), "\\u%04x", c);
-      out += buf.data();
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-std::string num(double v) {
-  std::array<char, 32> buf{};
-  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return {buf.data(), ec == std::errc{} ? end : buf.data()};
-}
-
-std::string list(const std::vector<std::string>& items) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + str(items[i]);
-  return out + "]";
-}
 
 std::string param_schema(const component::ParamSpec& p, bool in_template) {
   std::string doc = p.doc + (p.unit.empty() ? "" : " [" + p.unit + "]");
@@ -50,13 +22,13 @@ std::string param_schema(const component::ParamSpec& p, bool in_template) {
       break;
     case ParamKind::kString:
       s += "\"type\": \"string\"";
-      if (!p.choices.empty()) s += ", \"enum\": " + list(p.choices);
+      if (!p.choices.empty()) s += ", \"enum\": " + json::list(p.choices);
       break;
     case ParamKind::kInt:
     case ParamKind::kDouble:
       s += std::string("\"type\": \"") + (p.kind == ParamKind::kInt ? "integer" : "number") + "\"";
-      if (p.min) s += ", \"minimum\": " + num(*p.min);
-      if (p.max) s += ", \"maximum\": " + num(*p.max);
+      if (p.min) s += ", \"minimum\": " + json::number(*p.min);
+      if (p.max) s += ", \"maximum\": " + json::number(*p.max);
       break;
   }
   if (p.default_value) {
@@ -64,11 +36,11 @@ std::string param_schema(const component::ParamSpec& p, bool in_template) {
     std::string def;
     if (const auto* b = std::get_if<bool>(&v)) def = *b ? "true" : "false";
     if (const auto* i = std::get_if<std::int64_t>(&v)) def = std::to_string(*i);
-    if (const auto* d = std::get_if<double>(&v)) def = num(*d);
-    if (const auto* t = std::get_if<std::string>(&v)) def = str(*t);
+    if (const auto* d = std::get_if<double>(&v)) def = json::number(*d);
+    if (const auto* t = std::get_if<std::string>(&v)) def = json::quote(*t);
     s += ", \"default\": " + def;
   }
-  s += ", \"description\": " + str(doc) + "}";
+  s += ", \"description\": " + json::quote(doc) + "}";
   if (!in_template || p.kind == ParamKind::kString) return s;
   // In a replicate block a value may be a placeholder, quoted for YAML's sake: "{i}".
   return "{\"anyOf\": [" + s + ", {\"type\": \"string\", \"pattern\": \"\\\\{i\\\\}\"}]}";
@@ -80,12 +52,12 @@ std::string ports_schema(const std::vector<component::PortSpec>& ports, const ch
   std::vector<std::string> required;
   for (std::size_t i = 0; i < ports.size(); ++i) {
     const auto& p = ports[i];
-    s += std::string(i ? ", " : "") + str(p.name) + ": {\"$ref\": \"#/$defs/" + binding +
-         "\", \"description\": " + str(p.message_type + ": " + p.doc) + "}";
+    s += std::string(i ? ", " : "") + json::quote(p.name) + ": {\"$ref\": \"#/$defs/" + binding +
+         "\", \"description\": " + json::quote(p.message_type + ": " + p.doc) + "}";
     if (inputs && p.required) required.push_back(p.name);
   }
   s += "}";
-  if (!required.empty()) s += ", \"required\": " + list(required);
+  if (!required.empty()) s += ", \"required\": " + json::list(required);
   return s + "}";
 }
 
@@ -96,11 +68,11 @@ std::string type_schema(const component::Contract& c, bool in_template) {
   std::vector<std::string> required_params;
   for (std::size_t i = 0; i < c.params().size(); ++i) {
     const auto& p = c.params()[i];
-    s += std::string(i ? ", " : "") + str(p.name) + ": " + param_schema(p, in_template);
+    s += std::string(i ? ", " : "") + json::quote(p.name) + ": " + param_schema(p, in_template);
     if (!p.default_value) required_params.push_back(p.name);
   }
   s += "}";
-  if (!required_params.empty()) s += ", \"required\": " + list(required_params);
+  if (!required_params.empty()) s += ", \"required\": " + json::list(required_params);
   s += "}, \"inputs\": " + ports_schema(c.inputs(), "input_binding", true);
   s += ", \"outputs\": " + ports_schema(c.outputs(), "output_binding", false) + "}";
   std::vector<std::string> required;
@@ -111,7 +83,7 @@ std::string type_schema(const component::Contract& c, bool in_template) {
       break;
     }
   }
-  if (!required.empty()) s += ", \"required\": " + list(required);
+  if (!required.empty()) s += ", \"required\": " + json::list(required);
   return s + "}";
 }
 
@@ -120,7 +92,7 @@ std::string component_schema(const component::Registry& registry, bool in_templa
       "{\"type\": \"object\", \"required\": [\"type\", \"host\"], \"additionalProperties\": false,"
       " \"properties\": {"
       "\"type\": {\"enum\": " +
-      list(registry.types()) +
+      json::list(registry.types()) +
       ", \"description\": \"component type (ptgraph components)\"}, "
       "\"host\": {\"type\": \"string\", \"description\": \"one of hosts:\"}, "
       "\"restart\": {\"enum\": [\"never\", \"on-failure\"]}, "
@@ -130,7 +102,7 @@ std::string component_schema(const component::Registry& registry, bool in_templa
   for (std::size_t i = 0; i < types.size(); ++i) {
     const auto& c = *registry.find(types[i]);
     s += std::string(i ? ", " : "") +
-         "{\"if\": {\"properties\": {\"type\": {\"const\": " + str(c.type()) +
+         "{\"if\": {\"properties\": {\"type\": {\"const\": " + json::quote(c.type()) +
          "}}, \"required\": [\"type\"]}, \"then\": " + type_schema(c, in_template) + "}";
   }
   return s + "]}";
@@ -157,7 +129,7 @@ std::string graph_json_schema(const component::Registry& registry) {
   s += "    \"lan\": {\"type\": \"object\", \"additionalProperties\": false, \"properties\": {"
        "\"budget_mbps\": {\"type\": \"number\", \"exclusiveMinimum\": 0}, "
        "\"forbid\": {\"type\": \"array\", \"items\": {\"enum\": " +
-       list(topic_message_types()) + "}}}},\n";
+       json::list(topic_message_types()) + "}}}},\n";
   s += "    \"components\": {\"type\": \"object\", \"additionalProperties\": "
        "{\"$ref\": \"#/$defs/component\"}},\n";
   s += "    \"replicate\": {\"type\": \"array\", \"items\": {\"type\": \"object\", "
