@@ -100,12 +100,12 @@ Contract& Contract::output(std::string name, std::string message_type, TrafficMo
   return *this;
 }
 
-Contract& Contract::param(std::string name, double default_value, std::string unit, Range range,
-                          std::string doc) {
+Contract& Contract::number_param(std::string name, ParamKind kind, ParamValue default_value,
+                                 std::string unit, Range range, std::string doc) {
   check_new_name(name, "param");
   params_.push_back({std::move(name),
-                     ParamKind::kDouble,
-                     ParamValue(default_value),
+                     kind,
+                     std::move(default_value),
                      std::move(unit),
                      range.min,
                      range.max,
@@ -114,18 +114,16 @@ Contract& Contract::param(std::string name, double default_value, std::string un
   return *this;
 }
 
+Contract& Contract::param(std::string name, double default_value, std::string unit, Range range,
+                          std::string doc) {
+  return number_param(std::move(name), ParamKind::kDouble, ParamValue(default_value),
+                      std::move(unit), range, std::move(doc));
+}
+
 Contract& Contract::param(std::string name, std::int64_t default_value, std::string unit,
                           Range range, std::string doc) {
-  check_new_name(name, "param");
-  params_.push_back({std::move(name),
-                     ParamKind::kInt,
-                     ParamValue(default_value),
-                     std::move(unit),
-                     range.min,
-                     range.max,
-                     {},
-                     std::move(doc)});
-  return *this;
+  return number_param(std::move(name), ParamKind::kInt, ParamValue(default_value), std::move(unit),
+                      range, std::move(doc));
 }
 
 Contract& Contract::param(std::string name, bool default_value, std::string doc) {

@@ -106,6 +106,8 @@ class Contract {
 
  private:
   void check_new_name(const std::string& name, const char* what) const;
+  Contract& number_param(std::string name, ParamKind kind, ParamValue default_value,
+                         std::string unit, Range range, std::string doc);
 
   std::string type_;
   std::string doc_;
