@@ -108,8 +108,19 @@ struct Participant::Impl {
   Impl& operator=(const Impl&) = delete;
 
   // Topics are shared by every writer and reader of this participant with the same name; a
-  // second type on one name is refused.
+  // second type on one name is refused, and so is a forbidden type where the LAN is reachable.
   fdds::Topic* topic(const detail::TypeHandle& type, const std::string& name) {
+    if (config.reach == Reach::kLan) {
+      const std::string full(type.name);
+      const std::string short_name = full.substr(full.rfind(':') + 1);
+      for (const auto& forbidden : config.forbidden_types) {
+        if (forbidden != short_name) continue;
+        throw DdsError("refusing " + short_name + " on topic '" + name + "': participant '" +
+                       config.name + "'" + (config.host.empty() ? "" : " of host " + config.host) +
+                       " reaches the LAN, and " + short_name +
+                       " may not leave its host (lan.forbid); read it on the writer's host");
+      }
+    }
     std::lock_guard lock(mutex);
     if (auto it = topics.find(name); it != topics.end()) {
       if (it->second->get_type_name() != type.name) {

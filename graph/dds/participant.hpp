@@ -34,6 +34,10 @@ struct ParticipantConfig {
   std::uint32_t participants_per_peer = 32;
   // Socket buffers: large samples from Cyclone peers need at least 4 MiB (DEPENDENCIES.md).
   std::uint32_t socket_buffer_bytes = 4U << 20U;
+  // kLan: message types (short names, "Image") this participant refuses to write or read, so
+  // that heavy data cannot leave its host even when the graph was never validated.
+  std::vector<std::string> forbidden_types;
+  std::string host;  // this participant's host, for the refusal's message
 };
 
 // Loopback only, unicast discovery: for tests and the self-check, which must not send anything
@@ -136,6 +140,7 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
+  // Throws DdsError for a forbidden type on a participant that reaches the LAN.
   template <msgs::Reflected T>
   Writer<T> make_writer(const std::string& topic, const TopicQos& qos = {}) {
     return Writer<T>(make_untyped_writer(detail::type_handle<T>(), topic, qos));

@@ -134,6 +134,29 @@ TEST(DdsErrors, ThrowingHandlerIsCountedAndTheReaderGoesOn) {
   EXPECT_EQ(reader.callback_errors(), 2U);
 }
 
+TEST(DdsErrors, ALanParticipantRefusesForbiddenTypes) {
+  auto config = dds::loopback_config(test_domain(), "client1-lan");
+  config.forbidden_types = {"Image", "PointCloud"};
+  config.host = "client1";
+  dds::Participant lan(config);
+  try {
+    auto w = lan.make_writer<msg::Image>(unique_topic("rgb"));
+    FAIL() << "an Image writer was created on a LAN participant";
+  } catch (const dds::DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("refusing Image on topic"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("of host client1 reaches the LAN"), std::string::npos);
+  }
+  EXPECT_THROW(
+      lan.make_reader<msg::PointCloud>(unique_topic("points"), {},
+                                       [](const msg::PointCloud&, const dds::SampleMeta&) {}),
+      dds::DdsError);
+  EXPECT_NO_THROW(lan.make_writer<msg::Detections>(unique_topic("dets")));
+
+  config.reach = dds::Reach::kHost;  // shared memory only: heavy types are fine
+  dds::Participant local(config);
+  EXPECT_NO_THROW(local.make_writer<msg::Image>(unique_topic("rgb_local")));
+}
+
 TEST(DdsErrors, BadPeerAddressNamesIt) {
   auto config = dds::loopback_config(test_domain(), "test");
   config.peers = {"not-an-address"};
