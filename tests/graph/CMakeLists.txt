@@ -14,3 +14,5 @@ ptg_test(runtime_executor_test SOURCES executor_test.cpp DEPS ptg_runtime
 ptg_test(runtime_transform_test SOURCES transform_buffer_test.cpp DEPS ptg_runtime
          LABELS "runtime;sanitize")
 ptg_test(runtime_edge_policy_test SOURCES edge_policy_test.cpp DEPS ptg_runtime LABELS "runtime")
+ptg_test(runtime_local_bus_test SOURCES local_bus_test.cpp DEPS ptg_runtime
+         LABELS "runtime;sanitize")
