@@ -16,3 +16,5 @@ ptg_test(runtime_transform_test SOURCES transform_buffer_test.cpp DEPS ptg_runti
 ptg_test(runtime_edge_policy_test SOURCES edge_policy_test.cpp DEPS ptg_runtime LABELS "runtime")
 ptg_test(runtime_local_bus_test SOURCES local_bus_test.cpp DEPS ptg_runtime
          LABELS "runtime;sanitize")
+ptg_test(runtime_clock_offset_test SOURCES clock_offset_test.cpp DEPS ptg_runtime
+         LABELS "runtime;sanitize")
