@@ -541,18 +541,32 @@ class FileLoader {
           if (o == "topic") {
             b.topic = scalar(opt.second, pkey + ".topic", replica);
             b.topic_where = at(opt.second.Mark());
-          } else if ((o == "feedback" && inputs) || o == "external") {
+          } else if ((o == "feedback" && inputs) || o == "external" || o == "reliable" ||
+                     o == "transient_local") {
             const std::string flag = scalar(opt.second, pkey + "." + o);
             if (flag != "true" && flag != "false") {
               diags_.error(at(opt.second.Mark()), pkey + "." + o,
                            "expected true or false, got '" + flag + "'");
+              continue;
             }
-            (o == "feedback" ? b.feedback : b.external) = flag == "true";
+            const bool value = flag == "true";
+            if (o == "feedback") b.feedback = value;
+            if (o == "external") b.external = value;
+            if (o == "reliable") b.reliable = value;
+            if (o == "transient_local") b.transient_local = value;
+          } else if (o == "depth") {
+            const auto d = integer(opt.second, pkey + ".depth");
+            if (d && (*d < 1 || *d > 100000)) {
+              diags_.error(at(opt.second.Mark()), pkey + ".depth",
+                           "depth " + std::to_string(*d) + " is outside 1..100000 messages");
+            } else if (d) {
+              b.depth = static_cast<int>(*d);
+            }
           } else {
-            diags_.error(
-                at(opt.first.Mark()), pkey + "." + o, "unknown key",
-                suggestion(o, inputs ? std::vector<std::string>{"topic", "feedback", "external"}
-                                     : std::vector<std::string>{"topic", "external"}));
+            std::vector<std::string> keys = {"topic", "external", "reliable", "depth",
+                                             "transient_local"};
+            if (inputs) keys.push_back("feedback");
+            diags_.error(at(opt.first.Mark()), pkey + "." + o, "unknown key", suggestion(o, keys));
           }
         }
         if (b.topic.empty()) {

@@ -30,6 +30,10 @@ struct ParamLiteral {
 // `tracks: { topic: tracks, feedback: true }` (an input closing a deliberate cycle) or
 // `tracks: { topic: tracks, external: true }` (read or written by programs outside the graph:
 // a robot controller, a UI, the spy), which silences the unread/unwritten warnings.
+//
+// QoS overrides of the message kind's defaults, also in the mapping form:
+// `{ topic: T, reliable: false, depth: 2, transient_local: true }`; for an input `depth` is its
+// queue (drop-oldest), for an output the writer's history.
 struct PortBinding {
   std::string port;
   SourceLocation port_where;
@@ -37,6 +41,9 @@ struct PortBinding {
   SourceLocation topic_where;
   bool feedback = false;
   bool external = false;
+  std::optional<bool> reliable;
+  std::optional<int> depth;
+  std::optional<bool> transient_local;
 };
 
 struct ComponentDecl {

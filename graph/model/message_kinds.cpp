@@ -47,4 +47,17 @@ bool allows_several_writers(const std::string& type) {
   return std::find(kShared.begin(), kShared.end(), type) != kShared.end();
 }
 
+EdgeQos default_qos(const std::string& type) {
+  const auto& heavy = default_forbidden_types();
+  if (std::find(heavy.begin(), heavy.end(), type) != heavy.end()) {
+    return {.reliable = false, .depth = 2, .transient_local = false};
+  }
+  if (type == "CameraInfo") return {.reliable = true, .depth = 1, .transient_local = true};
+  if (type == "Transform" || type == "Transforms") {
+    return {.reliable = true, .depth = 100, .transient_local = true};
+  }
+  if (type == "Heartbeat") return {.reliable = false, .depth = 1, .transient_local = false};
+  return {.reliable = true, .depth = 10, .transient_local = false};
+}
+
 }  // namespace ptg::graph

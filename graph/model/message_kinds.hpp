@@ -19,4 +19,17 @@ const std::vector<std::string>& default_forbidden_types();
 // topic has a single writer.
 bool allows_several_writers(const std::string& type);
 
+struct EdgeQos {
+  bool reliable = true;
+  int depth = 10;  // KEEP_LAST history of writers; queue of readers
+  bool transient_local = false;
+};
+
+// The QoS of a topic of this type before YAML overrides (DESIGN section 4). Sensor streams
+// (images, depth, clouds, ToF frames, plain variants): best effort, depth 2, a late frame is
+// worthless. Calibration (CameraInfo) and transforms: reliable and transient local, so that a
+// component started later still gets them. Heartbeats: best effort, depth 1. Everything else
+// (detections, tracks, poses, flow, safety, status): reliable, depth 10.
+EdgeQos default_qos(const std::string& type);
+
 }  // namespace ptg::graph

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -27,6 +28,9 @@ struct Endpoint {
   std::string port;
   SourceLocation where;  // of the topic name in the file
   bool feedback = false;
+  std::optional<bool> reliable;  // QoS overrides from the binding
+  std::optional<int> depth;
+  std::optional<bool> transient_local;
 };
 
 struct Topic {

@@ -1,22 +1,13 @@
 #include "graph/runtime/edge_policy.hpp"
 
-#include <algorithm>
-
-#include "graph/model/message_kinds.hpp"
-
 namespace ptg::runtime {
 
-EdgeQos default_qos(const std::string& type) {
-  const auto& heavy = graph::default_forbidden_types();
-  if (std::find(heavy.begin(), heavy.end(), type) != heavy.end()) {
-    return {.reliable = false, .depth = 2, .transient_local = false};
-  }
-  if (type == "CameraInfo") return {.reliable = true, .depth = 1, .transient_local = true};
-  if (type == "Transform" || type == "Transforms") {
-    return {.reliable = true, .depth = 100, .transient_local = true};
-  }
-  if (type == "Heartbeat") return {.reliable = false, .depth = 1, .transient_local = false};
-  return {.reliable = true, .depth = 10, .transient_local = false};
+EdgeQos qos_for(const std::string& message_type, const graph::Endpoint& binding) {
+  auto qos = graph::default_qos(message_type);
+  if (binding.reliable) qos.reliable = *binding.reliable;
+  if (binding.depth) qos.depth = *binding.depth;
+  if (binding.transient_local) qos.transient_local = *binding.transient_local;
+  return qos;
 }
 
 std::string dds_topic_name(const std::string& graph, const std::string& topic,

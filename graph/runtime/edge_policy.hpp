@@ -1,23 +1,17 @@
-// How the runtime binds an edge (DESIGN section 4, issue 4): its DDS topic name and its QoS,
-// from the message kind, before YAML overrides.
+// How the runtime binds an edge (DESIGN section 4, issue 4): its DDS topic name and its QoS.
 #pragma once
 
-#include <cstdint>
 #include <string>
+
+#include "graph/model/message_kinds.hpp"
+#include "graph/model/resolved_graph.hpp"
 
 namespace ptg::runtime {
 
-struct EdgeQos {
-  bool reliable = true;
-  std::int32_t depth = 10;  // KEEP_LAST history of writers and readers
-  bool transient_local = false;
-};
-
-// Sensor streams (images, depth, clouds, ToF frames and their plain variants): best effort,
-// depth 2, a late frame is worthless. Calibration (CameraInfo) and transforms: reliable and
-// transient local, so that a component started later still gets them. Heartbeats: best effort,
-// depth 1. Everything else (detections, tracks, poses, flow, safety, status): reliable, depth 10.
-EdgeQos default_qos(const std::string& message_type);
+// The QoS of an edge: the message kind's default (graph::default_qos) with the binding's
+// YAML overrides applied.
+using EdgeQos = graph::EdgeQos;
+EdgeQos qos_for(const std::string& message_type, const graph::Endpoint& binding);
 
 // The DDS topic of a graph topic: "ptg/GRAPH/TOPIC" for a topic that may cross hosts, and
 // "ptg/GRAPH/HOST/TOPIC" for a host-local one (a forbidden type), so that two rigs on one

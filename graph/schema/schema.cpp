@@ -110,6 +110,11 @@ std::string component_schema(const component::Registry& registry, bool in_templa
 
 }  // namespace
 
+// The QoS overrides a port binding may carry (see PortBinding).
+constexpr const char* kQosProperties =
+    "\"reliable\": {\"type\": \"boolean\"}, \"transient_local\": {\"type\": \"boolean\"}, "
+    "\"depth\": {\"type\": \"integer\", \"minimum\": 1, \"maximum\": 100000}";
+
 std::string graph_json_schema(const component::Registry& registry) {
   std::string s = "{\n";
   s += "  \"$schema\": \"https://json-schema.org/draft/2020-12/schema\",\n";
@@ -141,11 +146,13 @@ std::string graph_json_schema(const component::Registry& registry) {
   s += "    \"input_binding\": {\"anyOf\": [{\"type\": \"string\", \"minLength\": 1}, "
        "{\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"topic\"], "
        "\"properties\": {\"topic\": {\"type\": \"string\", \"minLength\": 1}, "
-       "\"feedback\": {\"type\": \"boolean\"}, \"external\": {\"type\": \"boolean\"}}}]},\n";
+       "\"feedback\": {\"type\": \"boolean\"}, \"external\": {\"type\": \"boolean\"}, " +
+       std::string(kQosProperties) + "}}]},\n";
   s += "    \"output_binding\": {\"anyOf\": [{\"type\": \"string\", \"minLength\": 1}, "
        "{\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"topic\"], "
        "\"properties\": {\"topic\": {\"type\": \"string\", \"minLength\": 1}, "
-       "\"external\": {\"type\": \"boolean\"}}}]},\n";
+       "\"external\": {\"type\": \"boolean\"}, " +
+       std::string(kQosProperties) + "}}]},\n";
   s += "    \"component\": " + component_schema(registry, false) + ",\n";
   s += "    \"component_template\": " + component_schema(registry, true) + "\n";
   s += "  }\n}\n";

@@ -248,7 +248,9 @@ class Validator {
       return;
     }
     topic.external = topic.external || b.external;
-    (writer ? topic.writers : topic.readers).push_back({index, b.port, b.topic_where, b.feedback});
+    (writer ? topic.writers : topic.readers)
+        .push_back(
+            {index, b.port, b.topic_where, b.feedback, b.reliable, b.depth, b.transient_local});
   }
 
   void check_topics() {
@@ -265,6 +267,7 @@ class Validator {
               topic.type + " topics take one writer; name this output's topic apart");
         }
       }
+      check_qos(name, topic);
       // One warning per topic, at its first writer or reader.
       if (topic.external) continue;
       if (topic.readers.empty() && !topic.writers.empty()) {
@@ -280,6 +283,30 @@ class Validator {
                        "components." + g_.components[r.component].name + ".inputs." + r.port,
                        "nobody in this graph writes topic '" + name + "'",
                        near.empty() ? "" : "did you mean '" + near + "'?");
+      }
+    }
+  }
+
+  // DDS matches a reader only with writers that offer at least what it requests: a reliable
+  // reader never hears a best-effort writer, a transient-local reader never a volatile one.
+  void check_qos(const std::string& name, const Topic& topic) {
+    const auto defaults = default_qos(topic.type);
+    for (const auto& r : topic.readers) {
+      const bool wants_reliable = r.reliable.value_or(defaults.reliable);
+      const bool wants_history = r.transient_local.value_or(defaults.transient_local);
+      for (const auto& w : topic.writers) {
+        const bool offers_reliable = w.reliable.value_or(defaults.reliable);
+        const bool offers_history = w.transient_local.value_or(defaults.transient_local);
+        if ((!wants_reliable || offers_reliable) && (!wants_history || offers_history)) continue;
+        const std::string what = wants_reliable && !offers_reliable
+                                     ? "reliable delivery from a best-effort writer"
+                                     : "transient-local history from a volatile writer";
+        diags_.error(r.where, "components." + g_.components[r.component].name + ".inputs." + r.port,
+                     "reader of topic '" + name + "' asks " + what + " (" +
+                         g_.components[w.component].name + "." + w.port +
+                         "): DDS would never match them",
+                     "make the reader's QoS weaker or the writer's stronger");
+        break;
       }
     }
   }

@@ -6,6 +6,8 @@
 namespace ptg::runtime {
 namespace {
 
+using graph::default_qos;
+
 TEST(EdgePolicy, QosFollowsTheMessageKind) {
   for (const auto& heavy : graph::default_forbidden_types()) {
     const auto q = default_qos(heavy);
@@ -21,6 +23,16 @@ TEST(EdgePolicy, QosFollowsTheMessageKind) {
   for (const auto& type : graph::topic_message_types()) {
     EXPECT_GE(default_qos(type).depth, 1) << type;
   }
+}
+
+TEST(EdgePolicy, BindingOverridesReplaceTheDefaults) {
+  graph::Endpoint binding;
+  binding.depth = 1;
+  const auto q = qos_for("Detections", binding);
+  EXPECT_EQ(q.depth, 1);
+  EXPECT_TRUE(q.reliable) << "not overridden";
+  binding.reliable = false;
+  EXPECT_FALSE(qos_for("Detections", binding).reliable);
 }
 
 TEST(EdgePolicy, TopicNamesCarryGraphAndHostLocalHost) {

@@ -81,7 +81,8 @@ TEST_F(Golden, EveryErrorClassHasAGoldenFile) {
                            "lan_budget_exceeded",
                            "duplicate_key",
                            "tab_indentation",
-                           "truncated"}) {
+                           "truncated",
+                           "qos_mismatch"}) {
     EXPECT_TRUE(fs::exists(fs::path("configs/invalid") / (std::string(name) + ".yaml"))) << name;
   }
 }

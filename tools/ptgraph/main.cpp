@@ -48,8 +48,9 @@ COMMANDS
         component types, params (unknown, mistyped, out of range, not among the choices,
         missing), ports (unknown, required input unconnected), topics (two writers where one
         is allowed, two types), hosts (undeclared, missing), duplicate names, include cycles,
-        cycles without a feedback edge, forbidden types crossing hosts (lan.forbid), and the
-        LAN budget (lan.budget_mbps). Warnings: topics nobody reads or nobody writes.
+        cycles without a feedback edge, QoS a reader asks but its writer does not offer,
+        forbidden types crossing hosts (lan.forbid), and the LAN budget (lan.budget_mbps).
+        Warnings: topics nobody reads or nobody writes.
 
     plan FILE [--json]
         The placement: each host's components; each topic's type, transport (in-process or
