@@ -19,3 +19,4 @@ ptg_test(runtime_local_bus_test SOURCES local_bus_test.cpp DEPS ptg_runtime
 ptg_test(runtime_clock_offset_test SOURCES clock_offset_test.cpp DEPS ptg_runtime
          LABELS "runtime;sanitize")
 ptg_test(runtime_latency_test SOURCES latency_test.cpp DEPS ptg_runtime LABELS "runtime;sanitize")
+ptg_test(runtime_status_table_test SOURCES status_table_test.cpp DEPS ptg_runtime LABELS "runtime")

@@ -1,0 +1,52 @@
+#include <gtest/gtest.h>
+
+#include "graph/runtime/status_table.hpp"
+
+namespace ptg::runtime {
+namespace {
+
+constexpr std::int64_t kSecond = 1'000'000'000;
+
+HostSnapshot host(const std::string& name, double offset_ms, std::int64_t received_ns) {
+  HostSnapshot h;
+  h.status.host(name);
+  h.status.clock_offset_ms(offset_ms);
+  h.status.cpu_percent(37.5);
+  h.status.rss_bytes(120'000'000);
+  ptg::msg::ComponentStatus c;
+  c.name("detector1");
+  c.type("detector.ground_based");
+  c.state(ptg::msg::COMPONENT_RUNNING);
+  ptg::msg::PortStatus p;
+  p.topic("kinect1/points");
+  p.is_input(true);
+  p.messages_per_s(30);
+  p.bytes_per_s(4.6e6);
+  p.drops(3);
+  p.latency_mean_ms(12.5);
+  p.latency_max_ms(40);
+  c.ports().push_back(p);
+  h.status.components().push_back(c);
+  h.received_ns = received_ns;
+  return h;
+}
+
+TEST(StatusTable, ShowsLivenessClockAndPorts) {
+  const std::int64_t now = 100 * kSecond;
+  const auto text = format_status_table(
+      {host("client1", 4.2, now - kSecond / 2), host("client2", -80, now - 3 * kSecond)}, now);
+  EXPECT_NE(text.find("client1      up     clock     +4.2 ms  cpu  37.5%  rss  120.0 MB"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("client2      LOST   clock    -80.0 ms (over 33 ms!)"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  detector1            detector.ground_based    running"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("    in  kinect1/points                   30.0 msg/s     4.600 MB/s  "
+                      "drops 3      latency   12.50 /   40.00 ms"),
+            std::string::npos)
+      << text;
+}
+
+}  // namespace
+}  // namespace ptg::runtime
