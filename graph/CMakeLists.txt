@@ -19,5 +19,5 @@ ptg_library(ptg_graph
 # Runtime execution: thread pool, strands, drop-oldest input ports (issue 4, in progress).
 ptg_library(ptg_runtime SOURCES runtime/executor.cpp runtime/transform_buffer.cpp
                               runtime/edge_policy.cpp runtime/clock_offset.cpp
-                              runtime/latency.cpp runtime/status_table.cpp
+                              runtime/latency.cpp runtime/status_table.cpp runtime/liveness.cpp
             DEPS ptg_graph ptg_msgs ptg::dep::threads ptg::dep::eigen)

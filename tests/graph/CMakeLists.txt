@@ -20,3 +20,4 @@ ptg_test(runtime_clock_offset_test SOURCES clock_offset_test.cpp DEPS ptg_runtim
          LABELS "runtime;sanitize")
 ptg_test(runtime_latency_test SOURCES latency_test.cpp DEPS ptg_runtime LABELS "runtime;sanitize")
 ptg_test(runtime_status_table_test SOURCES status_table_test.cpp DEPS ptg_runtime LABELS "runtime")
+ptg_test(runtime_liveness_test SOURCES liveness_test.cpp DEPS ptg_runtime LABELS "runtime;sanitize")
