@@ -34,6 +34,14 @@ std::string to_string(const ParamValue& value) {
   return std::visit(Visitor{}, value);
 }
 
+std::string range_text(const ParamSpec& spec) {
+  if (!spec.min || !spec.max) return "";
+  const auto bound = [&](double v) {
+    return spec.kind == ParamKind::kInt ? to_string(static_cast<std::int64_t>(v)) : to_string(v);
+  };
+  return bound(*spec.min) + ".." + bound(*spec.max);
+}
+
 const ParamValue& Params::at(const std::string& name) const {
   const auto it = values_.find(name);
   if (it == values_.end()) throw std::out_of_range("no param '" + name + "'");
@@ -197,8 +205,10 @@ const ParamSpec* Contract::find_param(const std::string& name) const {
 
 namespace traffic {
 
-// Header and CDR framing of a message whose payload is a buffer: stamps, names, lengths.
-constexpr double kHeaderBytes = 192;
+double input_rate(const InputRates& rates, const std::string& input) {
+  const auto it = rates.find(input);
+  return it == rates.end() ? 0.0 : it->second;
+}
 
 TrafficModel at_param_rate(double bytes_per_message, std::string rate_param) {
   return [bytes_per_message, rate_param](const Params& p, const InputRates&) {
@@ -216,8 +226,7 @@ TrafficModel image(std::string width_param, std::string height_param, double byt
 
 TrafficModel per_input_message(double bytes_per_message, std::string input) {
   return [bytes_per_message, input](const Params&, const InputRates& rates) {
-    const auto it = rates.find(input);
-    return Traffic{bytes_per_message, it == rates.end() ? 0.0 : it->second};
+    return Traffic{bytes_per_message, input_rate(rates, input)};
   };
 }
 

@@ -18,6 +18,9 @@ enum class ParamKind { kBool, kInt, kDouble, kString };
 
 const char* kind_name(ParamKind kind);  // "bool", "int", "double", "string"
 std::string to_string(const ParamValue& value);
+struct ParamSpec;
+// "1..200" (integers for int params), or "" when the param has no range.
+std::string range_text(const ParamSpec& spec);
 
 struct ParamSpec {
   std::string name;
@@ -119,6 +122,11 @@ class Contract {
 
 // Traffic models for the common cases.
 namespace traffic {
+// Header and CDR framing of a message: stamps, names, lengths (added to payload estimates).
+inline constexpr double kHeaderBytes = 192;
+// Messages per second arriving on `input`; 0 when it is not connected.
+double input_rate(const InputRates& rates, const std::string& input);
+
 // A fixed message size at the rate given by a param (e.g. "fps").
 TrafficModel at_param_rate(double bytes_per_message, std::string rate_param);
 // Image-like: width_param x height_param x bytes_per_pixel (+ header) at rate_param.

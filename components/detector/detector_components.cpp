@@ -7,7 +7,7 @@ namespace {
 
 constexpr const char* kNotBuilt = "the detector is not built yet (issue 7)";
 // Header + camera name + up to 16 detections of 3 points and 4 floats.
-constexpr double kDetectionsBytes = 192 + 16 * 96;
+constexpr double kDetectionsBytes = traffic::kHeaderBytes + 16 * 96;
 
 Contract ground_based() {
   return Contract("detector.ground_based",
@@ -43,7 +43,8 @@ Contract users() {
       .input("depth", "DepthImage", "depth image")
       .output("detections", "Detections", traffic::per_input_message(kDetectionsBytes, "depth"),
               "users' floor positions in the world frame")
-      .output("users", "HumanClouds", traffic::per_input_message(192 + 4 * 2000 * 12, "depth"),
+      .output("users", "HumanClouds",
+              traffic::per_input_message(traffic::kHeaderBytes + 4 * 2000 * 12, "depth"),
               "each user's downsampled cloud in the world frame")
       .param("erosion_px", std::int64_t{2}, "px", {0, 10}, "rectangular erosion kernel")
       .param("outlier_k", std::int64_t{50}, "", {1, 500}, "statistical outlier removal neighbours")

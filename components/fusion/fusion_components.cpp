@@ -11,8 +11,9 @@ Contract fusion_users() {
       .output(
           "fused", "HumanClouds",
           [](const Params& p, const InputRates&) {
-            return Traffic{192 + static_cast<double>(p.integer("max_people")) * 2000 * 12,
-                           p.number("rate_hz")};
+            return Traffic{
+                traffic::kHeaderBytes + static_cast<double>(p.integer("max_people")) * 2000 * 12,
+                p.number("rate_hz")};
           },
           "one cloud per person, about 2000 points each")
       .param("rate_hz", 10.0, "Hz", {1, 60}, "output rate")

@@ -16,7 +16,7 @@ CameraModel rgbd_model(const Params& p) {
   return {640, 480, 640, 480};
 }
 
-constexpr double kHeader = 192;  // header, names, lengths
+constexpr double kHeader = traffic::kHeaderBytes;
 
 Contract sim_rgbd() {
   return Contract("sim.rgbd", "simulated RGB-D camera (Kinect v1 or v2) rendering a scenario")
@@ -105,7 +105,7 @@ Contract sim_detections() {
   return Contract("sim.detections",
                   "ground truth turned into detections with noise, misses and false positives")
       .input("truth", "GroundTruth", "from sim.truth")
-      .output("detections", "Detections", traffic::per_input_message(192 + 8 * 96, "truth"),
+      .output("detections", "Detections", traffic::per_input_message(kHeader + 8 * 96, "truth"),
               "noisy detections in the world frame")
       .param("noise_m", 0.05, "m", {0, 1}, "standard deviation of position noise")
       .param("miss_rate", 0.05, "", {0, 1}, "probability that a person is not detected")

@@ -9,15 +9,11 @@ Contract propagator() {
                   "human segmentation at ToF speed, propagated from late ground truth (seed 000)")
       .input("frame", "ToFFrame", "ToF frames, up to 160 fps")
       .input("ground_truth", "HumanClouds", "human clouds 1 to 10 s late")
-      .output(
-          "segmentation", "HumanSegmentation",
-          [](const Params&, const InputRates& rates) {
-            const auto it = rates.find("frame");
-            // 160x120 mask + probabilities + a quarter of the points selected.
-            return Traffic{192 + 160.0 * 120.0 * 2 + 160.0 * 120.0 / 4 * 12,
-                           it == rates.end() ? 0.0 : it->second};
-          },
-          "human mask and points for every ToF frame")
+      // One per ToF frame: 160x120 mask + probabilities + a quarter of the points selected.
+      .output("segmentation", "HumanSegmentation",
+              traffic::per_input_message(
+                  traffic::kHeaderBytes + 160.0 * 120.0 * 2 + 160.0 * 120.0 / 4 * 12, "frame"),
+              "human mask and points for every ToF frame")
       .param("max_delay_s", 10.0, "s", {0.1, 30}, "ring buffer length")
       .param("flow", std::string("tvl1"), {"tvl1", "farneback", "dis"}, "optical flow method")
       .param("distance_m", 0.05, "m", {0.005, 0.5}, "ground-truth correspondence threshold")

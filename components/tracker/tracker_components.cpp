@@ -10,8 +10,9 @@ Contract people() {
       .output(
           "tracks", "Tracks",
           [](const Params& p, const InputRates&) {
-            return Traffic{192 + 88.0 * static_cast<double>(p.integer("max_tracks")),
-                           p.number("rate_hz")};
+            return Traffic{
+                traffic::kHeaderBytes + 88.0 * static_cast<double>(p.integer("max_tracks")),
+                p.number("rate_hz")};
           },
           "tracks at a fixed rate")
       .param("rate_hz", 30.0, "Hz", {1, 200}, "output rate")

@@ -111,8 +111,7 @@ struct Participant::Impl {
   // second type on one name is refused, and so is a forbidden type where the LAN is reachable.
   fdds::Topic* topic(const detail::TypeHandle& type, const std::string& name) {
     if (config.reach == Reach::kLan) {
-      const std::string full(type.name);
-      const std::string short_name = full.substr(full.rfind(':') + 1);
+      const std::string short_name(msgs::short_type_name(type.name));
       for (const auto& forbidden : config.forbidden_types) {
         if (forbidden != short_name) continue;
         throw DdsError("refusing " + short_name + " on topic '" + name + "': participant '" +

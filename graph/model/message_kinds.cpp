@@ -11,12 +11,7 @@ namespace {
 template <class... T>
 std::vector<std::string> short_names(std::tuple<T...>*) {
   std::vector<std::string> names;
-  (
-      [&] {
-        const std::string full(msgs::type_name<T>());
-        names.push_back(full.substr(full.rfind(':') + 1));
-      }(),
-      ...);
+  ([&] { names.emplace_back(msgs::short_type_name(msgs::type_name<T>())); }(), ...);
   std::sort(names.begin(), names.end());
   return names;
 }

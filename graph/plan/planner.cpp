@@ -28,7 +28,12 @@ std::map<std::pair<std::size_t, std::string>, component::Traffic> output_traffic
   const std::size_t n = g.components.size();
   std::vector<std::size_t> pending(n, 0);
   std::vector<std::vector<std::size_t>> next(n);
+  // Each component's bindings, found once: (topic, port).
+  std::vector<std::vector<std::pair<std::string, std::string>>> reads(n);
+  std::vector<std::vector<std::pair<std::string, std::string>>> writes(n);
   for (const auto& [name, topic] : g.topics) {
+    for (const auto& r : topic.readers) reads[r.component].emplace_back(name, r.port);
+    for (const auto& w : topic.writers) writes[w.component].emplace_back(name, w.port);
     for (const auto& r : topic.readers) {
       if (r.feedback) continue;
       for (const auto& w : topic.writers) {
@@ -56,11 +61,7 @@ std::map<std::pair<std::size_t, std::string>, component::Traffic> output_traffic
     const auto& c = g.components[i];
     if (c.contract == nullptr) continue;
     component::InputRates rates;
-    for (const auto& [name, topic] : g.topics) {
-      for (const auto& r : topic.readers) {
-        if (r.component == i) rates[r.port] += topic_rate[name];
-      }
-    }
+    for (const auto& [topic, port] : reads[i]) rates[port] += topic_rate[topic];
     for (const auto& port : c.contract->outputs()) {
       component::Traffic t;
       try {
@@ -69,10 +70,8 @@ std::map<std::pair<std::size_t, std::string>, component::Traffic> output_traffic
         // A model reading a param that failed validation: already reported, count nothing.
       }
       traffic[{i, port.name}] = t;
-      for (const auto& [name, topic] : g.topics) {
-        for (const auto& w : topic.writers) {
-          if (w.component == i && w.port == port.name) topic_rate[name] += t.messages_per_second;
-        }
+      for (const auto& [topic, written_port] : writes[i]) {
+        if (written_port == port.name) topic_rate[topic] += t.messages_per_second;
       }
     }
   }

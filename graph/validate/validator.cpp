@@ -21,19 +21,9 @@ std::vector<std::string> port_names(const std::vector<component::PortSpec>& port
   return names;
 }
 
-std::string range_text(const ParamSpec& spec) {
-  std::string unit = spec.unit.empty() ? "" : " " + spec.unit;
-  if (spec.min && spec.max) {
-    return component::to_string(spec.kind == ParamKind::kInt
-                                    ? ParamValue(static_cast<std::int64_t>(*spec.min))
-                                    : ParamValue(*spec.min)) +
-           ".." +
-           component::to_string(spec.kind == ParamKind::kInt
-                                    ? ParamValue(static_cast<std::int64_t>(*spec.max))
-                                    : ParamValue(*spec.max)) +
-           unit;
-  }
-  return "any" + unit;
+std::string range_with_unit(const ParamSpec& spec) {
+  const std::string range = component::range_text(spec);
+  return (range.empty() ? "any" : range) + (spec.unit.empty() ? "" : " " + spec.unit);
 }
 
 // Types one param literal against its spec; nullopt after reporting why it does not fit.
@@ -77,7 +67,7 @@ std::optional<ParamValue> typed(const ParamLiteral& p, const ParamSpec& spec,
         return std::nullopt;
       }
       if ((spec.min && value < *spec.min) || (spec.max && value > *spec.max)) {
-        diags.error(p.where, key, t + " is out of range " + range_text(spec));
+        diags.error(p.where, key, t + " is out of range " + range_with_unit(spec));
         return std::nullopt;
       }
       if (spec.kind == ParamKind::kInt) return ParamValue(static_cast<std::int64_t>(value));

@@ -28,6 +28,12 @@ constexpr std::string_view type_name() {
   return reflect::StructInfo<T>::kName;
 }
 
+// "Detections" from "ptg::msg::Detections": the name graph files use.
+constexpr std::string_view short_type_name(std::string_view full) {
+  const auto at = full.rfind(':');
+  return at == std::string_view::npos ? full : full.substr(at + 1);
+}
+
 template <class T>
 struct IsFixedString : std::false_type {};
 template <std::size_t N>

@@ -8,6 +8,8 @@
 #include <random>
 #include <sstream>
 
+#include "tests/support/files.hpp"
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 namespace {
@@ -18,10 +20,7 @@ std::vector<std::string> corpus() {
   std::vector<std::string> texts;
   for (const auto& e : fs::recursive_directory_iterator(fs::path(PTG_SOURCE_DIR) / "configs")) {
     if (e.path().extension() != ".yaml") continue;
-    std::ifstream in(e.path(), std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    texts.push_back(s.str());
+    texts.push_back(ptg::testing::read_text(e.path()));
   }
   return texts;
 }

@@ -8,6 +8,7 @@
 
 #include "components/api/registry.hpp"
 #include "graph/check.hpp"
+#include "tests/support/files.hpp"
 
 namespace ptg {
 namespace {
@@ -19,13 +20,6 @@ class Golden : public ::testing::Test {
  protected:
   void SetUp() override { fs::current_path(PTG_SOURCE_DIR); }
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<fs::path> yaml_files(const fs::path& dir) {
   std::vector<fs::path> files;
@@ -46,7 +40,7 @@ TEST_F(Golden, EveryInvalidGraphGivesItsExpectedDiagnostics) {
     ASSERT_TRUE(fs::exists(expected_file)) << "no " << expected_file;
     const auto checked = graph::check_graph_file(file, component::builtin_registry());
     EXPECT_TRUE(checked.diagnostics.has_errors()) << "an invalid graph validated";
-    EXPECT_EQ(checked.diagnostics.format(), slurp(expected_file));
+    EXPECT_EQ(checked.diagnostics.format(), testing::read_text(expected_file));
   }
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "graph/process/child_process.hpp"
+#include "tests/support/files.hpp"
 
 namespace ptg {
 namespace {
@@ -33,12 +34,7 @@ class ReflectGen : public ::testing::Test {
          .output = dir_ / "log.txt"});
     return gen.wait_for(std::chrono::seconds(30)).value_or(-1);
   }
-  std::string read(const std::string& name) const {
-    std::ifstream in(dir_ / name);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  std::string read(const std::string& name) const { return testing::read_text(dir_ / name); }
 
   std::filesystem::path dir_;
 };

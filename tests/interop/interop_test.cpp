@@ -11,19 +11,13 @@
 #include <string>
 
 #include "graph/process/child_process.hpp"
+#include "tests/support/files.hpp"
 
 namespace ptg {
 namespace {
 
 constexpr int kCount = 50;
 constexpr int kTimeoutMs = 20000;
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 struct Case {
   const char* writer;
@@ -52,8 +46,8 @@ TEST_P(Interop, ReaderGetsEverySampleIntact) {
       {.executable = c.writer, .args = args("writer"), .output = dir / "writer.log"});
   const auto reader_status = reader.wait_for(std::chrono::milliseconds(kTimeoutMs + 5000));
   const auto writer_status = writer.wait_for(std::chrono::milliseconds(kTimeoutMs + 5000));
-  const std::string reader_log = slurp(dir / "reader.log");
-  const std::string writer_log = slurp(dir / "writer.log");
+  const std::string reader_log = testing::read_text(dir / "reader.log");
+  const std::string writer_log = testing::read_text(dir / "writer.log");
   EXPECT_EQ(reader_status, 0) << reader_log;
   EXPECT_EQ(writer_status, 0) << writer_log;
   EXPECT_NE(reader_log.find("received " + std::to_string(kCount) + "/" + std::to_string(kCount) +

@@ -23,8 +23,7 @@ using TopicMessageTypes = ToTestingTypes<msgs::reflect::TopicTypes>::type;
 struct CatalogTypeName {
   template <class T>
   static std::string GetName(int /*index*/) {
-    std::string name(msgs::type_name<T>());
-    return name.substr(name.rfind(':') + 1);
+    return std::string(msgs::short_type_name(msgs::type_name<T>()));
   }
 };
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "graph/process/child_process.hpp"
+#include "tests/support/files.hpp"
 
 namespace ptg {
 namespace {
@@ -24,10 +25,7 @@ Run ptgraph(std::vector<std::string> args) {
   graph::ChildProcess p({.executable = PTG_PTGRAPH, .args = std::move(args), .output = log});
   Run r;
   r.status = p.wait_for(std::chrono::seconds(60)).value_or(-1);
-  std::ifstream in(log);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.output = s.str();
+  r.output = testing::read_text(log);
   fs::remove(log);
   return r;
 }

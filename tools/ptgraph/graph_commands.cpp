@@ -267,15 +267,7 @@ int components_command(const std::vector<std::string_view>& args) {
     for (const auto& p : c.inputs()) port_line("in", p);
     for (const auto& p : c.outputs()) port_line("out", p);
     for (const auto& p : c.params()) {
-      std::string limits;
-      if (p.min && p.max) {
-        const auto bound = [&](double v) {
-          return p.kind == component::ParamKind::kInt
-                     ? component::to_string(static_cast<std::int64_t>(v))
-                     : component::to_string(v);
-        };
-        limits = bound(*p.min) + ".." + bound(*p.max);
-      }
+      std::string limits = component::range_text(p);
       for (std::size_t i = 0; i < p.choices.size(); ++i) limits += (i ? "|" : "") + p.choices[i];
       const std::string def =
           p.default_value ? component::to_string(*p.default_value) : "(required)";
