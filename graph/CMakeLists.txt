@@ -16,8 +16,10 @@ ptg_library(ptg_graph
   DEPS ptg_component_api
   PRIVATE_DEPS ptg_msgs ptg::dep::yaml)
 
-# Runtime execution: thread pool, strands, drop-oldest input ports (issue 4, in progress).
+# Runtime execution: thread pool, strands, drop-oldest input ports and the host runtime that runs a graph's components (issue 4).
 ptg_library(ptg_runtime SOURCES runtime/executor.cpp runtime/transform_buffer.cpp
                               runtime/edge_policy.cpp runtime/clock_offset.cpp
                               runtime/latency.cpp runtime/status_table.cpp runtime/liveness.cpp
-            DEPS ptg_graph ptg_msgs ptg::dep::threads ptg::dep::eigen)
+                              runtime/clock.cpp runtime/type_ops.cpp runtime/status_monitor.cpp
+                              runtime/host_runtime.cpp
+            DEPS ptg_graph ptg_dds ptg_component_api ptg_msgs ptg::dep::threads ptg::dep::eigen)

@@ -181,7 +181,15 @@ Contract& Contract::not_runnable(std::string reason) {
 
 const std::string& Contract::not_runnable_reason() const {
   static const std::string kNone;
-  return not_runnable_reason_ ? *not_runnable_reason_ : kNone;
+  static const std::string kNoImplementation = "no implementation is registered for this type";
+  if (not_runnable_reason_) return *not_runnable_reason_;
+  return factory_ ? kNone : kNoImplementation;
+}
+
+Contract& Contract::implementation(Factory factory) {
+  if (!factory) throw std::invalid_argument("component " + type_ + ": empty factory");
+  factory_ = std::move(factory);
+  return *this;
 }
 
 template <class Specs>

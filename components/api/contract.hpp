@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -69,6 +70,12 @@ struct PortSpec {
   TrafficModel traffic;  // outputs only
 };
 
+class Component;
+class Setup;
+// Builds a running instance (components/api/component.hpp); it declares its inputs and timers
+// on the Setup.
+using Factory = std::function<std::unique_ptr<Component>(Setup&)>;
+
 struct Range {
   double min;
   double max;
@@ -92,6 +99,13 @@ class Contract {
                   std::string doc);
   Contract& required_param(std::string name, ParamKind kind, std::string unit, std::string doc);
 
+  // The class that runs it: constructible from Setup&, derived from Component.
+  Contract& implementation(Factory factory);
+  template <class C>
+  Contract& implementation() {
+    return implementation(Factory(
+        [](Setup& setup) -> std::unique_ptr<Component> { return std::make_unique<C>(setup); }));
+  }
   // Registered for its contract only: graphs using it validate and plan, `run` refuses it.
   Contract& not_runnable(std::string reason);
 
@@ -100,8 +114,10 @@ class Contract {
   const std::vector<PortSpec>& inputs() const { return inputs_; }
   const std::vector<PortSpec>& outputs() const { return outputs_; }
   const std::vector<ParamSpec>& params() const { return params_; }
-  bool runnable() const { return !not_runnable_reason_; }
+  bool runnable() const { return factory_ && !not_runnable_reason_; }
+  // Why it is not runnable: the reason given, or that no implementation was registered.
   const std::string& not_runnable_reason() const;
+  const Factory& factory() const { return factory_; }
 
   const PortSpec* find_input(const std::string& name) const;
   const PortSpec* find_output(const std::string& name) const;
@@ -118,6 +134,7 @@ class Contract {
   std::vector<PortSpec> outputs_;
   std::vector<ParamSpec> params_;
   std::optional<std::string> not_runnable_reason_;
+  Factory factory_;
 };
 
 // Traffic models for the common cases.

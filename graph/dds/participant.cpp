@@ -216,8 +216,10 @@ class FastReader final : public detail::UntypedReader, public fdds::DataReaderLi
       if (!info.valid_data) continue;
       // An exception must not unwind into Fast DDS's receive thread: count it, tell once.
       try {
+        const bool own =
+            info.sample_identity.writer_guid().guidPrefix == owner_->participant->guid().guidPrefix;
         callback_(sample_.get(),
-                  SampleMeta{to_ns(info.source_timestamp), to_ns(info.reception_timestamp)});
+                  SampleMeta{to_ns(info.source_timestamp), to_ns(info.reception_timestamp), own});
       } catch (const std::exception& e) {
         if (callback_errors_++ == 0) {
           std::cerr << "ptgraph: reader on topic '" << reader->get_topicdescription()->get_name()

@@ -53,6 +53,9 @@ struct TopicQos {
 struct SampleMeta {
   std::int64_t source_timestamp_ns = 0;  // writer's clock at write()
   std::int64_t reception_timestamp_ns = 0;
+  // Written by this participant itself (DDS delivers a participant's own samples to its
+  // readers; the runtime has already delivered those in process).
+  bool from_this_participant = false;
 };
 
 class DdsError : public std::runtime_error {

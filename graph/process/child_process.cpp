@@ -50,8 +50,17 @@ ChildProcess::ChildProcess(const Options& options) {
                                      O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(actions.get(), STDOUT_FILENO, STDERR_FILENO);
   }
-  const int rc =
-      posix_spawn(&pid_, options.executable.c_str(), actions.get(), nullptr, argv.data(), environ);
+  // The child starts with no signal blocked, whatever this thread blocks (the runtime blocks
+  // SIGINT and SIGTERM to take them synchronously).
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
+  const int rc = posix_spawn(&pid_, options.executable.c_str(), actions.get(), &attributes,
+                             argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   if (rc != 0) {
     pid_ = -1;
     throw std::system_error(rc, std::generic_category(),

@@ -17,4 +17,11 @@ std::string dds_topic_name(const std::string& graph, const std::string& topic,
   return name + topic;
 }
 
+std::string status_topic_name(const std::string& graph) {
+  return "ptgraph/" + graph + "/status";
+}
+std::string heartbeat_topic_name(const std::string& graph) {
+  return "ptgraph/" + graph + "/heartbeat";
+}
+
 }  // namespace ptg::runtime

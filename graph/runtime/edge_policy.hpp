@@ -19,4 +19,9 @@ EdgeQos qos_for(const std::string& message_type, const graph::Endpoint& binding)
 std::string dds_topic_name(const std::string& graph, const std::string& topic,
                            const std::string& host_if_local = {});
 
+// The runtime's own topics, apart from every graph topic ("ptg/..."): each host's 1 Hz
+// HostStatus and its heartbeats.
+std::string status_topic_name(const std::string& graph);     // "ptgraph/GRAPH/status"
+std::string heartbeat_topic_name(const std::string& graph);  // "ptgraph/GRAPH/heartbeat"
+
 }  // namespace ptg::runtime

@@ -100,6 +100,11 @@ class InputPort : public std::enable_shared_from_this<InputPort<Message>> {
     std::lock_guard lock(mutex_);
     return counters_;
   }
+  // Messages waiting, and whether a drain task is still due (a stop waits for both to clear).
+  bool idle() const {
+    std::lock_guard lock(mutex_);
+    return queue_.empty() && !drain_scheduled_;
+  }
 
  private:
   InputPort(std::shared_ptr<Strand> strand, std::size_t depth, Handler handler,

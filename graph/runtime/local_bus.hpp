@@ -3,6 +3,7 @@
 // serialisation and no copy per reader.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -20,41 +21,46 @@ using Shared = std::shared_ptr<const T>;
 
 class LocalBus {
  public:
+  using SharedAny = std::shared_ptr<const void>;
+  using Deliver = std::function<void(const SharedAny&)>;
+
   // Throws std::invalid_argument when the topic already carries another type.
   template <class T>
   void subscribe(const std::string& topic, std::shared_ptr<InputPort<Shared<T>>> port) {
+    subscribe(topic, typeid(T),
+              [port](const SharedAny& m) { port->deliver(std::static_pointer_cast<const T>(m)); });
+  }
+  void subscribe(const std::string& topic, std::type_index type, Deliver deliver) {
     std::lock_guard lock(mutex_);
-    auto& entry = entry_for<T>(topic);
-    entry.deliver.push_back([port](const std::shared_ptr<const void>& m) {
-      port->deliver(std::static_pointer_cast<const T>(m));
-    });
+    entry_for(topic, type).deliver.push_back(std::move(deliver));
   }
 
   // Returns how many readers the message was handed to.
   template <class T>
   std::size_t publish(const std::string& topic, Shared<T> message) {
-    std::vector<std::function<void(const std::shared_ptr<const void>&)>> readers;
+    return publish(topic, typeid(T), std::move(message));
+  }
+  std::size_t publish(const std::string& topic, std::type_index type, const SharedAny& message) {
+    std::vector<Deliver> readers;
     {
       std::lock_guard lock(mutex_);
-      readers = entry_for<T>(topic).deliver;
+      readers = entry_for(topic, type).deliver;
     }
-    const std::shared_ptr<const void> erased = std::move(message);
-    for (const auto& deliver : readers) deliver(erased);
+    for (const auto& deliver : readers) deliver(message);
     return readers.size();
   }
 
  private:
   struct Entry {
     std::type_index type = typeid(void);
-    std::vector<std::function<void(const std::shared_ptr<const void>&)>> deliver;
+    std::vector<Deliver> deliver;
   };
 
-  template <class T>
-  Entry& entry_for(const std::string& topic) {
+  Entry& entry_for(const std::string& topic, std::type_index type) {
     auto [it, inserted] = topics_.try_emplace(topic);
     if (inserted) {
-      it->second.type = typeid(T);
-    } else if (it->second.type != std::type_index(typeid(T))) {
+      it->second.type = type;
+    } else if (it->second.type != type) {
       throw std::invalid_argument("in-process topic '" + topic + "' already carries another type");
     }
     return it->second;

@@ -20,4 +20,9 @@ struct HostSnapshot {
 std::string format_status_table(const std::vector<HostSnapshot>& hosts, std::int64_t now_ns,
                                 std::int64_t lost_after_ns = 2'000'000'000);
 
+// The same as JSON for scripts (`ptgraph status --json`): {"hosts": [{"host", "up", "age_s",
+// "clock_offset_ms", ..., "components": [{..., "ports": [...]}]}]}.
+std::string format_status_json(const std::vector<HostSnapshot>& hosts, std::int64_t now_ns,
+                               std::int64_t lost_after_ns = 2'000'000'000);
+
 }  // namespace ptg::runtime

@@ -47,6 +47,16 @@ std::string_view source(const T& m) {
   return detail::text_of(m.header().source());
 }
 
+// Names longer than kMaxNameLength are cut.
+template <TopicMessage T>
+void set_source(T& m, std::string_view name) {
+  detail::set_text(m.header().source(), name.substr(0, kMaxNameLength));
+}
+template <TopicMessage T>
+void set_frame_id(T& m, std::string_view frame) {
+  detail::set_text(m.header().frame_id(), frame.substr(0, kMaxNameLength));
+}
+
 // Stamps the messages of one writer: its source name, a frame, and a sequence number that grows
 // by one per message. Names longer than the header holds are refused here, once, rather than
 // silently cut on every message.

@@ -21,3 +21,6 @@ ptg_test(runtime_clock_offset_test SOURCES clock_offset_test.cpp DEPS ptg_runtim
 ptg_test(runtime_latency_test SOURCES latency_test.cpp DEPS ptg_runtime LABELS "runtime;sanitize")
 ptg_test(runtime_status_table_test SOURCES status_table_test.cpp DEPS ptg_runtime LABELS "runtime")
 ptg_test(runtime_liveness_test SOURCES liveness_test.cpp DEPS ptg_runtime LABELS "runtime;sanitize")
+ptg_test(runtime_host_test SOURCES host_runtime_test.cpp
+         DEPS ptg_runtime "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         LABELS "runtime;sanitize" TIMEOUT 300 FASTDDS)

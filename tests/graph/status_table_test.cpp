@@ -23,8 +23,8 @@ HostSnapshot host(const std::string& name, double offset_ms, std::int64_t receiv
   p.messages_per_s(30);
   p.bytes_per_s(4.6e6);
   p.drops(3);
-  p.latency_mean_ms(12.5);
-  p.latency_max_ms(40);
+  p.latency_p50_ms(12.5);
+  p.latency_p99_ms(40);
   c.ports().push_back(p);
   h.status.components().push_back(c);
   h.received_ns = received_ns;
@@ -43,7 +43,7 @@ TEST(StatusTable, ShowsLivenessClockAndPorts) {
   EXPECT_NE(text.find("  detector1            detector.ground_based    running"), std::string::npos)
       << text;
   EXPECT_NE(text.find("    in  kinect1/points                   30.0 msg/s     4.600 MB/s  "
-                      "drops 3      latency   12.50 /   40.00 ms"),
+                      "drops 3      p50   12.50 p99   40.00 ms"),
             std::string::npos)
       << text;
 }

@@ -177,55 +177,6 @@ int dot_command(const std::vector<std::string_view>& args) {
   return result;
 }
 
-// The runtime is issue 4. Until then `run` checks the graph like validate and names every
-// component it could not run, so that nobody mistakes a contract-only type for a working one.
-int run_command(const std::vector<std::string_view>& args) {
-  std::vector<std::string_view> rest;
-  std::string host;
-  bool local = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--host" && i + 1 < args.size()) {
-      host = std::string(args[++i]);
-    } else if (args[i] == "--local") {
-      local = true;
-    } else {
-      rest.push_back(args[i]);
-    }
-  }
-  std::filesystem::path file;
-  int status = kValid;
-  if (!graph_file_arg(rest, 0, file, status)) return status;
-  if (host.empty() && !local) return usage("run: give --host NAME or --local");
-  const auto c = check(file);
-  std::cerr << c.diagnostics.format();
-  if (c.diagnostics.has_errors()) {
-    std::cerr << "ptgraph run: " << file.string() << " is invalid; nothing started\n";
-    return kInvalid;
-  }
-  if (!host.empty() &&
-      std::find(c.graph.hosts.begin(), c.graph.hosts.end(), host) == c.graph.hosts.end()) {
-    std::cerr << "ptgraph run: host '" << host << "' is not in the graph's hosts:\n";
-    return kUsage;
-  }
-  int refused = 0;
-  for (const auto& comp : c.graph.components) {
-    if ((!local && comp.host != host) || comp.contract == nullptr || comp.contract->runnable()) {
-      continue;
-    }
-    std::cerr << "ptgraph run: cannot run components." << comp.name << " (" << comp.type
-              << "): " << comp.contract->not_runnable_reason() << "\n";
-    ++refused;
-  }
-  if (refused > 0) {
-    std::cerr << "ptgraph run: " << refused
-              << " component(s) not runnable in this build; nothing "
-                 "started\n";
-    return kInvalid;
-  }
-  std::cerr << "ptgraph run: the runtime is not built yet (issue 4); the graph is valid\n";
-  return kUsage;
-}
-
 int schema_command(const std::vector<std::string_view>& args) {
   if (!args.empty()) return usage("schema: unexpected argument '" + std::string(args[0]) + "'");
   std::cout << graph::graph_json_schema(component::builtin_registry());

@@ -1,4 +1,4 @@
-// ptgraph's commands over graph files: validate, plan, components.
+// ptgraph's commands over graph files: validate, plan, dot, schema, components, run, status.
 #pragma once
 
 #include <string_view>
@@ -11,6 +11,8 @@ int plan_command(const std::vector<std::string_view>& args);
 int components_command(const std::vector<std::string_view>& args);
 int dot_command(const std::vector<std::string_view>& args);
 int schema_command(const std::vector<std::string_view>& args);
+// tools/ptgraph/run_commands.cpp
 int run_command(const std::vector<std::string_view>& args);
+int status_command(const std::vector<std::string_view>& args);
 
 }  // namespace ptg::tools

@@ -193,6 +193,7 @@ int main(int argc, char** argv) {
     if (command == "dot") return ptg::tools::dot_command(rest);
     if (command == "schema") return ptg::tools::schema_command(rest);
     if (command == "run") return ptg::tools::run_command(rest);
+    if (command == "status") return ptg::tools::status_command(rest);
   } catch (const std::exception& e) {
     std::cerr << "ptgraph: " << e.what() << "\n";
     return kExitFailed;

@@ -1,0 +1,60 @@
+#include "graph/runtime/status_monitor.hpp"
+
+#include "graph/model/message_kinds.hpp"
+#include "graph/runtime/clock.hpp"
+#include "graph/runtime/edge_policy.hpp"
+
+namespace ptg::runtime {
+
+namespace {
+dds::TopicQos topic_qos(const std::string& type) {
+  const auto q = graph::default_qos(type);
+  return {.reliable = q.reliable, .depth = q.depth, .transient_local = q.transient_local};
+}
+}  // namespace
+
+StatusMonitor::StatusMonitor(dds::Participant& participant, const std::string& graph,
+                             std::string self, std::chrono::milliseconds lost_after,
+                             HeartbeatHook hook)
+    : self_(std::move(self)),
+      lost_after_ns_(std::chrono::duration_cast<std::chrono::nanoseconds>(lost_after).count()),
+      hook_(std::move(hook)),
+      liveness_(lost_after_ns_),
+      status_reader_(participant.make_reader<msg::HostStatus>(
+          status_topic_name(graph), topic_qos("HostStatus"),
+          [this](const msg::HostStatus& s, const dds::SampleMeta&) {
+            if (s.host() == self_) return;
+            const std::lock_guard lock(mutex_);
+            hosts_[s.host().to_string()] = HostSnapshot{s, wall_now_ns()};
+          })),
+      heartbeat_reader_(participant.make_reader<msg::Heartbeat>(
+          heartbeat_topic_name(graph), topic_qos("Heartbeat"),
+          [this](const msg::Heartbeat& h, const dds::SampleMeta&) {
+            if (h.host() == self_) return;
+            const std::int64_t now = wall_now_ns();
+            {
+              const std::lock_guard lock(mutex_);
+              liveness_.heartbeat(h.host().to_string(), h.pid(), now);
+            }
+            if (hook_) hook_(h, now);
+          })) {}
+
+void StatusMonitor::record_own(const msg::HostStatus& status, std::int64_t now_ns) {
+  const std::lock_guard lock(mutex_);
+  hosts_[status.host().to_string()] = HostSnapshot{status, now_ns};
+}
+
+std::vector<HostSnapshot> StatusMonitor::snapshots() const {
+  const std::lock_guard lock(mutex_);
+  std::vector<HostSnapshot> out;
+  out.reserve(hosts_.size());
+  for (const auto& [name, snapshot] : hosts_) out.push_back(snapshot);
+  return out;
+}
+
+std::vector<LivenessEvent> StatusMonitor::poll(std::int64_t now_ns) {
+  const std::lock_guard lock(mutex_);
+  return liveness_.poll(now_ns);
+}
+
+}  // namespace ptg::runtime

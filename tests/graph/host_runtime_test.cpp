@@ -1,0 +1,427 @@
+// The host runtime in one process: in-process delivery without copies, strand exclusivity,
+// drop counting on a slow reader, isolation and restart of a failing component, stop flushing
+// sinks, and the refusal of a heavy type that would leave its host.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "components/api/component.hpp"
+#include "components/api/registry.hpp"
+#include "graph/check.hpp"
+#include "graph/runtime/host_runtime.hpp"
+#include "idl/fastdds/system.h"
+
+namespace ptg::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+using component::Component;
+using component::Context;
+using component::Contract;
+using component::Setup;
+using component::Shared;
+namespace traffic = component::traffic;
+
+// What the test components saw; each test's registry hands its own to the factories.
+struct Observations {
+  std::mutex mutex;
+  std::vector<std::uint64_t> indices;
+  std::vector<const void*> addresses;  // of the messages received, to prove sharing
+  std::vector<std::int64_t> stamps;
+  std::atomic<int> in_callback{0};
+  std::atomic<int> overlaps{0};
+  std::atomic<int> stops{0};
+  std::atomic<int> constructed{0};
+};
+void enter(Observations& o) {
+  if (o.in_callback.fetch_add(1) != 0) o.overlaps.fetch_add(1);
+}
+void leave(Observations& o) {
+  o.in_callback.fetch_sub(1);
+}
+
+// Reads two inputs and ticks, and records whether two callbacks ever overlapped.
+class Recorder final : public Component {
+ public:
+  Recorder(Setup& setup, Observations& o) : o_(o), delay_ms_(setup.params().integer("delay_ms")) {
+    o_.constructed.fetch_add(1);
+    const auto handle = [this](const Shared<msg::Probe>& p, Context&) {
+      enter(o_);
+      {
+        const std::lock_guard lock(o_.mutex);
+        o_.indices.push_back(p->index());
+        o_.addresses.push_back(p.get());
+        o_.stamps.push_back(p->header().stamp_ns());
+      }
+      if (delay_ms_ > 0) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms_));
+      leave(o_);
+    };
+    setup.on<msg::Probe>("a", handle);
+    setup.on<msg::Probe>("b", handle);
+    setup.every(std::chrono::milliseconds(1), [this](component::TimeNs, Context&) {
+      enter(o_);
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      leave(o_);
+    });
+  }
+  void stop(Context&) override { o_.stops.fetch_add(1); }
+
+ private:
+  Observations& o_;
+  std::int64_t delay_ms_;
+};
+
+// Throws on the message whose index is `fail_at`.
+class Thrower final : public Component {
+ public:
+  Thrower(Setup& setup, Observations& o)
+      : fail_at_(static_cast<std::uint64_t>(setup.params().integer("fail_at"))) {
+    o.constructed.fetch_add(1);
+    setup.on<msg::Probe>("in", [this](const msg::Probe& p, Context& ctx) {
+      if (p.index() == fail_at_)
+        throw std::runtime_error("probe " + std::to_string(fail_at_) + " is poison");
+      ctx.emit("out", p);
+    });
+  }
+
+ private:
+  std::uint64_t fail_at_;
+};
+
+// Declares a handler of the wrong type: a programming error caught at start.
+class WrongType final : public Component {
+ public:
+  explicit WrongType(Setup& setup) {
+    setup.on<msg::Heartbeat>("in", [](const msg::Heartbeat&, Context&) {});
+  }
+};
+
+component::Registry test_registry(Observations& o) {
+  component::Registry r;
+  for (const auto& c : component::builtin_registry().contracts()) {
+    if (c.type().starts_with("util.")) r.add(c);
+  }
+  r.add(Contract("test.recorder", "records probes from two inputs")
+            .input("a", "Probe", "")
+            .optional_input("b", "Probe", "")
+            .param("delay_ms", std::int64_t{0}, "ms", {0, 1000}, "time spent per message")
+            .implementation([&o](Setup& s) -> std::unique_ptr<Component> {
+              return std::make_unique<Recorder>(s, o);
+            }));
+  r.add(Contract("test.thrower", "forwards probes, throws on one")
+            .input("in", "Probe", "")
+            .output("out", "Probe", traffic::per_input_message(200, "in"), "")
+            .param("fail_at", std::int64_t{3}, "", {0, 1e9}, "index that throws")
+            .implementation([&o](Setup& s) -> std::unique_ptr<Component> {
+              return std::make_unique<Thrower>(s, o);
+            }));
+  r.add(Contract("test.wrong_type", "handler of the wrong type")
+            .input("in", "Probe", "")
+            .implementation<WrongType>());
+  return r;
+}
+
+class HostRuntimeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ptg_host_runtime_" + std::to_string(getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A graph file from the components part; domain unique to this process.
+  graph::CheckedGraph load(const std::string& hosts, const std::string& components) {
+    const auto file = dir_ / "graph.yaml";
+    std::ofstream(file) << "graph: runtime_test\ndds: { domain: " << 150 + getpid() % 80
+                        << " }\nhosts: " << hosts << "\ncomponents:\n"
+                        << components;
+    return graph::check_graph_file(file, registry_);
+  }
+
+  HostOptions options(const std::string& host) {
+    HostOptions o;
+    o.host = host;
+    o.participant = dds::loopback_config(0, "test");
+    o.restart_backoff = std::chrono::milliseconds(50);
+    o.log = [this](const std::string& line) {
+      const std::lock_guard lock(log_mutex_);
+      log_ += line + "\n";
+    };
+    return o;
+  }
+
+  std::string log() {
+    const std::lock_guard lock(log_mutex_);
+    return log_;
+  }
+
+  template <class P>
+  static bool eventually(P predicate,
+                         std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      if (predicate()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return predicate();
+  }
+
+  const msg::ComponentStatus* find(const msg::HostStatus& s, const std::string& name) {
+    for (const auto& c : s.components()) {
+      if (c.name() == name) return &c;
+    }
+    return nullptr;
+  }
+
+  std::size_t received() {
+    const std::lock_guard lock(obs_.mutex);
+    return obs_.indices.size();
+  }
+
+  Observations obs_;
+  component::Registry registry_ = test_registry(obs_);
+  fs::path dir_;
+  std::mutex log_mutex_;
+  std::string log_;
+};
+
+TEST_F(HostRuntimeTest, DeliversInProcessInOrderAndSharesOneMessageAmongReaders) {
+  const auto c = load("[h]", R"(
+  source: { type: util.probe_source, host: h, params: { rate_hz: 2000, count: 200 },
+            outputs: { probes: p } }
+  recorder: { type: test.recorder, host: h, inputs: { a: p, b: p } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  HostRuntime host(c.graph, options("h"));
+  host.start();
+  ASSERT_TRUE(eventually([this] { return received() >= 400; })) << received();
+  host.stop();
+  const std::lock_guard lock(obs_.mutex);
+  const auto& o = obs_;
+  ASSERT_EQ(o.indices.size(), 400U);
+  // Each message reaches both inputs as the same object; per input, indices are in order.
+  std::map<std::uint64_t, std::set<const void*>> objects;
+  for (std::size_t i = 0; i < o.indices.size(); ++i) objects[o.indices[i]].insert(o.addresses[i]);
+  ASSERT_EQ(objects.size(), 200U);
+  for (const auto& [index, addresses] : objects) EXPECT_EQ(addresses.size(), 1U) << index;
+  EXPECT_EQ(o.overlaps.load(), 0);
+  EXPECT_EQ(o.stops.load(), 1);
+}
+
+TEST_F(HostRuntimeTest, NeverRunsTwoCallbacksOfOneComponentAtOnce) {
+  const auto c = load("[h]", R"(
+  s1: { type: util.probe_source, host: h, params: { rate_hz: 3000 }, outputs: { probes: p1 } }
+  s2: { type: util.probe_source, host: h, params: { rate_hz: 3000 }, outputs: { probes: p2 } }
+  recorder: { type: test.recorder, host: h, inputs: { a: p1, b: p2 } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  auto o = options("h");
+  o.threads = 4;  // more threads than the machine's cores: overlaps would show
+  HostRuntime host(c.graph, o);
+  host.start();
+  ASSERT_TRUE(eventually([this] { return received() >= 1000; })) << received();
+  host.stop();
+  EXPECT_EQ(obs_.overlaps.load(), 0);
+}
+
+TEST_F(HostRuntimeTest, ASlowReaderDropsItsOldestInputsAndCountsThem) {
+  const auto c = load("[h]", R"(
+  source: { type: util.probe_source, host: h, params: { rate_hz: 1000, count: 300 },
+            outputs: { probes: p } }
+  recorder: { type: test.recorder, host: h, params: { delay_ms: 10 },
+              inputs: { a: { topic: p, depth: 4 } } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  HostRuntime host(c.graph, options("h"));
+  host.start();
+  ASSERT_TRUE(eventually([&] {
+    const auto s = host.status();
+    const auto* r = find(s, "recorder");
+    return r != nullptr && r->ports()[0].messages() == 300;
+  }));
+  host.stop();
+  const auto s = host.status();
+  const auto& port = find(s, "recorder")->ports()[0];
+  const std::size_t handled = received();
+  EXPECT_GT(port.drops(), 0U);
+  // Every message was either handled or dropped, nothing lost silently.
+  EXPECT_EQ(handled + port.drops(), 300U) << "handled " << handled << " drops " << port.drops();
+  // The newest message always survives a drop-oldest queue.
+  const std::lock_guard lock(obs_.mutex);
+  EXPECT_EQ(obs_.indices.back(), 299U);
+}
+
+TEST_F(HostRuntimeTest, AFailingComponentIsIsolatedAndRestartedOnFailure) {
+  const auto c = load("[h]", R"(
+  source: { type: util.probe_source, host: h, params: { rate_hz: 500 }, outputs: { probes: p } }
+  thrower: { type: test.thrower, host: h, restart: on-failure, params: { fail_at: 5 },
+             inputs: { in: p }, outputs: { out: q } }
+  recorder: { type: test.recorder, host: h, inputs: { a: q } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  HostRuntime host(c.graph, options("h"));
+  host.start();
+  ASSERT_TRUE(eventually([&] {
+    const auto s = host.status();
+    return find(s, "thrower")->restarts() >= 1 &&
+           find(s, "thrower")->state() == msg::COMPONENT_RUNNING && received() > 20;
+  }));
+  host.stop();
+  const auto s = host.status();
+  const auto* t = find(s, "thrower");
+  EXPECT_EQ(t->errors(), 1U);
+  EXPECT_NE(std::string(t->last_error()).find("probe 5 is poison"), std::string::npos);
+  EXPECT_NE(log().find("component thrower (test.thrower) failed: probe 5 is poison"),
+            std::string::npos)
+      << log();
+  EXPECT_NE(log().find("component thrower restarted"), std::string::npos) << log();
+  // The others never stopped: the recorder saw probes before and after the failure.
+  const std::lock_guard lock(obs_.mutex);
+  EXPECT_EQ(obs_.indices.front(), 0U);
+  EXPECT_GT(obs_.indices.back(), 5U);
+}
+
+TEST_F(HostRuntimeTest, ANeverRestartedComponentStaysFailedWhileTheHostRuns) {
+  const auto c = load("[h]", R"(
+  source: { type: util.probe_source, host: h, params: { rate_hz: 500 }, outputs: { probes: p } }
+  thrower: { type: test.thrower, host: h, params: { fail_at: 2 }, inputs: { in: p },
+             outputs: { out: q } }
+  recorder: { type: test.recorder, host: h, inputs: { a: p, b: q } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  HostRuntime host(c.graph, options("h"));
+  host.start();
+  ASSERT_TRUE(eventually([this] { return received() > 50; }));
+  const auto s = host.status();
+  EXPECT_EQ(find(s, "thrower")->state(), msg::COMPONENT_FAILED);
+  EXPECT_EQ(find(s, "thrower")->restarts(), 0U);
+  EXPECT_EQ(find(s, "recorder")->state(), msg::COMPONENT_RUNNING);
+  // Inputs that arrive while failed are counted as drops of the failed component.
+  ASSERT_TRUE(eventually([&] { return find(host.status(), "thrower")->ports()[0].drops() > 0; }));
+  host.stop();
+}
+
+TEST_F(HostRuntimeTest, AHandlerOfTheWrongTypeFailsThatComponentAtStart) {
+  const auto c = load("[h]", R"(
+  source: { type: util.probe_source, host: h, outputs: { probes: p } }
+  wrong: { type: test.wrong_type, host: h, inputs: { in: p } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  HostRuntime host(c.graph, options("h"));
+  host.start();
+  const auto s = host.status();
+  EXPECT_EQ(find(s, "wrong")->state(), msg::COMPONENT_FAILED);
+  EXPECT_NE(std::string(find(s, "wrong")->last_error())
+                .find("input 'in' carries Probe, the handler takes Heartbeat"),
+            std::string::npos)
+      << find(s, "wrong")->last_error();
+  EXPECT_EQ(find(s, "source")->state(), msg::COMPONENT_RUNNING);
+  host.stop();
+}
+
+TEST_F(HostRuntimeTest, StopFlushesSinks) {
+  const auto report = dir_ / "report.yaml";
+  const auto c = load("[h]", R"(
+  source: { type: util.probe_source, host: h, params: { rate_hz: 1000, count: 50 },
+            outputs: { probes: p } }
+  sink: { type: util.probe_sink, host: h, params: { report: ")" +
+                                 report.string() + R"(" }, inputs: { probes: p } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  {
+    HostRuntime host(c.graph, options("h"));
+    host.start();
+    ASSERT_TRUE(
+        eventually([&] { return find(host.status(), "sink")->ports()[0].messages() == 50; }));
+    EXPECT_FALSE(fs::exists(report));
+  }  // the destructor stops
+  std::ifstream in(report);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("received: 50\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("complete_in_order: true"), std::string::npos) << text;
+}
+
+TEST_F(HostRuntimeTest, SimulatedClockRunsSourcesFasterWithConsistentStamps) {
+  const auto c = load("[h]", R"(
+  source: { type: util.probe_source, host: h, params: { rate_hz: 100, count: 100 },
+            outputs: { probes: p } }
+  recorder: { type: test.recorder, host: h, inputs: { a: p } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  auto o = options("h");
+  o.clock = GraphClock::simulated(20, wall_now_ns());
+  HostRuntime host(c.graph, o);
+  const auto t0 = std::chrono::steady_clock::now();
+  host.start();
+  // 100 probes at 100 Hz is 1 s of graph time: about 50 ms of wall time at 20x.
+  ASSERT_TRUE(eventually([this] { return received() == 100; }));
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  host.stop();
+  // In real time 100 ticks of 10 ms take 0.99 s.
+  EXPECT_LT(wall_s, 0.99) << "100 ticks of 10 ms at 20x took " << wall_s << " s";
+  // The stamps are the ticks' graph times: on the 10 ms grid and increasing, however late the
+  // machine ran each tick (a tick it could not keep up with is skipped, not stamped late).
+  const std::lock_guard lock(obs_.mutex);
+  const auto& t = obs_.stamps;
+  ASSERT_EQ(t.size(), 100U);
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    EXPECT_GT(t[i], t[i - 1]);
+    EXPECT_EQ((t[i] - t[0]) % 10'000'000, 0) << i;
+  }
+}
+
+TEST_F(HostRuntimeTest, RefusesAHeavyTypeThatWouldLeaveItsHostEvenWithoutValidation) {
+  const auto c = load("[a, b]", R"(
+  camera: { type: util.image_source, host: a, outputs: { image: cam/image } }
+  check: { type: util.image_check, host: b, inputs: { image: cam/image },
+           outputs: { frames: frames } }
+  sink: { type: util.probe_sink, host: b, inputs: { probes: frames } }
+)");
+  // The validator says so first ...
+  ASSERT_TRUE(c.diagnostics.has_errors());
+  EXPECT_NE(c.diagnostics.format().find("cam/image"), std::string::npos);
+  // ... and the runtime refuses by construction when validation is skipped.
+  try {
+    HostRuntime host(c.graph, options("a"));
+    FAIL() << "the writer of a forbidden type was created on a LAN participant";
+  } catch (const RuntimeError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("topic 'cam/image' (ImageRgb8FullHd) from host a to b"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("may not leave its host"), std::string::npos) << what;
+  }
+  try {
+    HostRuntime host(c.graph, options("b"));
+    FAIL() << "the reader of a forbidden type was created on a LAN participant";
+  } catch (const RuntimeError& e) {
+    EXPECT_NE(std::string(e.what()).find("topic 'cam/image' (ImageRgb8FullHd) from a to host b"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(HostRuntimeTest, RefusesAContractOnlyComponentByName) {
+  component::Registry r = test_registry(obs_);
+  r.add(Contract("test.contract_only", "no algorithm yet")
+            .output("out", "Probe", traffic::fixed(200, 1), "")
+            .not_runnable("not built yet (issue 99)"));
+  registry_ = std::move(r);
+  const auto c = load("[h]", "  x: { type: test.contract_only, host: h, outputs: { out: o } }\n");
+  try {
+    HostRuntime host(c.graph, options("h"));
+    FAIL();
+  } catch (const RuntimeError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "cannot run components.x (test.contract_only): not built yet (issue 99)");
+  }
+}
+
+}  // namespace
+}  // namespace ptg::runtime

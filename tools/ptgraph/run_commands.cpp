@@ -1,0 +1,424 @@
+// `ptgraph run` and `ptgraph status`: the runtime's front end.
+#include <pthread.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "components/api/registry.hpp"
+#include "graph/check.hpp"
+#include "graph/process/child_process.hpp"
+#include "graph/runtime/host_runtime.hpp"
+#include "graph/runtime/status_monitor.hpp"
+#include "tools/ptgraph/graph_commands.hpp"
+
+namespace ptg::tools {
+
+namespace {
+
+constexpr int kOk = 0;
+constexpr int kUsage = 1;
+constexpr int kInvalid = 2;
+constexpr int kRuntimeFailed = 3;
+
+using Clock = std::chrono::steady_clock;
+
+int usage(const std::string& what) {
+  std::cerr << "ptgraph: " << what << "\nTry 'ptgraph --help'.\n";
+  return kUsage;
+}
+
+std::optional<double> parse_double(std::string_view s) {
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc{} || ptr != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+// SIGINT and SIGTERM are blocked in every thread and taken synchronously with sigtimedwait, so
+// that no handler and no global flag is needed. Must run before any thread is started.
+class StopSignals {
+ public:
+  StopSignals() {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set_, &previous_);
+  }
+  ~StopSignals() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+  // The signal that arrived within `timeout`, or 0.
+  int wait(std::chrono::milliseconds timeout) const {
+    timespec ts{};
+    ts.tv_sec = static_cast<time_t>(timeout.count() / 1000);
+    ts.tv_nsec = static_cast<long>((timeout.count() % 1000) * 1'000'000);
+    const int s = sigtimedwait(&set_, nullptr, &ts);
+    return s > 0 ? s : 0;
+  }
+
+ private:
+  sigset_t set_{};
+  sigset_t previous_{};
+};
+
+// Log lines and the live table on one terminal: on a TTY the table is redrawn in place below
+// the log; otherwise log lines go to stderr and the table to stdout every `plain_every`.
+class Console {
+ public:
+  explicit Console(bool table) : table_(table), tty_(isatty(STDOUT_FILENO) == 1) {}
+
+  void log(const std::string& line) {
+    const std::lock_guard lock(mutex_);
+    if (tty_ && table_) {
+      erase_table();
+      std::fputs((line + "\n").c_str(), stdout);
+      std::fputs(last_table_.c_str(), stdout);
+      std::fflush(stdout);
+    } else {
+      std::fputs((line + "\n").c_str(), stderr);
+    }
+  }
+
+  void table(const std::string& text) {
+    if (!table_) return;
+    const std::lock_guard lock(mutex_);
+    const auto now = Clock::now();
+    if (tty_) {
+      erase_table();
+      last_table_ = text;
+      std::fputs(text.c_str(), stdout);
+      std::fflush(stdout);
+    } else if (!last_plain_ || now - *last_plain_ >= std::chrono::seconds(5)) {
+      last_plain_ = now;
+      std::fputs(("--- status " + runtime::log_line("", "").substr(0, 12) + "\n" + text).c_str(),
+                 stdout);
+      std::fflush(stdout);
+    }
+  }
+
+ private:
+  void erase_table() {
+    const auto lines = std::count(last_table_.begin(), last_table_.end(), '\n');
+    if (lines > 0) std::fprintf(stdout, "\x1b[%ldF\x1b[J", static_cast<long>(lines));
+  }
+
+  bool table_;
+  bool tty_;
+  std::mutex mutex_;
+  std::string last_table_;
+  std::optional<Clock::time_point> last_plain_;
+};
+
+struct RunArgs {
+  std::filesystem::path file;
+  std::string host;
+  bool local = false;
+  bool simulated = false;
+  double speed = 10;
+  std::optional<std::int64_t> clock_origin;
+  std::optional<double> duration_s;
+  std::vector<std::string> interfaces;
+  std::vector<std::string> peers;
+  bool table = true;
+  std::size_t threads = 0;
+};
+
+// Parses the options shared by run and status; returns an error text or "".
+std::string parse_network_option(const std::vector<std::string_view>& args, std::size_t& i,
+                                 std::vector<std::string>& interfaces,
+                                 std::vector<std::string>& peers, bool& matched) {
+  matched = true;
+  const auto a = args[i];
+  if (a == "--loopback") {
+    interfaces = {"127.0.0.1"};
+    peers = {"127.0.0.1"};
+  } else if (a == "--interface" || a == "--peer") {
+    if (i + 1 >= args.size()) return std::string(a) + " expects an IPv4 address";
+    (a == "--interface" ? interfaces : peers).emplace_back(args[++i]);
+  } else {
+    matched = false;
+  }
+  return "";
+}
+
+std::optional<graph::CheckedGraph> checked_graph(const std::filesystem::path& file,
+                                                 const char* command, int& status) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    std::cerr << "ptgraph " << command << ": " << file.string()
+              << (std::filesystem::exists(file, ec) ? ": not a regular file\n"
+                                                    : ": no such file\n");
+    status = kUsage;
+    return std::nullopt;
+  }
+  auto c = graph::check_graph_file(file, component::builtin_registry());
+  std::cerr << c.diagnostics.format();
+  if (c.diagnostics.has_errors()) {
+    std::cerr << "ptgraph " << command << ": " << file.string() << " is invalid; nothing started\n";
+    status = kInvalid;
+    return std::nullopt;
+  }
+  return c;
+}
+
+// Every contract-only component of the hosts to start, by name.
+int refuse_not_runnable(const graph::ResolvedGraph& g, const std::string& host) {
+  int refused = 0;
+  for (const auto& comp : g.components) {
+    if ((!host.empty() && comp.host != host) || comp.contract == nullptr ||
+        comp.contract->runnable()) {
+      continue;
+    }
+    std::cerr << "ptgraph run: cannot run components." << comp.name << " (" << comp.type
+              << "): " << comp.contract->not_runnable_reason() << "\n";
+    ++refused;
+  }
+  if (refused > 0) {
+    std::cerr << "ptgraph run: " << refused
+              << " component(s) not runnable in this build; nothing started\n";
+  }
+  return refused;
+}
+
+runtime::GraphClock clock_of(const RunArgs& a) {
+  if (!a.simulated) return {};
+  return runtime::GraphClock::simulated(a.speed, a.clock_origin.value_or(runtime::wall_now_ns()));
+}
+
+bool past(const std::optional<double>& duration_s, Clock::time_point start) {
+  return duration_s && std::chrono::duration<double>(Clock::now() - start).count() >= *duration_s;
+}
+
+int run_host(const RunArgs& a, const graph::ResolvedGraph& g) {
+  const StopSignals signals;
+  Console console(a.table);
+  runtime::HostOptions options;
+  options.host = a.host;
+  options.clock = clock_of(a);
+  options.participant.interfaces = a.interfaces;
+  options.participant.peers = a.peers;
+  options.threads = a.threads;
+  options.log = [&console](const std::string& line) { console.log(line); };
+  std::optional<runtime::HostRuntime> host;
+  try {
+    host.emplace(g, options);
+    host->start();
+  } catch (const std::exception& e) {
+    std::cerr << "ptgraph run: host " << a.host << ": " << e.what() << "\n";
+    return kRuntimeFailed;
+  }
+  const auto start = Clock::now();
+  int signal = 0;
+  while (signal == 0 && !past(a.duration_s, start)) {
+    signal = signals.wait(std::chrono::milliseconds(250));
+    console.table(runtime::format_status_table(host->hosts(), runtime::wall_now_ns(),
+                                               options.lost_after.count() * 1'000'000));
+  }
+  console.log(runtime::log_line(
+      a.host, signal != 0 ? std::string("stopping on ") + (signal == SIGINT ? "SIGINT" : "SIGTERM")
+                          : "stopping: --duration reached"));
+  host->stop();
+  console.log(runtime::log_line(a.host, "stopped"));
+  return kOk;
+}
+
+// --local: one child process per host, this process watches them and prints the table.
+int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
+  const StopSignals signals;  // before any thread; children get the default mask back below
+  Console console(a.table);
+  const std::int64_t origin = a.clock_origin.value_or(runtime::wall_now_ns());
+  std::vector<std::string> common = {"--loopback", "--no-table"};
+  if (a.simulated) {
+    common.insert(common.end(), {"--clock", "sim", "--speed", std::to_string(a.speed),
+                                 "--clock-origin", std::to_string(origin)});
+  }
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  std::vector<std::pair<std::string, graph::ChildProcess>> children;
+  for (const auto& host : g.hosts) {
+    std::vector<std::string> args = {"run", a.file.string(), "--host", host};
+    args.insert(args.end(), common.begin(), common.end());
+    children.emplace_back(
+        host,
+        graph::ChildProcess({.executable = self.string(), .args = args, .output = std::nullopt}));
+    console.log(runtime::log_line("local", "started host " + host + " (pid " +
+                                               std::to_string(children.back().second.pid()) + ")"));
+  }
+  dds::ParticipantConfig config = dds::loopback_config(static_cast<std::uint32_t>(g.domain),
+                                                       "ptgraph/" + g.name + "/local-supervisor");
+  dds::Participant participant(config);
+  runtime::StatusMonitor monitor(participant, g.name, "", std::chrono::milliseconds(1500));
+  const auto start = Clock::now();
+  int signal = 0;
+  int failed = 0;
+  while (signal == 0 && !past(a.duration_s, start)) {
+    signal = signals.wait(std::chrono::milliseconds(250));
+    console.table(runtime::format_status_table(monitor.snapshots(), runtime::wall_now_ns(),
+                                               monitor.lost_after_ns()));
+    for (auto& [host, child] : children) {
+      if (const auto status = child.wait_for(std::chrono::milliseconds(0))) {
+        console.log(runtime::log_line(
+            "local", "host " + host + " exited with status " + std::to_string(*status)));
+        failed += *status != 0 ? 1 : 0;
+        signal = signal == 0 ? -1 : signal;  // one host gone: stop the others
+      }
+    }
+  }
+  console.log(runtime::log_line("local", "stopping every host"));
+  for (auto& [host, child] : children) child.terminate();
+  for (auto& [host, child] : children) {
+    const auto status = child.wait_for(std::chrono::seconds(3));
+    if (!status) {
+      console.log(runtime::log_line("local", "host " + host + " did not stop within 3 s"));
+      ++failed;
+    } else if (*status != 0) {
+      ++failed;
+    }
+  }
+  return failed == 0 ? kOk : kRuntimeFailed;
+}
+
+}  // namespace
+
+int run_command(const std::vector<std::string_view>& args) {
+  RunArgs a;
+  std::vector<std::string_view> rest;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const auto arg = args[i];
+    const bool has_value = i + 1 < args.size();
+    bool matched = false;
+    const auto error = parse_network_option(args, i, a.interfaces, a.peers, matched);
+    if (!error.empty()) return usage("run: " + error);
+    if (matched) continue;
+    if (arg == "--host" && has_value) {
+      a.host = std::string(args[++i]);
+    } else if (arg == "--local") {
+      a.local = true;
+    } else if (arg == "--clock" && has_value) {
+      const auto v = args[++i];
+      if (v != "wall" && v != "sim") return usage("run: --clock expects wall or sim");
+      a.simulated = v == "sim";
+    } else if (arg == "--speed" && has_value) {
+      const auto v = parse_double(args[++i]);
+      if (!v || !(*v > 0 && *v <= 1000)) return usage("run: --speed expects a factor in (0, 1000]");
+      a.speed = *v;
+    } else if (arg == "--clock-origin" && has_value) {
+      const auto v = parse_double(args[++i]);
+      if (!v) return usage("run: --clock-origin expects nanoseconds since the epoch");
+      a.clock_origin = static_cast<std::int64_t>(*v);
+    } else if (arg == "--duration" && has_value) {
+      const auto v = parse_double(args[++i]);
+      if (!v || !(*v > 0)) return usage("run: --duration expects seconds > 0");
+      a.duration_s = *v;
+    } else if (arg == "--threads" && has_value) {
+      const auto v = parse_double(args[++i]);
+      if (!v || *v < 1 || *v > 256) return usage("run: --threads expects 1..256");
+      a.threads = static_cast<std::size_t>(*v);
+    } else if (arg == "--no-table") {
+      a.table = false;
+    } else if (arg.starts_with("-")) {
+      return usage("run: unknown option '" + std::string(arg) + "'");
+    } else {
+      rest.push_back(arg);
+    }
+  }
+  if (rest.empty()) return usage("run: missing graph FILE");
+  if (rest.size() > 1) return usage("run: unexpected argument '" + std::string(rest[1]) + "'");
+  a.file = std::filesystem::path(rest[0]);
+  if (a.host.empty() == !a.local) return usage("run: give either --host NAME or --local");
+  int status = kOk;
+  const auto c = checked_graph(a.file, "run", status);
+  if (!c) return status;
+  if (!a.host.empty() &&
+      std::find(c->graph.hosts.begin(), c->graph.hosts.end(), a.host) == c->graph.hosts.end()) {
+    std::string hosts;
+    for (const auto& h : c->graph.hosts) hosts += " " + h;
+    std::cerr << "ptgraph run: host '" << a.host << "' is not in the graph's hosts:" << hosts
+              << "\n";
+    return kUsage;
+  }
+  if (refuse_not_runnable(c->graph, a.host) > 0) return kInvalid;
+  return a.local ? run_local(a, c->graph) : run_host(a, c->graph);
+}
+
+int status_command(const std::vector<std::string_view>& args) {
+  std::vector<std::string> interfaces;
+  std::vector<std::string> peers;
+  bool json = false;
+  bool watch = false;
+  double wait_s = 2.5;
+  std::vector<std::string_view> rest;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    bool matched = false;
+    const auto error = parse_network_option(args, i, interfaces, peers, matched);
+    if (!error.empty()) return usage("status: " + error);
+    if (matched) continue;
+    if (args[i] == "--json") {
+      json = true;
+    } else if (args[i] == "--watch") {
+      watch = true;
+    } else if (args[i] == "--wait" && i + 1 < args.size()) {
+      const auto v = parse_double(args[++i]);
+      if (!v || !(*v > 0 && *v <= 600)) return usage("status: --wait expects seconds in (0, 600]");
+      wait_s = *v;
+    } else if (args[i].starts_with("-")) {
+      return usage("status: unknown option '" + std::string(args[i]) + "'");
+    } else {
+      rest.push_back(args[i]);
+    }
+  }
+  if (rest.size() != 1) return usage("status: expected one graph FILE");
+  int status = kOk;
+  const auto c = checked_graph(std::filesystem::path(rest[0]), "status", status);
+  if (!c) return status;
+  const StopSignals signals;
+  dds::ParticipantConfig config;
+  config.domain = static_cast<std::uint32_t>(c->graph.domain);
+  config.name = "ptgraph/" + c->graph.name + "/status";
+  config.interfaces = interfaces;
+  config.peers = peers;
+  dds::Participant participant(config);
+  runtime::StatusMonitor monitor(participant, c->graph.name, "", std::chrono::milliseconds(1500));
+  const auto report = [&] {
+    const auto hosts = monitor.snapshots();
+    const auto now = runtime::wall_now_ns();
+    std::vector<std::string> silent;
+    for (const auto& h : c->graph.hosts) {
+      const bool heard = std::any_of(hosts.begin(), hosts.end(), [&](const auto& s) {
+        return s.status.host() == h && now - s.received_ns <= monitor.lost_after_ns();
+      });
+      if (!heard) silent.push_back(h);
+    }
+    if (json) {
+      std::cout << runtime::format_status_json(hosts, now, monitor.lost_after_ns());
+    } else {
+      std::cout << runtime::format_status_table(hosts, now, monitor.lost_after_ns());
+      for (const auto& h : silent) std::cout << h << ": no status received\n";
+    }
+    std::cout << std::flush;
+    return silent.empty();
+  };
+  const auto start = Clock::now();
+  while (!past(wait_s, start)) {
+    if (signals.wait(std::chrono::milliseconds(100)) != 0) return kOk;
+  }
+  bool all_up = report();
+  while (watch && signals.wait(std::chrono::milliseconds(1000)) == 0) {
+    if (!json) std::cout << "\n";
+    all_up = report();
+  }
+  return all_up ? kOk : kRuntimeFailed;
+}
+
+}  // namespace ptg::tools
