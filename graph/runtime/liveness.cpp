@@ -23,9 +23,9 @@ void HostLiveness::heartbeat(const std::string& host, std::uint32_t pid, std::in
   auto& h = it->second;
   if (inserted) {
     pending_.push_back({LivenessEvent::Kind::kJoined, host, received_ns});
-  } else if (h.lost) {
+  } else if (h.lost && h.pid == pid) {
     pending_.push_back({LivenessEvent::Kind::kReturned, host, received_ns});
-  } else if (h.pid != pid) {
+  } else if (h.pid != pid) {  // a new process, whether or not the old one was seen to go
     pending_.push_back({LivenessEvent::Kind::kRestarted, host, received_ns});
   }
   h.pid = pid;

@@ -38,6 +38,11 @@ TEST(HostLiveness, ANewPidIsARestart) {
   live.poll(0);
   live.heartbeat("robot", 101, 500 * kMs);
   EXPECT_EQ(names(live.poll(500 * kMs)), (std::vector<std::string>{"robot restarted"}));
+  // Killed, lost, started again: a restart, not a return.
+  EXPECT_EQ(names(live.poll(3000 * kMs)), (std::vector<std::string>{"robot lost"}));
+  live.heartbeat("robot", 102, 4000 * kMs);
+  EXPECT_EQ(names(live.poll(4000 * kMs)), (std::vector<std::string>{"robot restarted"}));
+  EXPECT_TRUE(live.alive("robot"));
   EXPECT_FALSE(live.alive("nowhere"));
 }
 

@@ -24,3 +24,17 @@ ptg_test(ptgraph_cli_test SOURCES cli_test.cpp DEPS ptg_process LABELS "tools;gr
 target_compile_definitions(ptgraph_cli_test PRIVATE PTG_PTGRAPH="$<TARGET_FILE:ptgraph>"
                            PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ptgraph_cli_test ptgraph)
+# Two hosts in network namespaces (root only; skipped otherwise): FullHD images stay on the
+# client, the bytes on the veth are printed against the image bytes.
+add_test(NAME runtime_multihost_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh $<TARGET_FILE:ptgraph>
+                 ${PROJECT_SOURCE_DIR} 10)
+set_tests_properties(runtime_multihost_test PROPERTIES LABELS "tools;runtime;multihost"
+                     TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+ptg_test_environment(runtime_multihost_test FASTDDS)
+# ptgraph run / status as separate processes on loopback.
+ptg_test(runtime_run_test SOURCES run_test.cpp DEPS ptg_process LABELS "tools;runtime"
+         TIMEOUT 180 FASTDDS)
+target_compile_definitions(runtime_run_test PRIVATE PTG_PTGRAPH="$<TARGET_FILE:ptgraph>"
+                           PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(runtime_run_test ptgraph)
