@@ -1,6 +1,6 @@
 # components/: the component API (contracts, registry) and every component family's adapters.
 ptg_library(ptg_component_api SOURCES api/contract.cpp api/registry.cpp api/component.cpp
-  DEPS ptg_msgs)
+  DEPS ptg_msgs ptg::dep::eigen)
 ptg_library(ptg_util_core SOURCES util/core/probe_check.cpp util/core/test_pattern.cpp)
 
 # Every adapter, in one library. Link it with $<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>:

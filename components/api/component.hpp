@@ -25,6 +25,7 @@
 #include <typeindex>
 
 #include "components/api/contract.hpp"
+#include "components/api/transform.hpp"
 #include "idl/msgs/header.hpp"
 #include "idl/msgs/traits.hpp"
 
@@ -79,6 +80,12 @@ class Context {
   }
 
   virtual TimeNs now_ns() const = 0;
+  // target_T_source at `stamp_ns`, every dynamic edge interpolated at that stamp (a detection
+  // is transformed with the camera pose at its own stamp, never the latest one); or an error
+  // naming the unknown frame or the buffered window. Static edges come from the graph's
+  // frames.calibration files, dynamic ones from its frames.topics.
+  virtual TransformResult transform(const std::string& target, const std::string& source,
+                                    TimeNs stamp_ns) const = 0;
   virtual void log(LogLevel level, std::string_view text) = 0;
   virtual const std::string& name() const = 0;  // the component's name in the graph
 

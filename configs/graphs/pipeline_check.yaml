@@ -7,6 +7,8 @@ dds: { domain: 43 }
 hosts: [master, client1]
 lan:
   budget_mbps: 100
+frames:
+  calibration: ../calibration/pipeline_check.yaml   # relative to this file
 
 components:
   camera:

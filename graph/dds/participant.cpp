@@ -1,5 +1,6 @@
 #include "graph/dds/participant.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <iostream>
 #include <map>
@@ -88,6 +89,7 @@ ParticipantConfig loopback_config(std::uint32_t domain, std::string name) {
 
 struct Participant::Impl {
   explicit Impl(const ParticipantConfig& c) : config(c) {
+    malformed->participant = config.name;
     participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
         config.domain, participant_qos(config));
     if (participant == nullptr) {
@@ -130,7 +132,7 @@ struct Participant::Impl {
     }
     const std::string type_name(type.name);
     if (!types.contains(type_name)) {
-      fdds::TypeSupport support(type.make_pubsub_type().release());
+      fdds::TypeSupport support(type.make_pubsub_type(malformed).release());
       if (support.register_type(participant) != ReturnCode_t::RETCODE_OK) {
         throw DdsError("cannot register type " + type_name);
       }
@@ -143,6 +145,8 @@ struct Participant::Impl {
   }
 
   ParticipantConfig config;
+  std::shared_ptr<detail::MalformedCounter> malformed =
+      std::make_shared<detail::MalformedCounter>();
   fdds::DomainParticipant* participant = nullptr;  // owned by the factory, deleted in ~Impl
   fdds::Publisher* publisher = nullptr;
   fdds::Subscriber* subscriber = nullptr;
@@ -255,6 +259,23 @@ Participant::~Participant() = default;
 
 const ParticipantConfig& Participant::config() const {
   return impl_->config;
+}
+
+std::uint64_t Participant::malformed_samples() const {
+  return impl_->malformed->count.load();
+}
+
+void detail::report_malformed(MalformedCounter& counter, const std::string& type,
+                              const std::string& why) {
+  counter.count.fetch_add(1);
+  const std::lock_guard lock(counter.mutex);
+  if (std::find(counter.types_told.begin(), counter.types_told.end(), type) !=
+      counter.types_told.end()) {
+    return;
+  }
+  counter.types_told.push_back(type);
+  std::cerr << "ptgraph: participant '" << counter.participant << "' refused a malformed " << type
+            << " sample: " << why << " (further ones are only counted)\n";
 }
 
 std::unique_ptr<detail::UntypedWriter> Participant::make_untyped_writer(

@@ -2,10 +2,12 @@
 // binds their ports to Writer/Reader objects made here.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -67,10 +69,51 @@ class Participant;
 
 namespace detail {
 
+// Samples a participant's readers refused: bytes that do not decode as their type, or decode
+// to a value over a bound of the IDL (Fast CDR checks neither on reading). Counted, and told
+// once per type.
+struct MalformedCounter {
+  std::atomic<std::uint64_t> count{0};
+  std::string participant;
+  std::mutex mutex;
+  std::vector<std::string> types_told;
+};
+void report_malformed(MalformedCounter& counter, const std::string& type, const std::string& why);
+
+// The generated type support, refusing and counting malformed samples instead of handing them on.
+template <class T, class Base>
+class CheckedPubSubType final : public Base {
+ public:
+  explicit CheckedPubSubType(std::shared_ptr<MalformedCounter> counter)
+      : counter_(std::move(counter)) {}
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    bool ok = false;
+    try {
+      ok = Base::deserialize(payload, data);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    if (!ok) {
+      report_malformed(*counter_, Base::getName(), "it does not decode");
+      return false;
+    }
+    if (auto error = msgs::bound_violation(*static_cast<const T*>(data))) {
+      report_malformed(*counter_, Base::getName(), "field " + *error);
+      return false;
+    }
+    return true;
+  }
+
+ private:
+  std::shared_ptr<MalformedCounter> counter_;
+};
+
 // The type-erased entities under Writer<T> and Reader<T>.
 struct TypeHandle {
   std::string_view name;
-  std::function<std::unique_ptr<eprosima::fastdds::dds::TopicDataType>()> make_pubsub_type;
+  std::function<std::unique_ptr<eprosima::fastdds::dds::TopicDataType>(
+      std::shared_ptr<MalformedCounter>)>
+      make_pubsub_type;
 };
 
 class UntypedWriter {
@@ -92,8 +135,12 @@ using UntypedCallback = std::function<void(const void* sample, const SampleMeta&
 
 template <class T>
 TypeHandle type_handle() {
-  return {msgs::type_name<T>(), []() -> std::unique_ptr<eprosima::fastdds::dds::TopicDataType> {
-            return std::make_unique<typename msgs::reflect::PubSubTypeOf<T>::type>();
+  return {msgs::type_name<T>(),
+          [](std::shared_ptr<MalformedCounter> counter)
+              -> std::unique_ptr<eprosima::fastdds::dds::TopicDataType> {
+            return std::make_unique<
+                CheckedPubSubType<T, typename msgs::reflect::PubSubTypeOf<T>::type>>(
+                std::move(counter));
           }};
 }
 
@@ -161,6 +208,8 @@ class Participant {
   }
 
   const ParticipantConfig& config() const;
+  // Samples refused by this participant's readers because they were malformed.
+  std::uint64_t malformed_samples() const;
 
   struct Impl;  // the Fast DDS entities; opaque outside participant.cpp
 

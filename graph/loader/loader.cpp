@@ -14,8 +14,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kTopKeys[] = {"graph", "dds",        "include",  "hosts",
-                                    "lan",   "components", "replicate"};
+constexpr const char* kTopKeys[] = {"graph", "dds",        "include",   "hosts",
+                                    "lan",   "components", "replicate", "frames"};
 constexpr const char* kComponentKeys[] = {"type", "host", "params", "inputs", "outputs", "restart"};
 
 std::vector<std::string> names_of(const auto& keys) {
@@ -220,6 +220,8 @@ class FileLoader {
         read_components(value, std::nullopt, "components");
       } else if (key == "replicate") {
         read_replicate(value);
+      } else if (key == "frames") {
+        read_frames(value, dir);
       } else {
         diags_.error(at(kv.first.Mark()), key, "unknown top-level key",
                      suggestion(key, names_of(kTopKeys)));
@@ -412,6 +414,28 @@ class FileLoader {
     }
   }
 
+  void read_frames(const YAML::Node& node, const fs::path& dir) {
+    if (!expect_map(node, "frames", "frame settings (calibration:, topics:)")) return;
+    for (const auto& kv : node) {
+      const std::string key = scalar_key(kv.first);
+      if (key == "calibration") {
+        for (const auto& item : list_or_single(kv.second, "frames.calibration")) {
+          const auto rel = scalar(item, "frames.calibration");
+          if (rel.empty()) continue;
+          doc_.calibration_files.push_back(
+              {(dir / rel).lexically_normal().string(), at(item.Mark())});
+        }
+      } else if (key == "topics") {
+        for (const auto& item : list_or_single(kv.second, "frames.topics")) {
+          doc_.transform_topics.push_back({scalar(item, "frames.topics"), at(item.Mark())});
+        }
+      } else {
+        diags_.error(at(kv.first.Mark()), "frames." + key, "unknown key",
+                     suggestion(key, {"calibration", "topics"}));
+      }
+    }
+  }
+
   void read_replicate(const YAML::Node& node) {
     if (!node.IsSequence()) {
       diags_.error(at(node.Mark()), "replicate",
@@ -554,6 +578,16 @@ class FileLoader {
             if (o == "external") b.external = value;
             if (o == "reliable") b.reliable = value;
             if (o == "transient_local") b.transient_local = value;
+          } else if (o == "drop" && inputs) {
+            const std::string policy = scalar(opt.second, pkey + ".drop");
+            if (policy != "oldest" && policy != "newest") {
+              diags_.error(at(opt.second.Mark()), pkey + ".drop",
+                           "expected oldest or newest (which message a full queue loses), got '" +
+                               policy + "'",
+                           suggestion(policy, {"oldest", "newest"}));
+              continue;
+            }
+            b.drop_newest = policy == "newest";
           } else if (o == "depth") {
             const auto d = integer(opt.second, pkey + ".depth");
             if (d && (*d < 1 || *d > 100000)) {
@@ -565,7 +599,7 @@ class FileLoader {
           } else {
             std::vector<std::string> keys = {"topic", "external", "reliable", "depth",
                                              "transient_local"};
-            if (inputs) keys.push_back("feedback");
+            if (inputs) keys.insert(keys.end(), {"feedback", "drop"});
             diags_.error(at(opt.first.Mark()), pkey + "." + o, "unknown key", suggestion(o, keys));
           }
         }

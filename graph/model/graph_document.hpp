@@ -44,6 +44,8 @@ struct PortBinding {
   std::optional<bool> reliable;
   std::optional<int> depth;
   std::optional<bool> transient_local;
+  bool drop_newest =
+      false;  // inputs: a full queue refuses the new message (default: drops the oldest)
 };
 
 struct ComponentDecl {
@@ -65,6 +67,10 @@ struct GraphDocument {
   std::optional<Located<double>> lan_budget_mbps;
   std::optional<std::vector<Located<std::string>>> lan_forbid;  // nullopt: the default list
   std::vector<ComponentDecl> components;
+  // frames: calibration files (paths relative to the graph file, resolved here) and the
+  // Transform topics every host's transform buffer follows.
+  std::vector<Located<std::string>> calibration_files;
+  std::vector<Located<std::string>> transform_topics;
   std::vector<std::string> files;  // the top file first, then every included file
   bool parsed_all = true;          // false: a file could not be read or parsed (reported)
 };

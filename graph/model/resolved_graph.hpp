@@ -2,6 +2,7 @@
 // with its type, writers and readers.
 #pragma once
 
+#include <array>
 #include <map>
 #include <optional>
 #include <set>
@@ -31,6 +32,7 @@ struct Endpoint {
   std::optional<bool> reliable;  // QoS overrides from the binding
   std::optional<int> depth;
   std::optional<bool> transient_local;
+  bool drop_newest = false;  // inputs only
 };
 
 struct Topic {
@@ -41,6 +43,15 @@ struct Topic {
   bool external = false;  // some binding said programs outside the graph use it
 };
 
+// A static transform from a calibration file: parent_T_child, points of `child` into `parent`.
+struct StaticTransform {
+  std::string parent;
+  std::string child;
+  std::array<double, 3> translation{};         // m
+  std::array<double, 4> rotation{0, 0, 0, 1};  // unit quaternion x, y, z, w
+  SourceLocation where;
+};
+
 struct ResolvedGraph {
   std::string name;
   long domain = 0;
@@ -49,6 +60,8 @@ struct ResolvedGraph {
   std::set<std::string> forbidden_types;
   std::vector<ResolvedComponent> components;
   std::map<std::string, Topic> topics;
+  std::vector<StaticTransform> static_transforms;  // from frames.calibration
+  std::vector<std::string> transform_topics;       // frames.topics: Transform or Transforms
 };
 
 }  // namespace ptg::graph

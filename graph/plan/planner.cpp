@@ -103,6 +103,13 @@ Plan make_plan(const ResolvedGraph& g, Diagnostics& diags, const SourceLocation&
       if (!g.components[r.component].host.empty())
         reader_hosts.insert(g.components[r.component].host);
     }
+    // frames.topics feed the transform buffer of every host that runs components.
+    if (std::find(g.transform_topics.begin(), g.transform_topics.end(), name) !=
+        g.transform_topics.end()) {
+      for (const auto& c : g.components) {
+        if (!c.host.empty()) reader_hosts.insert(c.host);
+      }
+    }
     tp.reader_hosts.assign(reader_hosts.begin(), reader_hosts.end());
     const bool forbidden = g.forbidden_types.contains(topic.type);
     for (const auto& w : topic.writers) {

@@ -59,10 +59,14 @@ class Strand : public std::enable_shared_from_this<Strand> {
   bool scheduled_ = false;
 };
 
+// Which message a full input queue loses: the oldest queued one (the default: a late frame is
+// worth less than a new one), or the new one (keep what is queued, e.g. a command stream).
+enum class DropPolicy { kOldest, kNewest };
+
 struct PortCounters {
   std::uint64_t received = 0;  // messages offered to the port
   std::uint64_t handled = 0;   // messages the handler returned from
-  std::uint64_t dropped = 0;   // oldest messages dropped because the queue was full
+  std::uint64_t dropped = 0;   // messages lost because the queue was full
   std::uint64_t failed = 0;    // messages whose handler threw
 };
 
@@ -75,23 +79,42 @@ class InputPort : public std::enable_shared_from_this<InputPort<Message>> {
   using ErrorHandler = std::function<void(const std::string& what)>;
 
   static std::shared_ptr<InputPort> create(std::shared_ptr<Strand> strand, std::size_t depth,
-                                           Handler handler, ErrorHandler on_error = {}) {
+                                           Handler handler, ErrorHandler on_error = {},
+                                           DropPolicy policy = DropPolicy::kOldest) {
     return std::shared_ptr<InputPort>(
-        new InputPort(std::move(strand), depth, std::move(handler), std::move(on_error)));
+        new InputPort(std::move(strand), depth, std::move(handler), std::move(on_error), policy));
   }
 
-  // Never blocks: when the queue is full its oldest message is dropped and counted.
+  // Never blocks: when the queue is full, the oldest message (or with DropPolicy::kNewest this
+  // one) is dropped and counted.
   void deliver(Message message) {
     bool schedule = false;
     {
       std::lock_guard lock(mutex_);
       ++counters_.received;
       if (queue_.size() >= depth_) {
-        queue_.pop_front();
         ++counters_.dropped;
+        if (policy_ == DropPolicy::kNewest) return;
+        queue_.pop_front();
       }
       queue_.push_back(std::move(message));
-      if (!drain_scheduled_) drain_scheduled_ = schedule = true;
+      if (!drain_scheduled_ && !paused_) drain_scheduled_ = schedule = true;
+    }
+    if (schedule) post_drain();
+  }
+
+  // A paused port queues (within its depth) but hands nothing to the component: messages that
+  // arrive before the component has started wait for it instead of being lost.
+  void pause() {
+    std::lock_guard lock(mutex_);
+    paused_ = true;
+  }
+  void resume() {
+    bool schedule = false;
+    {
+      std::lock_guard lock(mutex_);
+      paused_ = false;
+      if (!queue_.empty() && !drain_scheduled_) drain_scheduled_ = schedule = true;
     }
     if (schedule) post_drain();
   }
@@ -108,9 +131,10 @@ class InputPort : public std::enable_shared_from_this<InputPort<Message>> {
 
  private:
   InputPort(std::shared_ptr<Strand> strand, std::size_t depth, Handler handler,
-            ErrorHandler on_error)
+            ErrorHandler on_error, DropPolicy policy)
       : strand_(std::move(strand)),
         depth_(depth == 0 ? 1 : depth),
+        policy_(policy),
         handler_(std::move(handler)),
         on_error_(std::move(on_error)) {}
 
@@ -152,11 +176,13 @@ class InputPort : public std::enable_shared_from_this<InputPort<Message>> {
 
   std::shared_ptr<Strand> strand_;
   const std::size_t depth_;
+  const DropPolicy policy_;
   Handler handler_;
   ErrorHandler on_error_;
   mutable std::mutex mutex_;
   std::deque<Message> queue_;
   bool drain_scheduled_ = false;
+  bool paused_ = false;
   PortCounters counters_;
 };
 

@@ -23,7 +23,10 @@
 #include "graph/runtime/latency.hpp"
 #include "graph/runtime/local_bus.hpp"
 #include "graph/runtime/status_monitor.hpp"
+#include "graph/runtime/transform_buffer.hpp"
 #include "graph/runtime/type_ops.hpp"
+#include "idl/fastdds/perception.h"
+#include "idl/msgs/header.hpp"
 
 namespace ptg::runtime {
 
@@ -153,6 +156,10 @@ struct HostRuntime::Impl {
    public:
     ComponentContext(Impl& runtime, Slot& slot) : runtime_(runtime), slot_(slot) {}
     component::TimeNs now_ns() const override { return runtime_.options.clock.now_ns(); }
+    component::TransformResult transform(const std::string& target, const std::string& source,
+                                         component::TimeNs stamp_ns) const override {
+      return runtime_.transforms.lookup(target, source, stamp_ns);
+    }
     void log(component::LogLevel level, std::string_view text) override {
       const char* tag = level == component::LogLevel::kError     ? "error: "
                         : level == component::LogLevel::kWarning ? "warning: "
@@ -257,10 +264,11 @@ struct HostRuntime::Impl {
     pool = std::make_unique<ThreadPool>(options.threads);
     build_slots();
     bind_topics();
+    bind_transforms();
     heartbeat_writer.emplace(lan->make_writer<msg::Heartbeat>(
         heartbeat_topic_name(graph.name), dds_qos(graph::default_qos("Heartbeat"))));
-    status_writer.emplace(lan->make_writer<msg::HostStatus>(
-        status_topic_name(graph.name), dds_qos(graph::default_qos("HostStatus"))));
+    status_writer.emplace(
+        lan->make_writer<msg::HostStatus>(status_topic_name(graph.name), status_qos()));
     monitor = std::make_unique<StatusMonitor>(
         *lan, graph.name, options.host, options.lost_after,
         [this](const msg::Heartbeat& h, std::int64_t received) { on_heartbeat(h, received); });
@@ -327,6 +335,15 @@ struct HostRuntime::Impl {
           reader_hosts_elsewhere.insert(host);
         }
       }
+      // frames.topics: every host with components follows them in its transform buffer.
+      const bool frames_topic =
+          std::find(graph.transform_topics.begin(), graph.transform_topics.end(), name) !=
+          graph.transform_topics.end();
+      if (frames_topic) {
+        for (const auto& c : graph.components) {
+          if (c.host != options.host) reader_hosts_elsewhere.insert(c.host);
+        }
+      }
       if (writers_here.empty() && readers_here.empty()) continue;
       const TypeOps* ops = find_type_ops(topic.type);
       if (ops == nullptr) {
@@ -368,7 +385,7 @@ struct HostRuntime::Impl {
         out->port = w->port;
         out->topic = name;
         out->ops = ops;
-        out->local_readers = !readers_here.empty();
+        out->local_readers = !readers_here.empty() || frames_topic;
         const bool write_remote =
             !reader_hosts_elsewhere.empty() || topic.external || !writer_hosts_elsewhere.empty();
         if (write_remote) {
@@ -387,6 +404,69 @@ struct HostRuntime::Impl {
     }
   }
 
+  void bind_transforms() {
+    for (const auto& t : graph.static_transforms) {
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.linear() = Eigen::Quaterniond(t.rotation[3], t.rotation[0], t.rotation[1], t.rotation[2])
+                          .normalized()
+                          .toRotationMatrix();
+      pose.translation() = Eigen::Vector3d(t.translation[0], t.translation[1], t.translation[2]);
+      transforms.set_static(t.parent, t.child, pose);
+    }
+    for (const auto& name : graph.transform_topics) {
+      const auto& topic = graph.topics.at(name);
+      const TypeOps* ops = find_type_ops(topic.type);
+      if (ops == nullptr) continue;
+      const bool is_list = topic.type == "Transforms";
+      bus.subscribe(name, ops->type, [this, is_list](const SharedAny& m) {
+        if (is_list) {
+          for (const auto& t : static_cast<const msg::Transforms*>(m.get())->items())
+            add_transform(t);
+        } else {
+          add_transform(*static_cast<const msg::Transform*>(m.get()));
+        }
+      });
+      const bool written_elsewhere =
+          std::any_of(topic.writers.begin(), topic.writers.end(), [&](const graph::Endpoint& w) {
+            return graph.components[w.component].host != options.host;
+          });
+      const bool read_here_already =
+          std::any_of(topic.readers.begin(), topic.readers.end(), [&](const graph::Endpoint& r) {
+            return graph.components[r.component].host == options.host;
+          });
+      // A component here reading the topic already brought its DDS reader.
+      if (written_elsewhere && !read_here_already) {
+        readers.push_back(ops->make_reader(
+            *lan, dds_topic_name(graph.name, name), dds_qos(graph::default_qos(topic.type)),
+            [this, name, type = ops->type](SharedAny m, const dds::SampleMeta&) {
+              bus.publish(name, type, m);
+            }));
+      }
+    }
+  }
+
+  void add_transform(const msg::Transform& t) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    const auto& q = t.rotation();
+    pose.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
+    pose.translation() =
+        Eigen::Vector3d(t.translation().x(), t.translation().y(), t.translation().z());
+    const std::string parent(msgs::frame_id(t));
+    const std::string child = t.child_frame_id().to_string();
+    try {
+      if (t.is_static()) {
+        transforms.set_static(parent, child, pose);
+      } else {
+        transforms.add(parent, child, t.header().stamp_ns(), pose);
+      }
+    } catch (const std::exception& e) {
+      if (transform_errors.fetch_add(1) == 0) {
+        log("transform " + parent + " -> " + child + " refused: " + e.what() +
+            " (further refusals are counted)");
+      }
+    }
+  }
+
   void bind_input(const graph::Endpoint& binding, const graph::Topic& topic, const TypeOps& ops) {
     auto* slot = slot_of(binding.component);
     auto in = std::make_unique<InputBinding>();
@@ -396,7 +476,9 @@ struct HostRuntime::Impl {
     const auto depth = static_cast<std::size_t>(std::max(1, qos_for(topic.type, binding).depth));
     auto* raw = in.get();
     in->queue = InputPort<Delivery>::create(
-        slot->strand, depth, [this, slot, raw](const Delivery& d) { dispatch(*slot, *raw, d); });
+        slot->strand, depth, [this, slot, raw](const Delivery& d) { dispatch(*slot, *raw, d); }, {},
+        binding.drop_newest ? DropPolicy::kNewest : DropPolicy::kOldest);
+    in->queue->pause();  // until the component has started
     bus.subscribe(topic.name, ops.type, [this, raw](const SharedAny& m) {
       raw->stats.messages.fetch_add(1, std::memory_order_relaxed);
       raw->stats.bytes.fetch_add(raw->ops->serialized_size(m.get()), std::memory_order_relaxed);
@@ -405,7 +487,11 @@ struct HostRuntime::Impl {
         const std::lock_guard lock(raw->stats.latency_mutex);
         raw->stats.latency.record(latency);
       }
-      if (accepting.load()) raw->queue->deliver(Delivery{m});
+      if (accepting.load()) {
+        raw->queue->deliver(Delivery{m});
+      } else {
+        raw->stats.discarded.fetch_add(1, std::memory_order_relaxed);  // after the stop began
+      }
     });
     slot->inputs.push_back(std::move(in));
   }
@@ -502,10 +588,12 @@ struct HostRuntime::Impl {
 
   void start() {
     if (started.exchange(true)) return;
-    accepting.store(true);
     for (auto& slot : slots) {
       Slot* s = slot.get();
       run_on_strand_and_wait(*s, [this, s] { build_and_start(*s); });
+    }
+    for (auto& slot : slots) {
+      for (auto& in : slot->inputs) in->queue->resume();
     }
     log("started " + std::to_string(slots.size()) + " component(s) on " +
         std::to_string(pool->threads()) + " thread(s)" +
@@ -675,6 +763,8 @@ struct HostRuntime::Impl {
       s.cpu_percent(100.0 * static_cast<double>(cpu - last_process_cpu_ns) / 1e9 / dt_s);
     last_process_cpu_ns = cpu;
     s.rss_bytes(resident_bytes());
+    s.malformed_samples(lan->malformed_samples() +
+                        (host_local ? host_local->malformed_samples() : 0));
     for (auto& slot : slots) {
       msg::ComponentStatus c;
       c.name(slot->def->name);
@@ -800,6 +890,8 @@ struct HostRuntime::Impl {
   LocalBus bus;
   std::unique_ptr<ThreadPool> pool;
   std::vector<std::unique_ptr<Slot>> slots;
+  TransformBuffer transforms;
+  std::atomic<std::uint64_t> transform_errors{0};
 
   std::mutex clock_mutex;
   std::map<std::string, std::pair<std::int64_t, std::int64_t>> echoes;  // host -> sent, received
@@ -819,7 +911,7 @@ struct HostRuntime::Impl {
 
   std::atomic<bool> started{false};
   std::atomic<bool> stopping{false};
-  std::atomic<bool> accepting{false};
+  std::atomic<bool> accepting{true};  // false once the stop has drained the queues
 
   // Declared last, destroyed first: their DDS callbacks reach into everything above.
   std::optional<dds::Writer<msg::Heartbeat>> heartbeat_writer;

@@ -13,6 +13,10 @@ dds::TopicQos topic_qos(const std::string& type) {
 }
 }  // namespace
 
+dds::TopicQos status_qos() {
+  return {.reliable = true, .depth = 1, .transient_local = true};
+}
+
 StatusMonitor::StatusMonitor(dds::Participant& participant, const std::string& graph,
                              std::string self, std::chrono::milliseconds lost_after,
                              HeartbeatHook hook)
@@ -21,7 +25,7 @@ StatusMonitor::StatusMonitor(dds::Participant& participant, const std::string& g
       hook_(std::move(hook)),
       liveness_(lost_after_ns_),
       status_reader_(participant.make_reader<msg::HostStatus>(
-          status_topic_name(graph), topic_qos("HostStatus"),
+          status_topic_name(graph), status_qos(),
           [this](const msg::HostStatus& s, const dds::SampleMeta&) {
             if (s.host() == self_) return;
             const std::lock_guard lock(mutex_);

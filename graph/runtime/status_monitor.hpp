@@ -20,6 +20,10 @@
 
 namespace ptg::runtime {
 
+// The status topic keeps each host's last report for late joiners: `ptgraph status` started
+// any time gets every live host's status as soon as it is matched, not a second later.
+dds::TopicQos status_qos();
+
 class StatusMonitor {
  public:
   // Called on a DDS thread for each heartbeat of another host, with the local wall receive time.

@@ -47,6 +47,10 @@ std::string format_status_table(const std::vector<HostSnapshot>& hosts, std::int
                 s.host().c_str(), lost ? "LOST" : "up", s.clock_offset_ms(),
                 clock_warn ? " (over 33 ms!)" : "", s.cpu_percent(),
                 static_cast<double>(s.rss_bytes()) / 1e6, age_s);
+    if (s.malformed_samples() != 0) {
+      out += line("  malformed samples refused: %llu",
+                  static_cast<unsigned long long>(s.malformed_samples()));
+    }
     for (const auto& c : s.components()) {
       std::string extra;
       if (c.restarts() != 0) extra += "  restarts " + std::to_string(c.restarts());
@@ -93,7 +97,9 @@ std::string format_status_json(const std::vector<HostSnapshot>& hosts, std::int6
         field("clock_offset_ms", num(s.clock_offset_ms())) + ", " +
         field("clock_warning", std::fabs(s.clock_offset_ms()) > kClockWarnMs ? "true" : "false") +
         ", " + field("cpu_percent", num(s.cpu_percent())) + ", " +
-        field("rss_bytes", num(static_cast<double>(s.rss_bytes()))) + ", \"components\": [";
+        field("rss_bytes", num(static_cast<double>(s.rss_bytes()))) + ", " +
+        field("malformed_samples", num(static_cast<double>(s.malformed_samples()))) +
+        ", \"components\": [";
     for (std::size_t j = 0; j < s.components().size(); ++j) {
       const auto& c = s.components()[j];
       out += j == 0 ? "\n    {" : ",\n    {";

@@ -15,15 +15,12 @@
 #include <variant>
 #include <vector>
 
+#include "components/api/transform.hpp"
+
 namespace ptg::runtime {
 
-struct TransformError {
-  std::string message;  // names the frames, and for a stamp the buffered window
-};
-
-// Either the transform taking points from `source` coordinates to `target` coordinates, or why
-// there is none.
-using TransformResult = std::variant<Eigen::Isometry3d, TransformError>;
+using component::TransformError;
+using component::TransformResult;
 
 class TransformBuffer {
  public:

@@ -141,12 +141,18 @@ std::string graph_json_schema(const component::Registry& registry) {
        "\"additionalProperties\": false, \"required\": [\"count\", \"components\"], "
        "\"properties\": {\"count\": {\"type\": \"integer\", \"minimum\": 1, \"maximum\": 1024}, "
        "\"start\": {\"type\": \"integer\"}, \"components\": {\"type\": \"object\", "
-       "\"additionalProperties\": {\"$ref\": \"#/$defs/component_template\"}}}}}\n";
+       "\"additionalProperties\": {\"$ref\": \"#/$defs/component_template\"}}}}},\n";
+  s += "    \"frames\": {\"type\": \"object\", \"additionalProperties\": false, \"properties\": {"
+       "\"calibration\": {\"anyOf\": [{\"type\": \"string\"}, {\"type\": \"array\", \"items\": "
+       "{\"type\": \"string\"}}], \"description\": \"calibration files: static transforms\"}, "
+       "\"topics\": {\"anyOf\": [{\"type\": \"string\"}, {\"type\": \"array\", \"items\": "
+       "{\"type\": \"string\"}}], \"description\": \"Transform topics every host follows\"}}}\n";
   s += "  },\n  \"$defs\": {\n";
   s += "    \"input_binding\": {\"anyOf\": [{\"type\": \"string\", \"minLength\": 1}, "
        "{\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"topic\"], "
        "\"properties\": {\"topic\": {\"type\": \"string\", \"minLength\": 1}, "
-       "\"feedback\": {\"type\": \"boolean\"}, \"external\": {\"type\": \"boolean\"}, " +
+       "\"feedback\": {\"type\": \"boolean\"}, \"external\": {\"type\": \"boolean\"}, "
+       "\"drop\": {\"enum\": [\"oldest\", \"newest\"]}, " +
        std::string(kQosProperties) + "}}]},\n";
   s += "    \"output_binding\": {\"anyOf\": [{\"type\": \"string\", \"minLength\": 1}, "
        "{\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"topic\"], "

@@ -4,7 +4,9 @@
 #include <charconv>
 #include <cmath>
 #include <functional>
+#include <set>
 
+#include "graph/loader/calibration.hpp"
 #include "graph/model/message_kinds.hpp"
 
 namespace ptg::graph {
@@ -99,10 +101,42 @@ class Validator {
     for (const auto& c : doc_.components) resolve_component(c);
     check_topics();
     check_cycles();
+    read_frames();
     return std::move(g_);
   }
 
  private:
+  void read_frames() {
+    std::set<std::string> children;
+    for (const auto& f : doc_.calibration_files) {
+      for (auto& t : load_calibration_file(f.value, f.where, diags_)) {
+        if (!children.insert(t.child).second) {
+          diags_.error(t.where, "transforms",
+                       "frame '" + t.child + "' already has a parent in another calibration file");
+          continue;
+        }
+        g_.static_transforms.push_back(std::move(t));
+      }
+    }
+    for (const auto& t : doc_.transform_topics) {
+      const auto it = g_.topics.find(t.value);
+      if (it == g_.topics.end()) {
+        diags_.error(t.where, "frames.topics",
+                     "no component writes or reads topic '" + t.value + "'",
+                     "name a topic of type Transform or Transforms that a component writes");
+        continue;
+      }
+      if (it->second.type != "Transform" && it->second.type != "Transforms" &&
+          !it->second.type.empty()) {
+        diags_.error(t.where, "frames.topics",
+                     "topic '" + t.value + "' carries " + it->second.type +
+                         ", expected Transform or Transforms");
+        continue;
+      }
+      g_.transform_topics.push_back(t.value);
+    }
+  }
+
   void read_forbidden() {
     if (!doc_.lan_forbid) {
       g_.forbidden_types.insert(default_forbidden_types().begin(), default_forbidden_types().end());
@@ -239,8 +273,8 @@ class Validator {
     }
     topic.external = topic.external || b.external;
     (writer ? topic.writers : topic.readers)
-        .push_back(
-            {index, b.port, b.topic_where, b.feedback, b.reliable, b.depth, b.transient_local});
+        .push_back({index, b.port, b.topic_where, b.feedback, b.reliable, b.depth,
+                    b.transient_local, b.drop_newest});
   }
 
   void check_topics() {

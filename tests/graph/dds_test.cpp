@@ -48,6 +48,42 @@ void wait_matched(const auto& writer) {
   }
 }
 
+// Readers refuse, count and tell once what does not decode as their type or breaks a bound.
+TEST(MalformedSamples, AreRefusedAndCounted) {
+  using ProbeType = msgs::reflect::PubSubTypeOf<msg::Probe>::type;
+  auto counter = std::make_shared<dds::detail::MalformedCounter>();
+  counter->participant = "test";
+  dds::detail::CheckedPubSubType<msg::Probe, ProbeType> checked(counter);
+  ProbeType plain;
+  const auto payload_of = [](eprosima::fastdds::dds::TopicDataType& type, void* sample) {
+    auto payload = std::make_unique<eprosima::fastrtps::rtps::SerializedPayload_t>(
+        type.getSerializedSizeProvider(sample)());
+    EXPECT_TRUE(type.serialize(sample, payload.get()));
+    return payload;
+  };
+  msg::Probe good;
+  good.index(7);
+  good.payload().resize(100, 1);
+  auto bytes = payload_of(plain, &good);
+  msg::Probe out;
+  EXPECT_TRUE(checked.deserialize(bytes.get(), &out));
+  EXPECT_EQ(out.index(), 7U);
+  EXPECT_EQ(counter->count.load(), 0U);
+
+  // Cut short: the payload's length says more than the bytes hold.
+  bytes->length -= 50;
+  EXPECT_FALSE(checked.deserialize(bytes.get(), &out));
+  EXPECT_EQ(counter->count.load(), 1U);
+
+  // Over the IDL bound of the payload (1 MiB): Fast CDR alone would accept it.
+  msg::Probe huge;
+  huge.payload().resize(1048577, 2);
+  auto big = payload_of(plain, &huge);
+  EXPECT_FALSE(checked.deserialize(big.get(), &out));
+  EXPECT_EQ(counter->count.load(), 2U);
+  EXPECT_EQ(counter->types_told.size(), 1U) << "told once per type";
+}
+
 class Dds : public ::testing::TestWithParam<dds::Reach> {};
 
 TEST_P(Dds, SamplesArriveInOrderWithTheirContents) {

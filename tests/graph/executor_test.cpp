@@ -83,6 +83,37 @@ TEST(InputPort, FullQueueDropsTheOldestAndCountsIt) {
   EXPECT_EQ(c.handled, 4U);
 }
 
+TEST(InputPort, DropNewestKeepsWhatIsQueued) {
+  ThreadPool pool(2);
+  auto strand = Strand::create(pool);
+  std::latch first_taken(1);
+  std::latch release(1);
+  std::mutex mutex;
+  std::vector<int> got;
+  std::latch all_handled(4);
+  auto port = InputPort<int>::create(
+      strand, 3,
+      [&](const int& m) {
+        if (m == 0) {
+          first_taken.count_down();
+          release.wait();
+        }
+        std::lock_guard lock(mutex);
+        got.push_back(m);
+        all_handled.count_down();
+      },
+      {}, DropPolicy::kNewest);
+  port->deliver(0);
+  first_taken.wait();
+  for (int m = 1; m < 10; ++m) port->deliver(m);  // queue of 3: 4..9 are refused
+  release.count_down();
+  all_handled.wait();
+  EXPECT_EQ(got, (std::vector<int>{0, 1, 2, 3}));
+  const auto c = settled(port, [](const PortCounters& k) { return k.handled == 4; });
+  EXPECT_EQ(c.received, 10U);
+  EXPECT_EQ(c.dropped, 6U);
+}
+
 TEST(InputPort, ASlowComponentDoesNotBlockAFastOne) {
   std::latch release(1);
   std::latch slow_started(1);

@@ -15,6 +15,7 @@
 #include "components/api/registry.hpp"
 #include "graph/check.hpp"
 #include "graph/runtime/host_runtime.hpp"
+#include "idl/fastdds/perception.h"
 #include "idl/fastdds/system.h"
 
 namespace ptg::runtime {
@@ -34,6 +35,9 @@ struct Observations {
   std::vector<std::uint64_t> indices;
   std::vector<const void*> addresses;  // of the messages received, to prove sharing
   std::vector<std::int64_t> stamps;
+  std::vector<std::pair<double, Eigen::Vector3d>>
+      lookups;  // stamp in s, world_T_camera translation
+  std::vector<std::string> lookup_errors;
   std::atomic<int> in_callback{0};
   std::atomic<int> overlaps{0};
   std::atomic<int> stops{0};
@@ -102,6 +106,39 @@ class WrongType final : public Component {
   }
 };
 
+// Emits rig -> camera with x = its stamp in seconds, so that an interpolated lookup is checkable.
+class TfSource final : public Component {
+ public:
+  explicit TfSource(Setup& setup) {
+    setup.every(std::chrono::milliseconds(10), [](component::TimeNs at, Context& ctx) {
+      msg::Transform t;
+      t.header().stamp_ns(at);
+      msgs::set_frame_id(t, "rig");
+      t.child_frame_id("camera");
+      t.translation().x(static_cast<double>(at) * 1e-9);
+      t.rotation().w(1);
+      ctx.emit("tf", std::move(t));
+    });
+  }
+};
+
+// Looks up world -> camera 100 ms before each probe's stamp.
+class FrameUser final : public Component {
+ public:
+  FrameUser(Setup& setup, Observations& o) {
+    setup.on<msg::Probe>("in", [&o](const msg::Probe& p, Context& ctx) {
+      const auto stamp = p.header().stamp_ns() - 100'000'000;
+      const auto r = ctx.transform("world", "camera", stamp);
+      const std::lock_guard lock(o.mutex);
+      if (const auto* pose = std::get_if<Eigen::Isometry3d>(&r)) {
+        o.lookups.push_back({static_cast<double>(stamp) * 1e-9, pose->translation()});
+      } else {
+        o.lookup_errors.push_back(std::get<component::TransformError>(r).message);
+      }
+    });
+  }
+};
+
 component::Registry test_registry(Observations& o) {
   component::Registry r;
   for (const auto& c : component::builtin_registry().contracts()) {
@@ -120,6 +157,14 @@ component::Registry test_registry(Observations& o) {
             .param("fail_at", std::int64_t{3}, "", {0, 1e9}, "index that throws")
             .implementation([&o](Setup& s) -> std::unique_ptr<Component> {
               return std::make_unique<Thrower>(s, o);
+            }));
+  r.add(Contract("test.tf_source", "a moving camera")
+            .output("tf", "Transform", traffic::fixed(300, 100), "")
+            .implementation<TfSource>());
+  r.add(Contract("test.frame_user", "looks up transforms")
+            .input("in", "Probe", "")
+            .implementation([&o](Setup& s) -> std::unique_ptr<Component> {
+              return std::make_unique<FrameUser>(s, o);
             }));
   r.add(Contract("test.wrong_type", "handler of the wrong type")
             .input("in", "Probe", "")
@@ -405,6 +450,33 @@ TEST_F(HostRuntimeTest, RefusesAHeavyTypeThatWouldLeaveItsHostEvenWithoutValidat
               std::string::npos)
         << e.what();
   }
+}
+
+TEST_F(HostRuntimeTest, TransformsFromCalibrationAndTopicsInterpolatedAtTheStamp) {
+  const auto calibration = dir_ / "rig.yaml";
+  std::ofstream(calibration) << "transforms:\n  - { parent: world, child: rig, translation: [0, 0, "
+                                "2], rotation: [0, 0, 0, 1] }\n";
+  const auto c = load("[h]\nframes: { calibration: " + calibration.string() + ", topics: tf }", R"(
+  tf: { type: test.tf_source, host: h, outputs: { tf: tf } }
+  source: { type: util.probe_source, host: h, params: { rate_hz: 50 }, outputs: { probes: p } }
+  user: { type: test.frame_user, host: h, inputs: { in: p } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  ASSERT_EQ(c.graph.static_transforms.size(), 1U);
+  HostRuntime host(c.graph, options("h"));
+  host.start();
+  ASSERT_TRUE(eventually([this] {
+    const std::lock_guard lock(obs_.mutex);
+    return obs_.lookups.size() >= 10;
+  }));
+  host.stop();
+  const std::lock_guard lock(obs_.mutex);
+  for (const auto& [stamp_s, t] : obs_.lookups) {
+    EXPECT_NEAR(t.x(), stamp_s, 1e-5) << "the moving edge interpolated at the lookup's stamp";
+    EXPECT_NEAR(t.z(), 2.0, 1e-12) << "the static edge from the calibration file";
+  }
+  // Lookups before the camera's first transforms fail with a message, never a crash.
+  for (const auto& e : obs_.lookup_errors) EXPECT_NE(e.find("camera"), std::string::npos) << e;
 }
 
 TEST_F(HostRuntimeTest, RefusesAContractOnlyComponentByName) {

@@ -65,6 +65,7 @@ const std::set<std::string> kBeyondJsonSchema = {
     "lan_budget_exceeded",     // traffic summed over the graph
     "two_types_on_topic",      // two bindings compared
     "two_writers",             // two bindings compared
+    "bad_calibration",         // other files
 };
 
 TEST_F(Schema, AcceptsEveryExampleGraph) {

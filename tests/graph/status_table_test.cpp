@@ -48,5 +48,31 @@ TEST(StatusTable, ShowsLivenessClockAndPorts) {
       << text;
 }
 
+TEST(StatusTable, JsonCarriesEveryFieldForScripts) {
+  const std::int64_t now = 100 * kSecond;
+  auto h = host("client1", 4.2, now - kSecond / 2);
+  h.status.malformed_samples(2);
+  h.status.components()[0].restarts(1);
+  const auto json = format_status_json({h, host("client2", -80, now - 3 * kSecond)}, now);
+  EXPECT_NE(json.find("\"host\": \"client1\", \"graph\": \"\", \"up\": true, \"age_s\": 0.5, "
+                      "\"clock_offset_ms\": 4.2, \"clock_warning\": false"),
+            std::string::npos)
+      << json;
+  EXPECT_NE(json.find("\"host\": \"client2\", \"graph\": \"\", \"up\": false"), std::string::npos)
+      << json;
+  EXPECT_NE(json.find("\"clock_offset_ms\": -80, \"clock_warning\": true"), std::string::npos)
+      << json;
+  EXPECT_NE(json.find("\"malformed_samples\": 2"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"state\": \"running\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"restarts\": 1"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"direction\": \"in\", \"messages\": 0, \"messages_per_s\": 30"),
+            std::string::npos)
+      << json;
+  EXPECT_EQ(format_status_json({}, now), "{\"hosts\": []}\n");
+  const auto table = format_status_table({h}, now);
+  EXPECT_NE(table.find("  malformed samples refused: 2"), std::string::npos) << table;
+  EXPECT_NE(table.find("errors 0  restarts 1"), std::string::npos) << table;
+}
+
 }  // namespace
 }  // namespace ptg::runtime

@@ -60,7 +60,7 @@ class RunTest : public ::testing::Test {
 
   // Messages the sink's input has received, from `ptgraph status --json`; -1 when absent.
   long sink_messages(const fs::path& graph_file) {
-    auto status = start({"status", graph_file.string(), "--json", "--loopback", "--wait", "1.5"},
+    auto status = start({"status", graph_file.string(), "--json", "--loopback", "--wait", "3"},
                         "status.json");
     status.wait_for(std::chrono::seconds(20));
     const std::string json = read("status.json");
