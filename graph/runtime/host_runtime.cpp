@@ -848,19 +848,32 @@ struct HostRuntime::Impl {
     }
     accepting.store(false);
     if (started.load()) {
+      // Every component's stop() at once, on its own strand, within one deadline.
+      struct Pending {
+        std::mutex mutex;
+        std::condition_variable done;
+        std::size_t left = 0;
+      };
+      auto pending = std::make_shared<Pending>();
+      pending->left = slots.size();
       for (auto& slot : slots) {
         Slot* s = slot.get();
-        const bool done = run_on_strand_and_wait(
-            *s,
-            [this, s] {
-              if (s->instance && s->state.load() == State::kRunning) {
-                guarded(*s, [&] { s->instance->stop(*s->context); });
-              }
-              s->state.store(State::kStopped);
-            },
-            std::chrono::milliseconds(500));
-        if (!done) log("component " + s->def->name + " did not stop within 500 ms");
+        s->strand->post([this, s, pending] {
+          if (s->instance && s->state.load() == State::kRunning) {
+            guarded(*s, [&] { s->instance->stop(*s->context); });
+          }
+          s->state.store(State::kStopped);
+          const std::lock_guard lock(pending->mutex);
+          --pending->left;
+          pending->done.notify_all();
+        });
       }
+      std::unique_lock lock(pending->mutex);
+      if (!pending->done.wait_for(lock, std::chrono::milliseconds(700),
+                                  [&] { return pending->left == 0; })) {
+        log(std::to_string(pending->left) + " component(s) did not stop within 700 ms");
+      }
+      lock.unlock();
       publish_status();
     }
     pool.reset();  // joins the threads after the queued jobs

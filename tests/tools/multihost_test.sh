@@ -15,83 +15,49 @@ ptgraph=$1
 source_dir=$2
 seconds=${3:-10}
 
-if [ "$(id -u)" -ne 0 ]; then
-  echo "multihost_test: SKIPPED: needs root to create network namespaces" >&2
-  exit 77
-fi
-if ! command -v ip >/dev/null; then
-  echo "multihost_test: SKIPPED: 'ip' not found (apt-get install iproute2)" >&2
-  exit 77
-fi
-
-tag=$$
-ns_master=ptg_m_$tag
-ns_client=ptg_c_$tag
-veth_master=ptgm$tag
-veth_client=ptgc$tag
+# shellcheck source=../../tools/netns_pair.sh
+source "$source_dir/tools/netns_pair.sh"
+netns_pair_check
 work=$(mktemp -d)
 pids=()
-
 cleanup() {
   for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
-  ip netns del "$ns_master" 2>/dev/null || true
-  ip netns del "$ns_client" 2>/dev/null || true
+  netns_pair_down
   rm -rf "$work"
 }
 trap cleanup EXIT
-
-if ! ip netns add "$ns_master" 2>"$work/netns.err"; then
-  echo "multihost_test: SKIPPED: cannot create a network namespace: $(cat "$work/netns.err")" >&2
-  exit 77
-fi
-ip netns add "$ns_client"
-ip link add "$veth_master" type veth peer name "$veth_client"
-ip link set "$veth_master" netns "$ns_master"
-ip link set "$veth_client" netns "$ns_client"
-ip -n "$ns_master" addr add 10.231.0.1/24 dev "$veth_master"
-ip -n "$ns_client" addr add 10.231.0.2/24 dev "$veth_client"
-ip -n "$ns_master" link set "$veth_master" multicast on up
-ip -n "$ns_client" link set "$veth_client" multicast on up
-ip -n "$ns_master" link set lo up
-ip -n "$ns_client" link set lo up
+netns_pair_up $$
 
 report=$work/frames.yaml
 sed "s|@REPORT@|$report|" "$source_dir/tests/tools/multihost.yaml" >"$work/graph.yaml"
 
-ip netns exec "$ns_master" "$ptgraph" run "$work/graph.yaml" --host master --no-table \
-  --interface 10.231.0.1 --peer 10.231.0.2 >"$work/master.log" 2>&1 &
+ip netns exec "$NS_MASTER" "$ptgraph" run "$work/graph.yaml" --host master --no-table \
+  --interface $MASTER_IP --peer $CLIENT_IP >"$work/master.log" 2>&1 &
 pids+=($!)
 master_pid=$!
-ip netns exec "$ns_client" "$ptgraph" run "$work/graph.yaml" --host client1 --no-table \
-  --interface 10.231.0.2 --peer 10.231.0.1 >"$work/client.log" 2>&1 &
+ip netns exec "$NS_CLIENT" "$ptgraph" run "$work/graph.yaml" --host client1 --no-table \
+  --interface $CLIENT_IP --peer $MASTER_IP >"$work/client.log" 2>&1 &
 pids+=($!)
 
 # Discovery: the master logs the client's first heartbeat.
-for _ in $(seq 1 100); do
-  grep -q "host client1 joined" "$work/master.log" && break
-  sleep 0.1
-done
-if ! grep -q "host client1 joined" "$work/master.log"; then
+if ! wait_for_line "$work/master.log" "host client1 joined"; then
   echo "multihost_test: FAILED: the master never heard from the client" >&2
   cat "$work/master.log" "$work/client.log" >&2
   exit 1
 fi
 
-counter() { ip netns exec "$ns_client" cat "/sys/class/net/$veth_client/statistics/$1"; }
-tx0=$(counter tx_bytes)
-rx0=$(counter rx_bytes)
+bytes0=$(netns_client_bytes)
 sleep "$seconds"
-tx1=$(counter tx_bytes)
-rx1=$(counter rx_bytes)
+bytes1=$(netns_client_bytes)
 
 kill -TERM "$master_pid"
 wait "$master_pid" || true
 for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
 wait || true
 
-wire=$(((tx1 - tx0) + (rx1 - rx0)))
+wire=$((bytes1 - bytes0))
 image_bytes=$((30 * 1920 * 1080 * 3 * seconds))
-echo "multihost_test: veth bytes during ${seconds} s: $wire (client tx $((tx1 - tx0)), rx $((rx1 - rx0)))"
+echo "multihost_test: veth bytes during ${seconds} s (both directions): $wire"
 awk -v w="$wire" -v i="$image_bytes" \
   'BEGIN { printf "multihost_test: %.4f%% of the %d image bytes produced (limit 2%%)\n", 100 * w / i, i }'
 

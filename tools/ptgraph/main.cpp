@@ -30,15 +30,19 @@ SYNOPSIS
     ptgraph components [--markdown]
     ptgraph dot FILE [--svg] [-o OUT]
     ptgraph schema
-    ptgraph run FILE (--host NAME | --local)
+    ptgraph run FILE (--host NAME | --local) [--duration S] [--clock wall|sim] [--speed X]
+                [--interface ADDR]... [--peer ADDR]... [--loopback] [--threads N] [--no-table]
+    ptgraph status FILE [--json] [--watch] [--wait S] [--interface ADDR]... [--peer ADDR]...
     ptgraph selfcheck [--messages N] [--timeout-ms MS] [--domain D]
 
 DESCRIPTION
     ptgraph tracks people and robots with many cameras on several computers: typed components
     exchange IDL messages over DDS, and a YAML graph file places each component on a host.
 
-    This build checks, plans and draws graph files and runs the DDS self-check. The runtime
-    that runs a graph is not built yet, nor is any component's algorithm: `run` only checks.
+    This build checks, plans, draws and runs graph files. Of the components, only the util.*
+    family runs (probe streams, a relay, a checking sink, a synthetic FullHD camera and its
+    checker); the others are registered for their contracts: their graphs validate and plan,
+    and `run` refuses them by name (`ptgraph components` says which).
 
 COMMANDS
     validate FILE
@@ -73,9 +77,41 @@ COMMANDS
         only `ptgraph validate` checks.
 
     run FILE (--host NAME | --local)
-        Checks FILE like validate, then refuses, by name, every component placed on NAME (or
-        on any host with --local) whose type is registered for its contract only. The
-        runtime itself is not built yet (issue 4), so nothing is started in any case.
+        Checks FILE like validate (an invalid graph starts nothing, exit 2), then runs it.
+        --host NAME starts the components placed on NAME in this process: each on its own
+        strand (never two of its callbacks at once) over a thread pool sized to the cores;
+        readers on this host get each message in process, readers on other hosts over Fast
+        DDS (UDP). A heavy type (lan.forbid) is never bound to a participant that reaches the
+        LAN, even when validation was skipped. Publishes this host's status at 1 Hz and
+        heartbeats at 4 Hz, logs every other host's joining, loss (within 2 s), return and
+        restart, and prints the live table of all hosts: in place on a terminal, every 5 s
+        otherwise. A component that throws is marked failed and isolated; with restart:
+        on-failure it is rebuilt after a backoff (0.5 s, doubling, at most 30 s). SIGINT or
+        SIGTERM stops within about 2 s: queued messages are handled, components' stop() runs
+        (sinks flush), then DDS closes.
+        --local starts every host of FILE as a child process of this machine (on loopback),
+        prints their table, and stops them all on SIGINT, SIGTERM, --duration, or when one
+        exits.
+
+        --duration S       stop after S seconds
+        --clock wall|sim   the graph clock (default wall). sim runs --speed X times faster
+                           than real time (default 10); timers tick faster and every stamp
+                           is the tick's own graph time, consistent across --local hosts
+        --interface ADDR   an IPv4 address of this host's LAN interface (repeatable; default
+                           every interface)
+        --peer ADDR        unicast discovery peer (repeatable; default multicast discovery)
+        --loopback         --interface 127.0.0.1 --peer 127.0.0.1: hosts on this machine only
+        --threads N        worker threads (default one per core)
+        --no-table         log lines only
+
+    status FILE [--json] [--watch]
+        Listens on FILE's DDS domain for --wait seconds (default 2.5) and prints the status of
+        every host of the graph that is running: its clock offset to the master, CPU, memory,
+        each component's state, CPU time, errors and restarts, each port's messages/s, bytes/s,
+        drops and receive latency p50/p99; and names the hosts it did not hear from. --json
+        prints the same as JSON for scripts; --watch keeps printing every second until
+        SIGINT. Takes --interface, --peer and --loopback like run. Exit 0 when every host of
+        the graph is up, 3 when one is silent.
 
     components [--markdown]
         Every registered component type with its ports, params (type, default, unit, range or
@@ -98,7 +134,10 @@ OPTIONS
 EXIT STATUS
     0   success; for validate and plan: the graph is valid (warnings allowed)
     1   usage error (unknown option, missing or unreadable FILE) or a failed self-check
-    2   the graph is invalid: the errors are on stderr
+    2   the graph is invalid: the errors are on stderr; for run also: a component of the
+        hosts to start is not runnable in this build (named on stderr)
+    3   run: a host could not start (the reason on stderr) or a --local host failed;
+        status: a host of the graph sent no status
 
 ENVIRONMENT
     FASTRTPS_DEFAULT_PROFILES_FILE   Fast DDS XML profiles; ptgraph sets every QoS it relies on

@@ -1,0 +1,596 @@
+// ptg_bench_runtime: what the runtime costs, against bare Fast DDS in the same run.
+//
+//   ptg_bench_runtime [--seconds S]
+//
+// 1. Small messages, two processes on this host: round trip of a Probe (no payload) sent at
+//    500 Hz and echoed back, through ptgraph (a pinger component on host a, util.relay on host
+//    b, one HostRuntime per process) and through a bare Fast DDS writer/reader pair with the
+//    same QoS (reliable, keep last 10) and transports (shared memory + UDP on loopback).
+// 2. 1920x1080 rgb8 frames (6,220,800 B): between components in one process (the runtime's
+//    in-process delivery), and between two processes of one host through Fast DDS: a plain
+//    write (data sharing, Fast DDS's default for a bounded type on one host), a loaned sample
+//    filled in place (zero copy), and the shared-memory transport with data sharing off.
+//    Frames/s at full speed for S seconds, and latency from the frame's stamp to its reader.
+// The third case of issue 4, FullHD across a veth link, is tools/bench/veth_bench.sh (root).
+//
+// Internal modes (the benchmark starts itself as the second process):
+//   --echo DOMAIN          bare Fast DDS echo of bench/ping to bench/pong
+//   --host GRAPH HOST      run HOST of GRAPH with the builtin components
+//   --sink DOMAIN MODE S   count frames for S seconds, print "frames N p50 X p99 Y"
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include "components/api/component.hpp"
+#include "components/api/registry.hpp"
+#include "graph/check.hpp"
+#include "graph/process/child_process.hpp"
+#include "graph/runtime/clock.hpp"
+#include "graph/runtime/host_runtime.hpp"
+#include "idl/fastdds/plainPubSubTypes.h"
+#include "idl/fastdds/systemPubSubTypes.h"
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+using ptg::runtime::wall_now_ns;
+using Clock = std::chrono::steady_clock;
+
+constexpr std::size_t kFrameBytes = 1920 * 1080 * 3;
+
+struct Quantiles {
+  std::size_t count = 0;
+  double p50_us = 0;
+  double p99_us = 0;
+};
+
+Quantiles quantiles(std::vector<double> us) {
+  Quantiles q;
+  q.count = us.size();
+  if (us.empty()) return q;
+  std::sort(us.begin(), us.end());
+  q.p50_us = us[us.size() / 2];
+  q.p99_us = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+  return q;
+}
+
+// --- bare Fast DDS --------------------------------------------------------------------------
+
+// Shared memory and UDP on loopback with unicast discovery: what ptgraph's loopback
+// participants use, so both sides of every comparison travel the same way.
+fdds::DomainParticipant* bare_participant(std::uint32_t domain) {
+  fdds::DomainParticipantQos qos;
+  qos.name("bench");
+  auto& transport = qos.transport();
+  transport.use_builtin_transports = false;
+  auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+  shm->segment_size(64U << 20U);
+  transport.user_transports.push_back(shm);
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList.push_back("127.0.0.1");
+  udp->maxInitialPeersRange = 32;
+  transport.user_transports.push_back(udp);
+  rtps::Locator_t peer;
+  peer.kind = LOCATOR_KIND_UDPv4;
+  rtps::IPLocator::setIPv4(peer, "127.0.0.1");
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.initialPeersList.push_back(peer);
+  builtin.metatrafficMulticastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.push_back(peer);
+  qos.wire_protocol().default_unicast_locator_list = builtin.metatrafficUnicastLocatorList;
+  return fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
+}
+
+template <class Q>
+void reliable_keep_last(Q& qos, int depth, bool reliable = true) {
+  qos.reliability().kind =
+      reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = depth;
+}
+
+class Listener final : public fdds::DataReaderListener {
+ public:
+  explicit Listener(std::function<void(fdds::DataReader*)> f) : f_(std::move(f)) {}
+  void on_data_available(fdds::DataReader* reader) override { f_(reader); }
+
+ private:
+  std::function<void(fdds::DataReader*)> f_;
+};
+
+int run_bare_echo(std::uint32_t domain) {
+  auto* p = bare_participant(domain);
+  fdds::TypeSupport type(new ptg::msg::ProbePubSubType());
+  type.register_type(p);
+  auto* ping = p->create_topic("bench/ping", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  auto* pong = p->create_topic("bench/pong", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
+  reliable_keep_last(wq, 10);
+  auto* writer = pub->create_datawriter(pong, wq);
+  fdds::DataReaderQos rq = sub->get_default_datareader_qos();
+  reliable_keep_last(rq, 10);
+  Listener echo([writer](fdds::DataReader* r) {
+    ptg::msg::Probe m;
+    fdds::SampleInfo info;
+    while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) writer->write(&m);
+    }
+  });
+  sub->create_datareader(ping, rq, &echo);
+  std::this_thread::sleep_for(std::chrono::seconds(3600));  // killed by the parent
+  return 0;
+}
+
+// The parent's side of the bare round trip.
+Quantiles bare_round_trip(std::uint32_t domain, const std::string& self, double seconds) {
+  ptg::graph::ChildProcess echo(
+      {.executable = self, .args = {"--echo", std::to_string(domain)}, .output = std::nullopt});
+  auto* p = bare_participant(domain);
+  fdds::TypeSupport type(new ptg::msg::ProbePubSubType());
+  type.register_type(p);
+  auto* ping = p->create_topic("bench/ping", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  auto* pong = p->create_topic("bench/pong", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
+  reliable_keep_last(wq, 10);
+  auto* writer = pub->create_datawriter(ping, wq);
+  fdds::DataReaderQos rq = sub->get_default_datareader_qos();
+  reliable_keep_last(rq, 10);
+  std::mutex mutex;
+  std::vector<double> rtt_us;
+  std::atomic<bool> measuring{false};
+  Listener back([&](fdds::DataReader* r) {
+    ptg::msg::Probe m;
+    fdds::SampleInfo info;
+    while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || !measuring.load()) continue;
+      const std::lock_guard lock(mutex);
+      rtt_us.push_back(static_cast<double>(wall_now_ns() - m.sent_ns()) / 1e3);
+    }
+  });
+  auto* reader = sub->create_datareader(pong, rq, &back);
+  // Until both directions are matched, and one second of warm-up.
+  for (int i = 0; i < 1000; ++i) {
+    fdds::PublicationMatchedStatus ws;
+    fdds::SubscriptionMatchedStatus rs;
+    writer->get_publication_matched_status(ws);
+    reader->get_subscription_matched_status(rs);
+    if (ws.current_count > 0 && rs.current_count > 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const auto start = Clock::now();
+  std::uint64_t index = 0;
+  auto next = Clock::now();
+  while (Clock::now() - start < std::chrono::duration<double>(seconds + 1)) {
+    measuring.store(Clock::now() - start > std::chrono::seconds(1));
+    ptg::msg::Probe m;
+    m.index(index++);
+    m.sent_ns(wall_now_ns());
+    writer->write(&m);
+    next += std::chrono::microseconds(2000);
+    std::this_thread::sleep_until(next);
+  }
+  measuring.store(false);
+  p->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
+  const std::lock_guard lock(mutex);
+  return quantiles(rtt_us);
+}
+
+// --- through ptgraph --------------------------------------------------------------------------
+
+struct PingResults {
+  std::mutex mutex;
+  std::vector<double> rtt_us;
+  std::atomic<bool> measuring{false};
+};
+
+// Sends a Probe every 2 ms and times its return.
+class Pinger final : public ptg::component::Component {
+ public:
+  Pinger(ptg::component::Setup& setup, PingResults& results) : results_(results) {
+    setup.every(std::chrono::milliseconds(2),
+                [this](ptg::component::TimeNs at, ptg::component::Context& ctx) {
+                  ptg::msg::Probe p;
+                  p.header().stamp_ns(at);
+                  p.index(next_++);
+                  p.sent_ns(wall_now_ns());
+                  ctx.emit("ping", std::move(p));
+                });
+    setup.on<ptg::msg::Probe>("pong", [this](const ptg::msg::Probe& p, ptg::component::Context&) {
+      if (!results_.measuring.load()) return;
+      const std::lock_guard lock(results_.mutex);
+      results_.rtt_us.push_back(static_cast<double>(wall_now_ns() - p.sent_ns()) / 1e3);
+    });
+  }
+
+ private:
+  PingResults& results_;
+  std::uint64_t next_ = 0;
+};
+
+ptg::component::Registry bench_registry(PingResults& results) {
+  ptg::component::Registry r;
+  for (const auto& c : ptg::component::builtin_registry().contracts()) r.add(c);
+  r.add(ptg::component::Contract("bench.pinger", "round trips of Probe messages")
+            .input("pong", "Probe", "the echo")
+            .output("ping", "Probe", ptg::component::traffic::fixed(212, 500), "500 Hz")
+            .implementation(
+                [&results](ptg::component::Setup& s) -> std::unique_ptr<ptg::component::Component> {
+                  return std::make_unique<Pinger>(s, results);
+                }));
+  return r;
+}
+
+std::filesystem::path write_graph(const std::string& text, const std::string& name) {
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("ptg_bench_" + name + "_" + std::to_string(getpid()) + ".yaml");
+  std::ofstream(file) << text;
+  return file;
+}
+
+ptg::runtime::HostOptions quiet_options(const std::string& host) {
+  ptg::runtime::HostOptions o;
+  o.host = host;
+  o.participant = ptg::dds::loopback_config(0, "bench");
+  o.log = [](const std::string&) {};
+  return o;
+}
+
+int run_host(const std::string& graph_file, const std::string& host) {
+  PingResults unused;
+  const auto registry = bench_registry(unused);
+  const auto c = ptg::graph::check_graph_file(graph_file, registry);
+  if (c.diagnostics.has_errors()) {
+    std::cerr << c.diagnostics.format();
+    return 2;
+  }
+  ptg::runtime::HostRuntime runtime(c.graph, quiet_options(host));
+  runtime.start();
+  std::this_thread::sleep_for(std::chrono::seconds(3600));  // killed by the parent
+  return 0;
+}
+
+Quantiles ptgraph_round_trip(std::uint32_t domain, const std::string& self, double seconds) {
+  const auto file =
+      write_graph("graph: bench_ping\ndds: { domain: " + std::to_string(domain) +
+                      " }\nhosts: [a, b]\ncomponents:\n"
+                      "  pinger: { type: bench.pinger, host: a,\n"
+                      "            inputs: { pong: { topic: bench/pong, feedback: true } },\n"
+                      "            outputs: { ping: bench/ping } }\n"
+                      "  relay: { type: util.relay, host: b,\n"
+                      "           inputs: { in: bench/ping }, outputs: { out: bench/pong } }\n",
+                  "ping");
+  PingResults results;
+  const auto registry = bench_registry(results);
+  const auto c = ptg::graph::check_graph_file(file, registry);
+  if (c.diagnostics.has_errors()) {
+    std::cerr << c.diagnostics.format();
+    return {};
+  }
+  ptg::graph::ChildProcess b(
+      {.executable = self, .args = {"--host", file.string(), "b"}, .output = std::nullopt});
+  {
+    ptg::runtime::HostRuntime a(c.graph, quiet_options("a"));
+    a.start();
+    // Discovery of both directions, then one second of warm-up.
+    std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+    results.measuring.store(true);
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+    results.measuring.store(false);
+  }
+  std::filesystem::remove(file);
+  const std::lock_guard lock(results.mutex);
+  return quantiles(results.rtt_us);
+}
+
+// --- FullHD frames ----------------------------------------------------------------------------
+
+enum class FrameMode { kWrite, kLoan, kShmTransport };
+const char* mode_name(FrameMode m) {
+  switch (m) {
+    case FrameMode::kWrite:
+      return "write";
+    case FrameMode::kLoan:
+      return "loan";
+    case FrameMode::kShmTransport:
+      return "shm";
+  }
+  return "?";
+}
+
+template <class Q>
+void frame_qos(Q& qos, FrameMode mode) {
+  reliable_keep_last(qos, 2, /*reliable=*/false);
+  if (mode == FrameMode::kShmTransport) {
+    qos.data_sharing().off();
+  } else {
+    qos.data_sharing().automatic();
+  }
+}
+
+int run_frame_sink(std::uint32_t domain, const std::string& mode_text, double seconds) {
+  const FrameMode mode = mode_text == "loan"  ? FrameMode::kLoan
+                         : mode_text == "shm" ? FrameMode::kShmTransport
+                                              : FrameMode::kWrite;
+  auto* p = bare_participant(domain);
+  fdds::TypeSupport type(new ptg::msg::ImageRgb8FullHdPubSubType());
+  type.register_type(p);
+  auto* topic = p->create_topic("bench/frames", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::DataReaderQos rq = sub->get_default_datareader_qos();
+  frame_qos(rq, mode);
+  std::mutex mutex;
+  std::vector<double> latency_us;
+  auto sample = std::make_unique<ptg::msg::ImageRgb8FullHd>();
+  std::uint64_t checksum = 0;
+  Listener count([&](fdds::DataReader* r) {
+    fdds::SampleInfo info;
+    while (r->take_next_sample(sample.get(), &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      checksum += sample->data()[kFrameBytes / 2];
+      const std::lock_guard lock(mutex);
+      latency_us.push_back(static_cast<double>(wall_now_ns() - sample->header().stamp_ns()) / 1e3);
+    }
+  });
+  sub->create_datareader(topic, rq, &count);
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  std::vector<double> copy;
+  {
+    const std::lock_guard lock(mutex);
+    copy = latency_us;
+  }
+  const auto q = quantiles(copy);
+  std::printf("frames %zu p50 %.1f p99 %.1f checksum %llu\n", q.count, q.p50_us, q.p99_us,
+              static_cast<unsigned long long>(checksum));
+  std::fflush(stdout);
+  p->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
+  return 0;
+}
+
+struct FrameResult {
+  double frames_per_s = 0;
+  double written_per_s = 0;
+  double write_us = 0;  // median time in write() (or loan + fill + write)
+  Quantiles latency;
+};
+
+FrameResult bare_frames(std::uint32_t domain, const std::string& self, FrameMode mode,
+                        double seconds) {
+  const auto out = std::filesystem::temp_directory_path() /
+                   ("ptg_bench_sink_" + std::to_string(getpid()) + ".txt");
+  const double sink_seconds = seconds + 3;
+  ptg::graph::ChildProcess sink(
+      {.executable = self,
+       .args = {"--sink", std::to_string(domain), mode_name(mode), std::to_string(sink_seconds)},
+       .output = out});
+  auto* p = bare_participant(domain);
+  fdds::TypeSupport type(new ptg::msg::ImageRgb8FullHdPubSubType());
+  type.register_type(p);
+  auto* topic = p->create_topic("bench/frames", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
+  frame_qos(wq, mode);
+  auto* writer = pub->create_datawriter(topic, wq);
+  for (int i = 0; i < 500; ++i) {
+    fdds::PublicationMatchedStatus ws;
+    writer->get_publication_matched_status(ws);
+    if (ws.current_count > 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // A source image, as a camera driver's buffer would be.
+  std::vector<std::uint8_t> camera(kFrameBytes);
+  for (std::size_t i = 0; i < camera.size(); ++i) camera[i] = static_cast<std::uint8_t>(i * 31);
+  auto owned = std::make_unique<ptg::msg::ImageRgb8FullHd>();
+  std::vector<double> write_us;
+  std::uint64_t written = 0;
+  const auto start = Clock::now();
+  while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
+    const auto t0 = Clock::now();
+    if (mode == FrameMode::kLoan) {
+      void* loaned = nullptr;
+      if (writer->loan_sample(loaned) != ReturnCode_t::RETCODE_OK) continue;
+      auto* image = static_cast<ptg::msg::ImageRgb8FullHd*>(loaned);
+      std::memcpy(image->data().data(), camera.data(), kFrameBytes);
+      image->width(1920);
+      image->height(1080);
+      image->step(1920 * 3);
+      image->header().seq(written);
+      image->header().stamp_ns(wall_now_ns());
+      writer->write(loaned);
+    } else {
+      std::memcpy(owned->data().data(), camera.data(), kFrameBytes);
+      owned->header().seq(written);
+      owned->header().stamp_ns(wall_now_ns());
+      writer->write(owned.get());
+    }
+    write_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    ++written;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));  // let the reader keep up
+  }
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  sink.wait_for(std::chrono::seconds(30));
+  p->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
+  std::ifstream in(out);
+  std::string word;
+  FrameResult r;
+  in >> word >> r.latency.count >> word >> r.latency.p50_us >> word >> r.latency.p99_us;
+  std::filesystem::remove(out);
+  r.frames_per_s = static_cast<double>(r.latency.count) / elapsed;
+  r.written_per_s = static_cast<double>(written) / elapsed;
+  r.write_us = quantiles(write_us).p50_us;
+  return r;
+}
+
+// Frames between two components of one process: the runtime's in-process delivery.
+struct LocalFrames {
+  std::mutex mutex;
+  std::vector<double> latency_us;
+  std::atomic<std::uint64_t> frames{0};
+};
+
+class FramePump final : public ptg::component::Component {
+ public:
+  explicit FramePump(ptg::component::Setup& setup) {
+    for (auto& f : pool_) f = std::make_shared<ptg::msg::ImageRgb8FullHd>();
+    setup.every(std::chrono::microseconds(1000),
+                [this](ptg::component::TimeNs, ptg::component::Context& ctx) {
+                  // A camera's ring of buffers: reuse one that no reader holds any more.
+                  for (auto& f : pool_) {
+                    if (f.use_count() != 1) continue;
+                    f->header().stamp_ns(wall_now_ns());
+                    ctx.emit("image", f);
+                    return;
+                  }
+                });
+  }
+
+ private:
+  std::array<std::shared_ptr<ptg::msg::ImageRgb8FullHd>, 4> pool_;
+};
+
+class FrameCount final : public ptg::component::Component {
+ public:
+  FrameCount(ptg::component::Setup& setup, LocalFrames& out) {
+    setup.on<ptg::msg::ImageRgb8FullHd>(
+        "image", [&out](const ptg::msg::ImageRgb8FullHd& image, ptg::component::Context&) {
+          out.frames.fetch_add(1);
+          const std::lock_guard lock(out.mutex);
+          out.latency_us.push_back(static_cast<double>(wall_now_ns() - image.header().stamp_ns()) /
+                                   1e3);
+        });
+  }
+};
+
+FrameResult in_process_frames(double seconds) {
+  LocalFrames out;
+  ptg::component::Registry r;
+  r.add(ptg::component::Contract("bench.frame_pump", "FullHD frames at 1 kHz")
+            .output("image", "ImageRgb8FullHd", ptg::component::traffic::fixed(6220992, 1000), "")
+            .implementation<FramePump>());
+  r.add(ptg::component::Contract("bench.frame_count", "counts frames")
+            .input("image", "ImageRgb8FullHd", "")
+            .implementation(
+                [&out](ptg::component::Setup& s) -> std::unique_ptr<ptg::component::Component> {
+                  return std::make_unique<FrameCount>(s, out);
+                }));
+  const auto file =
+      write_graph("graph: bench_frames\ndds: { domain: " + std::to_string(200 + getpid() % 30) +
+                      " }\nhosts: [h]\nlan: { budget_mbps: 1000000 }\ncomponents:\n"
+                      "  pump: { type: bench.frame_pump, host: h, outputs: { image: frames } }\n"
+                      "  count: { type: bench.frame_count, host: h, inputs: { image: frames } }\n",
+                  "frames");
+  const auto c = ptg::graph::check_graph_file(file, r);
+  std::filesystem::remove(file);
+  if (c.diagnostics.has_errors()) {
+    std::cerr << c.diagnostics.format();
+    return {};
+  }
+  ptg::runtime::HostRuntime host(c.graph, quiet_options("h"));
+  host.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  {
+    const std::lock_guard lock(out.mutex);
+    out.latency_us.clear();
+  }
+  const auto before = out.frames.load();
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  const auto frames = out.frames.load() - before;
+  host.stop();
+  FrameResult result;
+  result.frames_per_s = static_cast<double>(frames) / seconds;
+  const std::lock_guard lock(out.mutex);
+  result.latency = quantiles(out.latency_us);
+  return result;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.size() == 2 && args[0] == "--echo")
+    return run_bare_echo(static_cast<std::uint32_t>(std::stoul(args[1])));
+  if (args.size() == 3 && args[0] == "--host") return run_host(args[1], args[2]);
+  if (args.size() == 4 && args[0] == "--sink") {
+    return run_frame_sink(static_cast<std::uint32_t>(std::stoul(args[1])), args[2],
+                          std::stod(args[3]));
+  }
+  double seconds = 5;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--seconds" && i + 1 < args.size()) {
+      seconds = std::stod(args[++i]);
+    } else {
+      std::cerr << "usage: ptg_bench_runtime [--seconds S]\n";
+      return 1;
+    }
+  }
+  std::error_code ec;
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  const auto domain = static_cast<std::uint32_t>(170 + getpid() % 50);
+
+  std::printf("ptg_bench_runtime: %u cores, %.0f s per case\n", std::thread::hardware_concurrency(),
+              seconds);
+  std::printf("\n1. Probe round trip between two processes of this host, 500 Hz\n");
+  const auto bare = bare_round_trip(domain, self, seconds);
+  const auto ours = ptgraph_round_trip(domain + 1, self, seconds);
+  std::printf("  %-44s %8s %10s %10s %8s\n", "case", "samples", "p50 us", "p99 us", "x ref");
+  std::printf("  %-44s %8zu %10.1f %10.1f %8.2f\n", "bare Fast DDS writer/reader (reference)",
+              bare.count, bare.p50_us, bare.p99_us, 1.0);
+  std::printf("  %-44s %8zu %10.1f %10.1f %8.2f\n", "ptgraph: component -> relay -> component",
+              ours.count, ours.p50_us, ours.p99_us,
+              bare.p50_us > 0 ? ours.p50_us / bare.p50_us : 0);
+
+  std::printf("\n2. 1920x1080 rgb8 frames (6,220,800 B)\n");
+  std::printf("  %-44s %9s %9s %10s %10s %10s\n", "case", "written/s", "frames/s", "write us",
+              "p50 us", "p99 us");
+  const auto local = in_process_frames(seconds);
+  std::printf("  %-44s %9s %9.0f %10s %10.1f %10.1f\n", "one process: ptgraph in-process", "-",
+              local.frames_per_s, "-", local.latency.p50_us, local.latency.p99_us);
+  for (const auto mode : {FrameMode::kWrite, FrameMode::kLoan, FrameMode::kShmTransport}) {
+    const auto r = bare_frames(domain + 2 + static_cast<std::uint32_t>(mode), self, mode, seconds);
+    const char* name = mode == FrameMode::kWrite  ? "two processes: write(), data sharing"
+                       : mode == FrameMode::kLoan ? "two processes: loaned sample (zero copy)"
+                                                  : "two processes: shm transport, no sharing";
+    std::printf("  %-44s %9.0f %9.0f %10.1f %10.1f %10.1f\n", name, r.written_per_s, r.frames_per_s,
+                r.write_us, r.latency.p50_us, r.latency.p99_us);
+  }
+  std::printf(
+      "\nFrames are best effort, keep last 2 (the sensor-stream QoS); 'frames/s' counts\n"
+      "what the reader took, 'write us' the writer's median time per frame including\n"
+      "the copy from the camera buffer.\n");
+  return 0;
+}
