@@ -106,6 +106,14 @@ class Contract {
     return implementation(Factory(
         [](Setup& setup) -> std::unique_ptr<Component> { return std::make_unique<C>(setup); }));
   }
+  // Its input handlers take microseconds and never block (a relay, a sink that counts): the
+  // runtime may run them on the thread that delivers the message when the component is idle,
+  // which saves a thread hand-over per message. Never for anything that computes or does I/O.
+  Contract& inline_handlers() {
+    inline_handlers_ = true;
+    return *this;
+  }
+  bool runs_inline() const { return inline_handlers_; }
   // Registered for its contract only: graphs using it validate and plan, `run` refuses it.
   Contract& not_runnable(std::string reason);
 
@@ -135,6 +143,7 @@ class Contract {
   std::vector<ParamSpec> params_;
   std::optional<std::string> not_runnable_reason_;
   Factory factory_;
+  bool inline_handlers_ = false;
 };
 
 // Traffic models for the common cases.

@@ -77,6 +77,7 @@ Contract relay() {
   return Contract("util.relay", "forwards each Probe unchanged, without a copy")
       .input("in", "Probe", "any Probe stream")
       .output("out", "Probe", traffic::per_input_message(kProbeBytes, "in"), "the same messages")
+      .inline_handlers()
       .implementation<Relay>();
 }
 PTG_REGISTER_COMPONENT(relay)
@@ -112,6 +113,7 @@ Contract probe_sink() {
                   "checks Probe streams: count, gaps, order, duplicates, latency per source")
       .input("probes", "Probe", "from util.probe_source, possibly relayed")
       .param("report", std::string(), {}, "file written on stop (YAML); empty: log only")
+      .inline_handlers()
       .implementation<ProbeSink>();
 }
 PTG_REGISTER_COMPONENT(probe_sink)

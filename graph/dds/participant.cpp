@@ -167,15 +167,30 @@ void apply(const TopicQos& in, Q& qos) {
   qos.history().depth = in.depth;
 }
 
+// Plain types (fixed-size, e.g. the FullHD image variants) are written through a loaned sample
+// of the writer's own pool: one copy into shared memory and no serialisation, the fastest of
+// the three ways measured by ptg_bench_runtime (graph/README.md).
 class FastWriter final : public detail::UntypedWriter {
  public:
-  FastWriter(std::shared_ptr<Participant::Impl> owner, fdds::DataWriter* writer)
-      : owner_(std::move(owner)), writer_(writer) {}
+  FastWriter(std::shared_ptr<Participant::Impl> owner, fdds::DataWriter* writer,
+             void (*assign)(void*, const void*))
+      : owner_(std::move(owner)),
+        writer_(writer),
+        assign_(writer->get_type()->is_plain() ? assign : nullptr) {}
   ~FastWriter() override { owner_->publisher->delete_datawriter(writer_); }
   FastWriter(const FastWriter&) = delete;
   FastWriter& operator=(const FastWriter&) = delete;
 
   bool write(const void* sample) override {
+    if (assign_ != nullptr) {
+      void* loaned = nullptr;
+      if (writer_->loan_sample(loaned) == ReturnCode_t::RETCODE_OK) {
+        assign_(loaned, sample);
+        if (writer_->write(loaned)) return true;
+        writer_->discard_loan(loaned);
+        return false;
+      }
+    }
     // Fast DDS takes a non-const pointer but does not modify the sample.
     return writer_->write(const_cast<void*>(sample));
   }
@@ -195,7 +210,19 @@ class FastWriter final : public detail::UntypedWriter {
  private:
   std::shared_ptr<Participant::Impl> owner_;
   fdds::DataWriter* writer_;
+  void (*assign_)(void*, const void*);
 };
+
+// The samples of a loaned take: pointers into Fast DDS's pool, never owned here. Derived the
+// way Fast DDS's own LoanableSequence is (its base has a protected non-virtual destructor, and
+// this is never deleted through it).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnon-virtual-dtor"
+class LoanedSamples final : public fdds::LoanableCollection {
+ protected:
+  void resize(size_type /*new_length*/) override {}
+};
+#pragma GCC diagnostic pop
 
 class FastReader final : public detail::UntypedReader, public fdds::DataReaderListener {
  public:
@@ -215,26 +242,19 @@ class FastReader final : public detail::UntypedReader, public fdds::DataReaderLi
 
   void on_data_available(fdds::DataReader* reader) override {
     std::lock_guard lock(take_mutex_);
+    if (plain_.load()) {
+      take_loaned(reader);
+      return;
+    }
     fdds::SampleInfo info;
     while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      // An exception must not unwind into Fast DDS's receive thread: count it, tell once.
-      try {
-        const bool own =
-            info.sample_identity.writer_guid().guidPrefix == owner_->participant->guid().guidPrefix;
-        callback_(sample_.get(),
-                  SampleMeta{to_ns(info.source_timestamp), to_ns(info.reception_timestamp), own});
-      } catch (const std::exception& e) {
-        if (callback_errors_++ == 0) {
-          std::cerr << "ptgraph: reader on topic '" << reader->get_topicdescription()->get_name()
-                    << "': sample handler failed: " << e.what()
-                    << " (further failures are only counted)\n";
-        }
-      }
+      deliver(reader, sample_.get(), info);
     }
   }
-
   std::size_t callback_errors() const override { return callback_errors_.load(); }
+
+  void set_plain(bool plain) { plain_.store(plain); }
 
   std::size_t matched_writers() const override {
     fdds::SubscriptionMatchedStatus status;
@@ -243,8 +263,38 @@ class FastReader final : public detail::UntypedReader, public fdds::DataReaderLi
   }
 
  private:
+  // A plain type is taken on loan: the handler reads the sample where Fast DDS holds it
+  // (in the writer's shared memory with data sharing), saving a copy of e.g. 6 MB per image.
+  void take_loaned(fdds::DataReader* reader) {
+    LoanedSamples samples;
+    fdds::SampleInfoSeq infos;
+    while (reader->take(samples, infos, 1) == ReturnCode_t::RETCODE_OK) {
+      for (fdds::LoanableCollection::size_type i = 0; i < samples.length(); ++i) {
+        if (infos[i].valid_data) deliver(reader, samples.buffer()[i], infos[i]);
+      }
+      reader->return_loan(samples, infos);
+    }
+  }
+
+  void deliver(fdds::DataReader* reader, const void* sample, const fdds::SampleInfo& info) {
+    // An exception must not unwind into Fast DDS's receive thread: count it, tell once.
+    try {
+      const bool own =
+          info.sample_identity.writer_guid().guidPrefix == owner_->participant->guid().guidPrefix;
+      callback_(sample,
+                SampleMeta{to_ns(info.source_timestamp), to_ns(info.reception_timestamp), own});
+    } catch (const std::exception& e) {
+      if (callback_errors_++ == 0) {
+        std::cerr << "ptgraph: reader on topic '" << reader->get_topicdescription()->get_name()
+                  << "': sample handler failed: " << e.what()
+                  << " (further failures are only counted)\n";
+      }
+    }
+  }
+
   std::shared_ptr<Participant::Impl> owner_;
   fdds::DataReader* reader_ = nullptr;
+  std::atomic<bool> plain_{false};
   std::mutex take_mutex_;  // one sample at a time per reader, whatever thread delivers
   std::atomic<std::size_t> callback_errors_{0};
   std::shared_ptr<void> sample_;
@@ -292,7 +342,7 @@ std::unique_ptr<detail::UntypedWriter> Participant::make_untyped_writer(
     throw DdsError("cannot create writer on topic '" + topic + "' (" + std::string(type.name) +
                    ")");
   }
-  return std::make_unique<FastWriter>(impl_, writer);
+  return std::make_unique<FastWriter>(impl_, writer, type.assign);
 }
 
 std::unique_ptr<detail::UntypedReader> Participant::make_untyped_reader(
@@ -307,6 +357,7 @@ std::unique_ptr<detail::UntypedReader> Participant::make_untyped_reader(
     throw DdsError("cannot create reader on topic '" + topic + "' (" + std::string(type.name) +
                    ")");
   }
+  reader->set_plain(r->type()->is_plain());
   reader->attach(r);
   return reader;
 }

@@ -111,6 +111,8 @@ class CheckedPubSubType final : public Base {
 // The type-erased entities under Writer<T> and Reader<T>.
 struct TypeHandle {
   std::string_view name;
+  // *dst = *src for two samples of the type (a loaned sample is filled with it).
+  void (*assign)(void* dst, const void* src) = nullptr;
   std::function<std::unique_ptr<eprosima::fastdds::dds::TopicDataType>(
       std::shared_ptr<MalformedCounter>)>
       make_pubsub_type;
@@ -136,6 +138,7 @@ using UntypedCallback = std::function<void(const void* sample, const SampleMeta&
 template <class T>
 TypeHandle type_handle() {
   return {msgs::type_name<T>(),
+          [](void* dst, const void* src) { *static_cast<T*>(dst) = *static_cast<const T*>(src); },
           [](std::shared_ptr<MalformedCounter> counter)
               -> std::unique_ptr<eprosima::fastdds::dds::TopicDataType> {
             return std::make_unique<

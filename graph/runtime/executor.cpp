@@ -49,6 +49,23 @@ void Strand::post(std::function<void()> task) {
   if (schedule) pool_.post([self = shared_from_this()] { self->run_batch(); });
 }
 
+bool Strand::try_run_here(std::function<void()>& task) {
+  {
+    std::lock_guard lock(mutex_);
+    if (scheduled_ || !tasks_.empty()) return false;
+    scheduled_ = true;
+  }
+  task();
+  bool more = false;
+  {
+    std::lock_guard lock(mutex_);
+    more = !tasks_.empty();
+    if (!more) scheduled_ = false;
+  }
+  if (more) pool_.post([self = shared_from_this()] { self->run_batch(); });
+  return true;
+}
+
 void Strand::run_batch() {
   for (int i = 0; i < kBatch; ++i) {
     std::function<void()> task;

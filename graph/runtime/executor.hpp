@@ -47,6 +47,9 @@ class Strand : public std::enable_shared_from_this<Strand> {
     return std::shared_ptr<Strand>(new Strand(pool));
   }
   void post(std::function<void()> task);
+  // Runs `task` on the calling thread if the strand is idle (nothing running, nothing queued),
+  // holding the strand meanwhile; false, with `task` untouched, otherwise.
+  bool try_run_here(std::function<void()>& task);
 
  private:
   explicit Strand(ThreadPool& pool) : pool_(pool) {}
@@ -78,27 +81,44 @@ class InputPort : public std::enable_shared_from_this<InputPort<Message>> {
   using Handler = std::function<void(const Message&)>;
   using ErrorHandler = std::function<void(const std::string& what)>;
 
+  // `run_inline`: the handler is short and never blocks, so a message that finds the port and
+  // the strand idle is handled on the delivering thread, saving the hand-over to the pool (tens
+  // of microseconds when a worker must be woken). Strand exclusivity and order still hold.
   static std::shared_ptr<InputPort> create(std::shared_ptr<Strand> strand, std::size_t depth,
                                            Handler handler, ErrorHandler on_error = {},
-                                           DropPolicy policy = DropPolicy::kOldest) {
-    return std::shared_ptr<InputPort>(
-        new InputPort(std::move(strand), depth, std::move(handler), std::move(on_error), policy));
+                                           DropPolicy policy = DropPolicy::kOldest,
+                                           bool run_inline = false) {
+    return std::shared_ptr<InputPort>(new InputPort(std::move(strand), depth, std::move(handler),
+                                                    std::move(on_error), policy, run_inline));
   }
 
   // Never blocks: when the queue is full, the oldest message (or with DropPolicy::kNewest this
   // one) is dropped and counted.
   void deliver(Message message) {
     bool schedule = false;
+    bool here = false;
     {
       std::lock_guard lock(mutex_);
       ++counters_.received;
-      if (queue_.size() >= depth_) {
-        ++counters_.dropped;
-        if (policy_ == DropPolicy::kNewest) return;
-        queue_.pop_front();
+      if (inline_ && !paused_ && !drain_scheduled_ && queue_.empty()) {
+        drain_scheduled_ = here = true;  // later messages queue behind this one
+      } else {
+        if (queue_.size() >= depth_) {
+          ++counters_.dropped;
+          if (policy_ == DropPolicy::kNewest) return;
+          queue_.pop_front();
+        }
+        queue_.push_back(std::move(message));
+        if (!drain_scheduled_ && !paused_) drain_scheduled_ = schedule = true;
       }
-      queue_.push_back(std::move(message));
-      if (!drain_scheduled_ && !paused_) drain_scheduled_ = schedule = true;
+    }
+    if (here) {
+      std::function<void()> task = [self = this->shared_from_this(), m = std::move(message)] {
+        self->handle(m);
+        self->continue_draining();
+      };
+      if (!strand_->try_run_here(task)) strand_->post(std::move(task));
+      return;
     }
     if (schedule) post_drain();
   }
@@ -131,10 +151,11 @@ class InputPort : public std::enable_shared_from_this<InputPort<Message>> {
 
  private:
   InputPort(std::shared_ptr<Strand> strand, std::size_t depth, Handler handler,
-            ErrorHandler on_error, DropPolicy policy)
+            ErrorHandler on_error, DropPolicy policy, bool run_inline)
       : strand_(std::move(strand)),
         depth_(depth == 0 ? 1 : depth),
         policy_(policy),
+        inline_(run_inline),
         handler_(std::move(handler)),
         on_error_(std::move(on_error)) {}
 
@@ -154,9 +175,14 @@ class InputPort : public std::enable_shared_from_this<InputPort<Message>> {
       message.emplace(std::move(queue_.front()));
       queue_.pop_front();
     }
+    handle(*message);
+    continue_draining();
+  }
+
+  void handle(const Message& message) {
     bool ok = true;
     try {
-      handler_(*message);
+      handler_(message);
     } catch (const std::exception& e) {
       ok = false;
       if (on_error_) on_error_(e.what());
@@ -164,11 +190,15 @@ class InputPort : public std::enable_shared_from_this<InputPort<Message>> {
       ok = false;
       if (on_error_) on_error_("unknown exception");
     }
+    std::lock_guard lock(mutex_);
+    ++(ok ? counters_.handled : counters_.failed);
+  }
+
+  void continue_draining() {
     bool more = false;
     {
       std::lock_guard lock(mutex_);
-      ++(ok ? counters_.handled : counters_.failed);
-      more = !queue_.empty();
+      more = !queue_.empty() && !paused_;
       if (!more) drain_scheduled_ = false;
     }
     if (more) post_drain();
@@ -177,6 +207,7 @@ class InputPort : public std::enable_shared_from_this<InputPort<Message>> {
   std::shared_ptr<Strand> strand_;
   const std::size_t depth_;
   const DropPolicy policy_;
+  const bool inline_;
   Handler handler_;
   ErrorHandler on_error_;
   mutable std::mutex mutex_;

@@ -116,6 +116,50 @@ TEST_P(Dds, SamplesArriveInOrderWithTheirContents) {
   }
 }
 
+// Plain types travel through loaned samples (writer and reader side); the contents must
+// arrive intact and in order, one sample per write.
+TEST_P(Dds, PlainTypesArriveIntactThroughLoans) {
+  auto config = dds::loopback_config(test_domain(), "test");
+  config.reach = GetParam();
+  dds::Participant a(config);
+  dds::Participant b(config);
+  constexpr int kFrames = 20;
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<std::pair<std::uint64_t, bool>> got;  // seq, content as written
+  const dds::TopicQos qos{.reliable = true, .depth = kFrames, .transient_local = true};
+  const auto topic = unique_topic(GetParam() == dds::Reach::kHost ? "depth_shm" : "depth_udp");
+  auto reader =
+      b.make_reader<msg::DepthVga>(topic, qos, [&](const msg::DepthVga& d, const dds::SampleMeta&) {
+        bool intact = d.width() == 640 && d.height() == 480;
+        for (std::size_t i = 0; i < d.data().size() && intact; i += 997) {
+          intact = d.data()[i] == static_cast<std::uint16_t>(i + d.header().seq());
+        }
+        const std::lock_guard lock(mutex);
+        got.emplace_back(d.header().seq(), intact);
+        cv.notify_all();
+      });
+  auto writer = a.make_writer<msg::DepthVga>(topic, qos);
+  wait_matched(writer);
+  auto frame = std::make_unique<msg::DepthVga>();
+  frame->width(640);
+  frame->height(480);
+  for (std::uint64_t seq = 0; seq < kFrames; ++seq) {
+    frame->header().seq(seq);
+    for (std::size_t i = 0; i < frame->data().size(); ++i) {
+      frame->data()[i] = static_cast<std::uint16_t>(i + seq);
+    }
+    ASSERT_TRUE(writer.write(*frame));
+  }
+  std::unique_lock lock(mutex);
+  cv.wait_for(lock, std::chrono::seconds(10), [&] { return got.size() >= kFrames; });
+  ASSERT_EQ(got.size(), static_cast<std::size_t>(kFrames));
+  for (std::uint64_t seq = 0; seq < kFrames; ++seq) {
+    EXPECT_EQ(got[seq].first, seq);
+    EXPECT_TRUE(got[seq].second) << "frame " << seq << " arrived altered";
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Transports, Dds, ::testing::Values(dds::Reach::kHost, dds::Reach::kLan),
                          [](const auto& p) {
                            return p.param == dds::Reach::kHost ? "SharedMemory" : "Udp";

@@ -14,9 +14,10 @@
 // The third case of issue 4, FullHD across a veth link, is tools/bench/veth_bench.sh (root).
 //
 // Internal modes (the benchmark starts itself as the second process):
-//   --echo DOMAIN          bare Fast DDS echo of bench/ping to bench/pong
+//   --echo DOMAIN PING PONG  bare Fast DDS echo of topic PING to topic PONG
 //   --host GRAPH HOST      run HOST of GRAPH with the builtin components
 //   --sink DOMAIN MODE S   count frames for S seconds, print "frames N p50 X p99 Y"
+//   --ptg-sink DOMAIN S    the same through graph/dds
 #include <unistd.h>
 
 #include <algorithm>
@@ -83,17 +84,21 @@ Quantiles quantiles(std::vector<double> us) {
 
 // --- bare Fast DDS --------------------------------------------------------------------------
 
-// Shared memory and UDP on loopback with unicast discovery: what ptgraph's loopback
-// participants use, so both sides of every comparison travel the same way.
+// Shared memory and UDP on loopback with unicast discovery, 4 MiB socket buffers, writer
+// heartbeats every 100 ms: what ptgraph's loopback participants use (graph/dds), so both sides
+// of every comparison travel the same way.
 fdds::DomainParticipant* bare_participant(std::uint32_t domain) {
   fdds::DomainParticipantQos qos;
   qos.name("bench");
   auto& transport = qos.transport();
   transport.use_builtin_transports = false;
-  auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-  shm->segment_size(64U << 20U);
-  transport.user_transports.push_back(shm);
+  transport.send_socket_buffer_size = 4U << 20U;
+  transport.listen_socket_buffer_size = 4U << 20U;
+  transport.user_transports.push_back(
+      std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->sendBufferSize = 4U << 20U;
+  udp->receiveBufferSize = 4U << 20U;
   udp->interfaceWhiteList.push_back("127.0.0.1");
   udp->maxInitialPeersRange = 32;
   transport.user_transports.push_back(udp);
@@ -126,16 +131,18 @@ class Listener final : public fdds::DataReaderListener {
   std::function<void(fdds::DataReader*)> f_;
 };
 
-int run_bare_echo(std::uint32_t domain) {
+int run_bare_echo(std::uint32_t domain, const std::string& ping_topic,
+                  const std::string& pong_topic) {
   auto* p = bare_participant(domain);
   fdds::TypeSupport type(new ptg::msg::ProbePubSubType());
   type.register_type(p);
-  auto* ping = p->create_topic("bench/ping", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  auto* pong = p->create_topic("bench/pong", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  auto* ping = p->create_topic(ping_topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  auto* pong = p->create_topic(pong_topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
   reliable_keep_last(wq, 10);
+  wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
   auto* writer = pub->create_datawriter(pong, wq);
   fdds::DataReaderQos rq = sub->get_default_datareader_qos();
   reliable_keep_last(rq, 10);
@@ -154,7 +161,9 @@ int run_bare_echo(std::uint32_t domain) {
 // The parent's side of the bare round trip.
 Quantiles bare_round_trip(std::uint32_t domain, const std::string& self, double seconds) {
   ptg::graph::ChildProcess echo(
-      {.executable = self, .args = {"--echo", std::to_string(domain)}, .output = std::nullopt});
+      {.executable = self,
+       .args = {"--echo", std::to_string(domain), "bench/ping", "bench/pong"},
+       .output = std::nullopt});
   auto* p = bare_participant(domain);
   fdds::TypeSupport type(new ptg::msg::ProbePubSubType());
   type.register_type(p);
@@ -164,6 +173,7 @@ Quantiles bare_round_trip(std::uint32_t domain, const std::string& self, double 
   auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
   reliable_keep_last(wq, 10);
+  wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
   auto* writer = pub->create_datawriter(ping, wq);
   fdds::DataReaderQos rq = sub->get_default_datareader_qos();
   reliable_keep_last(rq, 10);
@@ -246,6 +256,7 @@ ptg::component::Registry bench_registry(PingResults& results) {
   r.add(ptg::component::Contract("bench.pinger", "round trips of Probe messages")
             .input("pong", "Probe", "the echo")
             .output("ping", "Probe", ptg::component::traffic::fixed(212, 500), "500 Hz")
+            .inline_handlers()
             .implementation(
                 [&results](ptg::component::Setup& s) -> std::unique_ptr<ptg::component::Component> {
                   return std::make_unique<Pinger>(s, results);
@@ -282,7 +293,10 @@ int run_host(const std::string& graph_file, const std::string& host) {
   return 0;
 }
 
-Quantiles ptgraph_round_trip(std::uint32_t domain, const std::string& self, double seconds) {
+// `bare_echo`: the echo is a bare Fast DDS process instead of util.relay in a HostRuntime, to
+// tell the pinger's share of the cost from the relay's.
+Quantiles ptgraph_round_trip(std::uint32_t domain, const std::string& self, double seconds,
+                             bool bare_echo) {
   const auto file =
       write_graph("graph: bench_ping\ndds: { domain: " + std::to_string(domain) +
                       " }\nhosts: [a, b]\ncomponents:\n"
@@ -299,8 +313,11 @@ Quantiles ptgraph_round_trip(std::uint32_t domain, const std::string& self, doub
     std::cerr << c.diagnostics.format();
     return {};
   }
+  const std::vector<std::string> echo_args = {
+      "--echo", std::to_string(domain), "ptg/bench_ping/bench/ping", "ptg/bench_ping/bench/pong"};
+  const std::vector<std::string> host_args = {"--host", file.string(), "b"};
   ptg::graph::ChildProcess b(
-      {.executable = self, .args = {"--host", file.string(), "b"}, .output = std::nullopt});
+      {.executable = self, .args = bare_echo ? echo_args : host_args, .output = std::nullopt});
   {
     ptg::runtime::HostRuntime a(c.graph, quiet_options("a"));
     a.start();
@@ -456,6 +473,83 @@ FrameResult bare_frames(std::uint32_t domain, const std::string& self, FrameMode
   return r;
 }
 
+// The same through graph/dds, as the runtime binds a host-local topic of a heavy type (a
+// shared-memory-only participant; loans for plain types).
+ptg::dds::ParticipantConfig host_only(std::uint32_t domain) {
+  auto c = ptg::dds::loopback_config(domain, "bench");
+  c.reach = ptg::dds::Reach::kHost;
+  return c;
+}
+constexpr ptg::dds::TopicQos kFrameQos{.reliable = false, .depth = 2, .transient_local = false};
+
+int run_ptg_frame_sink(std::uint32_t domain, double seconds) {
+  ptg::dds::Participant p(host_only(domain));
+  std::mutex mutex;
+  std::vector<double> latency_us;
+  std::uint64_t checksum = 0;
+  auto reader = p.make_reader<ptg::msg::ImageRgb8FullHd>(
+      "bench/frames", kFrameQos,
+      [&](const ptg::msg::ImageRgb8FullHd& image, const ptg::dds::SampleMeta&) {
+        // What the runtime does with each sample: one shared copy for the readers in process.
+        auto shared = std::make_shared<const ptg::msg::ImageRgb8FullHd>(image);
+        checksum += shared->data()[kFrameBytes / 2];
+        const std::lock_guard lock(mutex);
+        latency_us.push_back(static_cast<double>(wall_now_ns() - image.header().stamp_ns()) / 1e3);
+      });
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  std::vector<double> copy;
+  {
+    const std::lock_guard lock(mutex);
+    copy = latency_us;
+  }
+  const auto q = quantiles(copy);
+  std::printf("frames %zu p50 %.1f p99 %.1f checksum %llu\n", q.count, q.p50_us, q.p99_us,
+              static_cast<unsigned long long>(checksum));
+  std::fflush(stdout);
+  return 0;
+}
+
+FrameResult ptg_frames(std::uint32_t domain, const std::string& self, double seconds) {
+  const auto out = std::filesystem::temp_directory_path() /
+                   ("ptg_bench_ptgsink_" + std::to_string(getpid()) + ".txt");
+  ptg::graph::ChildProcess sink(
+      {.executable = self,
+       .args = {"--ptg-sink", std::to_string(domain), std::to_string(seconds + 3)},
+       .output = out});
+  ptg::dds::Participant p(host_only(domain));
+  auto writer = p.make_writer<ptg::msg::ImageRgb8FullHd>("bench/frames", kFrameQos);
+  for (int i = 0; i < 500 && writer.matched_readers() == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  auto image = std::make_unique<ptg::msg::ImageRgb8FullHd>();
+  for (std::size_t i = 0; i < kFrameBytes; ++i)
+    image->data()[i] = static_cast<std::uint8_t>(i * 31);
+  std::vector<double> write_us;
+  std::uint64_t written = 0;
+  const auto start = Clock::now();
+  while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
+    const auto t0 = Clock::now();
+    image->header().seq(written);
+    image->header().stamp_ns(wall_now_ns());
+    writer.write(*image);
+    write_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    ++written;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  sink.wait_for(std::chrono::seconds(30));
+  std::ifstream in(out);
+  std::string word;
+  FrameResult r;
+  in >> word >> r.latency.count >> word >> r.latency.p50_us >> word >> r.latency.p99_us;
+  std::filesystem::remove(out);
+  r.frames_per_s = static_cast<double>(r.latency.count) / elapsed;
+  r.written_per_s = static_cast<double>(written) / elapsed;
+  r.write_us = quantiles(write_us).p50_us;
+  return r;
+}
+
 // Frames between two components of one process: the runtime's in-process delivery.
 struct LocalFrames {
   std::mutex mutex;
@@ -542,9 +636,13 @@ FrameResult in_process_frames(double seconds) {
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.size() == 2 && args[0] == "--echo")
-    return run_bare_echo(static_cast<std::uint32_t>(std::stoul(args[1])));
+  if (args.size() == 4 && args[0] == "--echo") {
+    return run_bare_echo(static_cast<std::uint32_t>(std::stoul(args[1])), args[2], args[3]);
+  }
   if (args.size() == 3 && args[0] == "--host") return run_host(args[1], args[2]);
+  if (args.size() == 3 && args[0] == "--ptg-sink") {
+    return run_ptg_frame_sink(static_cast<std::uint32_t>(std::stoul(args[1])), std::stod(args[2]));
+  }
   if (args.size() == 4 && args[0] == "--sink") {
     return run_frame_sink(static_cast<std::uint32_t>(std::stoul(args[1])), args[2],
                           std::stod(args[3]));
@@ -566,13 +664,17 @@ int main(int argc, char** argv) {
               seconds);
   std::printf("\n1. Probe round trip between two processes of this host, 500 Hz\n");
   const auto bare = bare_round_trip(domain, self, seconds);
-  const auto ours = ptgraph_round_trip(domain + 1, self, seconds);
+  const auto ours = ptgraph_round_trip(domain + 1, self, seconds, false);
+  const auto half = ptgraph_round_trip(domain + 5, self, seconds, true);
   std::printf("  %-44s %8s %10s %10s %8s\n", "case", "samples", "p50 us", "p99 us", "x ref");
   std::printf("  %-44s %8zu %10.1f %10.1f %8.2f\n", "bare Fast DDS writer/reader (reference)",
               bare.count, bare.p50_us, bare.p99_us, 1.0);
   std::printf("  %-44s %8zu %10.1f %10.1f %8.2f\n", "ptgraph: component -> relay -> component",
               ours.count, ours.p50_us, ours.p99_us,
               bare.p50_us > 0 ? ours.p50_us / bare.p50_us : 0);
+  std::printf("  %-44s %8zu %10.1f %10.1f %8.2f\n", "ptgraph pinger -> bare Fast DDS echo",
+              half.count, half.p50_us, half.p99_us,
+              bare.p50_us > 0 ? half.p50_us / bare.p50_us : 0);
 
   std::printf("\n2. 1920x1080 rgb8 frames (6,220,800 B)\n");
   std::printf("  %-44s %9s %9s %10s %10s %10s\n", "case", "written/s", "frames/s", "write us",
@@ -586,6 +688,12 @@ int main(int argc, char** argv) {
                        : mode == FrameMode::kLoan ? "two processes: loaned sample (zero copy)"
                                                   : "two processes: shm transport, no sharing";
     std::printf("  %-44s %9.0f %9.0f %10.1f %10.1f %10.1f\n", name, r.written_per_s, r.frames_per_s,
+                r.write_us, r.latency.p50_us, r.latency.p99_us);
+  }
+  {
+    const auto r = ptg_frames(domain + 9, self, seconds);
+    std::printf("  %-44s %9.0f %9.0f %10.1f %10.1f %10.1f\n",
+                "two processes: ptgraph graph/dds (loans)", r.written_per_s, r.frames_per_s,
                 r.write_us, r.latency.p50_us, r.latency.p99_us);
   }
   std::printf(
