@@ -114,6 +114,43 @@ TEST(InputPort, DropNewestKeepsWhatIsQueued) {
   EXPECT_EQ(c.dropped, 6U);
 }
 
+TEST(InputPort, InlineHandlersRunOnTheDeliveringThreadOnlyWhenTheStrandIsIdle) {
+  ThreadPool pool(2);
+  auto strand = Strand::create(pool);
+  std::mutex mutex;
+  std::vector<std::pair<int, std::thread::id>> got;
+  auto port = InputPort<int>::create(
+      strand, 8,
+      [&](const int& m) {
+        const std::lock_guard lock(mutex);
+        got.emplace_back(m, std::this_thread::get_id());
+      },
+      {}, DropPolicy::kOldest, /*run_inline=*/true);
+  port->deliver(1);  // idle: handled here, before deliver returns
+  {
+    const std::lock_guard lock(mutex);
+    ASSERT_EQ(got.size(), 1U);
+    EXPECT_EQ(got[0].second, std::this_thread::get_id());
+  }
+  // The strand busy with another task: the message waits for it, on the pool, in order.
+  std::latch busy(1);
+  std::latch release(1);
+  strand->post([&] {
+    busy.count_down();
+    release.wait();
+  });
+  busy.wait();
+  port->deliver(2);
+  port->deliver(3);
+  release.count_down();
+  settled(port, [](const PortCounters& k) { return k.handled == 3; });
+  const std::lock_guard lock(mutex);
+  ASSERT_EQ(got.size(), 3U);
+  EXPECT_EQ(got[1].first, 2);
+  EXPECT_EQ(got[2].first, 3);
+  EXPECT_NE(got[1].second, std::this_thread::get_id());
+}
+
 TEST(InputPort, ASlowComponentDoesNotBlockAFastOne) {
   std::latch release(1);
   std::latch slow_started(1);
