@@ -707,7 +707,8 @@ struct HostRuntime::Impl {
 
   // --- health -------------------------------------------------------------------------------
 
-  void on_heartbeat(const msg::Heartbeat& h, std::int64_t received_ns) {
+  void on_heartbeat(const msg::Heartbeat& h, std::int64_t /*monitor_received_ns*/) {
+    const std::int64_t received_ns = options.wall_clock();
     const std::lock_guard lock(clock_mutex);
     echoes[h.host().to_string()] = {h.send_time_ns(), received_ns};
     if (h.host() != master) return;
@@ -735,7 +736,7 @@ struct HostRuntime::Impl {
         h.echoes().push_back(e);
       }
     }
-    h.send_time_ns(wall_now_ns());
+    h.send_time_ns(options.wall_clock());
     heartbeat_writer->write(h);
   }
 

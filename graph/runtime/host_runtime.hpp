@@ -33,6 +33,9 @@ struct HostOptions {
   std::size_t threads = 0;                         // 0: one per core
   std::chrono::milliseconds restart_backoff{500};  // doubles per restart
   std::chrono::milliseconds restart_backoff_max{30000};
+  // This host's wall clock as the heartbeat exchange reads it (clock offsets are measured
+  // with it); a test shifts it to play a host whose clock is off.
+  std::function<std::int64_t()> wall_clock = wall_now_ns;
   // Where log lines go (one line each, without newline); default: stderr.
   std::function<void(const std::string&)> log;
 };

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -477,6 +478,34 @@ TEST_F(HostRuntimeTest, TransformsFromCalibrationAndTopicsInterpolatedAtTheStamp
   }
   // Lookups before the camera's first transforms fail with a message, never a crash.
   for (const auto& e : obs_.lookup_errors) EXPECT_NE(e.find("camera"), std::string::npos) << e;
+}
+
+TEST_F(HostRuntimeTest, AHostMeasuresItsClockOffsetToTheMasterFromHeartbeats) {
+  const auto c = load("[m, c]", R"(
+  source: { type: util.probe_source, host: c, params: { rate_hz: 50 }, outputs: { probes: p } }
+  sink: { type: util.probe_sink, host: m, inputs: { probes: p } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  auto mo = options("m");
+  mo.heartbeat_period = std::chrono::milliseconds(50);
+  auto co = options("c");
+  co.heartbeat_period = std::chrono::milliseconds(50);
+  co.wall_clock = [] { return wall_now_ns() + 80'000'000; };  // c's clock runs 80 ms ahead
+  HostRuntime master(c.graph, mo);
+  HostRuntime client(c.graph, co);
+  EXPECT_EQ(client.master(), "m");
+  master.start();
+  client.start();
+  ASSERT_TRUE(eventually([&] { return std::fabs(client.status().clock_offset_ms() - 80) < 5; }))
+      << client.status().clock_offset_ms();
+  EXPECT_EQ(master.status().clock_offset_ms(), 0);
+  // The master's table shows the client's offset from the client's own status, flagged.
+  ASSERT_TRUE(eventually([&] {
+    return format_status_table(master.hosts(), wall_now_ns()).find("(over 33 ms!)") !=
+           std::string::npos;
+  }));
+  client.stop();
+  master.stop();
 }
 
 TEST_F(HostRuntimeTest, RefusesAContractOnlyComponentByName) {

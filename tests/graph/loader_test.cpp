@@ -61,6 +61,42 @@ TEST(Loader, ReadsEverySectionWithLocations) {
   EXPECT_EQ(c.outputs[0].topic, "tracks");
 }
 
+TEST(Loader, InputQueueOptionsAndFrames) {
+  graph::Diagnostics d;
+  const auto doc = load(R"(graph: g
+hosts: [m]
+frames: { calibration: [rig.yaml], topics: tf }
+components:
+  a:
+    type: t
+    host: m
+    inputs:
+      x: { topic: p, depth: 3, drop: newest }
+      y: { topic: q, drop: latest }
+    outputs:
+      z: { topic: r, drop: oldest }
+)",
+                        d);
+  ASSERT_EQ(doc.components.size(), 1U);
+  // The binding with a bad drop: is kept (the error is reported), with the default policy.
+  ASSERT_EQ(doc.components[0].inputs.size(), 2U);
+  EXPECT_TRUE(doc.components[0].inputs[0].drop_newest);
+  EXPECT_FALSE(doc.components[0].inputs[1].drop_newest);
+  EXPECT_EQ(doc.components[0].inputs[0].depth, 3);
+  ASSERT_EQ(doc.calibration_files.size(), 1U);
+  // Relative to the graph file's folder (text in memory: the working directory).
+  EXPECT_EQ(std::filesystem::path(doc.calibration_files[0].value).filename(), "rig.yaml");
+  EXPECT_TRUE(std::filesystem::path(doc.calibration_files[0].value).is_absolute());
+  ASSERT_EQ(doc.transform_topics.size(), 1U);
+  EXPECT_EQ(doc.transform_topics[0].value, "tf");
+  const auto text = d.format();
+  EXPECT_NE(text.find("test.yaml:10:28: error: components.a.inputs.y.drop: expected oldest or "
+                      "newest (which message a full queue loses), got 'latest'"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("components.a.outputs.z.drop: unknown key"), std::string::npos) << text;
+}
+
 TEST(Loader, AnchorsAndAliasesShareSettings) {
   graph::Diagnostics d;
   const auto doc = load(
