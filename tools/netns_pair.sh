@@ -4,6 +4,9 @@
 #   netns_pair_check          exits 77 (skipped) unless root with `ip` and namespaces allowed
 #   netns_pair_up TAG         creates ptg_m_TAG / ptg_c_TAG and the veth ptgmTAG / ptgcTAG
 #   netns_pair_down           deletes them (also on failure: call it from an EXIT trap)
+#   netns_session TAG         netns_pair_check + netns_pair_up, a scratch folder $work, and an
+#                             EXIT trap that kills the processes in $pids, deletes the
+#                             namespaces and the folder
 #   netns_client_bytes        tx + rx bytes of the client's veth end so far
 # Sets NS_MASTER, NS_CLIENT, VETH_CLIENT, MASTER_IP, CLIENT_IP.
 
@@ -48,6 +51,20 @@ netns_pair_down() {
   [ -n "${NS_MASTER:-}" ] && ip netns del "$NS_MASTER" 2>/dev/null
   [ -n "${NS_CLIENT:-}" ] && ip netns del "$NS_CLIENT" 2>/dev/null
   return 0
+}
+
+netns_session() {
+  netns_pair_check
+  work=$(mktemp -d)
+  pids=()
+  trap netns_session_end EXIT
+  netns_pair_up "$1"
+}
+
+netns_session_end() {
+  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
+  netns_pair_down
+  rm -rf "$work"
 }
 
 netns_client_bytes() {

@@ -169,7 +169,9 @@ void apply(const TopicQos& in, Q& qos) {
 
 // Plain types (fixed-size, e.g. the FullHD image variants) are written through a loaned sample
 // of the writer's own pool: one copy into shared memory and no serialisation, the fastest of
-// the three ways measured by ptg_bench_runtime (graph/README.md).
+// the three ways measured by ptg_bench_runtime (graph/README.md). Readers take a copy: a loaned
+// read would save nothing, because the runtime copies each sample into a shared message that
+// must outlive the loan, and the loans come 4-byte aligned (a typed read there is undefined).
 class FastWriter final : public detail::UntypedWriter {
  public:
   FastWriter(std::shared_ptr<Participant::Impl> owner, fdds::DataWriter* writer,
@@ -213,17 +215,6 @@ class FastWriter final : public detail::UntypedWriter {
   void (*assign_)(void*, const void*);
 };
 
-// The samples of a loaned take: pointers into Fast DDS's pool, never owned here. Derived the
-// way Fast DDS's own LoanableSequence is (its base has a protected non-virtual destructor, and
-// this is never deleted through it).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wnon-virtual-dtor"
-class LoanedSamples final : public fdds::LoanableCollection {
- protected:
-  void resize(size_type /*new_length*/) override {}
-};
-#pragma GCC diagnostic pop
-
 class FastReader final : public detail::UntypedReader, public fdds::DataReaderListener {
  public:
   FastReader(std::shared_ptr<Participant::Impl> owner, std::shared_ptr<void> sample,
@@ -242,10 +233,6 @@ class FastReader final : public detail::UntypedReader, public fdds::DataReaderLi
 
   void on_data_available(fdds::DataReader* reader) override {
     std::lock_guard lock(take_mutex_);
-    if (plain_.load()) {
-      take_loaned(reader);
-      return;
-    }
     fdds::SampleInfo info;
     while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
@@ -254,8 +241,6 @@ class FastReader final : public detail::UntypedReader, public fdds::DataReaderLi
   }
   std::size_t callback_errors() const override { return callback_errors_.load(); }
 
-  void set_plain(bool plain) { plain_.store(plain); }
-
   std::size_t matched_writers() const override {
     fdds::SubscriptionMatchedStatus status;
     reader_->get_subscription_matched_status(status);
@@ -263,19 +248,6 @@ class FastReader final : public detail::UntypedReader, public fdds::DataReaderLi
   }
 
  private:
-  // A plain type is taken on loan: the handler reads the sample where Fast DDS holds it
-  // (in the writer's shared memory with data sharing), saving a copy of e.g. 6 MB per image.
-  void take_loaned(fdds::DataReader* reader) {
-    LoanedSamples samples;
-    fdds::SampleInfoSeq infos;
-    while (reader->take(samples, infos, 1) == ReturnCode_t::RETCODE_OK) {
-      for (fdds::LoanableCollection::size_type i = 0; i < samples.length(); ++i) {
-        if (infos[i].valid_data) deliver(reader, samples.buffer()[i], infos[i]);
-      }
-      reader->return_loan(samples, infos);
-    }
-  }
-
   void deliver(fdds::DataReader* reader, const void* sample, const fdds::SampleInfo& info) {
     // An exception must not unwind into Fast DDS's receive thread: count it, tell once.
     try {
@@ -294,7 +266,6 @@ class FastReader final : public detail::UntypedReader, public fdds::DataReaderLi
 
   std::shared_ptr<Participant::Impl> owner_;
   fdds::DataReader* reader_ = nullptr;
-  std::atomic<bool> plain_{false};
   std::mutex take_mutex_;  // one sample at a time per reader, whatever thread delivers
   std::atomic<std::size_t> callback_errors_{0};
   std::shared_ptr<void> sample_;
@@ -357,7 +328,6 @@ std::unique_ptr<detail::UntypedReader> Participant::make_untyped_reader(
     throw DdsError("cannot create reader on topic '" + topic + "' (" + std::string(type.name) +
                    ")");
   }
-  reader->set_plain(r->type()->is_plain());
   reader->attach(r);
   return reader;
 }

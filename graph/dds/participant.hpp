@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -111,7 +112,7 @@ class CheckedPubSubType final : public Base {
 // The type-erased entities under Writer<T> and Reader<T>.
 struct TypeHandle {
   std::string_view name;
-  // *dst = *src for two samples of the type (a loaned sample is filled with it).
+  // Copies a sample of the type into a loaned sample (used for plain types only).
   void (*assign)(void* dst, const void* src) = nullptr;
   std::function<std::unique_ptr<eprosima::fastdds::dds::TopicDataType>(
       std::shared_ptr<MalformedCounter>)>
@@ -138,7 +139,9 @@ using UntypedCallback = std::function<void(const void* sample, const SampleMeta&
 template <class T>
 TypeHandle type_handle() {
   return {msgs::type_name<T>(),
-          [](void* dst, const void* src) { *static_cast<T*>(dst) = *static_cast<const T*>(src); },
+          // Bytewise: a loaned sample of a plain type is its object representation, and Fast
+          // DDS hands out loans aligned to 4 bytes only (UBSan flags a typed copy there).
+          [](void* dst, const void* src) { std::memcpy(dst, src, sizeof(T)); },
           [](std::shared_ptr<MalformedCounter> counter)
               -> std::unique_ptr<eprosima::fastdds::dds::TopicDataType> {
             return std::make_unique<

@@ -54,37 +54,10 @@ TEST(Strand, NeverRunsTwoTasksOfOneStrandAtOnceAndKeepsOrder) {
   }
 }
 
-TEST(InputPort, FullQueueDropsTheOldestAndCountsIt) {
+// Message 0 keeps the component busy while 1..9 arrive at a queue of 3; returns what was
+// handled, in order, and the port's counters.
+std::pair<std::vector<int>, PortCounters> flood_a_busy_port(DropPolicy policy) {
   ThreadPool pool(2);  // after what its jobs use: joined first
-  auto strand = Strand::create(pool);
-  std::latch first_taken(1);
-  std::latch release(1);
-  std::mutex mutex;
-  std::vector<int> got;
-  std::latch all_handled(4);
-  auto port = InputPort<int>::create(strand, 3, [&](const int& m) {
-    if (m == 0) {
-      first_taken.count_down();
-      release.wait();  // the component is busy with message 0
-    }
-    std::lock_guard lock(mutex);
-    got.push_back(m);
-    all_handled.count_down();
-  });
-  port->deliver(0);
-  first_taken.wait();
-  for (int m = 1; m < 10; ++m) port->deliver(m);  // queue of 3: 1..6 are dropped
-  release.count_down();
-  all_handled.wait();
-  EXPECT_EQ(got, (std::vector<int>{0, 7, 8, 9}));
-  const auto c = settled(port, [](const PortCounters& k) { return k.handled == 4; });
-  EXPECT_EQ(c.received, 10U);
-  EXPECT_EQ(c.dropped, 6U);
-  EXPECT_EQ(c.handled, 4U);
-}
-
-TEST(InputPort, DropNewestKeepsWhatIsQueued) {
-  ThreadPool pool(2);
   auto strand = Strand::create(pool);
   std::latch first_taken(1);
   std::latch release(1);
@@ -96,20 +69,33 @@ TEST(InputPort, DropNewestKeepsWhatIsQueued) {
       [&](const int& m) {
         if (m == 0) {
           first_taken.count_down();
-          release.wait();
+          release.wait();  // the component is busy with message 0
         }
         std::lock_guard lock(mutex);
         got.push_back(m);
         all_handled.count_down();
       },
-      {}, DropPolicy::kNewest);
+      {}, policy);
   port->deliver(0);
   first_taken.wait();
-  for (int m = 1; m < 10; ++m) port->deliver(m);  // queue of 3: 4..9 are refused
+  for (int m = 1; m < 10; ++m) port->deliver(m);
   release.count_down();
   all_handled.wait();
-  EXPECT_EQ(got, (std::vector<int>{0, 1, 2, 3}));
   const auto c = settled(port, [](const PortCounters& k) { return k.handled == 4; });
+  return {got, c};
+}
+
+TEST(InputPort, FullQueueDropsTheOldestAndCountsIt) {
+  const auto [got, c] = flood_a_busy_port(DropPolicy::kOldest);
+  EXPECT_EQ(got, (std::vector<int>{0, 7, 8, 9}));  // 1..6 dropped
+  EXPECT_EQ(c.received, 10U);
+  EXPECT_EQ(c.dropped, 6U);
+  EXPECT_EQ(c.handled, 4U);
+}
+
+TEST(InputPort, DropNewestKeepsWhatIsQueued) {
+  const auto [got, c] = flood_a_busy_port(DropPolicy::kNewest);
+  EXPECT_EQ(got, (std::vector<int>{0, 1, 2, 3}));  // 4..9 refused
   EXPECT_EQ(c.received, 10U);
   EXPECT_EQ(c.dropped, 6U);
 }

@@ -15,6 +15,7 @@
 #include "components/api/component.hpp"
 #include "components/api/registry.hpp"
 #include "graph/check.hpp"
+#include "graph/dds/participant.hpp"
 #include "graph/runtime/host_runtime.hpp"
 #include "idl/fastdds/perception.h"
 #include "idl/fastdds/system.h"
@@ -506,6 +507,37 @@ TEST_F(HostRuntimeTest, AHostMeasuresItsClockOffsetToTheMasterFromHeartbeats) {
   }));
   client.stop();
   master.stop();
+}
+
+TEST_F(HostRuntimeTest, AHeavyTopicReadOutsideTheGraphStaysOnAHostLocalTopic) {
+  const auto c = load("[h]", R"(
+  camera: { type: util.image_source, host: h, params: { fps: 50 },
+            outputs: { image: { topic: cam/image, external: true } } }
+  check: { type: util.image_check, host: h, inputs: { image: cam/image },
+           outputs: { frames: frames } }
+  sink: { type: util.probe_sink, host: h, inputs: { probes: frames } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  HostRuntime host(c.graph, options("h"));
+  // A program outside the graph on the same host: shared memory only, the host-local name.
+  auto config = dds::loopback_config(static_cast<std::uint32_t>(c.graph.domain), "outside");
+  config.reach = dds::Reach::kHost;
+  dds::Participant outside(config);
+  std::atomic<int> intact{0};
+  auto reader = outside.make_reader<msg::ImageRgb8FullHd>(
+      "ptg/runtime_test/h/cam/image", {.reliable = false, .depth = 2, .transient_local = false},
+      [&](const msg::ImageRgb8FullHd& image, const dds::SampleMeta&) {
+        if (image.width() == 1920 && image.height() == 1080) intact.fetch_add(1);
+      });
+  // The graph-wide name, which a LAN participant would use: must stay silent.
+  std::atomic<int> leaked{0};
+  auto wide = outside.make_reader<msg::ImageRgb8FullHd>(
+      "ptg/runtime_test/cam/image", {.reliable = false, .depth = 2, .transient_local = false},
+      [&](const msg::ImageRgb8FullHd&, const dds::SampleMeta&) { leaked.fetch_add(1); });
+  host.start();
+  EXPECT_TRUE(eventually([&] { return intact.load() >= 5; })) << intact.load();
+  host.stop();
+  EXPECT_EQ(leaked.load(), 0);
 }
 
 TEST_F(HostRuntimeTest, RefusesAContractOnlyComponentByName) {

@@ -17,16 +17,7 @@ seconds=${3:-10}
 
 # shellcheck source=../../tools/netns_pair.sh
 source "$source_dir/tools/netns_pair.sh"
-netns_pair_check
-work=$(mktemp -d)
-pids=()
-cleanup() {
-  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
-  netns_pair_down
-  rm -rf "$work"
-}
-trap cleanup EXIT
-netns_pair_up $$
+netns_session $$
 
 report=$work/frames.yaml
 sed "s|@REPORT@|$report|" "$source_dir/tests/tools/multihost.yaml" >"$work/graph.yaml"

@@ -1,15 +1,17 @@
 // ptg_bench_runtime: what the runtime costs, against bare Fast DDS in the same run.
 //
-//   ptg_bench_runtime [--seconds S]
+//   ptg_bench_runtime [--seconds S] [--rounds N]
 //
 // 1. Small messages, two processes on this host: round trip of a Probe (no payload) sent at
 //    500 Hz and echoed back, through ptgraph (a pinger component on host a, util.relay on host
 //    b, one HostRuntime per process) and through a bare Fast DDS writer/reader pair with the
-//    same QoS (reliable, keep last 10) and transports (shared memory + UDP on loopback).
+//    same QoS (reliable, keep last 10) and transports (shared memory + UDP on loopback); N
+//    rounds (default 3) alternate the cases, and the median ratio is printed.
 // 2. 1920x1080 rgb8 frames (6,220,800 B): between components in one process (the runtime's
 //    in-process delivery), and between two processes of one host through Fast DDS: a plain
 //    write (data sharing, Fast DDS's default for a bounded type on one host), a loaned sample
-//    filled in place (zero copy), and the shared-memory transport with data sharing off.
+//    (the frame copied into the writer's shared pool, no serialisation), the shared-memory
+//    transport with data sharing off, and graph/dds as the runtime uses it.
 //    Frames/s at full speed for S seconds, and latency from the frame's stamp to its reader.
 // The third case of issue 4, FullHD across a veth link, is tools/bench/veth_bench.sh (root).
 //
@@ -334,6 +336,50 @@ Quantiles ptgraph_round_trip(std::uint32_t domain, const std::string& self, doub
 
 // --- FullHD frames ----------------------------------------------------------------------------
 
+// What a frame sink saw: latency from each frame's stamp, and a checksum so that the frames are
+// really read. Printed as one line the parent parses (read_frame_result).
+class FrameLog {
+ public:
+  void add(std::int64_t stamp_ns, std::uint8_t sample_byte) {
+    const std::lock_guard lock(mutex_);
+    checksum_ += sample_byte;
+    latency_us_.push_back(static_cast<double>(wall_now_ns() - stamp_ns) / 1e3);
+  }
+  void print() {
+    const std::lock_guard lock(mutex_);
+    const auto q = quantiles(latency_us_);
+    std::printf("frames %zu p50 %.1f p99 %.1f checksum %llu\n", q.count, q.p50_us, q.p99_us,
+                static_cast<unsigned long long>(checksum_));
+    std::fflush(stdout);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<double> latency_us_;
+  std::uint64_t checksum_ = 0;
+};
+
+struct FrameResult {
+  double frames_per_s = 0;
+  double written_per_s = 0;
+  double write_us = 0;  // median time in write() (or loan + fill + write)
+  Quantiles latency;
+};
+
+// The sink's line, with the writer's own counts.
+FrameResult read_frame_result(const std::filesystem::path& sink_output, std::uint64_t written,
+                              double elapsed_s, const std::vector<double>& write_us) {
+  std::ifstream in(sink_output);
+  std::string word;
+  FrameResult r;
+  in >> word >> r.latency.count >> word >> r.latency.p50_us >> word >> r.latency.p99_us;
+  std::filesystem::remove(sink_output);
+  r.frames_per_s = static_cast<double>(r.latency.count) / elapsed_s;
+  r.written_per_s = static_cast<double>(written) / elapsed_s;
+  r.write_us = quantiles(write_us).p50_us;
+  return r;
+}
+
 enum class FrameMode { kWrite, kLoan, kShmTransport };
 const char* mode_name(FrameMode m) {
   switch (m) {
@@ -368,41 +414,21 @@ int run_frame_sink(std::uint32_t domain, const std::string& mode_text, double se
   auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::DataReaderQos rq = sub->get_default_datareader_qos();
   frame_qos(rq, mode);
-  std::mutex mutex;
-  std::vector<double> latency_us;
+  FrameLog log;
   auto sample = std::make_unique<ptg::msg::ImageRgb8FullHd>();
-  std::uint64_t checksum = 0;
   Listener count([&](fdds::DataReader* r) {
     fdds::SampleInfo info;
     while (r->take_next_sample(sample.get(), &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      checksum += sample->data()[kFrameBytes / 2];
-      const std::lock_guard lock(mutex);
-      latency_us.push_back(static_cast<double>(wall_now_ns() - sample->header().stamp_ns()) / 1e3);
+      if (info.valid_data) log.add(sample->header().stamp_ns(), sample->data()[kFrameBytes / 2]);
     }
   });
   sub->create_datareader(topic, rq, &count);
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-  std::vector<double> copy;
-  {
-    const std::lock_guard lock(mutex);
-    copy = latency_us;
-  }
-  const auto q = quantiles(copy);
-  std::printf("frames %zu p50 %.1f p99 %.1f checksum %llu\n", q.count, q.p50_us, q.p99_us,
-              static_cast<unsigned long long>(checksum));
-  std::fflush(stdout);
+  log.print();
   p->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
   return 0;
 }
-
-struct FrameResult {
-  double frames_per_s = 0;
-  double written_per_s = 0;
-  double write_us = 0;  // median time in write() (or loan + fill + write)
-  Quantiles latency;
-};
 
 FrameResult bare_frames(std::uint32_t domain, const std::string& self, FrameMode mode,
                         double seconds) {
@@ -440,13 +466,19 @@ FrameResult bare_frames(std::uint32_t domain, const std::string& self, FrameMode
     if (mode == FrameMode::kLoan) {
       void* loaned = nullptr;
       if (writer->loan_sample(loaned) != ReturnCode_t::RETCODE_OK) continue;
-      auto* image = static_cast<ptg::msg::ImageRgb8FullHd*>(loaned);
-      std::memcpy(image->data().data(), camera.data(), kFrameBytes);
-      image->width(1920);
-      image->height(1080);
-      image->step(1920 * 3);
-      image->header().seq(written);
-      image->header().stamp_ns(wall_now_ns());
+      // Loans come 4-byte aligned: fill them bytewise. The header part is built aside, the
+      // pixels go straight from the camera buffer into the loan: one copy of the frame.
+      owned->width(1920);
+      owned->height(1080);
+      owned->step(1920 * 3);
+      owned->header().seq(written);
+      owned->header().stamp_ns(wall_now_ns());
+      const auto* base = reinterpret_cast<const char*>(owned.get());
+      const auto pixels =
+          static_cast<std::size_t>(reinterpret_cast<const char*>(owned->data().data()) - base);
+      auto* target = static_cast<char*>(loaned);
+      std::memcpy(target, base, pixels);
+      std::memcpy(target + pixels, camera.data(), kFrameBytes);
       writer->write(loaned);
     } else {
       std::memcpy(owned->data().data(), camera.data(), kFrameBytes);
@@ -462,15 +494,7 @@ FrameResult bare_frames(std::uint32_t domain, const std::string& self, FrameMode
   sink.wait_for(std::chrono::seconds(30));
   p->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
-  std::ifstream in(out);
-  std::string word;
-  FrameResult r;
-  in >> word >> r.latency.count >> word >> r.latency.p50_us >> word >> r.latency.p99_us;
-  std::filesystem::remove(out);
-  r.frames_per_s = static_cast<double>(r.latency.count) / elapsed;
-  r.written_per_s = static_cast<double>(written) / elapsed;
-  r.write_us = quantiles(write_us).p50_us;
-  return r;
+  return read_frame_result(out, written, elapsed, write_us);
 }
 
 // The same through graph/dds, as the runtime binds a host-local topic of a heavy type (a
@@ -484,28 +508,16 @@ constexpr ptg::dds::TopicQos kFrameQos{.reliable = false, .depth = 2, .transient
 
 int run_ptg_frame_sink(std::uint32_t domain, double seconds) {
   ptg::dds::Participant p(host_only(domain));
-  std::mutex mutex;
-  std::vector<double> latency_us;
-  std::uint64_t checksum = 0;
+  FrameLog log;
   auto reader = p.make_reader<ptg::msg::ImageRgb8FullHd>(
       "bench/frames", kFrameQos,
       [&](const ptg::msg::ImageRgb8FullHd& image, const ptg::dds::SampleMeta&) {
         // What the runtime does with each sample: one shared copy for the readers in process.
         auto shared = std::make_shared<const ptg::msg::ImageRgb8FullHd>(image);
-        checksum += shared->data()[kFrameBytes / 2];
-        const std::lock_guard lock(mutex);
-        latency_us.push_back(static_cast<double>(wall_now_ns() - image.header().stamp_ns()) / 1e3);
+        log.add(shared->header().stamp_ns(), shared->data()[kFrameBytes / 2]);
       });
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-  std::vector<double> copy;
-  {
-    const std::lock_guard lock(mutex);
-    copy = latency_us;
-  }
-  const auto q = quantiles(copy);
-  std::printf("frames %zu p50 %.1f p99 %.1f checksum %llu\n", q.count, q.p50_us, q.p99_us,
-              static_cast<unsigned long long>(checksum));
-  std::fflush(stdout);
+  log.print();
   return 0;
 }
 
@@ -539,15 +551,7 @@ FrameResult ptg_frames(std::uint32_t domain, const std::string& self, double sec
   }
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   sink.wait_for(std::chrono::seconds(30));
-  std::ifstream in(out);
-  std::string word;
-  FrameResult r;
-  in >> word >> r.latency.count >> word >> r.latency.p50_us >> word >> r.latency.p99_us;
-  std::filesystem::remove(out);
-  r.frames_per_s = static_cast<double>(r.latency.count) / elapsed;
-  r.written_per_s = static_cast<double>(written) / elapsed;
-  r.write_us = quantiles(write_us).p50_us;
-  return r;
+  return read_frame_result(out, written, elapsed, write_us);
 }
 
 // Frames between two components of one process: the runtime's in-process delivery.
@@ -648,11 +652,14 @@ int main(int argc, char** argv) {
                           std::stod(args[3]));
   }
   double seconds = 5;
+  int rounds = 3;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--seconds" && i + 1 < args.size()) {
       seconds = std::stod(args[++i]);
+    } else if (args[i] == "--rounds" && i + 1 < args.size()) {
+      rounds = std::max(1, std::stoi(args[++i]));
     } else {
-      std::cerr << "usage: ptg_bench_runtime [--seconds S]\n";
+      std::cerr << "usage: ptg_bench_runtime [--seconds S] [--rounds N]\n";
       return 1;
     }
   }
@@ -663,18 +670,38 @@ int main(int argc, char** argv) {
   std::printf("ptg_bench_runtime: %u cores, %.0f s per case\n", std::thread::hardware_concurrency(),
               seconds);
   std::printf("\n1. Probe round trip between two processes of this host, 500 Hz\n");
-  const auto bare = bare_round_trip(domain, self, seconds);
-  const auto ours = ptgraph_round_trip(domain + 1, self, seconds, false);
-  const auto half = ptgraph_round_trip(domain + 5, self, seconds, true);
-  std::printf("  %-44s %8s %10s %10s %8s\n", "case", "samples", "p50 us", "p99 us", "x ref");
-  std::printf("  %-44s %8zu %10.1f %10.1f %8.2f\n", "bare Fast DDS writer/reader (reference)",
-              bare.count, bare.p50_us, bare.p99_us, 1.0);
-  std::printf("  %-44s %8zu %10.1f %10.1f %8.2f\n", "ptgraph: component -> relay -> component",
-              ours.count, ours.p50_us, ours.p99_us,
-              bare.p50_us > 0 ? ours.p50_us / bare.p50_us : 0);
-  std::printf("  %-44s %8zu %10.1f %10.1f %8.2f\n", "ptgraph pinger -> bare Fast DDS echo",
-              half.count, half.p50_us, half.p99_us,
-              bare.p50_us > 0 ? half.p50_us / bare.p50_us : 0);
+  // Rounds alternate the cases so that the machine's drift (other processes, frequency)
+  // touches each alike; the ratio of each round is printed, and their median.
+  std::printf("  %-5s %-44s %8s %10s %10s %8s\n", "round", "case", "samples", "p50 us", "p99 us",
+              "x ref");
+  std::vector<double> ratios;
+  std::vector<double> half_ratios;
+  for (int round = 0; round < rounds; ++round) {
+    const auto d = domain + 10 * static_cast<std::uint32_t>(round);
+    const auto bare = bare_round_trip(d, self, seconds);
+    const auto ours = ptgraph_round_trip(d + 1, self, seconds, false);
+    const auto half = ptgraph_round_trip(d + 5, self, seconds, true);
+    const auto ratio = [&](const Quantiles& q) {
+      return bare.p50_us > 0 ? q.p50_us / bare.p50_us : 0;
+    };
+    std::printf("  %-5d %-44s %8zu %10.1f %10.1f %8.2f\n", round + 1,
+                "bare Fast DDS writer/reader (reference)", bare.count, bare.p50_us, bare.p99_us,
+                1.0);
+    std::printf("  %-5s %-44s %8zu %10.1f %10.1f %8.2f\n", "",
+                "ptgraph: component -> relay -> component", ours.count, ours.p50_us, ours.p99_us,
+                ratio(ours));
+    std::printf("  %-5s %-44s %8zu %10.1f %10.1f %8.2f\n", "",
+                "ptgraph pinger -> bare Fast DDS echo", half.count, half.p50_us, half.p99_us,
+                ratio(half));
+    ratios.push_back(ratio(ours));
+    half_ratios.push_back(ratio(half));
+  }
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  std::printf("  median over %d rounds: ptgraph %.2fx the bare pair, pinger side alone %.2fx\n",
+              rounds, median(ratios), median(half_ratios));
 
   std::printf("\n2. 1920x1080 rgb8 frames (6,220,800 B)\n");
   std::printf("  %-44s %9s %9s %10s %10s %10s\n", "case", "written/s", "frames/s", "write us",
@@ -685,16 +712,15 @@ int main(int argc, char** argv) {
   for (const auto mode : {FrameMode::kWrite, FrameMode::kLoan, FrameMode::kShmTransport}) {
     const auto r = bare_frames(domain + 2 + static_cast<std::uint32_t>(mode), self, mode, seconds);
     const char* name = mode == FrameMode::kWrite  ? "two processes: write(), data sharing"
-                       : mode == FrameMode::kLoan ? "two processes: loaned sample (zero copy)"
+                       : mode == FrameMode::kLoan ? "two processes: loaned sample"
                                                   : "two processes: shm transport, no sharing";
     std::printf("  %-44s %9.0f %9.0f %10.1f %10.1f %10.1f\n", name, r.written_per_s, r.frames_per_s,
                 r.write_us, r.latency.p50_us, r.latency.p99_us);
   }
   {
     const auto r = ptg_frames(domain + 9, self, seconds);
-    std::printf("  %-44s %9.0f %9.0f %10.1f %10.1f %10.1f\n",
-                "two processes: ptgraph graph/dds (loans)", r.written_per_s, r.frames_per_s,
-                r.write_us, r.latency.p50_us, r.latency.p99_us);
+    std::printf("  %-44s %9.0f %9.0f %10.1f %10.1f %10.1f\n", "two processes: ptgraph graph/dds",
+                r.written_per_s, r.frames_per_s, r.write_us, r.latency.p50_us, r.latency.p99_us);
   }
   std::printf(
       "\nFrames are best effort, keep last 2 (the sensor-stream QoS); 'frames/s' counts\n"

@@ -10,16 +10,7 @@ cd "$(dirname "$0")/../.."
 ptgraph=${1:-build/release/tools/ptgraph/ptgraph}
 seconds=${2:-10}
 source tools/netns_pair.sh
-netns_pair_check
-work=$(mktemp -d)
-pids=()
-cleanup() {
-  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
-  netns_pair_down
-  rm -rf "$work"
-}
-trap cleanup EXIT
-netns_pair_up b$$
+netns_session b$$
 
 frame=6220800
 printf "veth_bench: 1920x1080 rgb8 at 30 fps from client1 to master over a veth, %s s per case\n" "$seconds"
