@@ -534,14 +534,16 @@ FrameResult ptg_frames(std::uint32_t domain, const std::string& self, double sec
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  std::vector<std::uint8_t> camera(kFrameBytes);
+  for (std::size_t i = 0; i < camera.size(); ++i) camera[i] = static_cast<std::uint8_t>(i * 31);
   auto image = std::make_unique<ptg::msg::ImageRgb8FullHd>();
-  for (std::size_t i = 0; i < kFrameBytes; ++i)
-    image->data()[i] = static_cast<std::uint8_t>(i * 31);
   std::vector<double> write_us;
   std::uint64_t written = 0;
   const auto start = Clock::now();
   while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
     const auto t0 = Clock::now();
+    // A component fills its frame from the camera, the runtime's writer copies it on.
+    std::memcpy(image->data().data(), camera.data(), kFrameBytes);
     image->header().seq(written);
     image->header().stamp_ns(wall_now_ns());
     writer.write(*image);
