@@ -86,7 +86,7 @@ class CalibrationReader {
       const auto k = kv.first.Scalar();
       if (k != "parent" && k != "child" && k != "translation" && k != "rotation" &&
           k != "rpy_deg") {
-        diags_.error(at(kv.first.Mark()), key + "." + k, "unknown key",
+        diags_.error(at(kv.first.Mark()), std::string(key).append(".").append(k), "unknown key",
                      "expected parent, child, translation, and rotation (x y z w) or rpy_deg");
         ok = false;
       }

@@ -314,7 +314,10 @@ struct HostRuntime::Impl {
   }
 
   void bind_topics() {
-    for (const auto& [name, topic] : graph.topics) {
+    for (const auto& entry : graph.topics) {
+      // Named, not a structured binding: the lambdas below capture them.
+      const std::string& name = entry.first;
+      const graph::Topic& topic = entry.second;
       std::vector<const graph::Endpoint*> writers_here;
       std::vector<const graph::Endpoint*> readers_here;
       std::set<std::string> writer_hosts_elsewhere;
@@ -369,11 +372,11 @@ struct HostRuntime::Impl {
         auto& participant = local_only ? host_participant() : *lan;
         const auto dds_name = dds_topic_name(graph.name, name, local_only ? options.host : "");
         try {
-          readers.push_back(ops->make_reader(
-              participant, dds_name, dds_qos(qos),
-              [this, topic_name = name, type = ops->type](SharedAny m, const dds::SampleMeta&) {
-                bus.publish(topic_name, type, m);
-              }));
+          readers.push_back(ops->make_reader(participant, dds_name, dds_qos(qos),
+                                             [this, topic_name = name, type = ops->type](
+                                                 const SharedAny& m, const dds::SampleMeta&) {
+                                               bus.publish(topic_name, type, m);
+                                             }));
         } catch (const dds::DdsError& e) {
           throw RuntimeError(crossing(writer_hosts_elsewhere, false) + ": " + e.what());
         }
@@ -438,7 +441,7 @@ struct HostRuntime::Impl {
       if (written_elsewhere && !read_here_already) {
         readers.push_back(ops->make_reader(
             *lan, dds_topic_name(graph.name, name), dds_qos(graph::default_qos(topic.type)),
-            [this, name, type = ops->type](SharedAny m, const dds::SampleMeta&) {
+            [this, name, type = ops->type](const SharedAny& m, const dds::SampleMeta&) {
               bus.publish(name, type, m);
             }));
       }

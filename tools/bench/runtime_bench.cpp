@@ -66,7 +66,7 @@ namespace rtps = eprosima::fastrtps::rtps;
 using ptg::runtime::wall_now_ns;
 using Clock = std::chrono::steady_clock;
 
-constexpr std::size_t kFrameBytes = 1920 * 1080 * 3;
+constexpr std::size_t kFrameBytes = std::size_t{1920} * 1080 * 3;
 
 struct Quantiles {
   std::size_t count = 0;
@@ -267,8 +267,8 @@ ptg::component::Registry bench_registry(PingResults& results) {
 }
 
 std::filesystem::path write_graph(const std::string& text, const std::string& name) {
-  const auto file = std::filesystem::temp_directory_path() /
-                    ("ptg_bench_" + name + "_" + std::to_string(getpid()) + ".yaml");
+  auto file = std::filesystem::temp_directory_path() /
+              ("ptg_bench_" + name + "_" + std::to_string(getpid()) + ".yaml");
   std::ofstream(file) << text;
   return file;
 }

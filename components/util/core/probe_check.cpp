@@ -1,6 +1,7 @@
 #include "components/util/core/probe_check.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace ptg::util {
@@ -10,7 +11,7 @@ constexpr std::size_t kReservoir = 4096;
 
 std::int64_t quantile(std::vector<std::int64_t> v, double q) {
   if (v.empty()) return 0;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  const auto k = static_cast<std::size_t>(std::llround(q * static_cast<double>(v.size() - 1)));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
