@@ -17,6 +17,8 @@
 //
 // Internal modes (the benchmark starts itself as the second process):
 //   --echo DOMAIN PING PONG  bare Fast DDS echo of topic PING to topic PONG
+// Round-trip rows: the bare pair; ptgraph end to end; ptgraph's host a against a bare echo;
+// graph/dds (the DDS layer, no runtime) against a bare echo.
 //   --host GRAPH HOST      run HOST of GRAPH with the builtin components
 //   --sink DOMAIN MODE S   count frames for S seconds, print "frames N p50 X p99 Y"
 //   --ptg-sink DOMAIN S    the same through graph/dds
@@ -228,40 +230,28 @@ struct PingResults {
   std::atomic<bool> measuring{false};
 };
 
-// Sends a Probe every 2 ms and times its return.
-class Pinger final : public ptg::component::Component {
+// Times the return of each Probe of a util.probe_source: now minus its sent_ns.
+class PongTimer final : public ptg::component::Component {
  public:
-  Pinger(ptg::component::Setup& setup, PingResults& results) : results_(results) {
-    setup.every(std::chrono::milliseconds(2),
-                [this](ptg::component::TimeNs at, ptg::component::Context& ctx) {
-                  ptg::msg::Probe p;
-                  p.header().stamp_ns(at);
-                  p.index(next_++);
-                  p.sent_ns(wall_now_ns());
-                  ctx.emit("ping", std::move(p));
-                });
-    setup.on<ptg::msg::Probe>("pong", [this](const ptg::msg::Probe& p, ptg::component::Context&) {
-      if (!results_.measuring.load()) return;
-      const std::lock_guard lock(results_.mutex);
-      results_.rtt_us.push_back(static_cast<double>(wall_now_ns() - p.sent_ns()) / 1e3);
-    });
+  PongTimer(ptg::component::Setup& setup, PingResults& results) {
+    setup.on<ptg::msg::Probe>(
+        "pong", [&results](const ptg::msg::Probe& p, ptg::component::Context&) {
+          if (!results.measuring.load()) return;
+          const std::lock_guard lock(results.mutex);
+          results.rtt_us.push_back(static_cast<double>(wall_now_ns() - p.sent_ns()) / 1e3);
+        });
   }
-
- private:
-  PingResults& results_;
-  std::uint64_t next_ = 0;
 };
 
 ptg::component::Registry bench_registry(PingResults& results) {
   ptg::component::Registry r;
   for (const auto& c : ptg::component::builtin_registry().contracts()) r.add(c);
-  r.add(ptg::component::Contract("bench.pinger", "round trips of Probe messages")
+  r.add(ptg::component::Contract("bench.pong_timer", "round-trip time of returning probes")
             .input("pong", "Probe", "the echo")
-            .output("ping", "Probe", ptg::component::traffic::fixed(212, 500), "500 Hz")
             .inline_handlers()
             .implementation(
                 [&results](ptg::component::Setup& s) -> std::unique_ptr<ptg::component::Component> {
-                  return std::make_unique<Pinger>(s, results);
+                  return std::make_unique<PongTimer>(s, results);
                 }));
   return r;
 }
@@ -299,15 +289,15 @@ int run_host(const std::string& graph_file, const std::string& host) {
 // tell the pinger's share of the cost from the relay's.
 Quantiles ptgraph_round_trip(std::uint32_t domain, const std::string& self, double seconds,
                              bool bare_echo) {
-  const auto file =
-      write_graph("graph: bench_ping\ndds: { domain: " + std::to_string(domain) +
-                      " }\nhosts: [a, b]\ncomponents:\n"
-                      "  pinger: { type: bench.pinger, host: a,\n"
-                      "            inputs: { pong: { topic: bench/pong, feedback: true } },\n"
-                      "            outputs: { ping: bench/ping } }\n"
-                      "  relay: { type: util.relay, host: b,\n"
-                      "           inputs: { in: bench/ping }, outputs: { out: bench/pong } }\n",
-                  "ping");
+  const auto file = write_graph(
+      "graph: bench_ping\ndds: { domain: " + std::to_string(domain) +
+          " }\nhosts: [a, b]\ncomponents:\n"
+          "  source: { type: util.probe_source, host: a, params: { rate_hz: 500 },\n"
+          "            outputs: { probes: bench/ping } }\n"
+          "  relay: { type: util.relay, host: b,\n"
+          "           inputs: { in: bench/ping }, outputs: { out: bench/pong } }\n"
+          "  timer: { type: bench.pong_timer, host: a, inputs: { pong: bench/pong } }\n",
+      "ping");
   PingResults results;
   const auto registry = bench_registry(results);
   const auto c = ptg::graph::check_graph_file(file, registry);
@@ -332,6 +322,45 @@ Quantiles ptgraph_round_trip(std::uint32_t domain, const std::string& self, doub
   std::filesystem::remove(file);
   const std::lock_guard lock(results.mutex);
   return quantiles(results.rtt_us);
+}
+
+// graph/dds alone, no HostRuntime: a plain thread writes through dds::Participant, a
+// dds::Reader times the echo (to tell the DDS layer's share from the runtime's).
+Quantiles graph_dds_round_trip(std::uint32_t domain, const std::string& self, double seconds) {
+  ptg::graph::ChildProcess echo({.executable = self,
+                                 .args = {"--echo", std::to_string(domain), "dds/ping", "dds/pong"},
+                                 .output = std::nullopt});
+  ptg::dds::Participant p(ptg::dds::loopback_config(domain, "bench"));
+  const ptg::dds::TopicQos qos{.reliable = true, .depth = 10, .transient_local = false};
+  std::mutex mutex;
+  std::vector<double> rtt_us;
+  std::atomic<bool> measuring{false};
+  auto reader = p.make_reader<ptg::msg::Probe>(
+      "dds/pong", qos, [&](const ptg::msg::Probe& m, const ptg::dds::SampleMeta&) {
+        if (!measuring.load()) return;
+        const std::lock_guard lock(mutex);
+        rtt_us.push_back(static_cast<double>(wall_now_ns() - m.sent_ns()) / 1e3);
+      });
+  auto writer = p.make_writer<ptg::msg::Probe>("dds/ping", qos);
+  for (int i = 0; i < 1000 && (writer.matched_readers() == 0 || reader.matched_writers() == 0);
+       ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const auto start = Clock::now();
+  auto next = Clock::now();
+  std::uint64_t index = 0;
+  while (Clock::now() - start < std::chrono::duration<double>(seconds + 1)) {
+    measuring.store(Clock::now() - start > std::chrono::seconds(1));
+    ptg::msg::Probe m;
+    m.index(index++);
+    m.sent_ns(wall_now_ns());
+    writer.write(m);
+    next += std::chrono::microseconds(2000);
+    std::this_thread::sleep_until(next);
+  }
+  measuring.store(false);
+  const std::lock_guard lock(mutex);
+  return quantiles(rtt_us);
 }
 
 // --- FullHD frames ----------------------------------------------------------------------------
@@ -667,7 +696,7 @@ int main(int argc, char** argv) {
   }
   std::error_code ec;
   const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
-  const auto domain = static_cast<std::uint32_t>(170 + getpid() % 50);
+  const auto domain = static_cast<std::uint32_t>(20 + getpid() % 40);
 
   std::printf("ptg_bench_runtime: %u cores, %.0f s per case\n", std::thread::hardware_concurrency(),
               seconds);
@@ -683,18 +712,21 @@ int main(int argc, char** argv) {
     const auto bare = bare_round_trip(d, self, seconds);
     const auto ours = ptgraph_round_trip(d + 1, self, seconds, false);
     const auto half = ptgraph_round_trip(d + 5, self, seconds, true);
+    const auto layer = graph_dds_round_trip(d + 7, self, seconds);
     const auto ratio = [&](const Quantiles& q) {
       return bare.p50_us > 0 ? q.p50_us / bare.p50_us : 0;
     };
     std::printf("  %-5d %-44s %8zu %10.1f %10.1f %8.2f\n", round + 1,
                 "bare Fast DDS writer/reader (reference)", bare.count, bare.p50_us, bare.p99_us,
                 1.0);
+    std::printf("  %-5s %-44s %8zu %10.1f %10.1f %8.2f\n", "", "ptgraph: source -> relay -> timer",
+                ours.count, ours.p50_us, ours.p99_us, ratio(ours));
     std::printf("  %-5s %-44s %8zu %10.1f %10.1f %8.2f\n", "",
-                "ptgraph: component -> relay -> component", ours.count, ours.p50_us, ours.p99_us,
-                ratio(ours));
-    std::printf("  %-5s %-44s %8zu %10.1f %10.1f %8.2f\n", "",
-                "ptgraph pinger -> bare Fast DDS echo", half.count, half.p50_us, half.p99_us,
+                "ptgraph source, timer -> bare Fast DDS echo", half.count, half.p50_us, half.p99_us,
                 ratio(half));
+    std::printf("  %-5s %-44s %8zu %10.1f %10.1f %8.2f\n", "",
+                "graph/dds writer/reader -> bare echo", layer.count, layer.p50_us, layer.p99_us,
+                ratio(layer));
     ratios.push_back(ratio(ours));
     half_ratios.push_back(ratio(half));
   }
@@ -702,8 +734,8 @@ int main(int argc, char** argv) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0.0 : v[v.size() / 2];
   };
-  std::printf("  median over %d rounds: ptgraph %.2fx the bare pair, pinger side alone %.2fx\n",
-              rounds, median(ratios), median(half_ratios));
+  std::printf("  median over %d rounds: ptgraph %.2fx the bare pair, host a alone %.2fx\n", rounds,
+              median(ratios), median(half_ratios));
 
   std::printf("\n2. 1920x1080 rgb8 frames (6,220,800 B)\n");
   std::printf("  %-44s %9s %9s %10s %10s %10s\n", "case", "written/s", "frames/s", "write us",
