@@ -90,8 +90,9 @@ class Console {
     }
   }
 
-  void table(const std::string& text) {
-    if (!table_) return;
+  // `last`: the final table before stopping, printed whatever the period.
+  void table(const std::string& text, bool last = false) {
+    if (!table_ || text.empty()) return;
     const std::lock_guard lock(mutex_);
     const auto now = Clock::now();
     if (tty_) {
@@ -99,7 +100,7 @@ class Console {
       last_table_ = text;
       std::fputs(text.c_str(), stdout);
       std::fflush(stdout);
-    } else if (!last_plain_ || now - *last_plain_ >= std::chrono::seconds(5)) {
+    } else if (last || !last_plain_ || now - *last_plain_ >= std::chrono::seconds(5)) {
       last_plain_ = now;
       std::fputs(("--- status " + runtime::log_line("", "").substr(0, 12) + "\n" + text).c_str(),
                  stdout);
@@ -225,6 +226,9 @@ int run_host(const RunArgs& a, const graph::ResolvedGraph& g) {
     console.table(runtime::format_status_table(host->hosts(), runtime::wall_now_ns(),
                                                options.lost_after.count() * 1'000'000));
   }
+  console.table(runtime::format_status_table(host->hosts(), runtime::wall_now_ns(),
+                                             options.lost_after.count() * 1'000'000),
+                /*last=*/true);
   console.log(runtime::log_line(
       a.host, signal != 0 ? std::string("stopping on ") + (signal == SIGINT ? "SIGINT" : "SIGTERM")
                           : "stopping: --duration reached"));
@@ -275,6 +279,9 @@ int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
       }
     }
   }
+  console.table(runtime::format_status_table(monitor.snapshots(), runtime::wall_now_ns(),
+                                             monitor.lost_after_ns()),
+                /*last=*/true);
   console.log(runtime::log_line("local", "stopping every host"));
   for (auto& [host, child] : children) child.terminate();
   for (auto& [host, child] : children) {
