@@ -106,9 +106,10 @@ class Contract {
     return implementation(Factory(
         [](Setup& setup) -> std::unique_ptr<Component> { return std::make_unique<C>(setup); }));
   }
-  // Its input handlers take microseconds and never block (a relay, a sink that counts): the
-  // runtime may run them on the thread that delivers the message when the component is idle,
-  // which saves a thread hand-over per message. Never for anything that computes or does I/O.
+  // Its callbacks take microseconds and never block (a relay, a sink that counts, a probe
+  // source): the runtime may run an input handler on the thread that delivers the message, and
+  // a timer tick on the timer thread, when the component is idle, saving a thread hand-over per
+  // call. Never for anything that computes or does I/O.
   Contract& inline_handlers() {
     inline_handlers_ = true;
     return *this;

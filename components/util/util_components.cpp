@@ -61,6 +61,7 @@ Contract probe_source() {
       .param("count", std::int64_t{0}, "", {0, 1e12},
              "messages to send, then stay quiet; 0: no end")
       .param("payload_bytes", std::int64_t{0}, "B", {0, 1048576}, "payload size of each message")
+      .inline_handlers()
       .implementation<ProbeSource>();
 }
 PTG_REGISTER_COMPONENT(probe_source)

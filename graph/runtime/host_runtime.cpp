@@ -628,9 +628,13 @@ struct HostRuntime::Impl {
     while (!stopping_timers) {
       const auto now = SteadyClock::now();
       auto wake = now + std::chrono::milliseconds(100);
-      for (auto& slot : slots) fire_due_timers(*slot, now, wake);
+      std::vector<std::pair<Slot*, std::function<void()>>> run_here;
+      for (auto& slot : slots) fire_due_timers(*slot, now, wake, run_here);
       handle_restarts(now, wake);
       lock.unlock();
+      for (auto& [slot, task] : run_here) {
+        if (!slot->strand->try_run_here(task)) slot->strand->post(std::move(task));
+      }
       if (now >= next_heartbeat) {
         send_heartbeat();
         next_heartbeat = now + options.heartbeat_period;
@@ -651,7 +655,8 @@ struct HostRuntime::Impl {
     }
   }
 
-  void fire_due_timers(Slot& slot, SteadyClock::time_point now, SteadyClock::time_point& wake) {
+  void fire_due_timers(Slot& slot, SteadyClock::time_point now, SteadyClock::time_point& wake,
+                       std::vector<std::pair<Slot*, std::function<void()>>>& run_here) {
     if (slot.state.load() != State::kRunning) return;
     const std::lock_guard lock(slot.timers_mutex);
     for (auto& t : slot.timers) {
@@ -660,11 +665,18 @@ struct HostRuntime::Impl {
           ++t.skipped;
         } else {
           Slot* s = &slot;
-          slot.strand->post(
-              [this, s, tick = t.tick, at = t.next_graph_ns, pending = t.pending]() mutable {
-                if (s->state.load() == State::kRunning) guarded(*s, [&] { tick(at, *s->context); });
-                pending->store(false);
-              });
+          std::function<void()> task = [this, s, tick = t.tick, at = t.next_graph_ns,
+                                        pending = t.pending]() mutable {
+            if (s->state.load() == State::kRunning) guarded(*s, [&] { tick(at, *s->context); });
+            pending->store(false);
+          };
+          // A short component's tick runs on the timer thread itself (after the locks are
+          // released), saving the hand-over to a pool thread; any other is posted.
+          if (slot.def->contract->runs_inline()) {
+            run_here.emplace_back(s, std::move(task));
+          } else {
+            slot.strand->post(std::move(task));
+          }
         }
         t.next += t.wall_period;
         t.next_graph_ns += t.graph_period_ns;

@@ -153,6 +153,15 @@ component::Registry test_registry(Observations& o) {
             .implementation([&o](Setup& s) -> std::unique_ptr<Component> {
               return std::make_unique<Recorder>(s, o);
             }));
+  // The same, run inline: input handlers on the delivering thread, ticks on the timer thread.
+  r.add(Contract("test.inline_recorder", "records probes from two inputs, inline")
+            .input("a", "Probe", "")
+            .optional_input("b", "Probe", "")
+            .param("delay_ms", std::int64_t{0}, "ms", {0, 1000}, "time spent per message")
+            .inline_handlers()
+            .implementation([&o](Setup& s) -> std::unique_ptr<Component> {
+              return std::make_unique<Recorder>(s, o);
+            }));
   r.add(Contract("test.thrower", "forwards probes, throws on one")
             .input("in", "Probe", "")
             .output("out", "Probe", traffic::per_input_message(200, "in"), "")
@@ -270,6 +279,24 @@ TEST_F(HostRuntimeTest, NeverRunsTwoCallbacksOfOneComponentAtOnce) {
   ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
   auto o = options("h");
   o.threads = 4;  // more threads than the machine's cores: overlaps would show
+  HostRuntime host(c.graph, o);
+  host.start();
+  ASSERT_TRUE(eventually([this] { return received() >= 1000; })) << received();
+  host.stop();
+  EXPECT_EQ(obs_.overlaps.load(), 0);
+}
+
+TEST_F(HostRuntimeTest, InlineCallbacksStillNeverOverlap) {
+  // Two sources' ticks and deliveries on the timer thread and the pool at once, into one
+  // component whose callbacks may run on any of them.
+  const auto c = load("[h]", R"(
+  s1: { type: util.probe_source, host: h, params: { rate_hz: 3000 }, outputs: { probes: p1 } }
+  s2: { type: util.probe_source, host: h, params: { rate_hz: 3000 }, outputs: { probes: p2 } }
+  recorder: { type: test.inline_recorder, host: h, inputs: { a: p1, b: p2 } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  auto o = options("h");
+  o.threads = 4;
   HostRuntime host(c.graph, o);
   host.start();
   ASSERT_TRUE(eventually([this] { return received() >= 1000; })) << received();
