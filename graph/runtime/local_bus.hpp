@@ -32,7 +32,11 @@ class LocalBus {
   }
   void subscribe(const std::string& topic, std::type_index type, Deliver deliver) {
     std::lock_guard lock(mutex_);
-    entry_for(topic, type).deliver.push_back(std::move(deliver));
+    auto& entry = entry_for(topic, type);
+    // Copy on write: a publish in flight keeps iterating the list it took.
+    auto readers = std::make_shared<std::vector<Deliver>>(*entry.deliver);
+    readers->push_back(std::move(deliver));
+    entry.deliver = std::move(readers);
   }
 
   // Returns how many readers the message was handed to.
@@ -41,19 +45,20 @@ class LocalBus {
     return publish(topic, typeid(T), std::move(message));
   }
   std::size_t publish(const std::string& topic, std::type_index type, const SharedAny& message) {
-    std::vector<Deliver> readers;
+    std::shared_ptr<const std::vector<Deliver>> readers;
     {
       std::lock_guard lock(mutex_);
       readers = entry_for(topic, type).deliver;
     }
-    for (const auto& deliver : readers) deliver(message);
-    return readers.size();
+    for (const auto& deliver : *readers) deliver(message);
+    return readers->size();
   }
 
  private:
   struct Entry {
     std::type_index type = typeid(void);
-    std::vector<Deliver> deliver;
+    std::shared_ptr<const std::vector<Deliver>> deliver =
+        std::make_shared<const std::vector<Deliver>>();
   };
 
   Entry& entry_for(const std::string& topic, std::type_index type) {
