@@ -11,7 +11,7 @@ ptg_library(ptg_process SOURCES process/child_process.cpp)
 
 # Graph files: diagnostics, loader (YAML), validator, planner. No DDS.
 ptg_library(ptg_graph
-  SOURCES model/diagnostics.cpp model/json.cpp model/message_kinds.cpp loader/loader.cpp loader/calibration.cpp
+  SOURCES model/diagnostics.cpp model/json.cpp model/message_kinds.cpp loader/loader.cpp loader/calibration.cpp loader/inventory.cpp
           validate/validator.cpp plan/planner.cpp plan/dot.cpp schema/schema.cpp check.cpp
   DEPS ptg_component_api
   PRIVATE_DEPS ptg_msgs ptg::dep::yaml)

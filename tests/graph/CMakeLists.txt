@@ -25,3 +25,4 @@ ptg_test(runtime_host_test SOURCES host_runtime_test.cpp
          DEPS ptg_runtime "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
          LABELS "runtime;sanitize" TIMEOUT 300 FASTDDS)
 ptg_test(graph_calibration_test SOURCES calibration_test.cpp DEPS ptg_graph LABELS "graph;sanitize")
+ptg_test(graph_inventory_test SOURCES inventory_test.cpp DEPS ptg_graph LABELS "graph;sanitize")

@@ -140,6 +140,39 @@ components:
   EXPECT_NE(read("b.log").find("b: stopping on SIGTERM"), std::string::npos) << read("b.log");
 }
 
+TEST_F(RunTest, AnInventoryPlacesEachHostAtItsAddress) {
+  const auto file = write_graph("inventory_test", R"(hosts: [m, c]
+components:
+  source: { type: util.probe_source, host: c, params: { rate_hz: 50 }, outputs: { probes: p } }
+  sink: { type: util.probe_sink, host: m, inputs: { probes: p } }
+)");
+  const auto inventory = dir_ / "inventory.yaml";
+  std::ofstream(inventory) << "hosts:\n  m: { address: 127.0.0.1 }\n  c: { address: 127.0.0.1 }\n";
+  auto m =
+      start({"run", file.string(), "--host", "m", "--inventory", inventory.string(), "--no-table"},
+            "m.log");
+  auto c =
+      start({"run", file.string(), "--host", "c", "--inventory", inventory.string(), "--no-table"},
+            "c.log");
+  EXPECT_TRUE(wait_for_text("m.log", "host c joined", std::chrono::seconds(20))) << read("m.log");
+  c.terminate();
+  m.terminate();
+  EXPECT_EQ(c.wait_for(std::chrono::seconds(5)), 0) << read("c.log");
+  EXPECT_EQ(m.wait_for(std::chrono::seconds(5)), 0) << read("m.log");
+
+  // A host of the graph missing from the inventory: refused before anything starts.
+  const auto partial = dir_ / "partial.yaml";
+  std::ofstream(partial) << "hosts:\n  m: { address: 127.0.0.1 }\n";
+  auto refused =
+      start({"run", file.string(), "--host", "m", "--inventory", partial.string()}, "refused.log");
+  EXPECT_EQ(refused.wait_for(std::chrono::seconds(20)), 2);
+  const auto out = read("refused.log");
+  EXPECT_NE(out.find("hosts.c: host 'c' of graph inventory_test is not in the inventory"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(out.find("started"), std::string::npos) << out;
+}
+
 TEST_F(RunTest, StatusSaysWhichHostsAreSilent) {
   const auto file = write_graph("silent_test", R"(hosts: [m, x]
 components:

@@ -31,8 +31,10 @@ SYNOPSIS
     ptgraph dot FILE [--svg] [-o OUT]
     ptgraph schema
     ptgraph run FILE (--host NAME | --local) [--duration S] [--clock wall|sim] [--speed X]
-                [--interface ADDR]... [--peer ADDR]... [--loopback] [--threads N] [--no-table]
-    ptgraph status FILE [--json] [--watch] [--wait S] [--interface ADDR]... [--peer ADDR]...
+                [--inventory FILE] [--interface ADDR]... [--peer ADDR]... [--loopback]
+                [--threads N] [--no-table]
+    ptgraph status FILE [--json] [--watch] [--wait S] [--inventory FILE] [--interface ADDR]...
+                [--peer ADDR]...
     ptgraph selfcheck [--messages N] [--timeout-ms MS] [--domain D]
 
 DESCRIPTION
@@ -97,6 +99,10 @@ COMMANDS
         --clock wall|sim   the graph clock (default wall). sim runs --speed X times faster
                            than real time (default 10); timers tick faster and every stamp
                            is the tick's own graph time, consistent across --local hosts
+        --inventory FILE   the rig's host inventory (deploy/inventory.yaml: hosts: NAME:
+                           { address: IPv4 }): this host's address as the interface, the
+                           others' as unicast discovery peers; a host of the graph missing
+                           from it is an error (exit 2)
         --interface ADDR   an IPv4 address of this host's LAN interface (repeatable; default
                            every interface)
         --peer ADDR        unicast discovery peer (repeatable; default multicast discovery)
@@ -110,8 +116,8 @@ COMMANDS
         each component's state, CPU time, errors and restarts, each port's messages/s, bytes/s,
         drops and receive latency p50/p99; and names the hosts it did not hear from. --json
         prints the same as JSON for scripts; --watch keeps printing every second until
-        SIGINT. Takes --interface, --peer and --loopback like run. Exit 0 when every host of
-        the graph is up, 3 when one is silent.
+        SIGINT. Takes --inventory (every host a peer), --interface, --peer and --loopback
+        like run. Exit 0 when every host of the graph is up, 3 when one is silent.
 
     components [--markdown]
         Every registered component type with its ports, params (type, default, unit, range or
@@ -134,8 +140,8 @@ OPTIONS
 EXIT STATUS
     0   success; for validate and plan: the graph is valid (warnings allowed)
     1   usage error (unknown option, missing or unreadable FILE) or a failed self-check
-    2   the graph is invalid: the errors are on stderr; for run also: a component of the
-        hosts to start is not runnable in this build (named on stderr)
+    2   the graph (or the --inventory) is invalid: the errors are on stderr; for run also:
+        a component of the hosts to start is not runnable in this build (named on stderr)
     3   run: a host could not start (the reason on stderr) or a --local host failed;
         status: a host of the graph sent no status
 

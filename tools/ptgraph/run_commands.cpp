@@ -16,6 +16,7 @@
 
 #include "components/api/registry.hpp"
 #include "graph/check.hpp"
+#include "graph/loader/inventory.hpp"
 #include "graph/process/child_process.hpp"
 #include "graph/runtime/host_runtime.hpp"
 #include "graph/runtime/status_monitor.hpp"
@@ -133,7 +134,34 @@ struct RunArgs {
   std::vector<std::string> peers;
   bool table = true;
   std::size_t threads = 0;
+  std::filesystem::path inventory;
 };
+
+// --inventory: this host's address as the DDS interface, the other hosts' as unicast peers
+// (`self` empty: an observer, every host a peer). False, with the errors printed, when the
+// inventory is invalid or lacks a host of the graph.
+bool apply_inventory(const std::filesystem::path& file, const graph::ResolvedGraph& g,
+                     const std::string& self, std::vector<std::string>& interfaces,
+                     std::vector<std::string>& peers) {
+  graph::Diagnostics d;
+  const auto inventory = graph::load_inventory_file(file, d);
+  for (const auto& host : g.hosts) {
+    if (d.has_errors()) break;
+    const auto it = inventory.find(host);
+    if (it == inventory.end()) {
+      d.error({file.string(), 0, 0}, "hosts." + host,
+              "host '" + host + "' of graph " + g.name + " is not in the inventory",
+              "add " + host + ": { address: IPv4 } under hosts:");
+      continue;
+    }
+    (host == self ? interfaces : peers).push_back(it->second.address);
+  }
+  if (d.has_errors()) {
+    std::cerr << d.format();
+    return false;
+  }
+  return true;
+}
 
 // Parses the options shared by run and status; returns an error text or "".
 std::string parse_network_option(const std::vector<std::string_view>& args, std::size_t& i,
@@ -308,7 +336,9 @@ int run_command(const std::vector<std::string_view>& args) {
     const auto error = parse_network_option(args, i, a.interfaces, a.peers, matched);
     if (!error.empty()) return usage("run: " + error);
     if (matched) continue;
-    if (arg == "--host" && has_value) {
+    if (arg == "--inventory" && has_value) {
+      a.inventory = std::filesystem::path(args[++i]);
+    } else if (arg == "--host" && has_value) {
       a.host = std::string(args[++i]);
     } else if (arg == "--local") {
       a.local = true;
@@ -356,6 +386,10 @@ int run_command(const std::vector<std::string_view>& args) {
     return kUsage;
   }
   if (refuse_not_runnable(c->graph, a.host) > 0) return kInvalid;
+  if (!a.inventory.empty()) {
+    if (a.local) return usage("run: --inventory is for --host; --local runs on loopback");
+    if (!apply_inventory(a.inventory, c->graph, a.host, a.interfaces, a.peers)) return kInvalid;
+  }
   return a.local ? run_local(a, c->graph) : run_host(a, c->graph);
 }
 
@@ -365,13 +399,16 @@ int status_command(const std::vector<std::string_view>& args) {
   bool json = false;
   bool watch = false;
   double wait_s = 2.5;
+  std::filesystem::path inventory;
   std::vector<std::string_view> rest;
   for (std::size_t i = 0; i < args.size(); ++i) {
     bool matched = false;
     const auto error = parse_network_option(args, i, interfaces, peers, matched);
     if (!error.empty()) return usage("status: " + error);
     if (matched) continue;
-    if (args[i] == "--json") {
+    if (args[i] == "--inventory" && i + 1 < args.size()) {
+      inventory = std::filesystem::path(args[++i]);
+    } else if (args[i] == "--json") {
       json = true;
     } else if (args[i] == "--watch") {
       watch = true;
@@ -389,6 +426,9 @@ int status_command(const std::vector<std::string_view>& args) {
   int status = kOk;
   const auto c = checked_graph(std::filesystem::path(rest[0]), "status", status);
   if (!c) return status;
+  if (!inventory.empty() && !apply_inventory(inventory, c->graph, "", interfaces, peers)) {
+    return kInvalid;
+  }
   const StopSignals signals;
   dds::ParticipantConfig config;
   config.domain = static_cast<std::uint32_t>(c->graph.domain);

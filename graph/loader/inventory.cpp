@@ -1,0 +1,90 @@
+#include "graph/loader/inventory.hpp"
+
+#include <arpa/inet.h>
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace ptg::graph {
+
+namespace {
+
+constexpr std::uintmax_t kMaxBytes = 1U << 20U;
+
+bool is_ipv4(const std::string& s) {
+  in_addr out{};
+  return inet_pton(AF_INET, s.c_str(), &out) == 1;
+}
+
+}  // namespace
+
+Inventory load_inventory_file(const std::filesystem::path& file, Diagnostics& diagnostics) {
+  const std::string name = file.string();
+  const auto at = [&](const YAML::Mark& m) {
+    return m.is_null() ? SourceLocation{name, 0, 0}
+                       : SourceLocation{name, m.line + 1, m.column + 1};
+  };
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    diagnostics.error({name, 0, 0}, "",
+                      std::filesystem::exists(file, ec) ? "not a regular file" : "no such file");
+    return {};
+  }
+  if (std::filesystem::file_size(file, ec) > kMaxBytes) {
+    diagnostics.error({name, 0, 0}, "", "over 1 MiB: not a host inventory");
+    return {};
+  }
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    diagnostics.error(at(e.mark), "", e.msg);
+    return {};
+  }
+  if (!root.IsMap() || !root["hosts"] || !root["hosts"].IsMap()) {
+    diagnostics.error(at(root.Mark()), "hosts",
+                      "expected a mapping hosts: { NAME: { address: IPv4 } }");
+    return {};
+  }
+  Inventory inventory;
+  for (const auto& kv : root["hosts"]) {
+    const std::string host = kv.first.Scalar();
+    const std::string key = "hosts." + host;
+    if (!kv.second.IsMap()) {
+      diagnostics.error(at(kv.second.Mark()), key, "expected { address: IPv4 }");
+      continue;
+    }
+    InventoryHost h;
+    h.where = at(kv.first.Mark());
+    bool ok = true;
+    for (const auto& field : kv.second) {
+      const std::string f = field.first.Scalar();
+      if (f == "address") {
+        h.address = field.second.IsScalar() ? field.second.Scalar() : "";
+        if (!is_ipv4(h.address)) {
+          diagnostics.error(at(field.second.Mark()), key + ".address",
+                            "'" + h.address + "' is not an IPv4 address (e.g. 192.168.1.10)");
+          ok = false;
+        }
+      } else if (f == "ssh") {
+        h.ssh = field.second.IsScalar() ? field.second.Scalar() : "";
+      } else {
+        diagnostics.error(at(field.first.Mark()), key + "." + f, "unknown key",
+                          "expected address or ssh");
+        ok = false;
+      }
+    }
+    if (h.address.empty() && ok) {
+      diagnostics.error(h.where, key + ".address", "missing: every host needs its IPv4 address");
+      ok = false;
+    }
+    if (ok) inventory.emplace(host, h);
+  }
+  return inventory;
+}
+
+}  // namespace ptg::graph
