@@ -240,6 +240,22 @@ class HostRuntimeTest : public ::testing::Test {
     return obs_.indices.size();
   }
 
+  int overlaps_with(const std::string& recorder) {
+    const auto c = load("[h]", R"(
+  s1: { type: util.probe_source, host: h, params: { rate_hz: 3000 }, outputs: { probes: p1 } }
+  s2: { type: util.probe_source, host: h, params: { rate_hz: 3000 }, outputs: { probes: p2 } }
+  recorder: { type: )" + recorder + R"(, host: h, inputs: { a: p1, b: p2 } }
+)");
+    EXPECT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+    auto o = options("h");
+    o.threads = 4;
+    HostRuntime host(c.graph, o);
+    host.start();
+    EXPECT_TRUE(eventually([this] { return received() >= 1000; })) << received();
+    host.stop();
+    return obs_.overlaps.load();
+  }
+
   Observations obs_;
   component::Registry registry_ = test_registry(obs_);
   fs::path dir_;
@@ -270,38 +286,15 @@ TEST_F(HostRuntimeTest, DeliversInProcessInOrderAndSharesOneMessageAmongReaders)
   EXPECT_EQ(o.stops.load(), 1);
 }
 
+// Two sources at 3 kHz into one recorder with a 1 ms timer, on 4 threads (more than the cores):
+// overlapping callbacks would show. `recorder` is test.recorder (pool) or test.inline_recorder
+// (its callbacks may also run on the DDS/timer threads).
 TEST_F(HostRuntimeTest, NeverRunsTwoCallbacksOfOneComponentAtOnce) {
-  const auto c = load("[h]", R"(
-  s1: { type: util.probe_source, host: h, params: { rate_hz: 3000 }, outputs: { probes: p1 } }
-  s2: { type: util.probe_source, host: h, params: { rate_hz: 3000 }, outputs: { probes: p2 } }
-  recorder: { type: test.recorder, host: h, inputs: { a: p1, b: p2 } }
-)");
-  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
-  auto o = options("h");
-  o.threads = 4;  // more threads than the machine's cores: overlaps would show
-  HostRuntime host(c.graph, o);
-  host.start();
-  ASSERT_TRUE(eventually([this] { return received() >= 1000; })) << received();
-  host.stop();
-  EXPECT_EQ(obs_.overlaps.load(), 0);
+  EXPECT_EQ(overlaps_with("test.recorder"), 0);
 }
 
 TEST_F(HostRuntimeTest, InlineCallbacksStillNeverOverlap) {
-  // Two sources' ticks and deliveries on the timer thread and the pool at once, into one
-  // component whose callbacks may run on any of them.
-  const auto c = load("[h]", R"(
-  s1: { type: util.probe_source, host: h, params: { rate_hz: 3000 }, outputs: { probes: p1 } }
-  s2: { type: util.probe_source, host: h, params: { rate_hz: 3000 }, outputs: { probes: p2 } }
-  recorder: { type: test.inline_recorder, host: h, inputs: { a: p1, b: p2 } }
-)");
-  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
-  auto o = options("h");
-  o.threads = 4;
-  HostRuntime host(c.graph, o);
-  host.start();
-  ASSERT_TRUE(eventually([this] { return received() >= 1000; })) << received();
-  host.stop();
-  EXPECT_EQ(obs_.overlaps.load(), 0);
+  EXPECT_EQ(overlaps_with("test.inline_recorder"), 0);
 }
 
 TEST_F(HostRuntimeTest, ASlowReaderDropsItsOldestInputsAndCountsThem) {
