@@ -267,7 +267,8 @@ TEST_F(HostRuntimeTest, DeliversInProcessInOrderAndSharesOneMessageAmongReaders)
   const auto c = load("[h]", R"(
   source: { type: util.probe_source, host: h, params: { rate_hz: 2000, count: 200 },
             outputs: { probes: p } }
-  recorder: { type: test.recorder, host: h, inputs: { a: p, b: p } }
+  recorder: { type: test.recorder, host: h,
+              inputs: { a: { topic: p, depth: 500 }, b: { topic: p, depth: 500 } } }
 )");
   ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
   HostRuntime host(c.graph, options("h"));
@@ -418,8 +419,9 @@ TEST_F(HostRuntimeTest, SimulatedClockRunsSourcesFasterWithConsistentStamps) {
   const auto c = load("[h]", R"(
   source: { type: util.probe_source, host: h, params: { rate_hz: 100, count: 100 },
             outputs: { probes: p } }
-  recorder: { type: test.recorder, host: h, inputs: { a: p } }
+  recorder: { type: test.recorder, host: h, inputs: { a: { topic: p, depth: 200 } } }
 )");
+  // A queue deep enough that a recorder slowed down (ASan) drops nothing: this is about stamps.
   ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
   auto o = options("h");
   o.clock = GraphClock::simulated(20, wall_now_ns());
