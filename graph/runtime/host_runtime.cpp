@@ -126,6 +126,7 @@ msg::ComponentState to_msg(State s) {
 }  // namespace
 
 struct HostRuntime::Impl {
+  static constexpr std::chrono::milliseconds kInlineBudget{5};
   class ComponentContext;
   class ComponentSetup;
 
@@ -147,6 +148,7 @@ struct HostRuntime::Impl {
     std::atomic<std::uint32_t> restarts{0};
     std::uint64_t ticks_skipped_before = 0;  // by instances replaced on restart; timers_mutex
     std::atomic<std::int64_t> cpu_ns{0};
+    std::atomic<bool> told_slow_inline{false};
     std::mutex error_mutex;
     std::string last_error;
     std::optional<SteadyClock::time_point> restart_due;  // timer thread only
@@ -516,6 +518,7 @@ struct HostRuntime::Impl {
   template <class F>
   void guarded(Slot& slot, F&& f) {
     const std::int64_t cpu0 = thread_cpu_ns();
+    const auto wall0 = SteadyClock::now();
     try {
       f();
     } catch (const std::exception& e) {
@@ -524,6 +527,17 @@ struct HostRuntime::Impl {
       fail(slot, "unknown exception");
     }
     slot.cpu_ns.fetch_add(thread_cpu_ns() - cpu0, std::memory_order_relaxed);
+    // A component that promised short callbacks may be running on a DDS or the timer thread:
+    // one that takes long holds up every other topic or timer of the host. Say so, once.
+    if (slot.def->contract->runs_inline() && SteadyClock::now() - wall0 > kInlineBudget &&
+        !slot.told_slow_inline.exchange(true)) {
+      log("component " + slot.def->name + " (" + slot.def->type +
+          ") declares inline callbacks but one took " +
+          std::to_string(
+              std::chrono::duration_cast<std::chrono::milliseconds>(SteadyClock::now() - wall0)
+                  .count()) +
+          " ms; it may delay other components of this host (said once)");
+    }
   }
 
   void dispatch(Slot& slot, InputBinding& in, const Delivery& d) {

@@ -298,6 +298,25 @@ TEST_F(HostRuntimeTest, InlineCallbacksStillNeverOverlap) {
   EXPECT_EQ(overlaps_with("test.inline_recorder"), 0);
 }
 
+TEST_F(HostRuntimeTest, AnInlineComponentThatTakesLongIsNamed) {
+  const auto c = load("[h]", R"(
+  source: { type: util.probe_source, host: h, params: { rate_hz: 50, count: 3 },
+            outputs: { probes: p } }
+  slow: { type: test.inline_recorder, host: h, params: { delay_ms: 20 }, inputs: { a: p } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  HostRuntime host(c.graph, options("h"));
+  host.start();
+  ASSERT_TRUE(eventually([this] { return received() == 3; }));
+  host.stop();
+  const auto text = log();
+  EXPECT_NE(text.find("component slow (test.inline_recorder) declares inline callbacks but one "
+                      "took"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("declares inline"), text.rfind("declares inline")) << "said once";
+}
+
 TEST_F(HostRuntimeTest, ASlowReaderDropsItsOldestInputsAndCountsThem) {
   const auto c = load("[h]", R"(
   source: { type: util.probe_source, host: h, params: { rate_hz: 1000, count: 300 },
