@@ -1,7 +1,7 @@
 # graph/: the only part of ptgraph that talks to DDS.
 
 # DDS entities (Fast DDS): participants, typed writers and readers.
-ptg_library(ptg_dds SOURCES dds/participant.cpp DEPS ptg_msgs ptg_msgs_pubsub ptg::dep::fastdds)
+ptg_library(ptg_dds SOURCES dds/participant.cpp dds/reference.cpp DEPS ptg_msgs ptg_msgs_pubsub ptg::dep::fastdds)
 
 # `ptgraph selfcheck`: a message to another process and back.
 ptg_library(ptg_selfcheck SOURCES selfcheck/selfcheck.cpp PRIVATE_DEPS ptg_dds ptg_process)

@@ -10,6 +10,10 @@ EdgeQos qos_for(const std::string& message_type, const graph::Endpoint& binding)
   return qos;
 }
 
+dds::TopicQos to_dds(const EdgeQos& qos) {
+  return {.reliable = qos.reliable, .depth = qos.depth, .transient_local = qos.transient_local};
+}
+
 std::string dds_topic_name(const std::string& graph, const std::string& topic,
                            const std::string& host_if_local) {
   std::string name = "ptg/" + graph + "/";

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "graph/dds/participant.hpp"
 #include "graph/model/message_kinds.hpp"
 #include "graph/model/resolved_graph.hpp"
 
@@ -12,6 +13,8 @@ namespace ptg::runtime {
 // YAML overrides applied.
 using EdgeQos = graph::EdgeQos;
 EdgeQos qos_for(const std::string& message_type, const graph::Endpoint& binding);
+// The same as graph/dds takes it.
+dds::TopicQos to_dds(const EdgeQos& qos);
 
 // The DDS topic of a graph topic: "ptg/GRAPH/TOPIC" for a topic that may cross hosts, and
 // "ptg/GRAPH/HOST/TOPIC" for a host-local one (a forbidden type), so that two rigs on one

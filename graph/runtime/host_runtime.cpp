@@ -59,10 +59,6 @@ std::uint64_t resident_bytes() {
   return resident * static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
 }
 
-dds::TopicQos dds_qos(const EdgeQos& q) {
-  return {.reliable = q.reliable, .depth = q.depth, .transient_local = q.transient_local};
-}
-
 struct Delivery {
   SharedAny message;
 };
@@ -268,7 +264,7 @@ struct HostRuntime::Impl {
     bind_topics();
     bind_transforms();
     heartbeat_writer.emplace(lan->make_writer<msg::Heartbeat>(
-        heartbeat_topic_name(graph.name), dds_qos(graph::default_qos("Heartbeat"))));
+        heartbeat_topic_name(graph.name), to_dds(graph::default_qos("Heartbeat"))));
     status_writer.emplace(
         lan->make_writer<msg::HostStatus>(status_topic_name(graph.name), status_qos()));
     monitor = std::make_unique<StatusMonitor>(
@@ -374,7 +370,7 @@ struct HostRuntime::Impl {
         auto& participant = local_only ? host_participant() : *lan;
         const auto dds_name = dds_topic_name(graph.name, name, local_only ? options.host : "");
         try {
-          readers.push_back(ops->make_reader(participant, dds_name, dds_qos(qos),
+          readers.push_back(ops->make_reader(participant, dds_name, to_dds(qos),
                                              [this, topic_name = name, type = ops->type](
                                                  const SharedAny& m, const dds::SampleMeta&) {
                                                bus.publish(topic_name, type, m);
@@ -399,7 +395,7 @@ struct HostRuntime::Impl {
           auto& participant = local_only ? host_participant() : *lan;
           const auto dds_name = dds_topic_name(graph.name, name, local_only ? options.host : "");
           try {
-            out->dds = ops->make_writer(participant, dds_name, dds_qos(qos));
+            out->dds = ops->make_writer(participant, dds_name, to_dds(qos));
           } catch (const dds::DdsError& e) {
             throw RuntimeError(crossing(reader_hosts_elsewhere, true) + ": " + e.what());
           }
@@ -442,7 +438,7 @@ struct HostRuntime::Impl {
       // A component here reading the topic already brought its DDS reader.
       if (written_elsewhere && !read_here_already) {
         readers.push_back(ops->make_reader(
-            *lan, dds_topic_name(graph.name, name), dds_qos(graph::default_qos(topic.type)),
+            *lan, dds_topic_name(graph.name, name), to_dds(graph::default_qos(topic.type)),
             [this, name, type = ops->type](const SharedAny& m, const dds::SampleMeta&) {
               bus.publish(name, type, m);
             }));

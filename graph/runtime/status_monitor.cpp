@@ -6,13 +6,6 @@
 
 namespace ptg::runtime {
 
-namespace {
-dds::TopicQos topic_qos(const std::string& type) {
-  const auto q = graph::default_qos(type);
-  return {.reliable = q.reliable, .depth = q.depth, .transient_local = q.transient_local};
-}
-}  // namespace
-
 dds::TopicQos status_qos() {
   return {.reliable = true, .depth = 1, .transient_local = true};
 }
@@ -32,7 +25,7 @@ StatusMonitor::StatusMonitor(dds::Participant& participant, const std::string& g
             hosts_[s.host().to_string()] = HostSnapshot{s, wall_now_ns()};
           })),
       heartbeat_reader_(participant.make_reader<msg::Heartbeat>(
-          heartbeat_topic_name(graph), topic_qos("Heartbeat"),
+          heartbeat_topic_name(graph), to_dds(graph::default_qos("Heartbeat")),
           [this](const msg::Heartbeat& h, const dds::SampleMeta&) {
             if (h.host() == self_) return;
             const std::int64_t now = wall_now_ns();

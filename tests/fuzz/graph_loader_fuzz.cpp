@@ -15,7 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const auto& d : diagnostics.all()) {
     if (d.where.line < 0 || d.where.column < 0) __builtin_trap();
   }
-  (void)diagnostics.format();
-  (void)doc;
+  // A file that could not be read or parsed whole is always reported.
+  if (!doc.parsed_all && !diagnostics.has_errors()) __builtin_trap();
+  if (diagnostics.has_errors() && diagnostics.format().empty()) __builtin_trap();
   return 0;
 }

@@ -39,33 +39,21 @@
 #include <thread>
 #include <vector>
 
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-
 #include "components/api/component.hpp"
 #include "components/api/registry.hpp"
 #include "graph/check.hpp"
+#include "graph/dds/reference.hpp"
 #include "graph/process/child_process.hpp"
 #include "graph/runtime/clock.hpp"
 #include "graph/runtime/host_runtime.hpp"
-#include "idl/fastdds/plainPubSubTypes.h"
-#include "idl/fastdds/systemPubSubTypes.h"
+#include "idl/fastdds/plain.h"
+#include "idl/fastdds/system.h"
 
 namespace {
 
-namespace fdds = eprosima::fastdds::dds;
-namespace rtps = eprosima::fastrtps::rtps;
+namespace reference = ptg::dds::reference;
 using ptg::runtime::wall_now_ns;
+using reference::FrameMode;
 using Clock = std::chrono::steady_clock;
 
 constexpr std::size_t kFrameBytes = std::size_t{1920} * 1080 * 3;
@@ -86,140 +74,27 @@ Quantiles quantiles(std::vector<double> us) {
   return q;
 }
 
-// --- bare Fast DDS --------------------------------------------------------------------------
-
-// Shared memory and UDP on loopback with unicast discovery, 4 MiB socket buffers, writer
-// heartbeats every 100 ms: what ptgraph's loopback participants use (graph/dds), so both sides
-// of every comparison travel the same way.
-fdds::DomainParticipant* bare_participant(std::uint32_t domain) {
-  fdds::DomainParticipantQos qos;
-  qos.name("bench");
-  auto& transport = qos.transport();
-  transport.use_builtin_transports = false;
-  transport.send_socket_buffer_size = 4U << 20U;
-  transport.listen_socket_buffer_size = 4U << 20U;
-  transport.user_transports.push_back(
-      std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
-  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  udp->sendBufferSize = 4U << 20U;
-  udp->receiveBufferSize = 4U << 20U;
-  udp->interfaceWhiteList.push_back("127.0.0.1");
-  udp->maxInitialPeersRange = 32;
-  transport.user_transports.push_back(udp);
-  rtps::Locator_t peer;
-  peer.kind = LOCATOR_KIND_UDPv4;
-  rtps::IPLocator::setIPv4(peer, "127.0.0.1");
-  auto& builtin = qos.wire_protocol().builtin;
-  builtin.initialPeersList.push_back(peer);
-  builtin.metatrafficMulticastLocatorList.clear();
-  builtin.metatrafficUnicastLocatorList.push_back(peer);
-  qos.wire_protocol().default_unicast_locator_list = builtin.metatrafficUnicastLocatorList;
-  return fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
+// A camera driver's frame buffer: one FullHD rgb8 frame of varied bytes.
+std::vector<std::uint8_t> camera_buffer() {
+  std::vector<std::uint8_t> camera(kFrameBytes);
+  for (std::size_t i = 0; i < camera.size(); ++i) camera[i] = static_cast<std::uint8_t>(i * 31);
+  return camera;
 }
 
-template <class Q>
-void reliable_keep_last(Q& qos, int depth, bool reliable = true) {
-  qos.reliability().kind =
-      reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = depth;
-}
+// --- bare Fast DDS (graph/dds/reference) ----------------------------------------------------
 
-class Listener final : public fdds::DataReaderListener {
- public:
-  explicit Listener(std::function<void(fdds::DataReader*)> f) : f_(std::move(f)) {}
-  void on_data_available(fdds::DataReader* reader) override { f_(reader); }
-
- private:
-  std::function<void(fdds::DataReader*)> f_;
-};
-
-int run_bare_echo(std::uint32_t domain, const std::string& ping_topic,
-                  const std::string& pong_topic) {
-  auto* p = bare_participant(domain);
-  fdds::TypeSupport type(new ptg::msg::ProbePubSubType());
-  type.register_type(p);
-  auto* ping = p->create_topic(ping_topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  auto* pong = p->create_topic(pong_topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
-  reliable_keep_last(wq, 10);
-  wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
-  auto* writer = pub->create_datawriter(pong, wq);
-  fdds::DataReaderQos rq = sub->get_default_datareader_qos();
-  reliable_keep_last(rq, 10);
-  Listener echo([writer](fdds::DataReader* r) {
-    ptg::msg::Probe m;
-    fdds::SampleInfo info;
-    while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) writer->write(&m);
-    }
-  });
-  sub->create_datareader(ping, rq, &echo);
-  std::this_thread::sleep_for(std::chrono::seconds(3600));  // killed by the parent
+int run_bare_echo(std::uint32_t domain, const std::string& in, const std::string& out) {
+  reference::echo_probes(domain, in, out, 3600);  // killed by the parent long before
   return 0;
 }
 
-// The parent's side of the bare round trip.
 Quantiles bare_round_trip(std::uint32_t domain, const std::string& self, double seconds) {
   ptg::graph::ChildProcess echo(
       {.executable = self,
        .args = {"--echo", std::to_string(domain), "bench/ping", "bench/pong"},
        .output = std::nullopt});
-  auto* p = bare_participant(domain);
-  fdds::TypeSupport type(new ptg::msg::ProbePubSubType());
-  type.register_type(p);
-  auto* ping = p->create_topic("bench/ping", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  auto* pong = p->create_topic("bench/pong", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
-  reliable_keep_last(wq, 10);
-  wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
-  auto* writer = pub->create_datawriter(ping, wq);
-  fdds::DataReaderQos rq = sub->get_default_datareader_qos();
-  reliable_keep_last(rq, 10);
-  std::mutex mutex;
-  std::vector<double> rtt_us;
-  std::atomic<bool> measuring{false};
-  Listener back([&](fdds::DataReader* r) {
-    ptg::msg::Probe m;
-    fdds::SampleInfo info;
-    while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data || !measuring.load()) continue;
-      const std::lock_guard lock(mutex);
-      rtt_us.push_back(static_cast<double>(wall_now_ns() - m.sent_ns()) / 1e3);
-    }
-  });
-  auto* reader = sub->create_datareader(pong, rq, &back);
-  // Until both directions are matched, and one second of warm-up.
-  for (int i = 0; i < 1000; ++i) {
-    fdds::PublicationMatchedStatus ws;
-    fdds::SubscriptionMatchedStatus rs;
-    writer->get_publication_matched_status(ws);
-    reader->get_subscription_matched_status(rs);
-    if (ws.current_count > 0 && rs.current_count > 0) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  const auto start = Clock::now();
-  std::uint64_t index = 0;
-  auto next = Clock::now();
-  while (Clock::now() - start < std::chrono::duration<double>(seconds + 1)) {
-    measuring.store(Clock::now() - start > std::chrono::seconds(1));
-    ptg::msg::Probe m;
-    m.index(index++);
-    m.sent_ns(wall_now_ns());
-    writer->write(&m);
-    next += std::chrono::microseconds(2000);
-    std::this_thread::sleep_until(next);
-  }
-  measuring.store(false);
-  p->delete_contained_entities();
-  fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
-  const std::lock_guard lock(mutex);
-  return quantiles(rtt_us);
+  return quantiles(
+      reference::probe_round_trips_us(domain, "bench/ping", "bench/pong", 2000, seconds));
 }
 
 // --- through ptgraph --------------------------------------------------------------------------
@@ -409,53 +284,12 @@ FrameResult read_frame_result(const std::filesystem::path& sink_output, std::uin
   return r;
 }
 
-enum class FrameMode { kWrite, kLoan, kShmTransport };
-const char* mode_name(FrameMode m) {
-  switch (m) {
-    case FrameMode::kWrite:
-      return "write";
-    case FrameMode::kLoan:
-      return "loan";
-    case FrameMode::kShmTransport:
-      return "shm";
-  }
-  return "?";
-}
-
-template <class Q>
-void frame_qos(Q& qos, FrameMode mode) {
-  reliable_keep_last(qos, 2, /*reliable=*/false);
-  if (mode == FrameMode::kShmTransport) {
-    qos.data_sharing().off();
-  } else {
-    qos.data_sharing().automatic();
-  }
-}
-
-int run_frame_sink(std::uint32_t domain, const std::string& mode_text, double seconds) {
-  const FrameMode mode = mode_text == "loan"  ? FrameMode::kLoan
-                         : mode_text == "shm" ? FrameMode::kShmTransport
-                                              : FrameMode::kWrite;
-  auto* p = bare_participant(domain);
-  fdds::TypeSupport type(new ptg::msg::ImageRgb8FullHdPubSubType());
-  type.register_type(p);
-  auto* topic = p->create_topic("bench/frames", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  fdds::DataReaderQos rq = sub->get_default_datareader_qos();
-  frame_qos(rq, mode);
+int run_frame_sink(std::uint32_t domain, const std::string& mode, double seconds) {
   FrameLog log;
-  auto sample = std::make_unique<ptg::msg::ImageRgb8FullHd>();
-  Listener count([&](fdds::DataReader* r) {
-    fdds::SampleInfo info;
-    while (r->take_next_sample(sample.get(), &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) log.add(sample->header().stamp_ns(), sample->data()[kFrameBytes / 2]);
-    }
-  });
-  sub->create_datareader(topic, rq, &count);
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  reference::take_frames(
+      domain, reference::frame_mode(mode), seconds,
+      [&log](std::int64_t stamp_ns, std::uint8_t pixel) { log.add(stamp_ns, pixel); });
   log.print();
-  p->delete_contained_entities();
-  fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
   return 0;
 }
 
@@ -463,67 +297,16 @@ FrameResult bare_frames(std::uint32_t domain, const std::string& self, FrameMode
                         double seconds) {
   const auto out = std::filesystem::temp_directory_path() /
                    ("ptg_bench_sink_" + std::to_string(getpid()) + ".txt");
-  const double sink_seconds = seconds + 3;
   ptg::graph::ChildProcess sink(
       {.executable = self,
-       .args = {"--sink", std::to_string(domain), mode_name(mode), std::to_string(sink_seconds)},
+       .args = {"--sink", std::to_string(domain), reference::frame_mode_name(mode),
+                std::to_string(seconds + 3)},
        .output = out});
-  auto* p = bare_participant(domain);
-  fdds::TypeSupport type(new ptg::msg::ImageRgb8FullHdPubSubType());
-  type.register_type(p);
-  auto* topic = p->create_topic("bench/frames", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
-  frame_qos(wq, mode);
-  auto* writer = pub->create_datawriter(topic, wq);
-  for (int i = 0; i < 500; ++i) {
-    fdds::PublicationMatchedStatus ws;
-    writer->get_publication_matched_status(ws);
-    if (ws.current_count > 0) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   // A source image, as a camera driver's buffer would be.
-  std::vector<std::uint8_t> camera(kFrameBytes);
-  for (std::size_t i = 0; i < camera.size(); ++i) camera[i] = static_cast<std::uint8_t>(i * 31);
-  auto owned = std::make_unique<ptg::msg::ImageRgb8FullHd>();
-  std::vector<double> write_us;
-  std::uint64_t written = 0;
-  const auto start = Clock::now();
-  while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
-    const auto t0 = Clock::now();
-    if (mode == FrameMode::kLoan) {
-      void* loaned = nullptr;
-      if (writer->loan_sample(loaned) != ReturnCode_t::RETCODE_OK) continue;
-      // Loans come 4-byte aligned: fill them bytewise. The header part is built aside, the
-      // pixels go straight from the camera buffer into the loan: one copy of the frame.
-      owned->width(1920);
-      owned->height(1080);
-      owned->step(1920 * 3);
-      owned->header().seq(written);
-      owned->header().stamp_ns(wall_now_ns());
-      const auto* base = reinterpret_cast<const char*>(owned.get());
-      const auto pixels =
-          static_cast<std::size_t>(reinterpret_cast<const char*>(owned->data().data()) - base);
-      auto* target = static_cast<char*>(loaned);
-      std::memcpy(target, base, pixels);
-      std::memcpy(target + pixels, camera.data(), kFrameBytes);
-      writer->write(loaned);
-    } else {
-      std::memcpy(owned->data().data(), camera.data(), kFrameBytes);
-      owned->header().seq(written);
-      owned->header().stamp_ns(wall_now_ns());
-      writer->write(owned.get());
-    }
-    write_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-    ++written;
-    std::this_thread::sleep_for(std::chrono::microseconds(200));  // let the reader keep up
-  }
-  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  const auto camera = camera_buffer();
+  const auto w = reference::write_frames(domain, mode, camera, seconds);
   sink.wait_for(std::chrono::seconds(30));
-  p->delete_contained_entities();
-  fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
-  return read_frame_result(out, written, elapsed, write_us);
+  return read_frame_result(out, w.written, w.elapsed_s, w.write_us);
 }
 
 // The same through graph/dds, as the runtime binds a host-local topic of a heavy type (a
@@ -563,8 +346,7 @@ FrameResult ptg_frames(std::uint32_t domain, const std::string& self, double sec
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  std::vector<std::uint8_t> camera(kFrameBytes);
-  for (std::size_t i = 0; i < camera.size(); ++i) camera[i] = static_cast<std::uint8_t>(i * 31);
+  const auto camera = camera_buffer();
   auto image = std::make_unique<ptg::msg::ImageRgb8FullHd>();
   std::vector<double> write_us;
   std::uint64_t written = 0;

@@ -32,8 +32,7 @@ Checked check(const std::filesystem::path& file) {
 }
 
 int usage(const std::string& what) {
-  std::cerr << "ptgraph: " << what << "\nTry 'ptgraph --help'.\n";
-  return kUsage;
+  return usage_error(what);
 }
 
 // The one FILE argument of a command, checked to be a readable file.
@@ -91,6 +90,11 @@ struct PipeCloser {
 };
 
 }  // namespace
+
+int usage_error(const std::string& what) {
+  std::cerr << "ptgraph: " << what << "\nTry 'ptgraph --help'.\n";
+  return kUsage;
+}
 
 int validate_command(const std::vector<std::string_view>& args) {
   std::filesystem::path file;

@@ -17,7 +17,6 @@ namespace {
 
 constexpr int kExitOk = 0;
 constexpr int kExitFailed = 1;
-constexpr int kExitUsage = 1;
 
 constexpr std::string_view kHelp = R"(NAME
     ptgraph - run and check ptgraph dataflow graphs
@@ -160,10 +159,7 @@ std::optional<std::uint64_t> parse_uint(std::string_view s) {
   return v;
 }
 
-int usage_error(const std::string& what) {
-  std::cerr << "ptgraph: " << what << "\nTry 'ptgraph --help'.\n";
-  return kExitUsage;
-}
+using ptg::tools::usage_error;
 
 std::string self_executable(const char* argv0) {
   std::error_code ec;

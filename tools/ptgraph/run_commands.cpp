@@ -34,8 +34,7 @@ constexpr int kRuntimeFailed = 3;
 using Clock = std::chrono::steady_clock;
 
 int usage(const std::string& what) {
-  std::cerr << "ptgraph: " << what << "\nTry 'ptgraph --help'.\n";
-  return kUsage;
+  return usage_error(what);
 }
 
 std::optional<double> parse_double(std::string_view s) {
