@@ -2,6 +2,12 @@
 ptg_library(ptg_component_api SOURCES api/contract.cpp api/registry.cpp api/component.cpp
   DEPS ptg_msgs ptg::dep::eigen)
 ptg_library(ptg_util_core SOURCES util/core/probe_check.cpp util/core/test_pattern.cpp)
+# The simulator: scenarios, motion, ray casting, device models (issue 5). Plain C++.
+ptg_library(ptg_sim_core
+  SOURCES sim/core/scenario.cpp sim/core/motion.cpp sim/core/render.cpp sim/core/sensors.cpp
+          sim/core/camera_sim.cpp sim/core/preview.cpp
+  DEPS ptg_diagnostics ptg::dep::eigen
+  PRIVATE_DEPS ptg::dep::yaml ptg::dep::apriltag ptg::dep::opencv)
 
 # Every adapter, in one library. Link it with $<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>:
 # adapters are reached only through their static registrations, which a plain static link drops.

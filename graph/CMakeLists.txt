@@ -10,10 +10,13 @@ ptg_library(ptg_selfcheck SOURCES selfcheck/selfcheck.cpp PRIVATE_DEPS ptg_dds p
 ptg_library(ptg_process SOURCES process/child_process.cpp)
 
 # Graph files: diagnostics, loader (YAML), validator, planner. No DDS.
+# Compiler-style diagnostics, shared with every other file format (scenarios, calibration).
+ptg_library(ptg_diagnostics SOURCES model/diagnostics.cpp)
+
 ptg_library(ptg_graph
-  SOURCES model/diagnostics.cpp model/json.cpp model/message_kinds.cpp loader/loader.cpp loader/calibration.cpp loader/inventory.cpp
+  SOURCES model/json.cpp model/message_kinds.cpp loader/loader.cpp loader/calibration.cpp loader/inventory.cpp
           validate/validator.cpp plan/planner.cpp plan/dot.cpp schema/schema.cpp check.cpp
-  DEPS ptg_component_api
+  DEPS ptg_component_api ptg_diagnostics
   PRIVATE_DEPS ptg_msgs ptg::dep::yaml)
 
 # Runtime execution: thread pool, strands, drop-oldest input ports and the host runtime that runs a graph's components (issue 4).

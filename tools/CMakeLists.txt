@@ -1,4 +1,5 @@
 add_subdirectory(ptgraph)
+add_subdirectory(ptsim)
 if(PTG_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -1,0 +1,141 @@
+#include "components/sim/core/sensors.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace ptg::sim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// Box-Muller over mt19937_64's raw output, not std::normal_distribution: the same seed gives the
+// same images with any standard library.
+float to_unit(std::uint64_t x) {
+  return static_cast<float>(static_cast<double>(x >> 11U) * 0x1.0p-53);
+}
+
+std::uint16_t to_mm(double z) {
+  return static_cast<std::uint16_t>(std::clamp(std::lround(z * 1000), 0L, 65535L));
+}
+
+}  // namespace
+
+NoiseTable::NoiseTable(std::uint64_t seed)
+    : normal_(kSize), uniform_(kSize), bytes_(kSize + kMaxRow) {
+  std::mt19937_64 rng(seed * 0x2545F4914F6CDD1DULL + 1);
+  for (std::size_t i = 0; i < kSize; i += 2) {
+    const double u1 = std::max(static_cast<double>(to_unit(rng())), 1e-12);
+    const double u2 = to_unit(rng());
+    const double r = std::sqrt(-2 * std::log(u1));
+    normal_[i] = static_cast<float>(r * std::cos(2 * kPi * u2));
+    normal_[i + 1] = static_cast<float>(r * std::sin(2 * kPi * u2));
+  }
+  for (auto& u : uniform_) u = to_unit(rng());
+  for (std::size_t i = 0; i < bytes_.size(); ++i) {
+    bytes_[i] =
+        static_cast<std::int8_t>(std::clamp(std::lround(2.0F * normal_[i % kSize]), -8L, 8L));
+  }
+  // The byte table is read in runs: shuffle it so that it is not the normal table again.
+  std::shuffle(bytes_.begin(), bytes_.end(), rng);
+}
+
+const std::int8_t* NoiseTable::row(std::uint64_t frame, std::size_t row_index,
+                                   std::size_t count) const {
+  (void)count;  // at most kMaxRow, checked by the callers' image widths (<= 8192 px)
+  return bytes_.data() + index(frame, row_index);
+}
+
+namespace kinect1 {
+int raw_from_depth(double z_m) {
+  return static_cast<int>(std::lround(kDisparityOffset - kBaselineFocal8 / z_m));
+}
+double depth_from_raw(int raw) {
+  const double d = kDisparityOffset - raw;
+  return d > 0 ? kBaselineFocal8 / d : std::numeric_limits<double>::infinity();
+}
+}  // namespace kinect1
+
+DepthMillimetres kinect1_depth(const RenderedView& view, const Camera& camera,
+                               const NoiseTable& noise, std::uint64_t frame) {
+  DepthMillimetres out{view.width, view.height, std::vector<std::uint16_t>(view.size(), 0)};
+  const double sigma = kinect1::kDisparityNoise * camera.noise;
+  const bool has_incidence = !view.cos_incidence.empty();
+  for (std::size_t i = 0; i < view.size(); ++i) {
+    const float z = view.z[i];
+    if (!(z >= camera.min_range_m && z <= camera.max_range_m)) continue;
+    // The projector's pattern is lost at grazing incidence and, rarely, anywhere.
+    if (has_incidence && view.cos_incidence[i] < 0.12F) continue;
+    if (camera.noise > 0 && noise.uniform(frame, i) < 0.002F * static_cast<float>(camera.noise))
+      continue;
+    const double disparity = kinect1::kDisparityOffset - kinect1::kBaselineFocal8 / z +
+                             sigma * static_cast<double>(noise.normal(frame, i));
+    const double zq = kinect1::depth_from_raw(static_cast<int>(std::lround(disparity)));
+    if (zq >= camera.min_range_m && zq <= camera.max_range_m * 1.1) out.mm[i] = to_mm(zq);
+  }
+  return out;
+}
+
+DepthMillimetres kinect2_depth(const RenderedView& view, const Camera& camera,
+                               const NoiseTable& noise, std::uint64_t frame) {
+  DepthMillimetres out{view.width, view.height, std::vector<std::uint16_t>(view.size(), 0)};
+  const bool has_incidence = !view.cos_incidence.empty();
+  for (std::size_t i = 0; i < view.size(); ++i) {
+    const float z = view.z[i];
+    if (!(z >= camera.min_range_m && z <= camera.max_range_m)) continue;
+    if (has_incidence && view.cos_incidence[i] < 0.08F) continue;
+    const double sigma = (0.0015 + 0.0015 * z * z) * camera.noise;
+    out.mm[i] = to_mm(z + sigma * static_cast<double>(noise.normal(frame, i)));
+  }
+  return out;
+}
+
+TofImage tof_image(const RenderedView& view, const Camera& camera, const NoiseTable& noise,
+                   std::uint64_t frame) {
+  TofImage out{view.width, view.height, std::vector<float>(view.size(), kNaN),
+               std::vector<std::uint16_t>(view.size(), 0)};
+  for (std::size_t i = 0; i < view.size(); ++i) {
+    const float range = view.range[i];
+    if (!std::isfinite(range)) continue;
+    const double a = kTofAmplitudeAt1m * static_cast<double>(view.reflectivity[i]) *
+                     static_cast<double>(view.cos_incidence[i]) /
+                     (static_cast<double>(range) * range);
+    const double noisy_a =
+        a * (1 + 0.02 * camera.noise * static_cast<double>(noise.normal(frame ^ 0xA5A5U, i)));
+    out.amplitude[i] = static_cast<std::uint16_t>(std::clamp(std::lround(noisy_a), 0L, 65535L));
+    const float z = view.z[i];
+    if (a < kTofMinAmplitude || !(z >= camera.min_range_m && z <= camera.max_range_m)) continue;
+    // Shot noise: sigma falls with the square root of the signal (1 cm at amplitude 1000).
+    const double sigma = 0.01 * std::sqrt(1000 / a) * camera.noise;
+    out.depth[i] =
+        static_cast<float>(z + std::min(sigma, 0.2) * static_cast<double>(noise.normal(frame, i)));
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> colour_image(const RenderedView& view, const Camera& camera,
+                                       const NoiseTable& noise, std::uint64_t frame) {
+  std::vector<std::uint8_t> out(view.colour.size());
+  const cv::Mat src(view.height, view.width, CV_8UC3,
+                    const_cast<std::uint8_t*>(view.colour.data()));
+  cv::Mat dst(view.height, view.width, CV_8UC3, out.data());
+  cv::GaussianBlur(src, dst, cv::Size(3, 3), 0.8);
+  if (camera.noise <= 0) return out;
+  const auto row_bytes = static_cast<std::size_t>(view.width) * 3;
+  const int scale = static_cast<int>(std::lround(camera.noise * 16));
+  for (int v = 0; v < view.height; ++v) {
+    const std::int8_t* n = noise.row(frame, static_cast<std::size_t>(v), row_bytes);
+    std::uint8_t* px = out.data() + static_cast<std::size_t>(v) * row_bytes;
+    for (std::size_t k = 0; k < row_bytes; ++k) {
+      px[k] = static_cast<std::uint8_t>(std::clamp(px[k] + ((n[k] * scale) >> 4), 0, 255));
+    }
+  }
+  return out;
+}
+
+}  // namespace ptg::sim
