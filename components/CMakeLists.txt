@@ -2,6 +2,9 @@
 ptg_library(ptg_component_api SOURCES api/contract.cpp api/registry.cpp api/component.cpp
   DEPS ptg_msgs ptg::dep::eigen)
 ptg_library(ptg_util_core SOURCES util/core/probe_check.cpp util/core/test_pattern.cpp)
+# MCAP files (recorder and player): writer, reader, CRC-32. Plain C++.
+ptg_library(ptg_record_core SOURCES record/core/mcap.cpp record/core/crc32.cpp)
+
 # The simulator: scenarios, motion, ray casting, device models (issue 5). Plain C++.
 ptg_library(ptg_sim_core
   SOURCES sim/core/scenario.cpp sim/core/motion.cpp sim/core/render.cpp sim/core/sensors.cpp

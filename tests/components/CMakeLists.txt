@@ -3,3 +3,5 @@ ptg_test(components_util_core_test SOURCES util_core_test.cpp DEPS ptg_util_core
 ptg_test(components_sim_core_test SOURCES sim_core_test.cpp
          DEPS ptg_sim_core ptg::dep::apriltag LABELS "components;sanitize" TIMEOUT 300)
 target_compile_definitions(components_sim_core_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ptg_test(components_record_core_test SOURCES record_core_test.cpp DEPS ptg_record_core
+         LABELS "components;sanitize")
