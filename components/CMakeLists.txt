@@ -8,7 +8,7 @@ ptg_library(ptg_record_core SOURCES record/core/mcap.cpp record/core/crc32.cpp)
 # The simulator: scenarios, motion, ray casting, device models (issue 5). Plain C++.
 ptg_library(ptg_sim_core
   SOURCES sim/core/scenario.cpp sim/core/motion.cpp sim/core/render.cpp sim/core/sensors.cpp
-          sim/core/camera_sim.cpp sim/core/preview.cpp
+          sim/core/camera_sim.cpp sim/core/preview.cpp sim/core/truth.cpp
   DEPS ptg_diagnostics ptg::dep::eigen
   PRIVATE_DEPS ptg::dep::yaml ptg::dep::apriltag ptg::dep::opencv)
 
@@ -18,5 +18,5 @@ ptg_library(ptg_components
   SOURCES sim/sim_components.cpp detector/detector_components.cpp
           fusion/fusion_components.cpp tof/tof_components.cpp marker/marker_components.cpp
           tracker/tracker_components.cpp counter/counter_components.cpp
-          safety/safety_components.cpp util/util_components.cpp
-  DEPS ptg_component_api ptg_util_core)
+          safety/safety_components.cpp util/util_components.cpp record/record_components.cpp
+  DEPS ptg_component_api ptg_util_core ptg_sim_core ptg_record_core ptg_msgs)

@@ -56,7 +56,16 @@ add_custom_command(
 add_library(ptg_msgs_types STATIC ${fast_types_src} ${PTG_GENERATED_DIR}/idl/reflect.hpp)
 target_include_directories(ptg_msgs_types SYSTEM PUBLIC ${PTG_GENERATED_DIR})
 target_link_libraries(ptg_msgs_types PUBLIC ptg::dep::fastcdr)
-ptg_library(ptg_msgs SOURCES msgs/print.cpp msgs/serialize.cpp DEPS ptg_msgs_types)
+# The IDL text itself, for recordings' schemas (OMG IDL in MCAP).
+add_custom_command(
+  OUTPUT ${PTG_GENERATED_DIR}/idl/catalog_idl.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${PTG_GENERATED_DIR}/idl/catalog_idl.cpp "-DFILES=${idl_files}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/codegen/embed_idl.cmake
+  DEPENDS ${idl_files} ${CMAKE_CURRENT_SOURCE_DIR}/codegen/embed_idl.cmake
+  COMMENT "embedding the catalog's IDL text"
+  VERBATIM)
+ptg_library(ptg_msgs SOURCES msgs/print.cpp msgs/serialize.cpp msgs/schema.cpp
+            ${PTG_GENERATED_DIR}/idl/catalog_idl.cpp DEPS ptg_msgs_types)
 
 # PubSubTypes: what DDS needs to register a type. Only graph/ links it.
 add_library(ptg_msgs_pubsub STATIC ${fast_pubsub_src} ${PTG_GENERATED_DIR}/idl/pubsub_traits.hpp)

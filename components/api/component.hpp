@@ -110,6 +110,14 @@ class Setup {
 
   virtual const Params& params() const = 0;
   virtual const std::string& name() const = 0;
+  // Graph time at which the run started: the origin shared by every host of a `--local` or
+  // `--clock-origin` run, else when this host started. Simulators count scenario time from it,
+  // so that cameras on different hosts render the same instant.
+  virtual TimeNs run_origin_ns() const = 0;
+  // The topic an input port reads, or "" when the graph leaves it unconnected (a recorder names
+  // its channels after them).
+  virtual std::string input_topic(std::string_view port) const = 0;
+  virtual std::string output_topic(std::string_view port) const = 0;
 
   // `handler` is called as handler(const T&, Context&) or handler(const Shared<T>&, Context&).
   template <msgs::TopicMessage T, class Handler>

@@ -1,82 +1,473 @@
-// Contracts of the simulator's components (issue 5). Registered so that graphs using them
-// validate and plan; the simulator itself is not built yet, so `run` refuses them.
+// The simulator's components (issue 5): cameras that render a scenario, its ground truth, and
+// truth turned into detections. The algorithms live in components/sim/core; this file turns
+// their frames into messages. Scenario time is graph time since the run's origin, so cameras on
+// different hosts of one run render the same instants.
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "components/api/component.hpp"
 #include "components/api/registry.hpp"
+#include "components/sim/core/camera_sim.hpp"
+#include "components/sim/core/truth.hpp"
+#include "idl/fastdds/perception.h"
+#include "idl/fastdds/sensors.h"
+#include "idl/fastdds/system.h"
 
 namespace ptg::component {
 namespace {
 
-constexpr const char* kNotBuilt = "the simulator is not built yet (issue 5)";
+constexpr double kHeader = traffic::kHeaderBytes;
+constexpr double kNsPerS = 1e9;
 
-struct CameraModel {
-  double depth_w, depth_h, rgb_w, rgb_h;
-};
-
-CameraModel rgbd_model(const Params& p) {
-  if (p.text("camera") == "kinect2") return {512, 424, 1920, 1080};
-  return {640, 480, 640, 480};
+// The scenario's camera, for traffic estimates while planning. A file that does not load plans
+// as a Kinect v1 at 30 Hz; `ptgraph run` then refuses it with every diagnostic.
+sim::Camera planned_camera(const Params& p) {
+  graph::Diagnostics ignored;
+  const auto s = sim::load_scenario(p.text("scenario"), ignored);
+  if (const auto* c = s.camera(p.text("camera")); c != nullptr && !ignored.has_errors()) return *c;
+  sim::Camera fallback;
+  const auto d = sim::model_defaults(sim::CameraModel::kKinect1);
+  fallback.depth = d.depth;
+  fallback.rgb = d.rgb;
+  return fallback;
+}
+double pixels(const sim::Intrinsics& in) {
+  return static_cast<double>(in.width) * static_cast<double>(in.height);
 }
 
-constexpr double kHeader = traffic::kHeaderBytes;
+std::string frame_of(const Params& p) {
+  return p.text("frame_id").empty() ? p.text("camera") + "_optical" : p.text("frame_id");
+}
+
+msg::CameraInfo camera_info(const sim::Intrinsics& in, std::int64_t stamp,
+                            const std::string& frame) {
+  msg::CameraInfo info;
+  info.header().stamp_ns(stamp);
+  msgs::set_frame_id(info, frame);
+  info.width(static_cast<std::uint32_t>(in.width));
+  info.height(static_cast<std::uint32_t>(in.height));
+  info.k() = {in.fx, 0, in.cx, 0, in.fy, in.cy, 0, 0, 1};
+  info.distortion_model("none");
+  return info;
+}
+
+// What every simulated camera shares: the scenario, its clock, and when frames are due.
+class SimulatedCamera : public Component {
+ protected:
+  explicit SimulatedCamera(Setup& setup)
+      : scenario_(sim::load_scenario_or_throw(setup.params().text("scenario"))),
+        sim_(scenario_, setup.params().text("camera")),
+        frame_(frame_of(setup.params())),
+        origin_ns_(setup.run_origin_ns()) {}
+
+  // The acquisition stamp of the frame a tick at `at` delivers: the device's latency earlier.
+  std::int64_t stamp_for(TimeNs at) const {
+    return at - static_cast<std::int64_t>(std::llround(sim_.camera().latency_s * kNsPerS));
+  }
+  double scenario_time(std::int64_t stamp) const {
+    return static_cast<double>(stamp - origin_ns_) / kNsPerS;
+  }
+  std::chrono::nanoseconds period() const { return period_of(sim_.camera().fps); }
+
+  sim::Scenario scenario_;
+  sim::CameraSimulator sim_;
+  std::string frame_;
+  std::int64_t origin_ns_;
+};
+
+class SimRgbd final : public SimulatedCamera {
+ public:
+  explicit SimRgbd(Setup& setup)
+      : SimulatedCamera(setup), cloud_(setup.params().flag("publish_cloud")) {
+    if (!sim_.has_depth() || sim_.is_tof()) {
+      throw std::invalid_argument(
+          "camera '" + sim_.camera().name + "' is a " + sim::model_name(sim_.camera().model) +
+          ": sim.rgbd renders kinect1 and kinect2 (use sim.tof or sim.rgb)");
+    }
+    setup.every(period(), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+  }
+
+ private:
+  void tick(TimeNs at, Context& ctx) {
+    const auto stamp = stamp_for(at);
+    const double t = scenario_time(stamp);
+    if (t < 0) return;
+    const auto& cam = sim_.camera();
+    const auto depth = sim_.depth(t);
+    auto image = std::make_shared<msg::DepthImage>();
+    image->header().stamp_ns(stamp);
+    msgs::set_frame_id(*image, frame_);
+    image->width(static_cast<std::uint32_t>(depth.width));
+    image->height(static_cast<std::uint32_t>(depth.height));
+    image->step(static_cast<std::uint32_t>(depth.width * 2));
+    image->encoding("16UC1");
+    image->depth_scale(0.001F);
+    image->data().resize(depth.mm.size() * 2);
+    for (std::size_t i = 0; i < depth.mm.size(); ++i) {  // little endian on the wire
+      image->data()[2 * i] = static_cast<std::uint8_t>(depth.mm[i] & 0xFFU);
+      image->data()[2 * i + 1] = static_cast<std::uint8_t>(depth.mm[i] >> 8U);
+    }
+    const auto rgb = sim_.colour(t);
+    if (cloud_) ctx.emit("cloud", cloud(depth, rgb, stamp));
+    ctx.emit("depth", std::move(image));
+    auto colour = std::make_shared<msg::Image>();
+    colour->header().stamp_ns(stamp);
+    msgs::set_frame_id(*colour, frame_);
+    colour->width(static_cast<std::uint32_t>(cam.rgb.width));
+    colour->height(static_cast<std::uint32_t>(cam.rgb.height));
+    colour->step(static_cast<std::uint32_t>(cam.rgb.width * 3));
+    colour->encoding("rgb8");
+    colour->data() = rgb;
+    ctx.emit("rgb", std::move(colour));
+    ctx.emit("camera_info", camera_info(cam.depth, stamp, frame_));
+  }
+
+  // Organized, in the optical frame; colour looked up in the rgb image through its intrinsics
+  // (the two share the pose in the simulator).
+  std::shared_ptr<msg::PointCloud> cloud(const sim::DepthMillimetres& depth,
+                                         const std::vector<std::uint8_t>& rgb,
+                                         std::int64_t stamp) const {
+    const auto& in = sim_.camera().depth;
+    const auto& rin = sim_.camera().rgb;
+    auto c = std::make_shared<msg::PointCloud>();
+    c->header().stamp_ns(stamp);
+    msgs::set_frame_id(*c, frame_);
+    c->width(static_cast<std::uint32_t>(in.width));
+    c->height(static_cast<std::uint32_t>(in.height));
+    const std::size_t n = depth.mm.size();
+    auto& x = c->points().x();
+    auto& y = c->points().y();
+    auto& z = c->points().z();
+    x.resize(n);
+    y.resize(n);
+    z.resize(n);
+    c->rgb().assign(n * 3, 0);
+    bool dense = true;
+    for (int v = 0; v < in.height; ++v) {
+      for (int u = 0; u < in.width; ++u) {
+        const auto i = static_cast<std::size_t>(v * in.width + u);
+        if (depth.mm[i] == 0) {
+          x[i] = y[i] = z[i] = std::numeric_limits<float>::quiet_NaN();
+          dense = false;
+          continue;
+        }
+        const double zm = depth.mm[i] / 1000.0;
+        const double xm = (u - in.cx) * zm / in.fx, ym = (v - in.cy) * zm / in.fy;
+        x[i] = static_cast<float>(xm);
+        y[i] = static_cast<float>(ym);
+        z[i] = static_cast<float>(zm);
+        const auto ru = static_cast<int>(std::lround(rin.fx * xm / zm + rin.cx));
+        const auto rv = static_cast<int>(std::lround(rin.fy * ym / zm + rin.cy));
+        if (ru >= 0 && rv >= 0 && ru < rin.width && rv < rin.height) {
+          std::memcpy(&c->rgb()[i * 3], &rgb[static_cast<std::size_t>((rv * rin.width + ru) * 3)],
+                      3);
+        }
+      }
+    }
+    c->is_dense(dense);
+    return c;
+  }
+
+  bool cloud_;
+};
 
 Contract sim_rgbd() {
   return Contract("sim.rgbd", "simulated RGB-D camera (Kinect v1 or v2) rendering a scenario")
       .output(
           "depth", "DepthImage",
           [](const Params& p, const InputRates&) {
-            const auto m = rgbd_model(p);
-            return Traffic{kHeader + m.depth_w * m.depth_h * 2, p.number("fps")};
+            const auto c = planned_camera(p);
+            return Traffic{kHeader + pixels(c.depth) * 2, c.fps};
           },
-          "16UC1 depth in millimetres")
+          "16UC1 depth in millimetres, 0 = invalid; stamp = acquisition")
       .output(
           "rgb", "Image",
           [](const Params& p, const InputRates&) {
-            const auto m = rgbd_model(p);
-            return Traffic{kHeader + m.rgb_w * m.rgb_h * 3, p.number("fps")};
+            const auto c = planned_camera(p);
+            return Traffic{kHeader + pixels(c.rgb) * 3, c.fps};
           },
           "rgb8 colour image")
       .output(
           "cloud", "PointCloud",
           [](const Params& p, const InputRates&) {
-            const auto m = rgbd_model(p);
-            return Traffic{kHeader + m.depth_w * m.depth_h * 15, p.number("fps")};
+            const auto c = planned_camera(p);
+            return Traffic{p.flag("publish_cloud") ? kHeader + pixels(c.depth) * 15 : 0, c.fps};
           },
-          "organized cloud in the camera frame, xyz + rgb")
-      .output("camera_info", "CameraInfo", traffic::at_param_rate(400, "fps"), "intrinsics")
-      .param("camera", std::string("kinect1"), {"kinect1", "kinect2"}, "device model simulated")
-      .param("fps", 30.0, "Hz", {1, 60}, "frame rate")
+          "organized cloud in the optical frame, xyz + rgb, NaN where depth is invalid")
+      .output(
+          "camera_info", "CameraInfo",
+          [](const Params& p, const InputRates&) {
+            return Traffic{400, planned_camera(p).fps};
+          },
+          "depth intrinsics")
       .required_param("scenario", ParamKind::kString, "", "scenario file (configs/scenarios/)")
-      .param("seed", std::int64_t{0}, "", {0, 4294967295.0}, "noise seed")
-      .not_runnable(kNotBuilt);
+      .required_param("camera", ParamKind::kString, "", "the camera's name in the scenario")
+      .param("frame_id", std::string(), {}, "frame id of the messages; default CAMERA_optical")
+      .param("publish_cloud", true, "publish the organized point cloud (false: depth and rgb only)")
+      .implementation<SimRgbd>();
 }
+
+class SimTof final : public SimulatedCamera {
+ public:
+  explicit SimTof(Setup& setup) : SimulatedCamera(setup) {
+    if (!sim_.is_tof()) {
+      throw std::invalid_argument("camera '" + sim_.camera().name + "' is a " +
+                                  sim::model_name(sim_.camera().model) +
+                                  ": sim.tof renders tof_p100 and pmd_s3");
+    }
+    setup.every(period(), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+  }
+
+ private:
+  void tick(TimeNs at, Context& ctx) {
+    const auto stamp = stamp_for(at);
+    const double t = scenario_time(stamp);
+    if (t < 0) return;
+    const auto& in = sim_.camera().depth;
+    const auto image = sim_.tof(t);
+    auto f = std::make_shared<msg::ToFFrame>();
+    f->header().stamp_ns(stamp);
+    msgs::set_frame_id(*f, frame_);
+    f->width(static_cast<std::uint32_t>(in.width));
+    f->height(static_cast<std::uint32_t>(in.height));
+    f->depth() = image.depth;
+    f->amplitude() = image.amplitude;
+    auto& px = f->points();
+    px.x().resize(image.depth.size());
+    px.y().resize(image.depth.size());
+    px.z().resize(image.depth.size());
+    for (int v = 0; v < in.height; ++v) {
+      for (int u = 0; u < in.width; ++u) {
+        const auto i = static_cast<std::size_t>(v * in.width + u);
+        const float z = image.depth[i];  // NaN stays NaN
+        px.x()[i] = static_cast<float>((u - in.cx) / in.fx) * z;
+        px.y()[i] = static_cast<float>((v - in.cy) / in.fy) * z;
+        px.z()[i] = z;
+      }
+    }
+    ctx.emit("frame", std::move(f));
+    ctx.emit("truth_mask", truth_mask(stamp));
+  }
+
+  // The ground truth of this very frame: which person each pixel sees (its id, up to 255).
+  std::shared_ptr<msg::HumanSegmentation> truth_mask(std::int64_t stamp) const {
+    const auto& r = sim_.last_depth_rendering();
+    const auto& in = sim_.camera().depth;
+    auto m = std::make_shared<msg::HumanSegmentation>();
+    m->header().stamp_ns(stamp);
+    msgs::set_frame_id(*m, frame_);
+    m->width(static_cast<std::uint32_t>(r.width));
+    m->height(static_cast<std::uint32_t>(r.height));
+    m->mask().assign(r.size(), 0);
+    std::map<std::uint16_t, std::pair<Eigen::Vector3d, std::uint32_t>> targets;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const auto l = r.labels[i];
+      if (!sim::label::is_person(l)) continue;
+      m->mask()[i] = static_cast<std::uint8_t>(std::min<std::uint16_t>(l, 255));
+      const int u = static_cast<int>(i) % r.width, v = static_cast<int>(i) / r.width;
+      const double z = r.z[i];
+      auto& [sum, count] = targets[l];
+      sum += Eigen::Vector3d((u - in.cx) / in.fx * z, (v - in.cy) / in.fy * z, z);
+      ++count;
+      m->selected().x().push_back(static_cast<float>((u - in.cx) / in.fx * z));
+      m->selected().y().push_back(static_cast<float>((v - in.cy) / in.fy * z));
+      m->selected().z().push_back(static_cast<float>(z));
+    }
+    for (const auto& [id, acc] : targets) {
+      msg::SegmentedTarget target;
+      target.target_id(id);
+      const Eigen::Vector3d c = acc.first / acc.second;
+      target.centroid().x(c.x());
+      target.centroid().y(c.y());
+      target.centroid().z(c.z());
+      target.pixel_count(acc.second);
+      m->targets().push_back(target);
+    }
+    m->ground_truth_stamp_ns(stamp);
+    m->ground_truth_age_ns(0);
+    return m;
+  }
+};
 
 Contract sim_tof() {
   return Contract("sim.tof", "simulated time-of-flight camera (PMD/Mesa class), depth + amplitude")
       .output(
           "frame", "ToFFrame",
           [](const Params& p, const InputRates&) {
-            const bool p100 = p.text("camera") == "tof_p100";
-            const double pixels = p100 ? 160.0 * 120.0 : 64.0 * 48.0;
-            return Traffic{kHeader + pixels * (4 + 2 + 12), p.number("fps")};
+            const auto c = planned_camera(p);
+            return Traffic{kHeader + pixels(c.depth) * (4 + 2 + 12), c.fps};
           },
-          "depth, amplitude and organized points")
-      .param("camera", std::string("tof_p100"), {"tof_p100", "pmd_s3"},
-             "tof_p100: 160x120 up to 160 fps; pmd_s3: 64x48")
-      .param("fps", 40.0, "Hz", {1, 160}, "frame rate")
+          "depth (m, NaN = invalid), amplitude and organized points in the optical frame")
+      .output(
+          "truth_mask", "HumanSegmentation",
+          [](const Params& p, const InputRates&) {
+            const auto c = planned_camera(p);
+            return Traffic{kHeader + pixels(c.depth) * 1.5, c.fps};
+          },
+          "ground truth of each frame: mask = person id (0: nobody), the people's points")
       .required_param("scenario", ParamKind::kString, "", "scenario file (configs/scenarios/)")
-      .param("seed", std::int64_t{0}, "", {0, 4294967295.0}, "noise seed")
-      .not_runnable(kNotBuilt);
+      .required_param("camera", ParamKind::kString, "", "the camera's name in the scenario")
+      .param("frame_id", std::string(), {}, "frame id of the messages; default CAMERA_optical")
+      .implementation<SimTof>();
 }
 
+class SimRgb final : public SimulatedCamera {
+ public:
+  explicit SimRgb(Setup& setup) : SimulatedCamera(setup) {
+    if (!sim_.has_colour()) {
+      throw std::invalid_argument("camera '" + sim_.camera().name + "' has no colour sensor");
+    }
+    setup.every(period(), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+  }
+
+ private:
+  void tick(TimeNs at, Context& ctx) {
+    const auto stamp = stamp_for(at);
+    const double t = scenario_time(stamp);
+    if (t < 0) return;
+    const auto& in = sim_.camera().rgb;
+    auto image = std::make_shared<msg::Image>();
+    image->header().stamp_ns(stamp);
+    msgs::set_frame_id(*image, frame_);
+    image->width(static_cast<std::uint32_t>(in.width));
+    image->height(static_cast<std::uint32_t>(in.height));
+    image->step(static_cast<std::uint32_t>(in.width * 3));
+    image->encoding("rgb8");
+    image->data() = sim_.colour(t);
+    ctx.emit("image", std::move(image));
+    ctx.emit("camera_info", camera_info(in, stamp, frame_));
+  }
+};
+
 Contract sim_rgb() {
-  return Contract("sim.rgb", "simulated colour camera, FullHD by default, with AprilTag textures")
-      .output("image", "Image", traffic::image("width", "height", 3, "fps"), "rgb8 image")
-      .output("camera_info", "CameraInfo", traffic::at_param_rate(400, "fps"), "intrinsics")
-      .param("width", std::int64_t{1920}, "px", {64, 4096}, "image width")
-      .param("height", std::int64_t{1080}, "px", {48, 4096}, "image height")
-      .param("fps", 30.0, "Hz", {1, 120}, "frame rate")
+  return Contract("sim.rgb",
+                  "simulated colour camera (FullHD by default) with the cube's AprilTags")
+      .output(
+          "image", "Image",
+          [](const Params& p, const InputRates&) {
+            const auto c = planned_camera(p);
+            return Traffic{kHeader + pixels(c.rgb.width > 0 ? c.rgb : c.depth) * 3, c.fps};
+          },
+          "rgb8 image: 3x3 optical blur and sensor noise")
+      .output(
+          "camera_info", "CameraInfo",
+          [](const Params& p, const InputRates&) {
+            return Traffic{400, planned_camera(p).fps};
+          },
+          "intrinsics")
       .required_param("scenario", ParamKind::kString, "", "scenario file (configs/scenarios/)")
-      .not_runnable(kNotBuilt);
+      .required_param("camera", ParamKind::kString, "", "the camera's name in the scenario")
+      .param("frame_id", std::string(), {}, "frame id of the messages; default CAMERA_optical")
+      .implementation<SimRgb>();
 }
+
+void set(msg::Vector3& v, double x, double y, double z) {
+  v.x(x);
+  v.y(y);
+  v.z(z);
+}
+void set(msg::Pose3D& p, const Eigen::Isometry3d& pose) {
+  set(p.position(), pose.translation().x(), pose.translation().y(), pose.translation().z());
+  const Eigen::Quaterniond q(pose.linear());
+  p.orientation().x(q.x());
+  p.orientation().y(q.y());
+  p.orientation().z(q.z());
+  p.orientation().w(q.w());
+}
+
+class SimTruth final : public Component {
+ public:
+  explicit SimTruth(Setup& setup)
+      : motion_(sim::load_scenario_or_throw(setup.params().text("scenario"))),
+        origin_ns_(setup.run_origin_ns()),
+        delay_ns_(
+            static_cast<std::int64_t>(std::llround(setup.params().number("delay_s") * kNsPerS))),
+        voxel_m_(setup.params().number("voxel_m")) {
+    setup.every(period_of(setup.params().number("rate_hz")),
+                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+    const auto& robot = motion_.scenario().robot;
+    if (robot && robot->odometry.enabled) {
+      setup.every(period_of(robot->odometry.rate_hz),
+                  [this](TimeNs at, Context& ctx) { odometry(at, ctx); });
+    }
+  }
+
+ private:
+  double scenario_time(std::int64_t stamp) const {
+    return static_cast<double>(stamp - origin_ns_) / kNsPerS;
+  }
+
+  void tick(TimeNs at, Context& ctx) {
+    const double t = scenario_time(at);
+    if (t < 0) return;
+    msg::GroundTruth truth;
+    truth.header().stamp_ns(at);
+    msgs::set_frame_id(truth, "world");
+    for (const auto& p : motion_.people(t)) {
+      if (!p.present) continue;
+      msg::PersonTruth pt;
+      pt.id(p.id);
+      set(pt.position(), p.xy.x(), p.xy.y(), 0);
+      set(pt.velocity(), p.velocity.x(), p.velocity.y(), 0);
+      pt.height_m(static_cast<float>(p.height_m));
+      pt.yaw_rad(static_cast<float>(p.yaw_rad));
+      truth.people().push_back(pt);
+    }
+    if (const auto robot = motion_.robot(t)) {
+      truth.has_robot(true);
+      set(truth.robot_pose(), robot->base);
+    }
+    ctx.emit("truth", std::move(truth));
+    // The delayed clouds: what the scene looked like delay_s ago, stamped then.
+    const std::int64_t past = at - delay_ns_;
+    const double tp = scenario_time(past);
+    if (tp < 0) return;
+    msg::HumanClouds clouds;
+    clouds.header().stamp_ns(past);
+    msgs::set_frame_id(clouds, "world");
+    for (const auto& p : motion_.people(tp)) {
+      if (!p.present || clouds.items().size() >= 16) continue;
+      msg::HumanCloud c;
+      c.person_id(p.id);
+      c.voxel_m(static_cast<float>(voxel_m_));
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      const auto points = sim::body_surface(p, voxel_m_, 8192);
+      for (const auto& q : points) {
+        c.points().x().push_back(q.x());
+        c.points().y().push_back(q.y());
+        c.points().z().push_back(q.z());
+        sum += q.cast<double>();
+      }
+      if (!points.empty()) sum /= static_cast<double>(points.size());
+      set(c.centroid(), sum.x(), sum.y(), sum.z());
+      clouds.items().push_back(std::move(c));
+    }
+    ctx.emit("human_clouds", std::move(clouds));
+  }
+
+  void odometry(TimeNs at, Context& ctx) {
+    const double t = scenario_time(at);
+    if (t < 0) return;
+    const auto pose = motion_.odometry(t);
+    if (!pose) return;
+    msg::Odometry odom;
+    odom.header().stamp_ns(at);
+    msgs::set_frame_id(odom, "odom");
+    odom.child_frame_id("robot_base");
+    set(odom.pose(), *pose);
+    const auto robot = motion_.robot(t);
+    set(odom.linear_velocity(), robot->velocity.norm(), 0, 0);
+    ctx.emit("odometry", std::move(odom));
+  }
+
+  sim::Motion motion_;
+  std::int64_t origin_ns_;
+  std::int64_t delay_ns_;
+  double voxel_m_;
+};
 
 Contract sim_truth() {
   return Contract("sim.truth", "ground truth of a scenario: people, robot, delayed human clouds")
@@ -86,32 +477,88 @@ Contract sim_truth() {
             return Traffic{kHeader + 64.0 * static_cast<double>(p.integer("max_people")),
                            p.number("rate_hz")};
           },
-          "positions, ids and velocities of people; the robot pose")
+          "positions, ids and velocities of the people present; the robot base pose")
       .output(
           "human_clouds", "HumanClouds",
           [](const Params& p, const InputRates&) {
             return Traffic{kHeader + static_cast<double>(p.integer("max_people")) * 2000 * 12,
                            p.number("rate_hz")};
           },
-          "each person's downsampled cloud, `delay_s` late: the ToF propagator's ground truth")
+          "each person's surface, one point per voxel, stamped and posed delay_s ago (world)")
+      .output("odometry", "Odometry", traffic::at_param_rate(kHeader + 400, "rate_hz"),
+              "the robot's drifting wheel odometry (odom -> robot_base), when the scenario has it")
       .param("rate_hz", 30.0, "Hz", {1, 200}, "output rate")
       .param("delay_s", 1.0, "s", {0, 10}, "delay of human_clouds")
+      .param("voxel_m", 0.05, "m", {0.01, 0.5}, "point spacing of human_clouds")
       .param("max_people", std::int64_t{8}, "", {1, 16}, "people in the scenario, for sizing")
       .required_param("scenario", ParamKind::kString, "", "scenario file (configs/scenarios/)")
-      .not_runnable(kNotBuilt);
+      .implementation<SimTruth>();
 }
+
+class SimDetections final : public Component {
+ public:
+  explicit SimDetections(Setup& setup)
+      : seed_(static_cast<std::uint64_t>(setup.params().integer("seed"))) {
+    const auto& p = setup.params();
+    noise_.position_sigma_m = p.number("noise_m");
+    noise_.miss_rate = p.number("miss_rate");
+    noise_.false_positives = p.number("false_positives");
+    setup.on<msg::GroundTruth>(
+        "truth", [this](const msg::GroundTruth& t, Context& ctx) { on_truth(t, ctx); });
+  }
+
+ private:
+  void on_truth(const msg::GroundTruth& truth, Context& ctx) {
+    std::vector<sim::PersonState> people;
+    Eigen::AlignedBox2d seen;
+    for (const auto& p : truth.people()) {
+      sim::PersonState s;
+      s.id = p.id();
+      s.present = true;
+      s.xy = {p.position().x(), p.position().y()};
+      s.height_m = p.height_m();
+      people.push_back(s);
+      seen.extend(s.xy);
+    }
+    // False detections near where people are (2 m around them), or in an 8 x 6 m room.
+    if (!seen.isEmpty()) {
+      noise_.region = {seen.min().x() - 2, seen.min().y() - 2, seen.max().x() + 2,
+                       seen.max().y() + 2};
+    }
+    msg::Detections out;
+    out.header().stamp_ns(truth.header().stamp_ns());
+    msgs::set_frame_id(out, "world");
+    out.camera(ctx.name().substr(0, msgs::kMaxNameLength));
+    std::uint32_t index = 0;
+    for (const auto& d : sim::simulate_detections(people, noise_, seed_, truth.header().seq())) {
+      msg::Detection det;
+      det.index(index++);
+      set(det.centroid(), d.centroid.x(), d.centroid.y(), d.centroid.z());
+      set(det.bottom(), d.centroid.x(), d.centroid.y(), 0);
+      set(det.top(), d.centroid.x(), d.centroid.y(), d.height_m);
+      det.height_m(static_cast<float>(d.height_m));
+      det.width_m(0.5F);
+      det.confidence(static_cast<float>(d.confidence));
+      out.items().push_back(det);
+    }
+    ctx.emit("detections", std::move(out));
+  }
+
+  std::uint64_t seed_;
+  sim::DetectionNoise noise_;
+};
 
 Contract sim_detections() {
   return Contract("sim.detections",
                   "ground truth turned into detections with noise, misses and false positives")
       .input("truth", "GroundTruth", "from sim.truth")
       .output("detections", "Detections", traffic::per_input_message(kHeader + 8 * 96, "truth"),
-              "noisy detections in the world frame")
+              "noisy detections in the world frame, one message per truth message")
       .param("noise_m", 0.05, "m", {0, 1}, "standard deviation of position noise")
       .param("miss_rate", 0.05, "", {0, 1}, "probability that a person is not detected")
       .param("false_positives", 0.1, "1/frame", {0, 10}, "mean false detections per frame")
       .param("seed", std::int64_t{0}, "", {0, 4294967295.0}, "noise seed")
-      .not_runnable(kNotBuilt);
+      .implementation<SimDetections>();
 }
 
 }  // namespace

@@ -14,7 +14,7 @@ replicate:
       kinect{i}:
         type: sim.rgbd
         host: client{i}
-        params: { camera: kinect1, fps: 30, scenario: configs/scenarios/doorway.yaml, seed: "{i}" }
+        params: { camera: "kinect{i}", scenario: configs/scenarios/doorway.yaml }
         outputs:
           cloud: kinect{i}/points    # {i} inside { } flow mappings must be quoted: "kinect{i}/points"
       detector{i}:

@@ -10,7 +10,7 @@ components:
   ceiling_camera:
     type: sim.rgbd
     host: door
-    params: { camera: kinect1, fps: 30, scenario: configs/scenarios/doorway.yaml }
+    params: { camera: ceiling, scenario: configs/scenarios/doorway.yaml }
     outputs: { depth: door/depth }
   heads:
     type: detector.topview_heads

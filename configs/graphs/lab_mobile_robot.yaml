@@ -15,9 +15,8 @@ replicate:
         type: sim.rgbd
         host: client1
         params:
-          camera: kinect1
+          camera: "kinect{i}"
           scenario: configs/scenarios/lab.yaml
-          seed: "{i}"
         outputs:
           cloud: kinect{i}/points
           rgb: kinect{i}/rgb
@@ -41,7 +40,7 @@ components:
   robot_camera:
     type: sim.rgbd
     host: robot
-    params: { camera: kinect1, scenario: configs/scenarios/lab.yaml, seed: 9 }
+    params: { camera: robot_camera, scenario: configs/scenarios/lab.yaml }
     outputs: { cloud: robot/points }
   robot_people:
     type: detector.ground_based

@@ -21,10 +21,8 @@ replicate:
         type: sim.rgbd
         host: client{i}
         params:
-          camera: kinect2
-          fps: 30
+          camera: "kinect{i}"
           scenario: configs/scenarios/or.yaml
-          seed: "{i}"
         outputs:
           depth: kinect{i}/depth
       users{i}:
@@ -40,7 +38,7 @@ replicate:
       tof{i}:
         type: sim.tof
         host: tof{i}
-        params: { camera: tof_p100, fps: 40, scenario: configs/scenarios/or.yaml }
+        params: { camera: "tof{i}", scenario: configs/scenarios/or.yaml }
         outputs:
           frame: tof{i}/frame
       propagator{i}:
@@ -57,7 +55,7 @@ components:
   marker_camera:
     type: sim.rgb
     host: marker
-    params: { width: 1920, height: 1080, fps: 30, scenario: configs/scenarios/or.yaml }
+    params: { camera: marker_camera, scenario: configs/scenarios/or.yaml }
     outputs: { image: marker/image }
   tags:
     type: marker.tag_detector

@@ -7,7 +7,7 @@ components:
   kinect1:
     type: sim.rgbd
     host: client1
-    params: { scenario: configs/scenarios/doorway.yaml, fps: 15 }
+    params: { scenario: configs/scenarios/doorway.yaml, camera: kinect1 }
     outputs: { depth: kinect1/depth }
   heads:
     type: detector.topview_heads

@@ -24,6 +24,12 @@ GraphClock GraphClock::simulated(double speed, std::int64_t origin_wall_ns) {
   return clock;
 }
 
+GraphClock GraphClock::wall(std::int64_t origin_wall_ns) {
+  GraphClock clock;
+  clock.origin_wall_ns_ = origin_wall_ns;
+  return clock;
+}
+
 std::int64_t GraphClock::now_ns() const {
   const std::int64_t wall = wall_now_ns();
   if (!simulated_) return wall;

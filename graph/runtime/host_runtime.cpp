@@ -200,6 +200,9 @@ struct HostRuntime::Impl {
     ComponentSetup(Impl& runtime, Slot& slot) : runtime_(runtime), slot_(slot) {}
     const component::Params& params() const override { return slot_.def->params; }
     const std::string& name() const override { return slot_.def->name; }
+    component::TimeNs run_origin_ns() const override { return runtime_.run_origin_ns; }
+    std::string input_topic(std::string_view port) const override { return topic_of(port, true); }
+    std::string output_topic(std::string_view port) const override { return topic_of(port, false); }
     void every(std::chrono::nanoseconds period, TickHandler tick) override {
       if (period.count() <= 0) {
         throw component::PortError("component " + slot_.def->name + ": timer period must be > 0");
@@ -232,11 +235,25 @@ struct HostRuntime::Impl {
     }
 
    private:
+    std::string topic_of(std::string_view port, bool input) const {
+      const auto index = static_cast<std::size_t>(slot_.def - runtime_.graph.components.data());
+      for (const auto& [name, topic] : runtime_.graph.topics) {
+        for (const auto& e : input ? topic.readers : topic.writers) {
+          if (e.component == index && e.port == port) return name;
+        }
+      }
+      return {};
+    }
+
     Impl& runtime_;
     Slot& slot_;
   };
 
-  Impl(const graph::ResolvedGraph& g, HostOptions o) : graph(g), options(std::move(o)) {
+  Impl(const graph::ResolvedGraph& g, HostOptions o)
+      : graph(g),
+        options(std::move(o)),
+        run_origin_ns(options.clock.origin_wall_ns() != 0 ? options.clock.origin_wall_ns()
+                                                          : options.clock.now_ns()) {
     if (!options.log) {
       options.log = [](const std::string& line) { std::cerr << line + "\n" << std::flush; };
     }
@@ -923,6 +940,7 @@ struct HostRuntime::Impl {
 
   const graph::ResolvedGraph graph;
   HostOptions options;
+  const std::int64_t run_origin_ns;
   std::string master;
   std::unique_ptr<dds::Participant> lan;
   std::unique_ptr<dds::Participant> host_local;

@@ -1,5 +1,6 @@
-// The MCAP writer and reader of components/record/core: round trips, CRC checks, recordings
-// cut at every byte, files that are not MCAP, and records the reader must skip.
+// The MCAP writer and readers of components/record/core: round trips, CRC checks, recordings
+// cut at every byte, files that are not MCAP, records the reader must skip, and the pull-based
+// cursor a player replays with.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,9 +10,12 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "components/record/core/crc32.hpp"
@@ -726,6 +730,331 @@ TEST(McapReader, RejectsConflictingChannelDefinitions) {
   };
   write_file(path, hand_written_file(records));
   EXPECT_NE(error_of(path).find("defined differently"), std::string::npos) << error_of(path);
+}
+
+// ----- Cursor ------------------------------------------------------------------------------
+
+// Every message the cursor hands out until next() returns nullopt.
+std::vector<McapMessage> play(McapCursor& cursor) {
+  std::vector<McapMessage> messages;
+  while (std::optional<McapMessage> message = cursor.next()) {
+    messages.push_back(std::move(*message));
+  }
+  return messages;
+}
+
+// The messages before next() throws, and what it threw ("(no error)" when it reached the end).
+std::pair<std::vector<McapMessage>, std::string> play_to_error(McapCursor& cursor) {
+  std::vector<McapMessage> messages;
+  try {
+    while (std::optional<McapMessage> message = cursor.next()) {
+      messages.push_back(std::move(*message));
+    }
+  } catch (const McapFormatError& error) {
+    return {std::move(messages), error.what()};
+  }
+  return {std::move(messages), "(no error)"};
+}
+
+template <typename Record>
+std::map<std::uint16_t, Record> by_id(const std::vector<Record>& records) {
+  std::map<std::uint16_t, Record> map;
+  for (const Record& record : records) map.emplace(record.id, record);
+  return map;
+}
+
+// A message the cursor returned has its channel, and the channel's schema, in the cursor.
+::testing::AssertionResult definitions_known(const McapCursor& cursor, const McapMessage& message) {
+  const auto channel = cursor.channels().find(message.channel_id);
+  if (channel == cursor.channels().end()) {
+    return ::testing::AssertionFailure() << "channel " << message.channel_id << " unknown";
+  }
+  if (channel->second.schema_id != 0 && !cursor.schemas().contains(channel->second.schema_id)) {
+    return ::testing::AssertionFailure() << "schema " << channel->second.schema_id << " unknown";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(McapCursor, YieldsTheMessagesOfReadAllInFileOrder) {
+  const TempDir dir;
+  const fs::path path = dir.file("cursor.mcap");
+  const Recording r = write_small_recording(path, 128);
+  const McapContents contents = McapReader().read_all(path);
+  ASSERT_GT(contents.chunks.size(), 5U);
+  ASSERT_EQ(contents.channels.size(), 3U);
+
+  McapCursor cursor(path);
+  std::vector<McapMessage> messages;
+  while (std::optional<McapMessage> message = cursor.next()) {
+    ASSERT_TRUE(definitions_known(cursor, *message)) << "message " << messages.size();
+    messages.push_back(std::move(*message));
+  }
+  EXPECT_EQ(messages, contents.messages);  // same order, same bytes
+  EXPECT_EQ(messages, r.messages);
+  EXPECT_FALSE(cursor.truncated());
+  EXPECT_EQ(cursor.truncated_at(), std::nullopt);
+  EXPECT_EQ(cursor.truncation_reason(), "");
+  EXPECT_EQ(cursor.schemas(), by_id(contents.schemas));
+  EXPECT_EQ(cursor.channels(), by_id(contents.channels));
+  // The end stays the end.
+  EXPECT_EQ(cursor.next(), std::nullopt);
+  EXPECT_EQ(cursor.next(), std::nullopt);
+
+  // Messages outside chunks, payloads of megabytes and an empty one come through too.
+  const fs::path mixed_path = dir.file("mixed.mcap");
+  const std::vector<Bytes> records = {
+      RecordBuilder{}.u16(1).u16(0).str("/loose").str("text").u32(0).record(0x04),
+      message_record(1, 0, 5, 5, "outside a chunk"),
+      message_record(1, 1, 6, 6, ""),
+  };
+  write_file(mixed_path, hand_written_file(records));
+  McapCursor mixed(mixed_path);
+  EXPECT_EQ(play(mixed), McapReader().read_all(mixed_path).messages);
+}
+
+TEST(McapCursor, MovesWithoutLosingItsPlace) {
+  const TempDir dir;
+  const fs::path path = dir.file("move.mcap");
+  const Recording r = write_small_recording(path, 128);
+  McapCursor first(path);
+  ASSERT_EQ(first.next(), r.messages[0]);
+  McapCursor second = std::move(first);
+  EXPECT_EQ(second.next(), r.messages[1]);
+  first = std::move(second);  // a moved-from cursor can be assigned to
+  EXPECT_EQ(first.next(), r.messages[2]);
+}
+
+TEST(McapCursor, RewindReplaysTheSameSequence) {
+  const TempDir dir;
+  const fs::path path = dir.file("rewind.mcap");
+  const Recording r = write_small_recording(path, 128);
+  McapCursor cursor(path);
+  const std::vector<McapMessage> first = play(cursor);
+  ASSERT_EQ(first, r.messages);
+
+  cursor.rewind();  // at the end
+  EXPECT_EQ(play(cursor), first);
+
+  cursor.rewind();  // part-way through a chunk
+  for (std::size_t i = 0; i < 7; ++i) ASSERT_EQ(cursor.next(), first[i]);
+  cursor.rewind();
+  EXPECT_EQ(play(cursor), first);
+  EXPECT_EQ(cursor.channels(), by_id(r.channels));  // kept across passes, not doubled
+  EXPECT_FALSE(cursor.truncated());
+}
+
+TEST(McapCursor, EveryPrefixGivesWhatReadAllGivesAndReportsTheTruncation) {
+  const TempDir dir;
+  const fs::path full_path = dir.file("full.mcap");
+  const fs::path cut_path = dir.file("cut.mcap");
+  static_cast<void>(write_small_recording(full_path, 150));
+  const Bytes full = read_file(full_path);
+  ASSERT_GT(McapReader().read_all(full_path).chunks.size(), 4U);
+
+  for (std::size_t length = 0; length <= full.size(); ++length) {
+    SCOPED_TRACE("prefix of " + std::to_string(length) + " of " + std::to_string(full.size()));
+    write_file(cut_path, std::span(full).first(length));
+    const McapContents expected = McapReader().read_all(cut_path);
+
+    McapCursor cursor(cut_path);  // must not throw
+    std::vector<McapMessage> messages;
+    while (std::optional<McapMessage> message = cursor.next()) {
+      ASSERT_TRUE(definitions_known(cursor, *message));
+      messages.push_back(std::move(*message));
+    }
+    ASSERT_EQ(messages, expected.messages);
+    ASSERT_EQ(cursor.truncated(), expected.truncated());
+    ASSERT_EQ(cursor.truncated_at(), expected.truncated_at);
+    ASSERT_EQ(cursor.truncation_reason(), expected.truncation_reason);
+    ASSERT_EQ(cursor.summary().has_value(), length == full.size());
+    ASSERT_EQ(cursor.next(), std::nullopt);
+    if (length % 61 == 0) {  // a sample, to keep the test fast: a cut file rewinds as well
+      cursor.rewind();
+      ASSERT_EQ(play(cursor), expected.messages);
+      ASSERT_EQ(cursor.truncated_at(), expected.truncated_at);
+    }
+  }
+}
+
+TEST(McapCursor, HoldsOneChunkAtATimeForFiftyMessagesOfOneMib) {
+  constexpr std::size_t kMib = std::size_t{1} << 20U;
+  constexpr std::size_t kMessages = 50;
+  const TempDir dir;
+  const fs::path path = dir.file("large.mcap");
+  // Each chunk a little larger than the one before: the case where a growing std::vector would
+  // come to reserve twice the largest chunk.
+  const auto payload_size = [](std::size_t i) { return kMib + 16 * i; };
+  {
+    McapWriter writer(path, chunked(kMib));
+    const std::uint16_t channel = writer.add_channel(0, "/camera", "x-raw");
+    for (std::size_t i = 0; i < kMessages; ++i) {
+      writer.write(channel, i, i, pattern(payload_size(i), static_cast<std::uint32_t>(i)));
+    }
+    writer.close();
+    ASSERT_EQ(writer.chunks_written(), kMessages);  // each message fills its chunk
+  }
+
+  McapCursor cursor(path);
+  ASSERT_TRUE(cursor.summary().has_value());
+  std::uint64_t largest_chunk = 0;
+  for (const McapChunkIndex& index : cursor.summary()->chunk_indexes) {
+    largest_chunk = std::max(largest_chunk, index.chunk_length);
+  }
+  std::size_t count = 0;
+  while (const std::optional<McapMessage> message = cursor.next()) {
+    ASSERT_EQ(message->log_time_ns, count);
+    ASSERT_EQ(message->payload, pattern(payload_size(count), static_cast<std::uint32_t>(count)));
+    ++count;
+  }
+  EXPECT_EQ(count, kMessages);
+  EXPECT_FALSE(cursor.truncated());
+  // The buffer measured is the chunk's: at least one message, never more than one chunk (and
+  // so far below the 50 MiB of the file, and below the brief's bound of two chunks).
+  EXPECT_GE(cursor.largest_buffer_bytes(), kMib);
+  EXPECT_LE(cursor.largest_buffer_bytes(), largest_chunk);
+  EXPECT_LE(cursor.largest_buffer_bytes(), 2 * kMib);
+
+  cursor.rewind();
+  for (std::size_t i = 0; i < 3; ++i) ASSERT_TRUE(cursor.next().has_value());
+  EXPECT_LE(cursor.largest_buffer_bytes(), largest_chunk);
+}
+
+TEST(McapCursor, KnowsSchemasAndChannelsBeforeTheFirstMessageFromTheSummary) {
+  const TempDir dir;
+  const fs::path path = dir.file("summary.mcap");
+  const Recording r = write_small_recording(path, 128);
+  const McapCursor cursor(path);
+  // /log was added after 20 messages, yet is listed before the first.
+  EXPECT_EQ(cursor.schemas(), by_id(r.schemas));
+  EXPECT_EQ(cursor.channels(), by_id(r.channels));
+  ASSERT_TRUE(cursor.summary().has_value());
+  ASSERT_TRUE(cursor.summary()->statistics.has_value());
+  EXPECT_EQ(cursor.summary()->statistics->message_count, r.messages.size());
+  EXPECT_FALSE(cursor.truncated());
+
+  // A recording cut by a crash has no summary: its definitions are learned as they are passed.
+  const fs::path cut_path = dir.file("cut.mcap");
+  const Bytes full = read_file(path);
+  write_file(cut_path, std::span(full).first(full.size() / 2));
+  McapCursor cut(cut_path);
+  EXPECT_FALSE(cut.summary().has_value());
+  EXPECT_TRUE(cut.channels().empty());  // at open the cursor has read only the magic
+  EXPECT_EQ(cut.next(), r.messages[0]);
+  // /tracks and /count precede the first chunk; /log comes after message 20.
+  EXPECT_EQ(cut.channels().size(), 2U);
+  EXPECT_EQ(cut.schemas(), by_id(r.schemas));
+}
+
+TEST(McapCursor, LearnsDefinitionsInsideChunksAndSkipsUnknownOpcodes) {
+  const TempDir dir;
+  const fs::path path = dir.file("inside.mcap");
+  Bytes chunk_records = RecordBuilder{}.u16(4).str("S").str("jsonschema").str("{}").record(0x03);
+  append(chunk_records, RecordBuilder{}.str("inside a chunk").record(0x80));
+  append(chunk_records, RecordBuilder{}.u16(9).u16(4).str("/in").str("json").u32(0).record(0x04));
+  append(chunk_records, message_record(9, 0, 200, 200, "first"));
+  append(chunk_records,
+         RecordBuilder{}.u16(10).u16(0).str("/late").str("text").u32(0).record(0x04));
+  append(chunk_records, message_record(10, 0, 201, 201, "second"));
+  const std::vector<Bytes> records = {
+      RecordBuilder{}.str("application extension").u64(42).record(0x80),
+      RecordBuilder{}.u8(0x05).u64(3).record(0x7A),  // a future opcode whose content looks framed
+      chunk_record(chunk_records, "", crc32(chunk_records)),
+      RecordBuilder{}.record(0xFF),
+  };
+  write_file(path, hand_written_file(records));
+  const McapContents contents = McapReader().read_all(path);
+  ASSERT_EQ(contents.messages.size(), 2U);
+
+  McapCursor cursor(path);
+  EXPECT_TRUE(cursor.channels().empty());  // no summary: nothing is known before the chunk
+  EXPECT_TRUE(cursor.schemas().empty());
+  const std::optional<McapMessage> first = cursor.next();
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(*first, contents.messages[0]);
+  EXPECT_EQ(cursor.schemas(), by_id(contents.schemas));
+  ASSERT_EQ(cursor.channels().size(), 1U);  // /late is defined after the first message
+  EXPECT_EQ(cursor.channels().at(9).topic, "/in");
+  EXPECT_EQ(cursor.next(), contents.messages[1]);
+  EXPECT_EQ(cursor.channels(), by_id(contents.channels));
+  EXPECT_EQ(cursor.next(), std::nullopt);
+  EXPECT_FALSE(cursor.truncated());
+}
+
+TEST(McapCursor, ReportsTheErrorsReadAllReports) {
+  const TempDir dir;
+
+  const fs::path missing = dir.file("missing.mcap");
+  try {
+    const McapCursor cursor(missing);
+    FAIL() << "opened " << missing;
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find(missing.string()), std::string::npos) << error.what();
+  }
+
+  const fs::path foreign = dir.file("not.mcap");
+  write_file(foreign, bytes_of("just some text, not a recording\n"));
+  try {
+    const McapCursor cursor(foreign);
+    FAIL() << "opened " << foreign;
+  } catch (const McapFormatError& error) {
+    EXPECT_EQ(error.what(), error_of(foreign));
+  }
+
+  // A message on a channel not defined before it.
+  const fs::path orphan = dir.file("orphan.mcap");
+  const Bytes orphan_records = message_record(3, 0, 1, 1, "orphan");
+  write_file(orphan, hand_written_file({
+                         RecordBuilder{}.u16(1).u16(0).str("/a").str("json").u32(0).record(0x04),
+                         chunk_record(orphan_records, "", crc32(orphan_records)),
+                     }));
+  McapCursor orphan_cursor(orphan);
+  EXPECT_EQ(play_to_error(orphan_cursor).second, error_of(orphan));
+
+  // A flipped byte in the third chunk: the messages before it, then the error, which stays.
+  const fs::path flipped = dir.file("flipped.mcap");
+  const Recording r = write_small_recording(flipped, 128);
+  const McapContents clean = McapReader().read_all(flipped);
+  const McapChunkInfo third = clean.chunks[2];
+  Bytes file = read_file(flipped);
+  file[static_cast<std::size_t>(third.offset + third.length - 1)] ^= std::byte{0x01};
+  write_file(flipped, file);
+  const std::string expected_error = error_of(flipped);
+  ASSERT_NE(expected_error.find("chunk CRC mismatch"), std::string::npos) << expected_error;
+  const std::vector<McapMessage> before(
+      r.messages.begin(),
+      r.messages.begin() + static_cast<std::ptrdiff_t>(clean.chunks[0].message_count +
+                                                       clean.chunks[1].message_count));
+  McapCursor cursor(flipped);
+  const auto [messages, error] = play_to_error(cursor);
+  EXPECT_EQ(messages, before);  // none from the corrupt chunk
+  EXPECT_EQ(error, expected_error);
+  EXPECT_THROW(static_cast<void>(cursor.next()), McapFormatError);  // not skipped past
+  cursor.rewind();
+  EXPECT_EQ(play_to_error(cursor), std::make_pair(before, expected_error));
+  // Without verification it plays through, like read_all.
+  McapCursor unchecked(flipped, McapReadOptions{.verify_crcs = false});
+  EXPECT_EQ(play(unchecked).size(), r.messages.size());
+
+  // A damaged summary is not used up front, and is reported where read_all reports it: at the
+  // Footer, after every message.
+  const fs::path damaged = dir.file("damaged_summary.mcap");
+  static_cast<void>(write_small_recording(damaged, 128));
+  const McapContents intact = McapReader().read_all(damaged);
+  Bytes damaged_file = read_file(damaged);
+  ASSERT_TRUE(intact.summary.has_value());
+  const auto statistics = std::find_if(
+      intact.summary->summary_offsets.begin(), intact.summary->summary_offsets.end(),
+      [](const McapSummaryOffset& g) { return g.group_opcode == McapOpcode::kStatistics; });
+  ASSERT_NE(statistics, intact.summary->summary_offsets.end());
+  damaged_file[static_cast<std::size_t>(statistics->group_start) + 9] ^= std::byte{0x01};
+  write_file(damaged, damaged_file);
+  McapCursor damaged_cursor(damaged);
+  EXPECT_FALSE(damaged_cursor.summary().has_value());
+  EXPECT_TRUE(damaged_cursor.channels().empty());
+  const auto [damaged_messages, damaged_error] = play_to_error(damaged_cursor);
+  EXPECT_EQ(damaged_messages, intact.messages);
+  EXPECT_EQ(damaged_error, error_of(damaged));
+  EXPECT_NE(damaged_error.find("summary CRC mismatch"), std::string::npos) << damaged_error;
 }
 
 }  // namespace

@@ -428,7 +428,7 @@ TEST(SimScenario, EveryMistakeIsReportedWithItsLineAndColumn) {
       {"name: x\nroom: { size: [8, 6, 3] }\ncameras:\n  c: { model: kinect1, position: [1, 1, 2], "
        "look_at: [2, 2, 1] }\npeople:\n  - { path: { kind: waypoints, points: [[1, 1], [12, 1]] } "
        "}\n",
-       "person 1 walks outside the room"},
+       "bad.yaml:6:49: error: people[0].path.points[1]: (12, 1) is outside the room"},
       {"name: x\nroom: { size: [8, 6, 3] }\ncameras:\n  c: { model: kinect1, position: [1, 1, 2], "
        "look_at: [1, 1, 2] }\n",
        "look_at equals position"},
@@ -438,6 +438,31 @@ TEST(SimScenario, EveryMistakeIsReportedWithItsLineAndColumn) {
        "0.4 }\n",
        "robot.marker.tag_size_m: the tag must be smaller than the cube face"},
   };
+  const std::string room_and_camera =
+      "name: x\nroom: { size: [8, 6, 3] }\ncameras:\n  c: { model: kinect1, position: [1, 1, 2], "
+      "look_at: [2, 2, 1] }\n";
+  const std::vector<BadCase> more = {
+      {"people:\n  - { id: 990, path: { kind: stand, at: [1, 1] } }\ncrowd: { count: 20, region: "
+       "[1, 1, 5, 5] }\n",
+       "crowd.count: person ids would pass 999"},
+      {"crowd: { count: 2, region: [5, 5, 1, 1] }\n", "crowd.region: expected x_min < x_max"},
+      {"crowd: { region: [1, 1, 5, 5] }\n", "crowd.count: missing"},
+      {"robot:\n  path: { kind: stand, at: [2, 2] }\n  base_size: [0.5, 0.5, 1.5]\n",
+       "robot.marker.centre_height_m: the cube would sink into the robot base"},
+      {"robot:\n  path: { kind: waypoints, points: [[2, 2], [20, 3]] }\n",
+       "robot.path.points[1]: (20, 3) is outside the room"},
+      {"people:\n  - { path: { kind: random_walk, region: [1, 1, 9, 5] } }\n",
+       "people[0].path.region: (9, 5) is outside the room"},
+  };
+  for (const auto& c : more) {
+    const auto errors = parse_errors(room_and_camera + c.text);
+    EXPECT_NE(errors.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in:\n"
+                                                          << errors;
+  }
+  EXPECT_NE(parse_errors("name: x\nroom: { size: [8, 6, 3] }\ncameras:\n  c: { model: kinect1, "
+                         "position: [9, 1, 2], look_at: [2, 2, 1] }\n")
+                .find("bad.yaml:4:34: error: cameras.c.position: (9, 1) is outside the room"),
+            std::string::npos);
   for (const auto& c : cases) {
     const auto errors = parse_errors(c.text);
     EXPECT_NE(errors.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in:\n"

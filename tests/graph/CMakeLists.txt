@@ -9,6 +9,7 @@ ptg_test(graph_schema_test SOURCES schema_test.cpp
 target_compile_definitions(graph_schema_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(graph_registry_test SOURCES registry_test.cpp
          DEPS ptg_graph "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>" LABELS "graph;sanitize")
+target_compile_definitions(graph_registry_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(runtime_executor_test SOURCES executor_test.cpp DEPS ptg_runtime
          LABELS "runtime;sanitize")
 ptg_test(runtime_transform_test SOURCES transform_buffer_test.cpp DEPS ptg_runtime

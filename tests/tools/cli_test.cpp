@@ -84,8 +84,8 @@ TEST_F(Cli, ComponentsShowsWhatIsNotRunnable) {
 TEST_F(Cli, RunRefusesContractOnlyComponentsByName) {
   const auto r = ptgraph({"run", "configs/graphs/demo.yaml", "--host", "client1"});
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("cannot run components.kinect1 (sim.rgbd): the simulator is not built "
-                          "yet (issue 5)"),
+  EXPECT_NE(r.output.find("cannot run components.detector1 (detector.ground_based): the detector "
+                          "is not built yet (issue 7)"),
             std::string::npos)
       << r.output;
   EXPECT_EQ(r.output.find("components.tracker"), std::string::npos) << "tracker is on master";

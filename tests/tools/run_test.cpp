@@ -208,7 +208,8 @@ components:
   EXPECT_NE(o3.find("--clock expects wall or sim"), std::string::npos) << o3;
   auto [s4, o4] = run({"run", "configs/graphs/demo.yaml", "--local"});
   EXPECT_EQ(s4, 2);
-  EXPECT_NE(o4.find("cannot run components.kinect1 (sim.rgbd)"), std::string::npos) << o4;
+  EXPECT_NE(o4.find("cannot run components.detector1 (detector.ground_based)"), std::string::npos)
+      << o4;
 }
 
 }  // namespace

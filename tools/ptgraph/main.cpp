@@ -30,8 +30,8 @@ SYNOPSIS
     ptgraph dot FILE [--svg] [-o OUT]
     ptgraph schema
     ptgraph run FILE (--host NAME | --local) [--duration S] [--clock wall|sim] [--speed X]
-                [--inventory FILE] [--interface ADDR]... [--peer ADDR]... [--loopback]
-                [--threads N] [--no-table]
+                [--clock-origin NS] [--inventory FILE] [--interface ADDR]... [--peer ADDR]...
+                [--loopback] [--threads N] [--no-table]
     ptgraph status FILE [--json] [--watch] [--wait S] [--inventory FILE] [--interface ADDR]...
                 [--peer ADDR]...
     ptgraph selfcheck [--messages N] [--timeout-ms MS] [--domain D]
@@ -98,6 +98,9 @@ COMMANDS
         --clock wall|sim   the graph clock (default wall). sim runs --speed X times faster
                            than real time (default 10); timers tick faster and every stamp
                            is the tick's own graph time, consistent across --local hosts
+        --clock-origin NS  when the run started, in ns since the epoch: give every host of a
+                           rig the same value so that their simulated cameras render the
+                           same scenario instants and sim clocks agree (--local does this)
         --inventory FILE   the rig's host inventory (deploy/inventory.yaml: hosts: NAME:
                            { address: IPv4 }): this host's address as the interface, the
                            others' as unicast discovery peers; a host of the graph missing

@@ -220,7 +220,8 @@ int refuse_not_runnable(const graph::ResolvedGraph& g, const std::string& host) 
 }
 
 runtime::GraphClock clock_of(const RunArgs& a) {
-  if (!a.simulated) return {};
+  if (!a.simulated)
+    return a.clock_origin ? runtime::GraphClock::wall(*a.clock_origin) : runtime::GraphClock();
   return runtime::GraphClock::simulated(a.speed, a.clock_origin.value_or(runtime::wall_now_ns()));
 }
 
@@ -269,10 +270,11 @@ int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
   const StopSignals signals;  // before any thread; children get the default mask back below
   Console console(a.table);
   const std::int64_t origin = a.clock_origin.value_or(runtime::wall_now_ns());
-  std::vector<std::string> common = {"--loopback", "--no-table"};
+  // Every host gets the same origin, so that simulated cameras render the same instants.
+  std::vector<std::string> common = {"--loopback", "--no-table", "--clock-origin",
+                                     std::to_string(origin)};
   if (a.simulated) {
-    common.insert(common.end(), {"--clock", "sim", "--speed", std::to_string(a.speed),
-                                 "--clock-origin", std::to_string(origin)});
+    common.insert(common.end(), {"--clock", "sim", "--speed", std::to_string(a.speed)});
   }
   std::error_code ec;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <exception>
 #include <limits>
 #include <system_error>
 #include <utility>
@@ -349,6 +350,7 @@ class InputFile {
     }
   }
 
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
   [[nodiscard]] std::uint64_t size() const { return size_; }
   [[nodiscard]] std::uint64_t position() const { return position_; }
   [[nodiscard]] std::uint64_t remaining() const {
@@ -404,30 +406,69 @@ bool check_opening_magic(InputFile& file, const std::filesystem::path& path) {
 
 // ----- Linear scan -------------------------------------------------------------------------
 
-// Reads a file front to back. Everything consumed feeds a running CRC, so the data section and
-// summary CRCs are checked without reading anything twice.
+// Reads a file front to back, one message per next_message() call; scan() drives it to the end
+// and McapCursor one call at a time. Everything consumed feeds a running CRC, so the data
+// section and summary CRCs are checked without reading anything twice.
 class Scanner {
  public:
-  Scanner(const std::filesystem::path& path, const McapReadOptions& options,
-          const McapVisitor& visitor)
-      : path_(path), options_(options), visitor_(visitor), file_(path) {}
+  // Starts a pass at the first byte of `file`: checks the opening magic (McapFormatError for a
+  // file that is not MCAP). `file`, `options` and `visitor` must outlive the scanner.
+  Scanner(InputFile& file, const McapReadOptions& options, const McapVisitor& visitor)
+      : path_(file.path()), options_(options), visitor_(visitor), file_(file) {
+    file_.seek(0);
+    if (check_opening_magic(file_, path_)) {
+      consumed(kMagic);
+    } else {
+      truncate(0, "the file ends inside the opening magic");
+    }
+  }
+
+  // Reads on to the next message, reporting the schemas, channels and chunks passed on the way
+  // to the visitor (on_message is the caller's to call). nullopt once the file is finished,
+  // complete or truncated. The payload points into the scanner's buffer and is valid until the
+  // next call.
+  std::optional<McapMessageView> next_message() {
+    while (true) {
+      if (chunk_.has_value()) {
+        if (auto message = next_in_chunk()) return message;
+      } else if (finished_) {
+        return std::nullopt;
+      } else if (auto message = read_record()) {
+        return message;
+      }
+    }
+  }
 
   McapScanResult run() {
-    if (!check_opening_magic(file_, path_)) {
-      truncate(0, "the file ends inside the opening magic");
-      return std::move(result_);
+    while (const auto message = next_message()) {
+      if (visitor_.on_message) visitor_.on_message(*message);
     }
-    consumed(kMagic);
-    while (!finished_) read_record();
     return std::move(result_);
   }
 
+  [[nodiscard]] const McapScanResult& result() const { return result_; }
+  [[nodiscard]] std::size_t buffer_capacity() const { return record_buffer_.capacity(); }
+
  private:
-  void read_record() {
+  // The chunk whose records are being handed out; they live in record_buffer_, which no other
+  // record is read into until the chunk is done.
+  struct CurrentChunk {
+    McapChunkInfo info;
+    std::span<const std::byte> records;
+    std::uint64_t records_offset = 0;  // file offset of records[0]
+    std::size_t position = 0;          // of the next record in `records`
+  };
+
+  // Reads one record outside chunks; returns it if it is a message.
+  std::optional<McapMessageView> read_record() {
     const std::uint64_t offset = file_.position();
-    if (file_.remaining() == 0) return truncate(offset, "the file ends without a Footer");
+    if (file_.remaining() == 0) {
+      truncate(offset, "the file ends without a Footer");
+      return std::nullopt;
+    }
     if (file_.remaining() < kMcapRecordPrefixSize) {
-      return truncate(offset, "the file ends inside a record prefix");
+      truncate(offset, "the file ends inside a record prefix");
+      return std::nullopt;
     }
     const Crc32 crc_before_record = running_crc_;
     std::array<std::byte, kMcapRecordPrefixSize> prefix{};
@@ -437,12 +478,14 @@ class Scanner {
     if (opcode == 0) {
       // 0x00 is no valid opcode; after a crash a file system can leave the unwritten tail of a
       // file zero-filled, so this is where the recording stopped.
-      return truncate(offset, "zero bytes where a record should start");
+      truncate(offset, "zero bytes where a record should start");
+      return std::nullopt;
     }
     if (length > file_.remaining()) {
-      return truncate(offset, "the " + std::string(record_name(opcode)) + " record (" +
-                                  opcode_text(opcode) + ") needs " + std::to_string(length) +
-                                  " bytes, the file has " + std::to_string(file_.remaining()));
+      truncate(offset, "the " + std::string(record_name(opcode)) + " record (" +
+                           opcode_text(opcode) + ") needs " + std::to_string(length) +
+                           " bytes, the file has " + std::to_string(file_.remaining()));
+      return std::nullopt;
     }
     if (!header_seen_ && opcode != static_cast<std::uint8_t>(McapOpcode::kHeader)) {
       throw McapFormatError(path_.string() + ": expected a Header record at offset " +
@@ -457,31 +500,35 @@ class Scanner {
         header_seen_ = true;
         result_.profile = cursor.string();
         result_.library = cursor.string();
-        return;
+        return std::nullopt;
       }
       case McapOpcode::kFooter:
-        return read_footer(offset, length, crc_after_prefix);
+        read_footer(offset, length, crc_after_prefix);
+        return std::nullopt;
       case McapOpcode::kSchema: {
         ByteCursor cursor(read_content(length), path_, offset, "Schema");
         McapSchema schema = parse_schema(cursor);
         if (data_end_seen_) summary_.schemas.push_back(schema);
-        return add_schema(std::move(schema), cursor);
+        add_schema(std::move(schema), cursor);
+        return std::nullopt;
       }
       case McapOpcode::kChannel: {
         ByteCursor cursor(read_content(length), path_, offset, "Channel");
         McapChannel channel = parse_channel(cursor);
         if (data_end_seen_) summary_.channels.push_back(channel);
-        return add_channel(std::move(channel), cursor);
+        add_channel(std::move(channel), cursor);
+        return std::nullopt;
       }
       case McapOpcode::kMessage: {
         ByteCursor cursor(read_content(length), path_, offset, "Message");
         if (data_end_seen_) cursor.fail("a Message record after DataEnd");
-        return deliver(parse_message(cursor), cursor);
+        return accept(parse_message(cursor), cursor);
       }
       case McapOpcode::kChunk: {
         ByteCursor cursor(read_content(length), path_, offset, "Chunk");
         if (data_end_seen_) cursor.fail("a Chunk record after DataEnd");
-        return read_chunk(cursor, offset, kMcapRecordPrefixSize + length);
+        open_chunk(cursor, offset, kMcapRecordPrefixSize + length);
+        return std::nullopt;
       }
       case McapOpcode::kDataEnd: {
         ByteCursor cursor(read_content(length), path_, offset, "DataEnd");
@@ -497,7 +544,7 @@ class Scanner {
         // The summary section, and its CRC, start right after DataEnd.
         summary_section_start_ = file_.position();
         running_crc_.reset();
-        return;
+        return std::nullopt;
       }
       default:
         break;
@@ -507,11 +554,12 @@ class Scanner {
         opcode == static_cast<std::uint8_t>(McapOpcode::kSummaryOffset)) {
       ByteCursor cursor(read_content(length), path_, offset, record_name(opcode));
       add_summary_record(summary_, opcode, cursor);
-      return;
+      return std::nullopt;
     }
     // MessageIndex, attachments, metadata and their indexes carry nothing a replay needs, and
     // the spec requires readers to skip opcodes they do not know.
     skip(length);
+    return std::nullopt;
   }
 
   void read_footer(std::uint64_t offset, std::uint64_t length, const Crc32& crc_after_prefix) {
@@ -548,44 +596,50 @@ class Scanner {
     finished_ = true;
   }
 
-  void read_chunk(ByteCursor& cursor, std::uint64_t chunk_offset, std::uint64_t chunk_length) {
-    McapChunkInfo info;
-    info.offset = chunk_offset;
-    info.length = chunk_length;
-    info.message_start_time_ns = cursor.u64();
-    info.message_end_time_ns = cursor.u64();
-    info.uncompressed_size = cursor.u64();
+  // Checks a chunk's header and CRC; its records are then handed out by next_in_chunk().
+  void open_chunk(ByteCursor& cursor, std::uint64_t chunk_offset, std::uint64_t chunk_length) {
+    CurrentChunk chunk;
+    chunk.info.offset = chunk_offset;
+    chunk.info.length = chunk_length;
+    chunk.info.message_start_time_ns = cursor.u64();
+    chunk.info.message_end_time_ns = cursor.u64();
+    chunk.info.uncompressed_size = cursor.u64();
     const std::uint32_t stored_crc = cursor.u32();
     const std::string compression = cursor.string();
     const std::uint64_t records_size = cursor.u64();
-    const std::uint64_t records_offset = chunk_offset + kMcapRecordPrefixSize + cursor.position();
-    const auto records = cursor.bytes(records_size);
-    const std::string where = "chunk at offset " + std::to_string(chunk_offset);
+    chunk.records_offset = chunk_offset + kMcapRecordPrefixSize + cursor.position();
+    chunk.records = cursor.bytes(records_size);
     if (!compression.empty()) {
-      throw McapFormatError(path_.string() + ": " + where + " uses compression \"" + compression +
+      throw McapFormatError(path_.string() + ": " + chunk_text(chunk_offset) +
+                            " uses compression \"" + compression +
                             "\"; this reader supports only uncompressed chunks (compression \"\")");
     }
-    if (records.size() != info.uncompressed_size) {
-      cursor.fail("uncompressed_size " + std::to_string(info.uncompressed_size) +
-                  " differs from the records size " + std::to_string(records.size()));
+    if (chunk.records.size() != chunk.info.uncompressed_size) {
+      cursor.fail("uncompressed_size " + std::to_string(chunk.info.uncompressed_size) +
+                  " differs from the records size " + std::to_string(chunk.records.size()));
     }
+    // Checked before the first of its messages is handed out, so none from a corrupt chunk is.
     if (options_.verify_crcs && stored_crc != 0) {
-      const std::uint32_t computed = crc32(records);
+      const std::uint32_t computed = crc32(chunk.records);
       if (computed != stored_crc) {
-        throw McapFormatError(path_.string() + ": chunk CRC mismatch in the " + where +
-                              " (stored " + hex(stored_crc, 8) + ", computed " + hex(computed, 8) +
-                              ")");
+        throw McapFormatError(path_.string() + ": chunk CRC mismatch in the " +
+                              chunk_text(chunk_offset) + " (stored " + hex(stored_crc, 8) +
+                              ", computed " + hex(computed, 8) + ")");
       }
     }
+    chunk_ = chunk;
+  }
 
-    std::size_t position = 0;
-    while (position < records.size()) {
-      const std::uint64_t record_offset = records_offset + position;
-      const auto rest = records.subspan(position);
-      ByteCursor prefix(rest, path_, record_offset, "chunked");
+  // Reads the current chunk's records on to its next message. When none is left, closes the
+  // chunk (on_chunk runs after the chunk's messages) and returns nullopt.
+  std::optional<McapMessageView> next_in_chunk() {
+    CurrentChunk& chunk = *chunk_;
+    while (chunk.position < chunk.records.size()) {
+      const std::uint64_t record_offset = chunk.records_offset + chunk.position;
+      ByteCursor prefix(chunk.records.subspan(chunk.position), path_, record_offset, "chunked");
       const std::uint8_t opcode = prefix.u8();
       const auto content = prefix.bytes(prefix.u64());
-      position += kMcapRecordPrefixSize + content.size();
+      chunk.position += kMcapRecordPrefixSize + content.size();
       ByteCursor record(content, path_, record_offset, record_name(opcode));
       switch (static_cast<McapOpcode>(opcode)) {
         case McapOpcode::kSchema:
@@ -594,19 +648,27 @@ class Scanner {
         case McapOpcode::kChannel:
           add_channel(parse_channel(record), record);
           break;
-        case McapOpcode::kMessage:
-          deliver(parse_message(record), record);
-          ++info.message_count;
-          break;
+        case McapOpcode::kMessage: {
+          auto message = accept(parse_message(record), record);
+          ++chunk.info.message_count;
+          return message;
+        }
         default:
           if (opcode == 0 || is_known_opcode(opcode)) {
-            record.fail("a record with " + opcode_text(opcode) + " inside the " + where);
+            record.fail("a record with " + opcode_text(opcode) + " inside the " +
+                        chunk_text(chunk.info.offset));
           }
           break;  // an extension record: skipped
       }
     }
-    result_.chunks.push_back(info);
-    if (visitor_.on_chunk) visitor_.on_chunk(info);
+    result_.chunks.push_back(chunk.info);
+    chunk_.reset();
+    if (visitor_.on_chunk) visitor_.on_chunk(result_.chunks.back());
+    return std::nullopt;
+  }
+
+  static std::string chunk_text(std::uint64_t chunk_offset) {
+    return "chunk at offset " + std::to_string(chunk_offset);
   }
 
   void add_schema(McapSchema schema, const ByteCursor& cursor) {
@@ -638,13 +700,14 @@ class Scanner {
     if (visitor_.on_channel) visitor_.on_channel(result_.channels.back());
   }
 
-  void deliver(const McapMessageView& message, const ByteCursor& cursor) {
+  // Counts a message whose channel was defined before it (a format error otherwise).
+  McapMessageView accept(const McapMessageView& message, const ByteCursor& cursor) {
     if (!channel_positions_.contains(message.channel_id)) {
       cursor.fail("the message is on channel " + std::to_string(message.channel_id) +
                   ", which has no Channel record before it");
     }
     ++result_.message_count;
-    if (visitor_.on_message) visitor_.on_message(message);
+    return message;
   }
 
   void truncate(std::uint64_t offset, std::string reason) {
@@ -664,6 +727,12 @@ class Scanner {
 
   // One record's content, in a buffer reused across records (its size is bounded by the file).
   std::span<const std::byte> read_content(std::uint64_t length) {
+    if (length > record_buffer_.capacity()) {
+      // Grown to exactly this record, with the old buffer freed first: vector's own growth
+      // would copy the stale bytes and could reserve up to twice the largest chunk.
+      record_buffer_ = std::vector<std::byte>();
+      record_buffer_.reserve(static_cast<std::size_t>(length));
+    }
     record_buffer_.resize(static_cast<std::size_t>(length));
     read(record_buffer_);
     return record_buffer_;
@@ -683,18 +752,108 @@ class Scanner {
   const std::filesystem::path& path_;
   const McapReadOptions& options_;
   const McapVisitor& visitor_;
-  InputFile file_;
+  InputFile& file_;
   McapScanResult result_;
   McapSummary summary_;
   std::map<std::uint16_t, std::size_t> schema_positions_;   // id -> index in result_.schemas
   std::map<std::uint16_t, std::size_t> channel_positions_;  // id -> index in result_.channels
   std::vector<std::byte> record_buffer_;
+  std::optional<CurrentChunk> chunk_;
   Crc32 running_crc_;
   std::uint64_t summary_section_start_ = 0;
   bool header_seen_ = false;
   bool data_end_seen_ = false;
   bool finished_ = false;
 };
+
+// ----- Summary -----------------------------------------------------------------------------
+
+// Reads the footer and the summary section it points at; nullopt when the file has no footer
+// (truncated) or no summary. The section is checked against its CRC in blocks and then parsed
+// one record at a time in `buffer`, so that memory stays at one record even when a damaged
+// footer points far back into the data section.
+std::optional<McapSummary> read_summary_section(InputFile& file, const McapReadOptions& options,
+                                                std::vector<std::byte>& buffer) {
+  const std::filesystem::path& path = file.path();
+  file.seek(0);
+  if (!check_opening_magic(file, path)) return std::nullopt;
+  // The smallest file with a footer: magic, a Header of two empty strings, Footer, magic.
+  constexpr std::uint64_t kSmallestFile =
+      kMcapMagicSize + kMcapRecordPrefixSize + 4 + 4 + kFooterRecordSize + kMcapMagicSize;
+  if (file.size() < kSmallestFile) return std::nullopt;
+
+  const std::uint64_t footer_offset = file.size() - kMcapMagicSize - kFooterRecordSize;
+  file.seek(footer_offset);
+  std::array<std::byte, kFooterRecordSize + kMcapMagicSize> tail{};
+  file.read(tail);
+  if (!std::equal(kMagic.begin(), kMagic.end(), tail.begin() + kFooterRecordSize)) {
+    return std::nullopt;  // no closing magic: a truncated recording
+  }
+  ByteCursor footer(tail, path, footer_offset, "Footer");
+  const std::uint8_t opcode = footer.u8();
+  const std::uint64_t length = footer.u64();
+  if (opcode != static_cast<std::uint8_t>(McapOpcode::kFooter) || length != kFooterContentSize) {
+    footer.fail("expected a Footer record of " + std::to_string(kFooterContentSize) +
+                " bytes before the closing magic, found " + opcode_text(opcode) + " of " +
+                std::to_string(length) + " bytes");
+  }
+  const std::uint64_t summary_start = footer.u64();
+  static_cast<void>(footer.u64());  // summary_offset_start
+  const std::uint32_t stored_crc = footer.u32();
+  if (summary_start == 0) return std::nullopt;
+  if (summary_start < kMcapMagicSize + kMcapRecordPrefixSize || summary_start > footer_offset) {
+    footer.fail("summary_start " + std::to_string(summary_start) + " is outside the file");
+  }
+
+  if (options.verify_crcs && stored_crc != 0) {
+    // Checked before parsing, so that a damaged summary is reported as such and not as the
+    // malformed record the damage may have made.
+    file.seek(summary_start);
+    Crc32 crc;
+    std::array<std::byte, std::size_t{64} * 1024> block{};
+    for (std::uint64_t left = footer_offset - summary_start; left > 0;) {
+      const auto step = static_cast<std::size_t>(std::min<std::uint64_t>(left, block.size()));
+      file.read(std::span(block).first(step));
+      crc.update(std::span(block).first(step));
+      left -= step;
+    }
+    crc.update(std::span(tail).first(kFooterCrcCoveredSize));
+    if (crc.value() != stored_crc) {
+      throw McapFormatError(path.string() + ": summary CRC mismatch in the Footer at offset " +
+                            std::to_string(footer_offset) + " (stored " + hex(stored_crc, 8) +
+                            ", computed " + hex(crc.value(), 8) + ")");
+    }
+  }
+
+  McapSummary summary;
+  file.seek(summary_start);
+  while (file.position() < footer_offset) {
+    const std::uint64_t record_offset = file.position();
+    const std::uint64_t left = footer_offset - record_offset;
+    std::array<std::byte, kMcapRecordPrefixSize> prefix_bytes{};
+    const auto prefix_size =
+        static_cast<std::size_t>(std::min<std::uint64_t>(left, prefix_bytes.size()));
+    const std::span<std::byte> prefix_read = std::span(prefix_bytes).first(prefix_size);
+    file.read(prefix_read);
+    ByteCursor prefix(prefix_read, path, record_offset, "summary");
+    const std::uint8_t record_opcode = prefix.u8();
+    const std::uint64_t content_size = prefix.u64();
+    if (content_size > left - kMcapRecordPrefixSize) {
+      prefix.fail("a field runs past the end of the record");
+    }
+    buffer.resize(static_cast<std::size_t>(content_size));
+    file.read(buffer);
+    ByteCursor record(buffer, path, record_offset, record_name(record_opcode));
+    if (record_opcode == static_cast<std::uint8_t>(McapOpcode::kSchema)) {
+      summary.schemas.push_back(parse_schema(record));
+    } else if (record_opcode == static_cast<std::uint8_t>(McapOpcode::kChannel)) {
+      summary.channels.push_back(parse_channel(record));
+    } else {
+      add_summary_record(summary, record_opcode, record);  // anything else is skipped
+    }
+  }
+  return summary;
+}
 
 }  // namespace
 
@@ -1017,73 +1176,145 @@ McapContents McapReader::read_all(const std::filesystem::path& path) const {
 
 McapScanResult McapReader::scan(const std::filesystem::path& path,
                                 const McapVisitor& visitor) const {
-  return Scanner(path, options_, visitor).run();
+  InputFile file(path);
+  return Scanner(file, options_, visitor).run();
 }
 
 std::optional<McapSummary> McapReader::read_summary(const std::filesystem::path& path) const {
   InputFile file(path);
-  if (!check_opening_magic(file, path)) return std::nullopt;
-  // The smallest file with a footer: magic, a Header of two empty strings, Footer, magic.
-  constexpr std::uint64_t kSmallestFile =
-      kMcapMagicSize + kMcapRecordPrefixSize + 4 + 4 + kFooterRecordSize + kMcapMagicSize;
-  if (file.size() < kSmallestFile) return std::nullopt;
+  std::vector<std::byte> buffer;
+  return read_summary_section(file, options_, buffer);
+}
 
-  const std::uint64_t footer_offset = file.size() - kMcapMagicSize - kFooterRecordSize;
-  file.seek(footer_offset);
-  std::array<std::byte, kFooterRecordSize + kMcapMagicSize> tail{};
-  file.read(tail);
-  if (!std::equal(kMagic.begin(), kMagic.end(), tail.begin() + kFooterRecordSize)) {
-    return std::nullopt;  // no closing magic: a truncated recording
-  }
-  ByteCursor footer(tail, path, footer_offset, "Footer");
-  const std::uint8_t opcode = footer.u8();
-  const std::uint64_t length = footer.u64();
-  if (opcode != static_cast<std::uint8_t>(McapOpcode::kFooter) || length != kFooterContentSize) {
-    footer.fail("expected a Footer record of " + std::to_string(kFooterContentSize) +
-                " bytes before the closing magic, found " + opcode_text(opcode) + " of " +
-                std::to_string(length) + " bytes");
-  }
-  const std::uint64_t summary_start = footer.u64();
-  static_cast<void>(footer.u64());  // summary_offset_start
-  const std::uint32_t stored_crc = footer.u32();
-  if (summary_start == 0) return std::nullopt;
-  if (summary_start < kMcapMagicSize + kMcapRecordPrefixSize || summary_start > footer_offset) {
-    footer.fail("summary_start " + std::to_string(summary_start) + " is outside the file");
+// ---------------------------------------------------------------------------------------------
+// McapCursor
+
+struct McapCursor::Impl {
+  Impl(const std::filesystem::path& file_path, McapReadOptions read_options)
+      : path(file_path), options(read_options), file(path) {
+    read_summary_up_front();
   }
 
-  std::vector<std::byte> section(static_cast<std::size_t>(footer_offset - summary_start));
-  file.seek(summary_start);
-  file.read(section);
-  if (options_.verify_crcs && stored_crc != 0) {
-    Crc32 crc;
-    crc.update(section);
-    crc.update(std::span(tail).first(kFooterCrcCoveredSize));
-    if (crc.value() != stored_crc) {
-      throw McapFormatError(path.string() + ": summary CRC mismatch in the Footer at offset " +
-                            std::to_string(footer_offset) + " (stored " + hex(stored_crc, 8) +
-                            ", computed " + hex(crc.value(), 8) + ")");
+  // A pass reports each schema and channel once, when first seen; they are kept here so that
+  // the player can look up any message's channel.
+  McapVisitor keeping_definitions() {
+    McapVisitor keeper;
+    keeper.on_schema = [this](const McapSchema& schema) {
+      schemas.insert_or_assign(schema.id, schema);
+    };
+    keeper.on_channel = [this](const McapChannel& channel) {
+      channels.insert_or_assign(channel.id, channel);
+    };
+    return keeper;
+  }
+
+  // Fills schemas and channels from the summary, so that a player can list the topics before
+  // playing. Its own file handle, so the scanner's position stays where it is.
+  void read_summary_up_front() {
+    InputFile summary_file(path);
+    std::vector<std::byte> buffer;
+    try {
+      summary = read_summary_section(summary_file, options, buffer);
+    } catch (const McapFormatError&) {
+      // Not an error yet: read_all reports a bad summary at the Footer, after every message,
+      // and so does the pass when it gets there. Until then the cursor plays without it.
+      summary.reset();
+    }
+    largest_buffer = std::max(largest_buffer, buffer.capacity());
+    if (!summary.has_value()) return;
+    for (const McapSchema& schema : summary->schemas) {
+      if (schema.id != 0) schemas.insert_or_assign(schema.id, schema);  // 0: invalid, ignored
+    }
+    for (const McapChannel& channel : summary->channels) {
+      channels.insert_or_assign(channel.id, channel);
     }
   }
 
-  McapSummary summary;
-  std::size_t position = 0;
-  while (position < section.size()) {
-    const std::uint64_t record_offset = summary_start + position;
-    const std::span<const std::byte> rest = std::span(section).subspan(position);
-    ByteCursor prefix(rest, path, record_offset, "summary");
-    const std::uint8_t record_opcode = prefix.u8();
-    const auto content = prefix.bytes(prefix.u64());
-    position += kMcapRecordPrefixSize + content.size();
-    ByteCursor record(content, path, record_offset, record_name(record_opcode));
-    if (record_opcode == static_cast<std::uint8_t>(McapOpcode::kSchema)) {
-      summary.schemas.push_back(parse_schema(record));
-    } else if (record_opcode == static_cast<std::uint8_t>(McapOpcode::kChannel)) {
-      summary.channels.push_back(parse_channel(record));
-    } else {
-      add_summary_record(summary, record_opcode, record);  // anything else is skipped
-    }
+  [[nodiscard]] std::size_t largest_buffer_bytes() const {
+    return std::max(largest_buffer, scanner->buffer_capacity());
   }
-  return summary;
+
+  // Declared in the order they are built: the file refers to `path`, the scanner to `file`,
+  // `options` and `visitor`; all stay put because the cursor holds the Impl by pointer.
+  const std::filesystem::path path;
+  const McapReadOptions options;
+  const McapVisitor visitor = keeping_definitions();
+  InputFile file;
+  // Never null; a pointer because a Scanner, bound to its file, cannot be assigned.
+  std::unique_ptr<Scanner> scanner = std::make_unique<Scanner>(file, options, visitor);
+  std::map<std::uint16_t, McapSchema> schemas;
+  std::map<std::uint16_t, McapChannel> channels;
+  std::optional<McapSummary> summary;
+  // The error that stopped the pass; next() repeats it until rewind().
+  std::exception_ptr failure;
+  // Of the buffers released so far: the summary's, and those of earlier passes.
+  std::size_t largest_buffer = 0;
+};
+
+McapCursor::McapCursor(const std::filesystem::path& path, McapReadOptions options)
+    : impl_(std::make_unique<Impl>(path, options)) {}
+
+McapCursor::~McapCursor() = default;
+McapCursor::McapCursor(McapCursor&&) noexcept = default;
+McapCursor& McapCursor::operator=(McapCursor&&) noexcept = default;
+
+std::optional<McapMessage> McapCursor::next() {
+  if (impl_->failure) std::rethrow_exception(impl_->failure);
+  std::optional<McapMessageView> view;
+  try {
+    view = impl_->scanner->next_message();
+  } catch (const std::exception&) {
+    // The pass stopped part-way through a record; going on from there would hand out messages
+    // that read_all never returns.
+    impl_->failure = std::current_exception();
+    throw;
+  }
+  if (!view.has_value()) return std::nullopt;
+  return McapMessage{view->channel_id,
+                     view->sequence,
+                     view->log_time_ns,
+                     view->publish_time_ns,
+                     {view->payload.begin(), view->payload.end()}};
+}
+
+void McapCursor::rewind() {
+  impl_->largest_buffer = impl_->largest_buffer_bytes();
+  try {
+    impl_->scanner = std::make_unique<Scanner>(impl_->file, impl_->options, impl_->visitor);
+  } catch (const std::exception&) {
+    // The old pass lost its file position to the failed start: it cannot go on either.
+    impl_->failure = std::current_exception();
+    throw;
+  }
+  impl_->failure = nullptr;
+}
+
+const std::map<std::uint16_t, McapSchema>& McapCursor::schemas() const {
+  return impl_->schemas;
+}
+
+const std::map<std::uint16_t, McapChannel>& McapCursor::channels() const {
+  return impl_->channels;
+}
+
+const std::optional<McapSummary>& McapCursor::summary() const {
+  return impl_->summary;
+}
+
+bool McapCursor::truncated() const {
+  return truncated_at().has_value();
+}
+
+std::optional<std::uint64_t> McapCursor::truncated_at() const {
+  return impl_->scanner->result().truncated_at;
+}
+
+const std::string& McapCursor::truncation_reason() const {
+  return impl_->scanner->result().truncation_reason;
+}
+
+std::size_t McapCursor::largest_buffer_bytes() const {
+  return impl_->largest_buffer_bytes();
 }
 
 }  // namespace ptg::record

@@ -7,6 +7,9 @@
 // Chunks are uncompressed (compression ""), each carries the CRC-32 of its records, and the file
 // is flushed after each chunk: a recording cut by a crash keeps every closed chunk, and the reader
 // returns all of them with `truncated_at` set instead of failing.
+//
+// Readers: McapReader::read_all (whole file in memory), McapReader::scan (push, callbacks) and
+// McapCursor (pull, one message per call, for a player); the last two hold one chunk at a time.
 #pragma once
 
 #include <cstddef>
@@ -310,6 +313,61 @@ class McapReader {
 
  private:
   McapReadOptions options_;
+};
+
+// Pull-based reader for a player: hands out one message per next() in file order, holding at
+// most one chunk's records in memory, so a recording of gigabytes replays in constant memory.
+// Same checks and errors as read_all (CRCs, a message before its channel, unknown opcodes
+// skipped), and a truncated file ends where read_all's result ends. Not thread-safe. Movable; a
+// moved-from cursor may only be destroyed or assigned to.
+class McapCursor {
+ public:
+  // Opens `path` and checks the opening magic. Throws std::runtime_error naming the path when it
+  // cannot be opened, McapFormatError when it is not MCAP. A file with a valid summary section
+  // has its schemas, channels and statistics known at once; an invalid summary is not an error
+  // here, but where read_all reports it: at the Footer, after the last message.
+  explicit McapCursor(const std::filesystem::path& path, McapReadOptions options = {});
+  ~McapCursor();
+  McapCursor(McapCursor&&) noexcept;
+  McapCursor& operator=(McapCursor&&) noexcept;
+  McapCursor(const McapCursor&) = delete;
+  McapCursor& operator=(const McapCursor&) = delete;
+
+  // The next message in file order, with its own copy of the payload; nullopt at the end of the
+  // file, or where a cut file stops (then truncated() is true), and on every call after that.
+  // Throws McapFormatError for a corrupt file, where read_all would; the cursor then stays
+  // failed, each later call throwing the same error, until rewind().
+  [[nodiscard]] std::optional<McapMessage> next();
+
+  // Back to the first message, for looping playback; the file stays open (a recording that grows
+  // meanwhile is read to the size it had when the cursor opened it). schemas() and channels()
+  // keep what they know. Throws like the constructor if the file changed under the cursor.
+  void rewind();
+
+  // By id: every schema and channel from the summary and those passed so far in this or an
+  // earlier pass, so each message's channel (and its schema) is here when next() returns it.
+  // Where the data section defines an id differently from the summary, the data section's
+  // definition, which its messages are decoded with, replaces the summary's once passed.
+  [[nodiscard]] const std::map<std::uint16_t, McapSchema>& schemas() const;
+  [[nodiscard]] const std::map<std::uint16_t, McapChannel>& channels() const;
+  // The summary section, read when the cursor opened the file; nullopt when the file has none or
+  // it is invalid. Its statistics give a player the message count and time range up front.
+  [[nodiscard]] const std::optional<McapSummary>& summary() const;
+
+  // As in McapScanResult, for a file cut before its end: set once the pass reaches the cut, at
+  // the latest when next() returns nullopt there.
+  [[nodiscard]] bool truncated() const;
+  [[nodiscard]] std::optional<std::uint64_t> truncated_at() const;
+  [[nodiscard]] const std::string& truncation_reason() const;
+
+  // The largest record buffer (one chunk's records, or one record outside chunks, or one
+  // summary record at open) the cursor has held, in bytes of capacity, over all passes. Payloads
+  // returned by next() belong to the caller and are not counted.
+  [[nodiscard]] std::size_t largest_buffer_bytes() const;
+
+ private:
+  struct Impl;  // the scanner of mcap.cpp, which the header does not need to show
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace ptg::record

@@ -17,6 +17,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr Rgb kSkin{220, 170, 140};
 constexpr Rgb kMarkerWhite{235, 235, 235};
 constexpr Rgb kMast{120, 120, 125};
+constexpr int kBlock = 8;
 
 struct Primitive {
   enum class Kind { kCapsule, kBox } kind = Kind::kCapsule;
@@ -71,54 +72,53 @@ struct Hit {
 };
 
 // Nearest positive hit of a capsule (cylinder with hemispherical ends) before `t_max`. The ray
-// is o + t d with |d| = 1; the capsule is the set of points within r of segment ab. In double:
-// a ray almost along the axis (a camera looking down on a standing person) cancels in float.
-bool hit_capsule(const Primitive& p, const Vec3& of, const Vec3& df, float t_max, Hit& hit) {
-  using V = Eigen::Vector3d;
-  // The float ray is unit to 1e-7 only; at the silhouette that error exceeds the discriminant.
-  const V o = of.cast<double>(), d = df.cast<double>().normalized();
-  const V a = p.a.cast<double>(), b = p.b.cast<double>();
-  const V ab = b - a;
-  const V ao = o - a;
-  const double ab2 = ab.squaredNorm();
-  const double r2 = static_cast<double>(p.radius) * p.radius;
-  constexpr double kInfD = std::numeric_limits<double>::infinity();
-  auto sphere = [&](const V& c) {
-    const V oc = o - c;
-    const double q = oc.dot(d);
-    const double h = q * q - (oc.squaredNorm() - r2);
-    if (h < 0) return kInfD;
-    const double t = -q - std::sqrt(h);
-    return t > 1e-4 ? t : kInfD;
+// is o + t d with |d| = 1; the capsule is the set of points within r of segment ab. In float,
+// from a ray origin moved next to the capsule first: the quadratic's terms then stay near the
+// capsule's size instead of the camera distance, and the silhouette does not cancel away.
+bool hit_capsule(const Primitive& p, const Vec3& o, const Vec3& d, float t_max, Hit& hit) {
+  const Vec3 mid = (p.a + p.b) * 0.5F;
+  const float t0 = (mid - o).dot(d);
+  const Vec3 near = o + d * t0;
+  const Vec3 ab = p.b - p.a;
+  const Vec3 ao = near - p.a;
+  const float ab2 = ab.squaredNorm();
+  const float r2 = p.radius * p.radius;
+  auto sphere = [&](const Vec3& c) {
+    const Vec3 oc = near - c;
+    const float q = oc.dot(d);
+    const float h = q * q - (oc.squaredNorm() - r2);
+    if (h < 0) return kInf;
+    return -q - std::sqrt(h);
   };
-  double t = kInfD;
-  V axis_point = a;
-  if (ab2 > 1e-12) {
+  float t = kInf;  // relative to `near`
+  Vec3 axis_point = p.a;
+  if (ab2 > 1e-10F) {
     // Infinite cylinder around ab, then clip to the segment; the caps are spheres at a and b.
-    const double ab_d = ab.dot(d), ab_ao = ab.dot(ao);
-    const double qa = ab2 - ab_d * ab_d;
-    const double qb = ab2 * ao.dot(d) - ab_ao * ab_d;
-    const double qc = ab2 * ao.squaredNorm() - ab_ao * ab_ao - r2 * ab2;
-    const double h = qb * qb - qa * qc;
-    if (qa > 1e-12 && h >= 0) {
-      const double tc = (-qb - std::sqrt(h)) / qa;
-      const double along = ab_ao + tc * ab_d;  // position along ab, times |ab|
-      if (tc > 1e-4 && along > 0 && along < ab2) {
+    const float ab_d = ab.dot(d), ab_ao = ab.dot(ao);
+    const float qa = ab2 - ab_d * ab_d;
+    const float qb = ab2 * ao.dot(d) - ab_ao * ab_d;
+    const float qc = ab2 * ao.squaredNorm() - ab_ao * ab_ao - r2 * ab2;
+    const float h = qb * qb - qa * qc;
+    if (qa > 1e-10F && h >= 0) {
+      const float tc = (-qb - std::sqrt(h)) / qa;
+      const float along = ab_ao + tc * ab_d;  // position along ab, times |ab|
+      if (along > 0 && along < ab2) {
         t = tc;
-        axis_point = a + ab * (along / ab2);
+        axis_point = p.a + ab * (along / ab2);
       }
     }
-    if (t == kInfD) {
-      const double ta = sphere(a), tb = sphere(b);
+    if (t == kInf) {
+      const float ta = sphere(p.a), tb = sphere(p.b);
       t = std::min(ta, tb);
-      axis_point = ta < tb ? a : b;
+      axis_point = ta < tb ? p.a : p.b;
     }
   } else {
-    t = sphere(a);
+    t = sphere(p.a);
   }
-  if (!(t < static_cast<double>(t_max))) return false;
-  hit.t = static_cast<float>(t);
-  hit.normal = (o + d * t - axis_point).normalized().cast<float>();
+  const float total = t0 + t;
+  if (t == kInf || !(total > 1e-4F) || !(total < t_max)) return false;
+  hit.t = total;
+  hit.normal = (near + d * t - axis_point).normalized();
   return true;
 }
 
@@ -153,6 +153,12 @@ bool hit_box(const Primitive& p, const Vec3& o, const Vec3& d, float t_max, Hit&
 }
 
 bool hit(const Primitive& p, const Vec3& o, const Vec3& d, float t_max, Hit& h) {
+  // Most rays of a bounding rectangle miss: the bounding sphere, in float, rejects them.
+  const Vec3 oc = p.bound_centre - o;
+  const float along = oc.dot(d);
+  const float r = p.bound_radius * 1.001F + 1e-4F;
+  if (oc.squaredNorm() - along * along > r * r) return false;
+  if (along + r < 0 || along - r > t_max) return false;
   return p.kind == Primitive::Kind::kCapsule ? hit_capsule(p, o, d, t_max, h)
                                              : hit_box(p, o, d, t_max, h);
 }
@@ -183,6 +189,54 @@ Rect bounds(const Vec3& c, float r, const Intrinsics& in) {
   const auto [v0, v1] =
       range(c.y(), static_cast<float>(in.fy), static_cast<float>(in.cy), in.height);
   return {u0, v0, u1, v1};
+}
+
+// Could any ray of a cone (apex o, unit axis w, half-angle tangent tan_half) reach the part?
+// Conservative: the cone, up to the part's farthest point T, lies within T * tan_half of its axis;
+// the part lies within its radius of its axis segment (a point, for boxes' bounding spheres).
+bool cone_may_hit(const Primitive& p, const Vec3& o, const Vec3& w, float tan_half) {
+  const Vec3 a = p.kind == Primitive::Kind::kCapsule ? p.a : p.bound_centre;
+  const Vec3 b = p.kind == Primitive::Kind::kCapsule ? p.b : p.bound_centre;
+  const float radius = p.kind == Primitive::Kind::kCapsule ? p.radius : p.bound_radius;
+  const float far = std::max((a - o).norm(), (b - o).norm()) + radius;
+  // Closest points of segment ab and the axis segment o + s w, s in [0, far].
+  const Vec3 d1 = b - a, d2 = w * far, r = a - o;
+  const float aa = d1.squaredNorm(), ee = d2.squaredNorm(), ff = d2.dot(r);
+  float s = 0, t = 0;
+  if (aa <= 1e-12F) {
+    t = std::clamp(ff / ee, 0.0F, 1.0F);
+  } else {
+    const float c = d1.dot(r), bb = d1.dot(d2);
+    const float denom = aa * ee - bb * bb;
+    s = denom > 1e-12F ? std::clamp((bb * ff - c * ee) / denom, 0.0F, 1.0F) : 0.0F;
+    t = (bb * s + ff) / ee;
+    if (t < 0) {
+      t = 0;
+      s = std::clamp(-c / aa, 0.0F, 1.0F);
+    } else if (t > 1) {
+      t = 1;
+      s = std::clamp((bb - c) / aa, 0.0F, 1.0F);
+    }
+  }
+  const float gap = ((a + d1 * s) - (o + d2 * t)).norm();
+  return gap <= radius + far * tan_half;
+}
+
+// A capsule is a sphere swept along its axis: its image lies within the union of its two end
+// spheres' rectangles, far tighter than one sphere around the whole limb.
+Rect primitive_bounds(const Primitive& p, const Eigen::Isometry3f& cam_T_world,
+                      const Intrinsics& in) {
+  if (p.kind != Primitive::Kind::kCapsule) {
+    return bounds(cam_T_world * p.bound_centre, p.bound_radius, in);
+  }
+  const Rect a = bounds(cam_T_world * p.a, p.radius, in);
+  const Rect b = bounds(cam_T_world * p.b, p.radius, in);
+  const bool a_empty = a.u1 < a.u0 || a.v1 < a.v0, b_empty = b.u1 < b.u0 || b.v1 < b.v0;
+  if (a_empty || b_empty) {
+    // One end behind the camera or off the image: the swept hull may still cross the image.
+    return bounds(cam_T_world * p.bound_centre, p.bound_radius, in);
+  }
+  return {std::min(a.u0, b.u0), std::min(a.v0, b.v0), std::max(a.u1, b.u1), std::max(a.v1, b.v1)};
 }
 
 Rgb scaled(Rgb c, float s) {
@@ -330,6 +384,29 @@ View::View(const Scenario& scenario, const Intrinsics& intrinsics,
       ray_z_[i] = 1.0F / norm;
     }
   }
+  blocks_x_ = (intrinsics.width + kBlock - 1) / kBlock;
+  const int blocks_y = (intrinsics.height + kBlock - 1) / kBlock;
+  for (int by = 0; by < blocks_y; ++by) {
+    for (int bx = 0; bx < blocks_x_; ++bx) {
+      const int u0 = bx * kBlock, v0 = by * kBlock;
+      const int u1 = std::min(u0 + kBlock, intrinsics.width) - 1;
+      const int v1 = std::min(v0 + kBlock, intrinsics.height) - 1;
+      const auto ray = [&](double u, double v) {
+        return Eigen::Vector3d((u - intrinsics.cx) / intrinsics.fx,
+                               (v - intrinsics.cy) / intrinsics.fy, 1)
+            .normalized();
+      };
+      const Eigen::Vector3d axis = ray((u0 + u1) / 2.0, (v0 + v1) / 2.0);
+      double widest = 0;  // the corner rays, half a pixel out, bound every ray of the block
+      for (const double u : {u0 - 0.5, u1 + 0.5}) {
+        for (const double v : {v0 - 0.5, v1 + 0.5}) {
+          widest = std::max(widest, std::acos(std::clamp(axis.dot(ray(u, v)), -1.0, 1.0)));
+        }
+      }
+      block_rays_.push_back((world_T_camera.linear() * axis).cast<float>());
+      block_tan_.push_back(static_cast<float>(std::tan(widest) * 1.01 + 1e-4));
+    }
+  }
   if (scenario.robot) {
     // The tag images come from libapriltag itself, so the detector decodes exactly them.
     const std::unique_ptr<apriltag_family_t, void (*)(apriltag_family_t*)> family(tag36h11_create(),
@@ -429,48 +506,108 @@ View::View(const Scenario& scenario, const Intrinsics& intrinsics,
 }
 
 void View::render(const DynamicScene& scene, RenderedView& out) const {
-  out = background_;
+  if (out.rendered_by.lock() != identity_) {
+    out = background_;
+    out.rendered_by = identity_;
+    if (options_.colour) out.winner.assign(out.size(), 0);
+  } else {
+    // Only what moving bodies covered last time differs from the static room.
+    const auto w = static_cast<std::size_t>(background_.width);
+    auto restore = [&](auto& to, const auto& from, std::size_t channels) {
+      if (from.empty()) return;
+      for (const auto& r : out.dirty) {
+        for (int v = r[1]; v <= r[3]; ++v) {
+          const std::size_t begin =
+              (static_cast<std::size_t>(v) * w + static_cast<std::size_t>(r[0])) * channels;
+          const std::size_t count = static_cast<std::size_t>(r[2] - r[0] + 1) * channels;
+          std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(begin), count,
+                      to.begin() + static_cast<std::ptrdiff_t>(begin));
+        }
+      }
+    };
+    restore(out.range, background_.range, 1);
+    restore(out.z, background_.z, 1);
+    restore(out.labels, background_.labels, 1);
+    restore(out.cos_incidence, background_.cos_incidence, 1);
+    restore(out.reflectivity, background_.reflectivity, 1);
+    restore(out.colour, background_.colour, 3);
+  }
+  out.dirty.clear();
   std::vector<std::pair<Vec3, float>> groups;
   std::vector<std::size_t> group_end;
-  const auto prims = dynamic_primitives(*scenario_, scene, groups, group_end);
+  auto prims = dynamic_primitives(*scenario_, scene, groups, group_end);
   const Eigen::Isometry3f cam_T_world = world_T_camera_.inverse().cast<float>();
   const Vec3 o = world_T_camera_.translation().cast<float>();
   const auto& in = intrinsics_;
-  std::size_t first = 0;
+  // Nearest first: a pixel already hit rejects what lies behind in the cheap sphere test.
+  const auto nearer = [&](const Primitive& a, const Primitive& b) {
+    return (a.bound_centre - o).squaredNorm() < (b.bound_centre - o).squaredNorm();
+  };
+  std::vector<std::size_t> order(groups.size());
   for (std::size_t g = 0; g < groups.size(); ++g) {
+    order[g] = g;
+    std::sort(prims.begin() + static_cast<std::ptrdiff_t>(g == 0 ? 0 : group_end[g - 1]),
+              prims.begin() + static_cast<std::ptrdiff_t>(group_end[g]), nearer);
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return (groups[a].first - o).squaredNorm() < (groups[b].first - o).squaredNorm();
+  });
+  for (const std::size_t g : order) {
+    const std::size_t first = g == 0 ? 0 : group_end[g - 1];
     const Rect group_rect = bounds(cam_T_world * groups[g].first, groups[g].second, in);
     const std::size_t last = group_end[g];
-    if (group_rect.u1 < group_rect.u0 || group_rect.v1 < group_rect.v0) {
-      first = last;
-      continue;
-    }
+    if (group_rect.u1 < group_rect.u0 || group_rect.v1 < group_rect.v0) continue;
     for (std::size_t k = first; k < last; ++k) {
       const auto& p = prims[k];
-      Rect r = bounds(cam_T_world * p.bound_centre, p.bound_radius, in);
+      Rect r = primitive_bounds(p, cam_T_world, in);
       r = {std::max(r.u0, group_rect.u0), std::max(r.v0, group_rect.v0),
            std::min(r.u1, group_rect.u1), std::min(r.v1, group_rect.v1)};
-      for (int v = r.v0; v <= r.v1; ++v) {
-        for (int u = r.u0; u <= r.u1; ++u) {
-          const auto i = static_cast<std::size_t>(v * in.width + u);
-          Hit h;
-          if (!hit(p, o, rays_[i], out.range[i], h)) continue;
-          out.range[i] = h.t;
-          out.z[i] = h.t * ray_z_[i];
-          out.labels[i] = p.label;
-          if (options_.incidence) {
-            out.cos_incidence[i] = std::fabs(h.normal.dot(rays_[i]));
-            out.reflectivity[i] = p.reflectivity;
+      if (r.u1 < r.u0 || r.v1 < r.v0) continue;
+      out.dirty.push_back({r.u0, r.v0, r.u1, r.v1});
+      for (int bv = r.v0 / kBlock; bv <= r.v1 / kBlock; ++bv) {
+        for (int bu = r.u0 / kBlock; bu <= r.u1 / kBlock; ++bu) {
+          const auto block = static_cast<std::size_t>(bv * blocks_x_ + bu);
+          if (!cone_may_hit(p, o, block_rays_[block], block_tan_[block])) continue;
+          const int v_end = std::min(r.v1, bv * kBlock + kBlock - 1);
+          const int u_end = std::min(r.u1, bu * kBlock + kBlock - 1);
+          for (int v = std::max(r.v0, bv * kBlock); v <= v_end; ++v) {
+            for (int u = std::max(r.u0, bu * kBlock); u <= u_end; ++u) {
+              const auto i = static_cast<std::size_t>(v * in.width + u);
+              Hit h;
+              if (!hit(p, o, rays_[i], out.range[i], h)) continue;
+              out.range[i] = h.t;
+              out.z[i] = h.t * ray_z_[i];
+              out.labels[i] = p.label;
+              if (options_.incidence) {
+                out.cos_incidence[i] = std::fabs(h.normal.dot(rays_[i]));
+                out.reflectivity[i] = p.reflectivity;
+              }
+              if (options_.colour) out.winner[i] = static_cast<std::uint16_t>(k + 1);
+            }
           }
-          if (!options_.colour) continue;
-          Rgb albedo = p.colour;
-          if (p.marker)
-            albedo = marker_colour(h, p, tag_textures_, tag_texture_width_, tag_fraction_);
-          const Rgb c = scaled(albedo, shade(h.normal));
-          std::copy(c.begin(), c.end(), out.colour.begin() + static_cast<std::ptrdiff_t>(i * 3));
         }
       }
     }
-    first = last;
+  }
+  if (!options_.colour) return;
+  // Shaded once per pixel, by the part that won it: overlapping limbs cost one shading.
+  for (const auto& rect : out.dirty) {
+    for (int v = rect[1]; v <= rect[3]; ++v) {
+      for (int u = rect[0]; u <= rect[2]; ++u) {
+        const auto i = static_cast<std::size_t>(v * in.width + u);
+        const std::uint16_t w = out.winner[i];
+        if (w == 0) continue;
+        out.winner[i] = 0;
+        const auto& p = prims[w - 1U];
+        Hit h;
+        if (!hit(p, o, rays_[i], kInf, h)) continue;
+        const Rgb albedo =
+            p.marker ? marker_colour(h, p, tag_textures_, tag_texture_width_, tag_fraction_)
+                     : p.colour;
+        const Rgb c = scaled(albedo, shade(h.normal));
+        std::copy(c.begin(), c.end(), out.colour.begin() + static_cast<std::ptrdiff_t>(i * 3));
+      }
+    }
   }
 }
 

@@ -49,6 +49,12 @@ struct RenderedView {
   std::vector<float> cos_incidence;   // |n . ray|, when RenderOptions::incidence
   std::vector<float> reflectivity;    // near-infrared albedo, when RenderOptions::incidence
   std::vector<std::uint8_t> colour;   // rgb8 shaded albedo, when RenderOptions::colour
+  // Where the last render drew moving bodies (u0, v0, u1, v1 inclusive) and for which view: the
+  // next render of the same view restores only these from the static cache.
+  std::vector<std::array<int, 4>> dirty;
+  std::vector<std::uint16_t> winner;  // scratch: 1 + the moving part a pixel shows, 0: none
+  // A weak reference, not an address: a new view built where a dead one was is not taken for it.
+  std::weak_ptr<const void> rendered_by;
   std::size_t size() const {
     return static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   }
@@ -76,8 +82,14 @@ class View {
   RenderOptions options_;
   std::vector<Eigen::Vector3f> rays_;  // unit, world frame, one per pixel
   std::vector<float> ray_z_;           // the ray's optical-axis component (range -> z)
+  // 8x8 pixel blocks: the ray through each block's centre and the tangent of the cone around it
+  // that holds every ray of the block, for rejecting a body part 64 pixels at a time.
+  std::vector<Eigen::Vector3f> block_rays_;
+  std::vector<float> block_tan_;
+  int blocks_x_ = 0;
   RenderedView background_;
-  std::shared_ptr<const Scenario> scenario_;               // materials of the moving bodies
+  std::shared_ptr<const Scenario> scenario_;  // materials of the moving bodies
+  std::shared_ptr<const int> identity_ = std::make_shared<const int>(0);  // see rendered_by
   std::array<std::vector<std::uint8_t>, 5> tag_textures_;  // tag36h11 bit images, row major
   int tag_texture_width_ = 0;
   double tag_fraction_ = 0.8;  // tag_size / cube_size

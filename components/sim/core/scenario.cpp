@@ -61,6 +61,7 @@ class ScenarioReader {
     s.duration_s = number(root["duration_s"], "duration_s", 60, 0.1, 86400);
     if (const auto room = root["room"]) {
       s.room = read_room(room);
+      room_ = s.room.size;
     } else {
       error(root, "room", "missing: expected room: { size: [x, y, z] }");
     }
@@ -73,7 +74,6 @@ class ScenarioReader {
     if (const auto crowd = root["crowd"]) read_crowd(crowd, s);
     if (const auto robot = root["robot"]) s.robot = read_robot(robot);
     if (const auto arm = root["arm"]) s.arm = read_arm(arm);
-    check_people_in_room(s);
     return s;
   }
 
@@ -327,7 +327,8 @@ class ScenarioReader {
     c.fps = number(node["fps"], join(key, "fps"), d.fps, 0.1, d.max_fps, "Hz");
     c.latency_s = number(node["latency_s"], join(key, "latency_s"), d.latency_s, 0, 5, "s");
     c.noise = number(node["noise"], join(key, "noise"), 1, 0, 10);
-    c.seed = integer(node["seed"], join(key, "seed"), 0, 0, 4294967295.0);
+    // A camera without a seed still gets noise of its own: the default follows its order.
+    c.seed = integer(node["seed"], join(key, "seed"), 1000 + camera_count_++, 0, 4294967295.0);
     c.min_range_m =
         number(node["min_range_m"], join(key, "min_range_m"), d.min_range_m, 0.05, 100, "m");
     c.max_range_m =
@@ -339,6 +340,12 @@ class ScenarioReader {
     Eigen::Vector3d up(0, 0, 1);
     if (node["position"]) {
       position = vec3(node["position"], join(key, "position"), "[x, y, z] in metres");
+      if (position && (position->z() < 0 || position->z() > room_.z())) {
+        error(node["position"], join(key, "position"),
+              "the camera is above the ceiling or below the floor");
+      } else if (position) {
+        check_inside(node["position"], join(key, "position"), {position->head<2>()});
+      }
     } else {
       error(node, join(key, "position"), "missing: expected [x, y, z] in metres");
     }
@@ -423,7 +430,9 @@ class ScenarioReader {
           break;
         }
         for (std::size_t i = 0; i < pts.size(); ++i) {
-          if (auto xy = vec2(pts[i], join(key, "points[" + std::to_string(i) + "]"))) {
+          const auto item_key = join(key, "points[" + std::to_string(i) + "]");
+          if (auto xy = vec2(pts[i], item_key)) {
+            check_inside(pts[i], item_key, {*xy});
             p.points.push_back({*xy, 0});
           }
         }
@@ -449,9 +458,10 @@ class ScenarioReader {
         if (r.size() == 4) {
           if (r[2] - r[0] < 0.2 || r[3] - r[1] < 0.2) {
             error(node["region"], join(key, "region"),
-                  "the region must be at least 0.2 m wide and deep");
+                  "expected x_min < x_max and y_min < y_max, at least 0.2 m apart");
           }
           p.region = {r[0], r[1], r[2], r[3]};
+          check_inside(node["region"], join(key, "region"), {{r[0], r[1]}, {r[2], r[3]}});
         }
         break;
       }
@@ -464,6 +474,8 @@ class ScenarioReader {
           if ((*from - *to).norm() < 0.1)
             error(node["to"], join(key, "to"), "from and to are the same place");
           p.points = {{*from, 0}, {*to, 0}};
+          check_inside(node["from"], join(key, "from"), {*from});
+          check_inside(node["to"], join(key, "to"), {*to});
         }
         p.every_s = number(node["every_s"], join(key, "every_s"), 0, 0, 3600, "s");
         p.turn_at = number(node["turn_at"], join(key, "turn_at"), p.turn_at, 0.05, 1);
@@ -471,7 +483,10 @@ class ScenarioReader {
       }
       case PathSpec::Kind::kStand: {
         if (!need("at")) break;
-        if (auto xy = vec2(node["at"], join(key, "at"))) p.points = {{*xy, 0}};
+        if (auto xy = vec2(node["at"], join(key, "at"))) {
+          check_inside(node["at"], join(key, "at"), {*xy});
+          p.points = {{*xy, 0}};
+        }
         break;
       }
     }
@@ -545,6 +560,7 @@ class ScenarioReader {
   void read_crowd(const YAML::Node& node, Scenario& s) {
     if (!is_map(node, "crowd", "{ count, region: [x_min, y_min, x_max, y_max] }")) return;
     keys(node, "crowd", {"count", "region", "heights_m", "speed_mps"});
+    if (!node["count"]) error(node, "crowd.count", "missing: expected how many people, 1..64");
     const auto count = integer(node["count"], "crowd.count", 0, 1, 64);
     if (!node["region"]) {
       error(node, "crowd.region", "missing: expected [x_min, y_min, x_max, y_max] in metres");
@@ -558,10 +574,26 @@ class ScenarioReader {
     if (node["speed_mps"])
       speeds = numbers(node["speed_mps"], "crowd.speed_mps", 2, "[min, max] in m/s", 0.05, 5);
     if (r.size() != 4 || heights.size() != 2 || speeds.size() != 2) return;
+    if (r[2] - r[0] < 0.2 || r[3] - r[1] < 0.2) {
+      error(node["region"], "crowd.region",
+            "expected x_min < x_max and y_min < y_max, at least 0.2 m apart");
+      return;
+    }
+    if (heights[0] > heights[1] || speeds[0] > speeds[1]) {
+      error(node, "crowd", "heights_m and speed_mps are [min, max]: min must not exceed max");
+      return;
+    }
+    check_inside(node["region"], "crowd.region", {{r[0], r[1]}, {r[2], r[3]}});
     // The crowd is drawn from the scenario seed: the same file gives the same people.
     std::mt19937_64 rng(s.seed * 7919 + 17);
     std::uint32_t next_id = 1;
     for (const auto& p : s.people) next_id = std::max(next_id, p.id + 1);
+    if (next_id + count > 1000) {
+      error(node["count"], "crowd.count",
+            "person ids would pass 999 (the crowd takes ids from " + std::to_string(next_id) +
+                " on)");
+      return;
+    }
     for (std::uint64_t i = 0; i < count; ++i) {
       Person p;
       p.id = next_id++;
@@ -612,12 +644,12 @@ class ScenarioReader {
         if (mk.tag_size_m >= mk.cube_size_m) {
           error(m, "robot.marker.tag_size_m", "the tag must be smaller than the cube face");
         }
-        if (mk.centre_height_m - mk.cube_size_m / 2 < r.base_size.z()) {
-          error(m, "robot.marker.centre_height_m",
-                "the cube would sink into the robot base (base height " +
-                    number_text(r.base_size.z()) + " m)");
-        }
       }
+    }
+    if (r.marker.centre_height_m - r.marker.cube_size_m / 2 < r.base_size.z()) {
+      error(node["marker"] ? node["marker"] : node, "robot.marker.centre_height_m",
+            "the cube would sink into the robot base (base height " + number_text(r.base_size.z()) +
+                " m)");
     }
     if (const auto o = node["odometry"]) {
       if (is_map(o, "robot.odometry", "{ rate_hz, drift_per_m, yaw_drift_deg_per_m }")) {
@@ -667,25 +699,24 @@ class ScenarioReader {
     return arm;
   }
 
-  void check_people_in_room(const Scenario& s) {
-    const auto inside = [&](const Eigen::Vector2d& p) {
-      return p.x() >= 0 && p.y() >= 0 && p.x() <= s.room.size.x() && p.y() <= s.room.size.y();
-    };
-    for (const auto& p : s.people) {
-      for (const auto& w : p.path.points) {
-        if (!inside(w.xy)) {
-          diags_.error({file_, 0, 0}, "people.path",
-                       "person " + std::to_string(p.id) + " walks outside the room, to (" +
-                           number_text(w.xy.x()) + ", " + number_text(w.xy.y()) + ")",
-                       "the room spans [0, " + number_text(s.room.size.x()) + "] x [0, " +
-                           number_text(s.room.size.y()) + "]");
-        }
+  // What moves or looks must be inside the room (read first, so its size is known here).
+  void check_inside(const YAML::Node& node, const std::string& key,
+                    const std::vector<Eigen::Vector2d>& points) {
+    for (const auto& p : points) {
+      if (p.x() < 0 || p.y() < 0 || p.x() > room_.x() || p.y() > room_.y()) {
+        error(node, key,
+              "(" + number_text(p.x()) + ", " + number_text(p.y()) + ") is outside the room",
+              "the room spans [0, " + number_text(room_.x()) + "] x [0, " + number_text(room_.y()) +
+                  "]");
+        return;
       }
     }
   }
 
   std::string file_;
   graph::Diagnostics& diags_;
+  Eigen::Vector3d room_{8, 6, 3};
+  std::uint64_t camera_count_ = 0;
 };
 
 }  // namespace
@@ -712,7 +743,7 @@ ModelDefaults model_defaults(CameraModel model) {
       // values PCL's five_people.pcd was taken with).
       d.depth = {640, 480, 525, 525, 319.5, 239.5};
       d.rgb = d.depth;
-      // OpenNI delivers depth to about 8 m (raw disparity 1047); 0.8-4 m is the accurate part.
+      // OpenNI delivers depth to about 8 m (raw disparity 1048); 0.8-4 m is the accurate part.
       d.min_range_m = 0.5;
       d.max_range_m = 8.0;
       break;

@@ -123,8 +123,10 @@ struct Marker {
 struct Odometry {
   bool enabled = false;
   double rate_hz = 50;
-  double drift_per_m = 0.02;         // position error per metre travelled (1 sigma), m
-  double yaw_drift_deg_per_m = 0.5;  // heading error per metre travelled (1 sigma)
+  // A random walk over the distance travelled: after L metres the position error is
+  // drift_per_m * sqrt(L) (1 sigma, on x and on y, world axes), the heading error likewise.
+  double drift_per_m = 0.02;         // m
+  double yaw_drift_deg_per_m = 0.5;  // degrees
 };
 
 struct Robot {
@@ -143,7 +145,7 @@ struct Capsule {
 
 // A static robot arm (or any static obstacle built of capsules).
 struct Arm {
-  std::vector<Capsule> links;
+  std::vector<Capsule> links;  // a link's radius defaults to 0.06 m in files
   Material material{{230, 120, 30}, 0.5};
 };
 

@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -64,19 +65,29 @@ double depth_from_raw(int raw) {
 DepthMillimetres kinect1_depth(const RenderedView& view, const Camera& camera,
                                const NoiseTable& noise, std::uint64_t frame) {
   DepthMillimetres out{view.width, view.height, std::vector<std::uint16_t>(view.size(), 0)};
-  const double sigma = kinect1::kDisparityNoise * camera.noise;
+  // Millimetres of every raw disparity the device can report: one look-up per pixel.
+  std::array<std::uint16_t, 2048> mm_of_raw{};
+  for (int raw = 0; raw < 2048; ++raw) {
+    const double zq = kinect1::depth_from_raw(raw);
+    mm_of_raw[static_cast<std::size_t>(raw)] =
+        zq >= camera.min_range_m && zq <= camera.max_range_m * 1.1 ? to_mm(zq) : 0;
+  }
+  const auto sigma = static_cast<float>(kinect1::kDisparityNoise * camera.noise);
+  const auto offset = static_cast<float>(kinect1::kDisparityOffset);
+  const auto bf8 = static_cast<float>(kinect1::kBaselineFocal8);
+  const auto z_min = static_cast<float>(camera.min_range_m);
+  const auto z_max = static_cast<float>(camera.max_range_m);
+  const float dropout = camera.noise > 0 ? 0.002F * static_cast<float>(camera.noise) : -1.0F;
   const bool has_incidence = !view.cos_incidence.empty();
   for (std::size_t i = 0; i < view.size(); ++i) {
     const float z = view.z[i];
-    if (!(z >= camera.min_range_m && z <= camera.max_range_m)) continue;
+    if (!(z >= z_min && z <= z_max)) continue;
     // The projector's pattern is lost at grazing incidence and, rarely, anywhere.
     if (has_incidence && view.cos_incidence[i] < 0.12F) continue;
-    if (camera.noise > 0 && noise.uniform(frame, i) < 0.002F * static_cast<float>(camera.noise))
-      continue;
-    const double disparity = kinect1::kDisparityOffset - kinect1::kBaselineFocal8 / z +
-                             sigma * static_cast<double>(noise.normal(frame, i));
-    const double zq = kinect1::depth_from_raw(static_cast<int>(std::lround(disparity)));
-    if (zq >= camera.min_range_m && zq <= camera.max_range_m * 1.1) out.mm[i] = to_mm(zq);
+    if (noise.uniform(frame, i) < dropout) continue;
+    const float disparity = offset - bf8 / z + sigma * noise.normal(frame, i) + 0.5F;
+    if (disparity < 0 || disparity >= 2048) continue;
+    out.mm[i] = mm_of_raw[static_cast<std::size_t>(disparity)];
   }
   return out;
 }
@@ -105,8 +116,9 @@ TofImage tof_image(const RenderedView& view, const Camera& camera, const NoiseTa
     const double a = kTofAmplitudeAt1m * static_cast<double>(view.reflectivity[i]) *
                      static_cast<double>(view.cos_incidence[i]) /
                      (static_cast<double>(range) * range);
+    // Draws of its own: a frame's worth of pixels away from the depth noise of the same frame.
     const double noisy_a =
-        a * (1 + 0.02 * camera.noise * static_cast<double>(noise.normal(frame ^ 0xA5A5U, i)));
+        a * (1 + 0.02 * camera.noise * static_cast<double>(noise.normal(frame, i + view.size())));
     out.amplitude[i] = static_cast<std::uint16_t>(std::clamp(std::lround(noisy_a), 0L, 65535L));
     const float z = view.z[i];
     if (a < kTofMinAmplitude || !(z >= camera.min_range_m && z <= camera.max_range_m)) continue;
@@ -127,12 +139,14 @@ std::vector<std::uint8_t> colour_image(const RenderedView& view, const Camera& c
   cv::GaussianBlur(src, dst, cv::Size(3, 3), 0.8);
   if (camera.noise <= 0) return out;
   const auto row_bytes = static_cast<std::size_t>(view.width) * 3;
-  const int scale = static_cast<int>(std::lround(camera.noise * 16));
+  const auto scale = static_cast<std::int16_t>(std::lround(camera.noise * 16));
   for (int v = 0; v < view.height; ++v) {
     const std::int8_t* n = noise.row(frame, static_cast<std::size_t>(v), row_bytes);
     std::uint8_t* px = out.data() + static_cast<std::size_t>(v) * row_bytes;
+    // Plain 16-bit arithmetic, so that the compiler vectorises the 6 MB of a FullHD frame.
     for (std::size_t k = 0; k < row_bytes; ++k) {
-      px[k] = static_cast<std::uint8_t>(std::clamp(px[k] + ((n[k] * scale) >> 4), 0, 255));
+      const auto value = static_cast<std::int16_t>(px[k] + ((n[k] * scale) >> 4));
+      px[k] = static_cast<std::uint8_t>(value < 0 ? 0 : (value > 255 ? 255 : value));
     }
   }
   return out;
