@@ -1,9 +1,14 @@
-// The recorder: any topics of the graph into one MCAP file, each message as its CDR bytes (what
-// DDS carries) with the catalog's OMG IDL as schema, so that standard robotics viewers open it.
-// It runs on the host that produces the data: images are written where they are made.
+// The recorder and the player. The recorder: any topics of the graph into one MCAP file, each
+// message as its CDR bytes (what DDS carries) with the catalog's OMG IDL as schema, so that
+// standard robotics viewers open it. It runs on the host that produces the data: images are written
+// where they are made.
 #include <cctype>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <memory>
+#include <optional>
+#include <set>
 #include <string>
 #include <tuple>
 
@@ -109,8 +114,172 @@ Contract sink_record() {
       .implementation<Recorder>();
 }
 
+// The player: a recording's messages on the graph's topics, at the pace they were recorded
+// (or `speed` times faster, on the graph clock), each on the output of its type.
+class Player final : public Component {
+ public:
+  explicit Player(Setup& setup)
+      : cursor_(setup.params().text("file")),
+        speed_(setup.params().number("speed")),
+        loop_(setup.params().flag("loop")),
+        restamp_(setup.params().flag("restamp")) {
+    const auto& wanted = setup.params().text("topics");
+    for (std::size_t at = 0; at < wanted.size();) {
+      const auto comma = std::min(wanted.find(',', at), wanted.size());
+      if (comma > at) topics_.insert(wanted.substr(at, comma - at));
+      at = comma + 1;
+    }
+    collect_outputs(setup, static_cast<msgs::reflect::TopicTypes*>(nullptr));
+    setup.every(period_of(setup.params().number("rate_hz")),
+                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+  }
+
+ private:
+  // How stamps map onto the graph clock: the recording's start onto the playback's, at `speed`.
+  struct Restamp {
+    bool enabled = true;
+    std::int64_t graph_start = 0;
+    std::int64_t log_start = 0;
+    double speed = 1;
+    std::int64_t operator()(std::int64_t stamp) const {
+      if (!enabled) return stamp;
+      return graph_start +
+             static_cast<std::int64_t>(static_cast<double>(stamp - log_start) / speed);
+    }
+  };
+  using Emitter = std::function<void(std::span<const std::byte>, const Restamp&, Context&)>;
+
+  template <class... T>
+  void collect_outputs(Setup& setup, std::tuple<T...>* /*types*/) {
+    (add_output<T>(setup), ...);
+  }
+  template <class T>
+  void add_output(Setup& setup) {
+    const std::string type(port_type_name<T>());
+    const auto port = record::port_name(type);
+    if (setup.output_topic(port).empty()) return;
+    emitters_[msgs::schema_name(type)] = {
+        port, [port](std::span<const std::byte> bytes, const Restamp& restamp, Context& ctx) {
+          auto m = std::make_shared<T>();
+          msgs::deserialize(bytes, *m);
+          m->header().stamp_ns(restamp(m->header().stamp_ns()));
+          // As recorded: source and sequence stay the writer's.
+          ctx.emit_shared(port, Shared<T>(std::move(m)));
+        }};
+  }
+
+  // Which output a channel plays on, or nullptr to skip it; decided when first seen.
+  const Emitter* route(std::uint16_t channel_id, Context& ctx) {
+    if (const auto it = routes_.find(channel_id); it != routes_.end()) return it->second;
+    const Emitter* emitter = nullptr;
+    const auto& channel = cursor_.channels().at(channel_id);
+    const auto schema = cursor_.schemas().find(channel.schema_id);
+    if (!topics_.empty() && topics_.count(channel.topic) == 0) {
+      // not selected
+    } else if (schema == cursor_.schemas().end() || channel.message_encoding != "cdr") {
+      ctx.log(LogLevel::kWarning,
+              "skipping topic " + channel.topic + ": not a ptgraph CDR channel");
+    } else if (const auto e = emitters_.find(schema->second.name); e == emitters_.end()) {
+      ctx.log(LogLevel::kWarning, "skipping topic " + channel.topic + " (" + schema->second.name +
+                                      "): no connected output of that type");
+    } else if (const auto taken = port_topic_.find(e->second.first);
+               taken != port_topic_.end() && taken->second != channel.topic) {
+      throw std::runtime_error("topics " + taken->second + " and " + channel.topic +
+                               " both play on output " + e->second.first +
+                               ": choose one with the topics param (one player per topic)");
+    } else {
+      port_topic_[e->second.first] = channel.topic;
+      emitter = &e->second.second;
+      ctx.log(LogLevel::kInfo, "playing " + channel.topic + " on " + e->second.first);
+    }
+    routes_[channel_id] = emitter;
+    return emitter;
+  }
+
+  void tick(TimeNs at, Context& ctx) {
+    while (true) {
+      if (!pending_) pending_ = cursor_.next();
+      if (!pending_) {
+        if (!loop_ || played_ == 0) {
+          if (!finished_) {
+            ctx.log(
+                cursor_.truncated() ? LogLevel::kWarning : LogLevel::kInfo,
+                "played " + std::to_string(played_) + " messages" +
+                    (cursor_.truncated() ? "; the recording is cut: " + cursor_.truncation_reason()
+                                         : std::string()) +
+                    (malformed_ > 0 ? ", " + std::to_string(malformed_) + " malformed skipped"
+                                    : ""));
+          }
+          finished_ = true;
+          return;
+        }
+        cursor_.rewind();
+        base_.reset();
+        continue;
+      }
+      const auto log_time = static_cast<std::int64_t>(pending_->log_time_ns);
+      if (!base_) base_ = std::pair{at, log_time};
+      const auto due = base_->first + static_cast<std::int64_t>(
+                                          static_cast<double>(log_time - base_->second) / speed_);
+      if (due > at) return;
+      if (const auto* emit = route(pending_->channel_id, ctx)) {
+        try {
+          (*emit)(pending_->payload, Restamp{restamp_, base_->first, base_->second, speed_}, ctx);
+          ++played_;
+        } catch (const msgs::MalformedMessage& e) {
+          if (malformed_++ == 0)
+            ctx.log(LogLevel::kError, std::string("malformed message skipped: ") + e.what());
+        }
+      }
+      pending_.reset();
+    }
+  }
+
+  record::McapCursor cursor_;
+  double speed_;
+  bool loop_;
+  bool restamp_;
+  std::set<std::string> topics_;
+  std::map<std::string, std::pair<std::string, Emitter>> emitters_;  // schema name -> port, emit
+  std::map<std::uint16_t, const Emitter*> routes_;
+  std::map<std::string, std::string> port_topic_;
+  std::optional<record::McapMessage> pending_;
+  std::optional<std::pair<std::int64_t, std::int64_t>> base_;  // graph time, log time of the start
+  std::uint64_t played_ = 0;
+  std::uint64_t malformed_ = 0;
+  bool finished_ = false;
+};
+
+template <class... T>
+void add_outputs(Contract& c, std::tuple<T...>* /*types*/) {
+  (c.output(
+       record::port_name(port_type_name<T>()), std::string(port_type_name<T>()),
+       [](const Params& p, const InputRates&) {
+         return Traffic{1000, p.number("rate_hz")};
+       },
+       "the recording's topic of this type"),
+   ...);
+}
+
+Contract source_replay() {
+  Contract c("source.replay",
+             "plays an MCAP recording of sink.record back onto the graph's topics, in time");
+  add_outputs(c, static_cast<msgs::reflect::TopicTypes*>(nullptr));
+  return c.required_param("file", ParamKind::kString, "", "the .mcap file to play")
+      .param("topics", std::string(), {},
+             "recorded topics to play, comma-separated; empty: every topic with a connected "
+             "output of its type")
+      .param("speed", 1.0, "", {0.01, 100}, "playback speed against the graph clock")
+      .param("loop", false, "start over at the end")
+      .param("restamp", true,
+             "shift stamps so that the first message is stamped now (false: as recorded)")
+      .param("rate_hz", 500.0, "Hz", {1, 10000}, "how often due messages are sent")
+      .implementation<Player>();
+}
+
 }  // namespace
 
 PTG_REGISTER_COMPONENT(sink_record)
+PTG_REGISTER_COMPONENT(source_replay)
 
 }  // namespace ptg::component

@@ -54,6 +54,20 @@ msg::CameraInfo camera_info(const sim::Intrinsics& in, std::int64_t stamp,
   return info;
 }
 
+void set(msg::Vector3& v, double x, double y, double z) {
+  v.x(x);
+  v.y(y);
+  v.z(z);
+}
+void set(msg::Pose3D& p, const Eigen::Isometry3d& pose) {
+  set(p.position(), pose.translation().x(), pose.translation().y(), pose.translation().z());
+  const Eigen::Quaterniond q(pose.linear());
+  p.orientation().x(q.x());
+  p.orientation().y(q.y());
+  p.orientation().z(q.z());
+  p.orientation().w(q.w());
+}
+
 // What every simulated camera shares: the scenario, its clock, and when frames are due.
 class SimulatedCamera : public Component {
  protected:
@@ -262,16 +276,23 @@ class SimTof final : public SimulatedCamera {
     m->width(static_cast<std::uint32_t>(r.width));
     m->height(static_cast<std::uint32_t>(r.height));
     m->mask().assign(r.size(), 0);
-    std::map<std::uint16_t, std::pair<Eigen::Vector3d, std::uint32_t>> targets;
+    struct Target {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      Eigen::AlignedBox3d box;
+      std::uint32_t count = 0;
+    };
+    std::map<std::uint16_t, Target> targets;
     for (std::size_t i = 0; i < r.size(); ++i) {
       const auto l = r.labels[i];
       if (!sim::label::is_person(l)) continue;
       m->mask()[i] = static_cast<std::uint8_t>(std::min<std::uint16_t>(l, 255));
       const int u = static_cast<int>(i) % r.width, v = static_cast<int>(i) / r.width;
       const double z = r.z[i];
-      auto& [sum, count] = targets[l];
-      sum += Eigen::Vector3d((u - in.cx) / in.fx * z, (v - in.cy) / in.fy * z, z);
-      ++count;
+      auto& target = targets[l];
+      const Eigen::Vector3d p((u - in.cx) / in.fx * z, (v - in.cy) / in.fy * z, z);
+      target.sum += p;
+      target.box.extend(p);
+      ++target.count;
       m->selected().x().push_back(static_cast<float>((u - in.cx) / in.fx * z));
       m->selected().y().push_back(static_cast<float>((v - in.cy) / in.fy * z));
       m->selected().z().push_back(static_cast<float>(z));
@@ -279,11 +300,11 @@ class SimTof final : public SimulatedCamera {
     for (const auto& [id, acc] : targets) {
       msg::SegmentedTarget target;
       target.target_id(id);
-      const Eigen::Vector3d c = acc.first / acc.second;
-      target.centroid().x(c.x());
-      target.centroid().y(c.y());
-      target.centroid().z(c.z());
-      target.pixel_count(acc.second);
+      const Eigen::Vector3d c = acc.sum / acc.count;
+      set(target.centroid(), c.x(), c.y(), c.z());
+      const Eigen::Vector3d extent = acc.box.sizes();
+      set(target.size(), extent.x(), extent.y(), extent.z());
+      target.pixel_count(acc.count);
       m->targets().push_back(target);
     }
     m->ground_truth_stamp_ns(stamp);
@@ -362,20 +383,6 @@ Contract sim_rgb() {
       .required_param("camera", ParamKind::kString, "", "the camera's name in the scenario")
       .param("frame_id", std::string(), {}, "frame id of the messages; default CAMERA_optical")
       .implementation<SimRgb>();
-}
-
-void set(msg::Vector3& v, double x, double y, double z) {
-  v.x(x);
-  v.y(y);
-  v.z(z);
-}
-void set(msg::Pose3D& p, const Eigen::Isometry3d& pose) {
-  set(p.position(), pose.translation().x(), pose.translation().y(), pose.translation().z());
-  const Eigen::Quaterniond q(pose.linear());
-  p.orientation().x(q.x());
-  p.orientation().y(q.y());
-  p.orientation().z(q.z());
-  p.orientation().w(q.w());
 }
 
 class SimTruth final : public Component {

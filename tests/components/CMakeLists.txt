@@ -5,3 +5,11 @@ ptg_test(components_sim_core_test SOURCES sim_core_test.cpp
 target_compile_definitions(components_sim_core_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(components_record_core_test SOURCES record_core_test.cpp DEPS ptg_record_core
          LABELS "components;sanitize")
+ptg_test(components_record_replay_test SOURCES record_replay_test.cpp
+         DEPS ptg_runtime ptg_record_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         LABELS "components;runtime;sanitize" TIMEOUT 300 FASTDDS)
+target_compile_definitions(components_record_replay_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ptg_test(components_sim_test SOURCES sim_components_test.cpp
+         DEPS ptg_runtime ptg_record_core ptg_sim_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         LABELS "components;runtime;sanitize" TIMEOUT 300 FASTDDS)
+target_compile_definitions(components_sim_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

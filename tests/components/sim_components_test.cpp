@@ -1,0 +1,132 @@
+// The simulator's components inside the runtime: what they publish is the scenario at the
+// instant their stamps say, counted from the run's origin, with truth that agrees with the
+// images (checked on a recording of one run).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "components/api/registry.hpp"
+#include "components/record/core/mcap.hpp"
+#include "components/sim/core/motion.hpp"
+#include "graph/check.hpp"
+#include "graph/dds/participant.hpp"
+#include "graph/runtime/host_runtime.hpp"
+#include "idl/fastdds/perception.h"
+#include "idl/fastdds/sensors.h"
+#include "idl/fastdds/system.h"
+#include "idl/msgs/serialize.hpp"
+
+namespace ptg {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(SimComponents, PublishTheScenarioAtTheirStampsWithConsistentTruth) {
+  const auto dir = fs::temp_directory_path() / ("ptg_sim_components_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const auto scenario = fs::path(PTG_SOURCE_DIR) / "configs/scenarios/demo.yaml";
+  const auto file = dir / "graph.yaml";
+  const auto recording = dir / "run.mcap";
+  std::ofstream(file)
+      << "graph: sim_test\ndds: { domain: " << 60 + getpid() % 40 << " }\nhosts: [h]\ncomponents:\n"
+      << "  tof: { type: sim.tof, host: h, params: { scenario: " << scenario.string()
+      << ", camera: tof_top }, outputs: { frame: tof/frame, truth_mask: tof/mask } }\n"
+      << "  truth: { type: sim.truth, host: h, params: { scenario: " << scenario.string()
+      << ", delay_s: 0.5 }, outputs: { truth: truth, human_clouds: humans } }\n"
+      << "  dets: { type: sim.detections, host: h, params: { miss_rate: 0, false_positives: 0 },"
+      << " inputs: { truth: truth }, outputs: { detections: detections } }\n"
+      << "  rec: { type: sink.record, host: h, params: { file: " << recording.string()
+      << " }, inputs: { tof_frame: tof/frame, human_segmentation: tof/mask,"
+      << " ground_truth: truth, human_clouds: humans, detections: detections } }\n";
+  const auto checked = graph::check_graph_file(file, component::builtin_registry());
+  ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
+  // The run starts 2 s into the scenario's past: every stamp is counted from this origin.
+  const std::int64_t origin =
+      std::chrono::system_clock::now().time_since_epoch().count() - 2'000'000'000;
+  {
+    runtime::HostOptions o;
+    o.host = "h";
+    o.clock = runtime::GraphClock::wall(origin);
+    o.participant = dds::loopback_config(0, "sim_test");
+    o.log = [](const std::string&) {};
+    runtime::HostRuntime host(checked.graph, o);
+    host.start();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    host.stop();
+  }
+  const auto contents = record::McapReader().read_all(recording);
+  std::map<std::uint16_t, std::string> topic;
+  for (const auto& c : contents.channels) topic[c.id] = c.topic;
+  const sim::Motion motion(sim::load_scenario_or_throw(scenario));
+  std::map<std::int64_t, msg::ToFFrame> frames;
+  std::size_t truths = 0, masks = 0, clouds = 0, detections = 0;
+  for (const auto& m : contents.messages) {
+    const auto& t = topic[m.channel_id];
+    if (t == "truth") {
+      msg::GroundTruth g;
+      msgs::deserialize(m.payload, g);
+      const double s = static_cast<double>(g.header().stamp_ns() - origin) / 1e9;
+      ASSERT_GT(s, 1.9);
+      const auto people = motion.people(s);
+      ASSERT_EQ(g.people().size(), 3U);
+      for (std::size_t i = 0; i < people.size(); ++i) {
+        EXPECT_NEAR(g.people()[i].position().x(), people[i].xy.x(), 1e-9);
+        EXPECT_NEAR(g.people()[i].position().y(), people[i].xy.y(), 1e-9);
+      }
+      EXPECT_TRUE(g.has_robot());
+      ++truths;
+    } else if (t == "tof/frame") {
+      msg::ToFFrame f;
+      msgs::deserialize(m.payload, f);
+      EXPECT_EQ(f.width(), 160U);
+      frames.emplace(f.header().stamp_ns(), std::move(f));
+    } else if (t == "tof/mask") {
+      msg::HumanSegmentation mask;
+      msgs::deserialize(m.payload, mask);
+      const auto frame = frames.find(mask.header().stamp_ns());
+      ASSERT_NE(frame, frames.end()) << "every mask belongs to a frame of the same stamp";
+      std::size_t people_pixels = 0, with_depth = 0;
+      for (std::size_t i = 0; i < mask.mask().size(); ++i) {
+        if (mask.mask()[i] == 0) continue;
+        ++people_pixels;
+        with_depth += std::isfinite(frame->second.depth()[i]) ? 1 : 0;
+      }
+      EXPECT_GT(people_pixels, 20U) << "people are under the top-view camera";
+      EXPECT_GT(with_depth, people_pixels * 9 / 10) << "a person's pixels have depth";
+      std::uint32_t counted = 0;
+      for (const auto& target : mask.targets()) counted += target.pixel_count();
+      EXPECT_EQ(counted, people_pixels);
+      ++masks;
+    } else if (t == "humans") {
+      msg::HumanClouds h;
+      msgs::deserialize(m.payload, h);
+      EXPECT_EQ(h.items().size(), 3U);
+      // Posed as the people stood delay_s earlier, and stamped then.
+      const double s = static_cast<double>(h.header().stamp_ns() - origin) / 1e9;
+      const auto people = motion.people(s);
+      for (std::size_t i = 0; i < h.items().size(); ++i) {
+        EXPECT_NEAR(h.items()[i].centroid().x(), people[i].xy.x(), 0.15);
+        EXPECT_GT(h.items()[i].points().x().size(), 300U);
+      }
+      ++clouds;
+    } else if (t == "detections") {
+      msg::Detections d;
+      msgs::deserialize(m.payload, d);
+      EXPECT_EQ(d.items().size(), 3U);  // no misses, no false positives asked
+      ++detections;
+    }
+  }
+  EXPECT_GT(truths, 20U);
+  EXPECT_GT(masks, 20U);
+  EXPECT_GT(clouds, 10U);
+  EXPECT_GT(detections, 20U);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ptg
