@@ -139,45 +139,64 @@ class SimRgbd final : public SimulatedCamera {
     ctx.emit("camera_info", camera_info(cam.depth, stamp, frame_));
   }
 
-  // Organized, in the optical frame; colour looked up in the rgb image through its intrinsics
-  // (the two share the pose in the simulator).
+  // Organized, in the optical frame; each depth pixel's colour is the rgb pixel on the same ray
+  // (the two share the pose in the simulator), found once per pixel when the camera is built.
   std::shared_ptr<msg::PointCloud> cloud(const sim::DepthMillimetres& depth,
-                                         const std::vector<std::uint8_t>& rgb,
-                                         std::int64_t stamp) const {
+                                         const std::vector<std::uint8_t>& rgb, std::int64_t stamp) {
     const auto& in = sim_.camera().depth;
     const auto& rin = sim_.camera().rgb;
+    const std::size_t n = depth.mm.size();
+    if (colour_of_pixel_.size() != n) {
+      colour_of_pixel_.assign(n, -1);
+      column_.resize(static_cast<std::size_t>(in.width));
+      row_.resize(static_cast<std::size_t>(in.height));
+      for (int u = 0; u < in.width; ++u)
+        column_[static_cast<std::size_t>(u)] = static_cast<float>((u - in.cx) / in.fx);
+      for (int v = 0; v < in.height; ++v)
+        row_[static_cast<std::size_t>(v)] = static_cast<float>((v - in.cy) / in.fy);
+      for (int v = 0; v < in.height; ++v) {
+        for (int u = 0; u < in.width; ++u) {
+          const auto ru =
+              static_cast<int>(std::lround(rin.fx * column_[static_cast<std::size_t>(u)] + rin.cx));
+          const auto rv =
+              static_cast<int>(std::lround(rin.fy * row_[static_cast<std::size_t>(v)] + rin.cy));
+          if (ru >= 0 && rv >= 0 && ru < rin.width && rv < rin.height) {
+            colour_of_pixel_[static_cast<std::size_t>(v * in.width + u)] =
+                (rv * rin.width + ru) * 3;
+          }
+        }
+      }
+    }
     auto c = std::make_shared<msg::PointCloud>();
     c->header().stamp_ns(stamp);
     msgs::set_frame_id(*c, frame_);
     c->width(static_cast<std::uint32_t>(in.width));
     c->height(static_cast<std::uint32_t>(in.height));
-    const std::size_t n = depth.mm.size();
     auto& x = c->points().x();
     auto& y = c->points().y();
     auto& z = c->points().z();
     x.resize(n);
     y.resize(n);
     z.resize(n);
-    c->rgb().assign(n * 3, 0);
+    auto& colour = c->rgb();
+    colour.assign(n * 3, 0);
     bool dense = true;
+    constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
     for (int v = 0; v < in.height; ++v) {
+      const float fy = row_[static_cast<std::size_t>(v)];
       for (int u = 0; u < in.width; ++u) {
         const auto i = static_cast<std::size_t>(v * in.width + u);
         if (depth.mm[i] == 0) {
-          x[i] = y[i] = z[i] = std::numeric_limits<float>::quiet_NaN();
+          x[i] = y[i] = z[i] = kNaN;
           dense = false;
           continue;
         }
-        const double zm = depth.mm[i] / 1000.0;
-        const double xm = (u - in.cx) * zm / in.fx, ym = (v - in.cy) * zm / in.fy;
-        x[i] = static_cast<float>(xm);
-        y[i] = static_cast<float>(ym);
-        z[i] = static_cast<float>(zm);
-        const auto ru = static_cast<int>(std::lround(rin.fx * xm / zm + rin.cx));
-        const auto rv = static_cast<int>(std::lround(rin.fy * ym / zm + rin.cy));
-        if (ru >= 0 && rv >= 0 && ru < rin.width && rv < rin.height) {
-          std::memcpy(&c->rgb()[i * 3], &rgb[static_cast<std::size_t>((rv * rin.width + ru) * 3)],
-                      3);
+        const float zm = static_cast<float>(depth.mm[i]) * 0.001F;
+        x[i] = column_[static_cast<std::size_t>(u)] * zm;
+        y[i] = fy * zm;
+        z[i] = zm;
+        if (const auto from = colour_of_pixel_[i]; from >= 0) {
+          std::memcpy(&colour[i * 3], &rgb[static_cast<std::size_t>(from)], 3);
         }
       }
     }
@@ -185,6 +204,8 @@ class SimRgbd final : public SimulatedCamera {
     return c;
   }
 
+  std::vector<std::int32_t> colour_of_pixel_;  // byte offset in the rgb image, -1: outside
+  std::vector<float> column_, row_;            // (u - cx) / fx and (v - cy) / fy
   bool cloud_;
 };
 

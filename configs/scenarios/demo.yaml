@@ -1,4 +1,4 @@
-# The demo rig (configs/demo.yaml): an 8 x 6 m lab with an OR table and a door, two Kinect v1
+# The demo's rig (configs/demo.yaml): an 8 x 6 m lab with an OR table and a door, two Kinect v1
 # on client hosts, a FullHD marker camera, a top-view ToF camera, three people and the robot.
 # Every key is described in configs/scenarios/README.md; `ptsim preview` draws it.
 name: demo
@@ -20,16 +20,19 @@ cameras:
     model: kinect1
     position: [0.3, 0.3, 2.6]
     look_at: [4.0, 3.0, 0.9]
+    fps: 15        # half the device's rate: the demo runs every host on one 2-core machine
     seed: 1
   kinect_b:
     model: kinect1
     position: [7.7, 5.7, 2.6]
     look_at: [4.0, 3.0, 0.9]
+    fps: 15
     seed: 2
   marker_cam:
     model: rgb_fullhd
     position: [7.7, 0.3, 2.4]
     look_at: [4.0, 3.0, 1.0]
+    fps: 10        # the tag detector's rate; a FullHD frame costs about 30 ms to render here
     seed: 3
   tof_top:
     model: tof_p100

@@ -31,7 +31,7 @@ SYNOPSIS
     ptgraph schema
     ptgraph run FILE (--host NAME | --local) [--duration S] [--clock wall|sim] [--speed X]
                 [--clock-origin NS] [--inventory FILE] [--interface ADDR]... [--peer ADDR]...
-                [--loopback] [--threads N] [--no-table]
+                [--loopback] [--threads N] [--no-table] [--runnable-only] [--report DIR]
     ptgraph status FILE [--json] [--watch] [--wait S] [--inventory FILE] [--interface ADDR]...
                 [--peer ADDR]...
     ptgraph selfcheck [--messages N] [--timeout-ms MS] [--domain D]
@@ -98,6 +98,12 @@ COMMANDS
         --clock wall|sim   the graph clock (default wall). sim runs --speed X times faster
                            than real time (default 10); timers tick faster and every stamp
                            is the tick's own graph time, consistent across --local hosts
+        --report DIR       with --local: write the last status of every host (per-component
+                           CPU time, message rates, drops, skipped ticks) to DIR/status.txt
+                           and DIR/status.json when the run ends
+        --runnable-only    leave out the components this build cannot run yet (each named
+                           on stderr) instead of refusing to start; their topics keep only
+                           the endpoints that run
         --clock-origin NS  when the run started, in ns since the epoch: give every host of a
                            rig the same value so that their simulated cameras render the
                            same scenario instants and sim clocks agree (--local does this)

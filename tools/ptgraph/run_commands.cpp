@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -134,6 +135,8 @@ struct RunArgs {
   bool table = true;
   std::size_t threads = 0;
   std::filesystem::path inventory;
+  bool runnable_only = false;
+  std::filesystem::path report;  // --local: the last status of every host goes here
 };
 
 // --inventory: this host's address as the DDS interface, the other hosts' as unicast peers
@@ -219,6 +222,45 @@ int refuse_not_runnable(const graph::ResolvedGraph& g, const std::string& host) 
   return refused;
 }
 
+// --runnable-only: the graph without its contract-only components (each named on stderr), so
+// that what is built runs while the rest is still being written. Their topics lose those
+// endpoints; a topic nobody is left to use is dropped.
+graph::ResolvedGraph runnable_part(const graph::ResolvedGraph& g, const std::string& host) {
+  graph::ResolvedGraph out = g;
+  out.components.clear();
+  std::map<std::size_t, std::size_t> index;
+  for (std::size_t i = 0; i < g.components.size(); ++i) {
+    const auto& comp = g.components[i];
+    if (comp.contract != nullptr && !comp.contract->runnable()) {
+      if (host.empty() || comp.host == host) {
+        std::cerr << "ptgraph run: left out components." << comp.name << " (" << comp.type
+                  << "): " << comp.contract->not_runnable_reason() << "\n";
+      }
+      continue;
+    }
+    index[i] = out.components.size();
+    out.components.push_back(comp);
+  }
+  out.topics.clear();
+  for (const auto& [name, topic] : g.topics) {
+    graph::Topic kept = topic;
+    const auto remap = [&](std::vector<graph::Endpoint>& endpoints) {
+      std::vector<graph::Endpoint> left;
+      for (auto e : endpoints) {
+        if (const auto it = index.find(e.component); it != index.end()) {
+          e.component = it->second;
+          left.push_back(e);
+        }
+      }
+      endpoints = std::move(left);
+    };
+    remap(kept.writers);
+    remap(kept.readers);
+    if (!kept.writers.empty() || !kept.readers.empty()) out.topics.emplace(name, std::move(kept));
+  }
+  return out;
+}
+
 runtime::GraphClock clock_of(const RunArgs& a) {
   if (!a.simulated)
     return a.clock_origin ? runtime::GraphClock::wall(*a.clock_origin) : runtime::GraphClock();
@@ -276,6 +318,7 @@ int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
   if (a.simulated) {
     common.insert(common.end(), {"--clock", "sim", "--speed", std::to_string(a.speed)});
   }
+  if (a.runnable_only) common.emplace_back("--runnable-only");
   std::error_code ec;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
   std::vector<std::pair<std::string, graph::ChildProcess>> children;
@@ -311,6 +354,19 @@ int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
   console.table(runtime::format_status_table(monitor.snapshots(), runtime::wall_now_ns(),
                                              monitor.lost_after_ns()),
                 /*last=*/true);
+  if (!a.report.empty()) {
+    // Per-component timings, rates, drops and skipped ticks of the whole run, for the report.
+    std::error_code report_error;
+    std::filesystem::create_directories(a.report, report_error);
+    const auto now = runtime::wall_now_ns();
+    std::ofstream(a.report / "status.txt")
+        << runtime::format_status_table(monitor.snapshots(), now, monitor.lost_after_ns());
+    std::ofstream json(a.report / "status.json");
+    json << runtime::format_status_json(monitor.snapshots(), now, monitor.lost_after_ns());
+    if (!json)
+      console.log(
+          runtime::log_line("local", "cannot write " + (a.report / "status.json").string()));
+  }
   console.log(runtime::log_line("local", "stopping every host"));
   for (auto& [host, child] : children) child.terminate();
   for (auto& [host, child] : children) {
@@ -363,6 +419,10 @@ int run_command(const std::vector<std::string_view>& args) {
       const auto v = parse_double(args[++i]);
       if (!v || *v < 1 || *v > 256) return usage("run: --threads expects 1..256");
       a.threads = static_cast<std::size_t>(*v);
+    } else if (arg == "--report" && has_value) {
+      a.report = std::string(args[++i]);
+    } else if (arg == "--runnable-only") {
+      a.runnable_only = true;
     } else if (arg == "--no-table") {
       a.table = false;
     } else if (arg.starts_with("-")) {
@@ -386,12 +446,13 @@ int run_command(const std::vector<std::string_view>& args) {
               << "\n";
     return kUsage;
   }
-  if (refuse_not_runnable(c->graph, a.host) > 0) return kInvalid;
+  const graph::ResolvedGraph g = a.runnable_only ? runnable_part(c->graph, a.host) : c->graph;
+  if (refuse_not_runnable(g, a.host) > 0) return kInvalid;
   if (!a.inventory.empty()) {
     if (a.local) return usage("run: --inventory is for --host; --local runs on loopback");
-    if (!apply_inventory(a.inventory, c->graph, a.host, a.interfaces, a.peers)) return kInvalid;
+    if (!apply_inventory(a.inventory, g, a.host, a.interfaces, a.peers)) return kInvalid;
   }
-  return a.local ? run_local(a, c->graph) : run_host(a, c->graph);
+  return a.local ? run_local(a, g) : run_host(a, g);
 }
 
 int status_command(const std::vector<std::string_view>& args) {

@@ -13,9 +13,13 @@
 #include <string_view>
 #include <vector>
 
+#include "components/record/core/mcap.hpp"
 #include "components/sim/core/camera_sim.hpp"
 #include "components/sim/core/preview.hpp"
 #include "components/sim/core/scenario.hpp"
+#include "idl/fastdds/perception.h"
+#include "idl/fastdds/system.h"
+#include "idl/msgs/serialize.hpp"
 
 namespace {
 
@@ -33,6 +37,7 @@ SYNOPSIS
     ptsim render SCENARIO --camera NAME [--t SECONDS] [--what depth|rgb|amplitude|labels]
                  [--scale N] -o OUT.png
     ptsim calibration SCENARIO [-o OUT.yaml]
+    ptsim report SCENARIO RECORDING.mcap -o DIR
     ptsim --help
 
 DESCRIPTION
@@ -63,6 +68,12 @@ COMMANDS
     calibration SCENARIO [-o OUT.yaml]
         The cameras' poses as a calibration file for a graph's frames.calibration: one static
         transform world -> NAME_optical per camera (optical frame: x right, y down, z forward).
+
+    report SCENARIO RECORDING.mcap -o DIR
+        What a run recorded (sink.record) drawn over the scenario's map: each person's true
+        path (GroundTruth topics, solid) and each track (Tracks topics, dashed), as
+        DIR/top.svg and DIR/top.png, and DIR/report.md with the topics, message counts and time
+        span of the recording. Accuracy metrics against the truth are pteval's (not built yet).
 
 EXIT STATUS
     0 done; 1 usage error; 2 the scenario is invalid; 3 a file could not be written.
@@ -241,16 +252,120 @@ std::string calibration_yaml(const ptg::sim::Scenario& s) {
   return o.str();
 }
 
+constexpr std::array<ptg::sim::Rgb, 8> kTrailColours{{{214, 39, 40},
+                                                      {44, 160, 44},
+                                                      {231, 162, 27},
+                                                      {31, 119, 180},
+                                                      {148, 103, 189},
+                                                      {140, 86, 75},
+                                                      {227, 119, 194},
+                                                      {23, 190, 207}}};
+
+int report(const std::string& scenario_file, const std::string& recording, const std::string& dir) {
+  const auto s = load(scenario_file);
+  if (!s) return kInvalid;
+  std::optional<ptg::record::McapCursor> cursor;
+  try {
+    cursor.emplace(recording);
+  } catch (const std::exception& e) {
+    std::cerr << "ptsim: " << e.what() << "\n";
+    return kInvalid;
+  }
+  std::map<std::uint32_t, ptg::sim::Trail> truth, tracks;
+  std::map<std::string, std::uint64_t> per_topic;
+  std::int64_t first = 0, last = 0;
+  std::uint64_t malformed = 0;
+  try {
+    while (const auto m = cursor->next()) {
+      const auto& channel = cursor->channels().at(m->channel_id);
+      ++per_topic[channel.topic];
+      const auto schema = cursor->schemas().find(channel.schema_id);
+      if (schema == cursor->schemas().end()) continue;
+      try {
+        if (schema->second.name == "ptg::msg::GroundTruth") {
+          ptg::msg::GroundTruth g;
+          ptg::msgs::deserialize(m->payload, g);
+          first = first == 0 ? g.header().stamp_ns() : std::min(first, g.header().stamp_ns());
+          last = std::max(last, g.header().stamp_ns());
+          for (const auto& p : g.people()) {
+            auto& t = truth[p.id()];
+            t.label = "person " + std::to_string(p.id()) + " (truth)";
+            t.colour = kTrailColours[p.id() % kTrailColours.size()];
+            t.points.emplace_back(p.position().x(), p.position().y());
+          }
+        } else if (schema->second.name == "ptg::msg::Tracks") {
+          ptg::msg::Tracks ts;
+          ptg::msgs::deserialize(m->payload, ts);
+          for (const auto& tr : ts.items()) {
+            auto& t = tracks[tr.id()];
+            t.label = "track " + std::to_string(tr.id());
+            t.colour = kTrailColours[(tr.id() + 3) % kTrailColours.size()];
+            t.dashed = true;
+            t.points.emplace_back(tr.position().x(), tr.position().y());
+          }
+        }
+      } catch (const ptg::msgs::MalformedMessage&) {
+        ++malformed;
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "ptsim: " << recording << ": " << e.what() << "\n";
+    return kInvalid;
+  }
+  std::vector<ptg::sim::Trail> trails;
+  for (auto& [id, t] : truth) trails.push_back(std::move(t));
+  for (auto& [id, t] : tracks) trails.push_back(std::move(t));
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const auto base = std::filesystem::path(dir);
+  if (!write_text((base / "top.svg").string(), ptg::sim::preview_svg(*s, trails))) return kFailed;
+  auto top = ptg::sim::preview_image(*s, trails);
+  cv::Mat rgb(top.height, top.width, CV_8UC3, top.rgb.data());
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  if (!cv::imwrite((base / "top.png").string(), bgr)) {
+    std::cerr << "ptsim: cannot write " << (base / "top.png").string() << "\n";
+    return kFailed;
+  }
+  std::ostringstream md;
+  md << "# Run report: scenario " << s->name << "\n\n"
+     << "Recording `" << recording << "`"
+     << (cursor->truncated() ? " (cut: " + cursor->truncation_reason() + ")" : "") << ", "
+     << std::fixed << std::setprecision(1)
+     << (last > first ? static_cast<double>(last - first) / 1e9 : 0.0) << " s of ground truth.\n\n"
+     << "![top view](top.png)\n\n| topic | messages |\n|---|---|\n";
+  for (const auto& [topic, count] : per_topic) md << "| " << topic << " | " << count << " |\n";
+  md << "\nPeople in the truth: " << truth.size() << "; tracks: " << tracks.size() << ".\n";
+  if (tracks.empty()) {
+    md << "\nNo Tracks topic was recorded: without a tracker (tracker.people is not built yet) "
+          "there is nothing to compare with the truth.\n";
+  }
+  md << "Accuracy metrics (MOTA, position error, identity switches) are pteval's, which is not "
+        "built yet.\n";
+  if (malformed > 0) md << "\n" << malformed << " messages did not decode and were skipped.\n";
+  if (!write_text((base / "report.md").string(), md.str())) return kFailed;
+  std::cerr << "ptsim: report of " << recording << " in " << dir
+            << " (top.svg, top.png, report.md)\n";
+  return kOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty()) return usage("expected a command: check, preview, render or calibration");
+  if (args.empty())
+    return usage("expected a command: check, preview, render, calibration or report");
   if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     std::cout << kHelp;
     return kOk;
   }
   const std::string& command = args[0];
+  if (command == "report") {
+    if (args.size() != 5 || args[3] != "-o") {
+      return usage("report: expected SCENARIO RECORDING.mcap -o DIR");
+    }
+    return report(args[1], args[2], args[4]);
+  }
   if (command != "check" && command != "preview" && command != "render" &&
       command != "calibration") {
     return usage("unknown command '" + command + "'");

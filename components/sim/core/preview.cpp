@@ -6,6 +6,8 @@
 
 #include "components/sim/core/motion.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 namespace ptg::sim {
 
 namespace {
@@ -36,23 +38,28 @@ class Svg {
   double height_m_;
 };
 
-// Where a camera's view meets the floor (or the far range), as a polygon in the floor plane:
-// the rays through the image corners and edge midpoints, cut at the floor or max range.
-std::vector<Eigen::Vector2d> footprint(const Camera& c) {
+// What a camera sees, drawn on the floor plan: the rays along the image border, each cut where
+// it leaves the room (floor, wall or ceiling) or at the camera's range, seen from above.
+std::vector<Eigen::Vector2d> footprint(const Camera& c, const Eigen::Vector3d& room) {
   const Intrinsics& in = c.depth.width > 0 ? c.depth : c.rgb;
+  std::vector<std::pair<double, double>> border;
+  constexpr int kSteps = 12;
+  const double w = in.width - 1.0, h = in.height - 1.0;
+  for (int k = 0; k < kSteps; ++k) border.emplace_back(w * k / kSteps, 0);
+  for (int k = 0; k < kSteps; ++k) border.emplace_back(w, h * k / kSteps);
+  for (int k = 0; k < kSteps; ++k) border.emplace_back(w - w * k / kSteps, h);
+  for (int k = 0; k < kSteps; ++k) border.emplace_back(0, h - h * k / kSteps);
   std::vector<Eigen::Vector2d> out;
-  out.emplace_back(c.pose.translation().head<2>());
-  const std::array<std::pair<double, double>, 5> pixels{{{0, in.height - 1.0},
-                                                         {0, (in.height - 1.0) / 2},
-                                                         {(in.width - 1.0) / 2, 0},
-                                                         {in.width - 1.0, (in.height - 1.0) / 2},
-                                                         {in.width - 1.0, in.height - 1.0}}};
-  for (const auto& [u, v] : pixels) {
+  const Eigen::Vector3d o = c.pose.translation();
+  for (const auto& [u, v] : border) {
     const Eigen::Vector3d ray =
         c.pose.linear() * Eigen::Vector3d((u - in.cx) / in.fx, (v - in.cy) / in.fy, 1).normalized();
-    const Eigen::Vector3d o = c.pose.translation();
     double t = c.max_range_m;
-    if (ray.z() < -1e-6) t = std::min(t, -o.z() / ray.z());
+    for (int k = 0; k < 3; ++k) {
+      if (std::fabs(ray[k]) < 1e-9) continue;
+      const double exit = ray[k] > 0 ? (room[k] - o[k]) / ray[k] : -o[k] / ray[k];
+      if (exit > 0) t = std::min(t, exit);
+    }
     out.emplace_back((o + ray * t).head<2>());
   }
   return out;
@@ -60,7 +67,7 @@ std::vector<Eigen::Vector2d> footprint(const Camera& c) {
 
 }  // namespace
 
-std::string preview_svg(const Scenario& s) {
+std::string preview_svg(const Scenario& s, const std::vector<Trail>& trails) {
   const Svg svg(s);
   const double w = s.room.size.x() * kScale + 2 * kMargin + 230;
   const double h = s.room.size.y() * kScale + 2 * kMargin;
@@ -103,7 +110,7 @@ std::string preview_svg(const Scenario& s) {
     }
   }
   for (const auto& c : s.cameras) {
-    const auto poly = footprint(c);
+    const auto poly = footprint(c, s.room.size);
     o << "<polygon points=\"";
     for (const auto& p : poly) o << svg.point(p) << " ";
     o << "\" fill=\"#4477aa\" fill-opacity=\"0.10\" stroke=\"#4477aa\" stroke-dasharray=\"4 "
@@ -123,7 +130,13 @@ std::string preview_svg(const Scenario& s) {
     for (double t = from; t <= to; t += kStep) o << svg.point(position_at(t)) << " ";
     o << "\"/>\n";
   };
-  for (std::size_t i = 0; i < s.people.size(); ++i) {
+  for (const auto& t : trails) {
+    o << "<polyline fill=\"none\" stroke=\"" << css(t.colour) << "\" stroke-width=\"2\""
+      << (t.dashed ? " stroke-dasharray=\"5 3\"" : "") << " points=\"";
+    for (const auto& p : t.points) o << svg.point(p) << " ";
+    o << "\"/>\n";
+  }
+  for (std::size_t i = 0; i < s.people.size() && trails.empty(); ++i) {
     const auto& p = s.people[i];
     const std::string colour = kPalette[i % kPalette.size()];
     const double end = p.end_s >= 0 ? p.end_s : s.duration_s;
@@ -140,7 +153,7 @@ std::string preview_svg(const Scenario& s) {
       << svg.x(start.x()) - 4 << "\" y=\"" << svg.y(start.y()) + 4 << "\" font-weight=\"bold\">"
       << p.id << "</text>\n";
   }
-  if (s.robot) {
+  if (s.robot && trails.empty()) {
     auto at = [&](double t) -> Eigen::Vector2d {
       return motion.robot(t)->base.translation().head<2>();
     };
@@ -162,7 +175,14 @@ std::string preview_svg(const Scenario& s) {
   double ly = kMargin + 10;
   o << "<text x=\"" << lx << "\" y=\"" << ly << "\" font-weight=\"bold\">" << s.name << " (seed "
     << s.seed << ", " << s.duration_s << " s)</text>\n";
-  for (std::size_t i = 0; i < s.people.size(); ++i) {
+  for (const auto& t : trails) {
+    ly += 18;
+    o << "<line x1=\"" << lx << "\" y1=\"" << ly - 4 << "\" x2=\"" << lx + 14 << "\" y2=\""
+      << ly - 4 << "\" stroke=\"" << css(t.colour) << "\" stroke-width=\"3\""
+      << (t.dashed ? " stroke-dasharray=\"4 2\"" : "") << "/><text x=\"" << lx + 18 << "\" y=\""
+      << ly << "\">" << t.label << "</text>\n";
+  }
+  for (std::size_t i = 0; i < s.people.size() && trails.empty(); ++i) {
     ly += 18;
     const auto& p = s.people[i];
     o << "<rect x=\"" << lx << "\" y=\"" << ly - 10 << "\" width=\"12\" height=\"12\" fill=\""
@@ -182,6 +202,62 @@ std::string preview_svg(const Scenario& s) {
     << "\" y=\"" << ly << "\">camera view on the floor</text>\n";
   o << "</svg>\n";
   return o.str();
+}
+
+TopImage preview_image(const Scenario& s, const std::vector<Trail>& trails, double pixels_per_m) {
+  const int margin = 30;
+  const int legend = 260;
+  const int w = static_cast<int>(s.room.size.x() * pixels_per_m) + 2 * margin + legend;
+  const int h = static_cast<int>(s.room.size.y() * pixels_per_m) + 2 * margin;
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  const auto px = [&](const Eigen::Vector2d& p) {
+    return cv::Point(
+        static_cast<int>(std::lround(margin + p.x() * pixels_per_m)),
+        static_cast<int>(std::lround(margin + (s.room.size.y() - p.y()) * pixels_per_m)));
+  };
+  const auto colour = [](const Rgb& c) { return cv::Scalar(c[0], c[1], c[2]); };  // image is rgb
+  cv::rectangle(img, px({0, s.room.size.y()}), px({s.room.size.x(), 0}), cv::Scalar(234, 241, 244),
+                cv::FILLED);
+  for (int gx = 1; gx < s.room.size.x(); ++gx)
+    cv::line(img, px({gx, 0.0}), px({gx, s.room.size.y()}), cv::Scalar(220, 220, 220));
+  for (int gy = 1; gy < s.room.size.y(); ++gy)
+    cv::line(img, px({0.0, gy}), px({s.room.size.x(), gy}), cv::Scalar(220, 220, 220));
+  cv::rectangle(img, px({0, s.room.size.y()}), px({s.room.size.x(), 0}), cv::Scalar(50, 50, 50), 3);
+  for (const auto& b : s.room.boxes) {
+    std::vector<cv::Point> corners;
+    const Eigen::Rotation2Dd r(b.yaw_rad);
+    for (const auto& [sx, sy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+      corners.push_back(
+          px(b.centre.head<2>() + r * Eigen::Vector2d(sx * b.size.x() / 2, sy * b.size.y() / 2)));
+    }
+    cv::fillConvexPoly(img, corners, colour(b.material.colour));
+    cv::polylines(img, corners, true, cv::Scalar(80, 80, 80));
+  }
+  for (const auto& c : s.cameras) {
+    const auto poly = footprint(c, s.room.size);
+    std::vector<cv::Point> pts;
+    for (const auto& p : poly) pts.push_back(px(p));
+    cv::polylines(img, pts, true, cv::Scalar(68, 119, 170));
+    cv::circle(img, px(c.pose.translation().head<2>()), 5, cv::Scalar(34, 68, 119), cv::FILLED);
+    cv::putText(img, c.name, px(c.pose.translation().head<2>()) + cv::Point(7, -7),
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(34, 68, 119), 1, cv::LINE_AA);
+  }
+  int ly = margin + 10;
+  const int lx = static_cast<int>(s.room.size.x() * pixels_per_m) + 2 * margin;
+  cv::putText(img, s.name, {lx, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
+  for (const auto& t : trails) {
+    for (std::size_t i = 1; i < t.points.size(); ++i) {
+      if (t.dashed && (i / 4) % 2 == 1) continue;
+      cv::line(img, px(t.points[i - 1]), px(t.points[i]), colour(t.colour), 2, cv::LINE_AA);
+    }
+    ly += 20;
+    cv::line(img, {lx, ly - 4}, {lx + 16, ly - 4}, colour(t.colour), 3);
+    cv::putText(img, t.label, {lx + 22, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
+  }
+  TopImage out{w, h, std::vector<std::uint8_t>(img.data, img.data + img.total() * 3)};
+  return out;
 }
 
 }  // namespace ptg::sim
