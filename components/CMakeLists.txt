@@ -5,6 +5,12 @@ ptg_library(ptg_util_core SOURCES util/core/probe_check.cpp util/core/test_patte
 # MCAP files (recorder and player): writer, reader, CRC-32. Plain C++.
 ptg_library(ptg_record_core SOURCES record/core/mcap.cpp record/core/crc32.cpp)
 
+# Real data as streams: file sequences, PCD and image readers (PCL and OpenCV inside), OpenNI2.
+ptg_library(ptg_source_core
+  SOURCES source/core/file_sequence.cpp source/core/readers.cpp source/core/openni2_camera.cpp
+  DEPS ptg_msgs
+  PRIVATE_DEPS ptg_msgs_pcl ptg_msgs_cv ptg::dep::pcl ptg::dep::opencv ptg::dep::openni2)
+
 # The simulator: scenarios, motion, ray casting, device models (issue 5). Plain C++.
 ptg_library(ptg_sim_core
   SOURCES sim/core/scenario.cpp sim/core/motion.cpp sim/core/render.cpp sim/core/sensors.cpp
@@ -19,4 +25,5 @@ ptg_library(ptg_components
           fusion/fusion_components.cpp tof/tof_components.cpp marker/marker_components.cpp
           tracker/tracker_components.cpp counter/counter_components.cpp
           safety/safety_components.cpp util/util_components.cpp record/record_components.cpp
-  DEPS ptg_component_api ptg_util_core ptg_sim_core ptg_record_core ptg_msgs)
+          source/source_components.cpp
+  DEPS ptg_component_api ptg_util_core ptg_sim_core ptg_record_core ptg_source_core ptg_msgs)

@@ -13,3 +13,8 @@ ptg_test(components_sim_test SOURCES sim_components_test.cpp
          DEPS ptg_runtime ptg_record_core ptg_sim_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
          LABELS "components;runtime;sanitize" TIMEOUT 300 FASTDDS)
 target_compile_definitions(components_sim_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ptg_test(components_source_test SOURCES source_test.cpp
+         DEPS ptg_source_core ptg_runtime ptg_record_core ptg::dep::opencv
+              "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         LABELS "components;runtime;sanitize" TIMEOUT 300 FASTDDS)
+target_compile_definitions(components_source_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

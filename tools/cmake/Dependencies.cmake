@@ -37,6 +37,11 @@ ptg_interface_target(pcl ${PCL_LIBRARIES})
 target_include_directories(ptg_dep_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(ptg_dep_pcl INTERFACE ${PCL_DEFINITIONS})
 
+# OpenNI2 (libopenni2-dev) has a pkg-config file and no CMake package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OPENNI2 REQUIRED IMPORTED_TARGET libopenni2)
+ptg_interface_target(openni2 PkgConfig::OPENNI2)
+
 if(PTG_BUILD_TESTS)
   find_package(GTest REQUIRED)
   ptg_interface_target(gtest GTest::gtest GTest::gmock)

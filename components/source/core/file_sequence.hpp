@@ -1,0 +1,26 @@
+// A file or a folder of files played as a stream (source.pcd, source.images): the files in name
+// order, and when they are named the way PCL's grabbers name them (frame_YYYYMMDDTHHMMSS.ffffff),
+// the times they were taken, so that a recording plays at its own pace.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ptg::source {
+
+struct SequenceFile {
+  std::filesystem::path path;
+  std::optional<double> taken_s;  // seconds after the first file, from the name
+};
+
+// `extensions` lower case with the dot (".pcd"). Throws std::runtime_error naming the path when
+// it does not exist, is a folder without a single matching file, or a file of another kind.
+std::vector<SequenceFile> list_sequence(const std::filesystem::path& path,
+                                        const std::vector<std::string>& extensions);
+
+// Seconds since the epoch of a name like frame_20121214T142255.814212.pcd, or nullopt.
+std::optional<double> stamp_from_name(const std::string& file_name);
+
+}  // namespace ptg::source

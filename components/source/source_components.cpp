@@ -1,0 +1,212 @@
+// Real data as streams: PCD files (source.pcd), image files (source.images) and OpenNI2
+// devices or .oni recordings (source.openni2). Each runs on the host that has the data.
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "components/api/component.hpp"
+#include "components/api/registry.hpp"
+#include "components/source/core/file_sequence.hpp"
+#include "components/source/core/openni2_camera.hpp"
+#include "components/source/core/readers.hpp"
+#include "idl/fastdds/sensors.h"
+
+namespace ptg::component {
+namespace {
+
+constexpr double kHeader = traffic::kHeaderBytes;
+constexpr double kNsPerS = 1e9;
+
+// Which file is due at each tick: at the rate given, or at the pace of the times in the files'
+// names (PCL grabber recordings), looping or stopping at the end.
+class FilePlayer {
+ public:
+  FilePlayer(std::vector<source::SequenceFile> files, bool loop, bool use_names)
+      : files_(std::move(files)), loop_(loop), use_names_(use_names && files_.front().taken_s) {}
+
+  // The file to send at this tick, or nullptr when none is due.
+  const source::SequenceFile* due(TimeNs at) {
+    if (!start_) start_ = at;
+    if (next_ >= files_.size()) {
+      if (!loop_) return nullptr;
+      next_ = 0;
+      lap_start_ = at;
+    }
+    if (use_names_) {
+      const double elapsed = static_cast<double>(at - lap_start_.value_or(*start_)) / kNsPerS;
+      if (*files_[next_].taken_s > elapsed) return nullptr;
+    }
+    return &files_[next_++];
+  }
+  bool finished() const { return !loop_ && next_ >= files_.size(); }
+  std::size_t size() const { return files_.size(); }
+
+ private:
+  std::vector<source::SequenceFile> files_;
+  bool loop_;
+  bool use_names_;
+  std::size_t next_ = 0;
+  std::optional<TimeNs> start_;
+  std::optional<TimeNs> lap_start_;
+};
+
+class PcdSource final : public Component {
+ public:
+  explicit PcdSource(Setup& setup)
+      : player_(source::list_sequence(setup.params().text("path"), {".pcd"}),
+                setup.params().flag("loop"), setup.params().text("timing") == "names"),
+        frame_(setup.params().text("frame_id")) {
+    setup.every(period_of(setup.params().number("fps")),
+                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+  }
+
+ private:
+  void tick(TimeNs at, Context& ctx) {
+    const auto* file = player_.due(at);
+    if (file == nullptr) {
+      if (player_.finished() && !announced_) {
+        ctx.log(LogLevel::kInfo, "sent all " + std::to_string(player_.size()) + " files");
+        announced_ = true;
+      }
+      return;
+    }
+    try {
+      // One file is read again and again when looping over it: keep it.
+      if (player_.size() > 1 || !cached_)
+        cached_ = std::make_shared<msg::PointCloud>(source::read_pcd(file->path));
+      auto cloud = std::make_shared<msg::PointCloud>(*cached_);
+      cloud->header().stamp_ns(at);
+      msgs::set_frame_id(*cloud, frame_);
+      ctx.emit("cloud", std::move(cloud));
+    } catch (const std::exception& e) {
+      // A bad file is skipped, not the stream: counted as an error, named in the log.
+      ctx.log(LogLevel::kError, e.what());
+    }
+  }
+
+  FilePlayer player_;
+  std::string frame_;
+  std::shared_ptr<msg::PointCloud> cached_;
+  bool announced_ = false;
+};
+
+Contract source_pcd() {
+  return Contract("source.pcd",
+                  "PCD files as a point cloud stream: one file, or a folder in name order")
+      .output(
+          "cloud", "PointCloud",
+          [](const Params& p, const InputRates&) {
+            return Traffic{kHeader + 640.0 * 480 * 15, p.number("fps")};  // a Kinect-size cloud
+          },
+          "xyz (+ rgb when the file has it), organized when the file is; stamp: the tick")
+      .required_param("path", ParamKind::kString, "", "a .pcd file or a folder of them")
+      .param("fps", 10.0, "Hz", {0.1, 120}, "clouds per second (timing: rate)")
+      .param("timing", std::string("rate"), {"rate", "names"},
+             "rate: fps; names: the times in PCL grabber file names (frame_YYYYMMDDTHHMMSS.ffffff)")
+      .param("loop", true, "start over after the last file")
+      .param("frame_id", std::string("camera_optical"), {}, "frame id of the clouds")
+      .implementation<PcdSource>();
+}
+PTG_REGISTER_COMPONENT(source_pcd)
+
+class ImageSource final : public Component {
+ public:
+  explicit ImageSource(Setup& setup)
+      : player_(
+            source::list_sequence(setup.params().text("path"), {".png", ".jpg", ".jpeg", ".ppm",
+                                                                ".pgm", ".bmp", ".tif", ".tiff"}),
+            setup.params().flag("loop"), false),
+        frame_(setup.params().text("frame_id")) {
+    setup.every(period_of(setup.params().number("fps")),
+                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+  }
+
+ private:
+  void tick(TimeNs at, Context& ctx) {
+    const auto* file = player_.due(at);
+    if (file == nullptr) return;
+    try {
+      if (player_.size() > 1 || !cached_)
+        cached_ = std::make_shared<msg::Image>(source::read_image(file->path));
+      auto image = std::make_shared<msg::Image>(*cached_);
+      image->header().stamp_ns(at);
+      msgs::set_frame_id(*image, frame_);
+      ctx.emit("image", std::move(image));
+    } catch (const std::exception& e) {
+      ctx.log(LogLevel::kError, e.what());
+    }
+  }
+
+  FilePlayer player_;
+  std::string frame_;
+  std::shared_ptr<msg::Image> cached_;
+};
+
+Contract source_images() {
+  return Contract("source.images", "image files as a camera: one file, or a folder in name order")
+      .output("image", "Image", traffic::at_param_rate(kHeader + 1920.0 * 1080 * 3, "fps"),
+              "rgb8 (colour files), mono8 or mono16 (grey files); stamp: the tick")
+      .required_param("path", ParamKind::kString, "",
+                      "an image file (PNG, JPEG, ...) or a folder of them")
+      .param("fps", 10.0, "Hz", {0.1, 120}, "images per second")
+      .param("loop", true, "start over after the last file")
+      .param("frame_id", std::string("camera_optical"), {}, "frame id of the images")
+      .implementation<ImageSource>();
+}
+PTG_REGISTER_COMPONENT(source_images)
+
+class OpenNi2Source final : public Component {
+ public:
+  explicit OpenNi2Source(Setup& setup)
+      : camera_(setup.params().text("uri"), setup.params().flag("colour"),
+                setup.params().flag("registration")),
+        frame_(setup.params().text("frame_id")) {
+    setup.every(period_of(setup.params().number("fps")),
+                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+  }
+
+ private:
+  void tick(TimeNs at, Context& ctx) {
+    auto frames = camera_.read(std::chrono::milliseconds(0));
+    if (!frames) return;
+    if (frames->depth) {
+      frames->depth->header().stamp_ns(at);
+      msgs::set_frame_id(*frames->depth, frame_);
+      ctx.emit("depth", std::move(frames->depth));
+    }
+    if (frames->colour) {
+      frames->colour->header().stamp_ns(at);
+      msgs::set_frame_id(*frames->colour, frame_);
+      ctx.emit("rgb", std::move(frames->colour));
+    }
+    auto info = camera_.camera_info();
+    info.header().stamp_ns(at);
+    msgs::set_frame_id(info, frame_);
+    ctx.emit("camera_info", std::move(info));
+  }
+
+  source::OpenNi2Camera camera_;
+  std::string frame_;
+};
+
+Contract source_openni2() {
+  return Contract("source.openni2",
+                  "an OpenNI2 depth camera (Kinect v1, Xtion) or an .oni recording")
+      .output("depth", "DepthImage", traffic::at_param_rate(kHeader + 640.0 * 480 * 2, "fps"),
+              "16UC1 millimetres, 0 = invalid; stamp: when read")
+      .output("rgb", "Image", traffic::at_param_rate(kHeader + 640.0 * 480 * 3, "fps"),
+              "rgb8, registered to depth when registration is on")
+      .output("camera_info", "CameraInfo", traffic::at_param_rate(400, "fps"),
+              "depth intrinsics from the device's field of view")
+      .param("uri", std::string(), {}, "device URI or .oni file; empty: the first device found")
+      .param("fps", 30.0, "Hz", {1, 60}, "how often frames are read")
+      .param("colour", true, "open the colour stream too")
+      .param("registration", true, "register depth to colour (devices that support it)")
+      .param("frame_id", std::string("camera_optical"), {}, "frame id of the messages")
+      .implementation<OpenNi2Source>();
+}
+PTG_REGISTER_COMPONENT(source_openni2)
+
+}  // namespace
+}  // namespace ptg::component
