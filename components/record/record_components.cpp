@@ -35,6 +35,7 @@ class Recorder final : public Component {
             file_, record::McapWriterOptions{
                        static_cast<std::size_t>(setup.params().integer("chunk_kib")) * 1024, "",
                        "ptgraph"})) {
+    flush_ns_ = static_cast<std::int64_t>(setup.params().number("flush_s") * 1e9);
     register_all(setup, static_cast<msgs::reflect::TopicTypes*>(nullptr));
   }
 
@@ -80,8 +81,15 @@ class Recorder final : public Component {
     setup.on<T>(port, [this, channel](const T& m, Context& ctx) {
       try {
         const auto bytes = msgs::serialize(m);
-        writer_->write(channel, static_cast<std::uint64_t>(ctx.now_ns()),
+        const auto now = ctx.now_ns();
+        writer_->write(channel, static_cast<std::uint64_t>(now),
                        static_cast<std::uint64_t>(m.header().stamp_ns()), bytes);
+        // Light topics fill a chunk slowly: it is written out at least every flush_s, so that a
+        // crash loses no more than that.
+        if (now - last_flush_ns_ >= flush_ns_) {
+          writer_->flush();
+          last_flush_ns_ = now;
+        }
       } catch (const std::exception& e) {
         // A full disk must not stop the graph: counted, and said once.
         if (failed_++ == 0) ctx.log(LogLevel::kError, "cannot record: " + std::string(e.what()));
@@ -93,6 +101,8 @@ class Recorder final : public Component {
   std::unique_ptr<record::McapWriter> writer_;
   std::size_t channels_ = 0;
   std::uint64_t failed_ = 0;
+  std::int64_t flush_ns_ = 1'000'000'000;
+  std::int64_t last_flush_ns_ = 0;
 };
 
 template <class... T>
@@ -111,6 +121,8 @@ Contract sink_record() {
       .param("overwrite", false, "replace an existing file (default: refuse to start)")
       .param("chunk_kib", std::int64_t{1024}, "KiB", {16, 1048576},
              "chunk size: a crash loses at most the open chunk")
+      .param("flush_s", 1.0, "s", {0.01, 3600},
+             "the open chunk is written out at least this often, whatever its size")
       .implementation<Recorder>();
 }
 

@@ -137,6 +137,7 @@ class SimRgbd final : public SimulatedCamera {
     colour->data() = rgb;
     ctx.emit("rgb", std::move(colour));
     ctx.emit("camera_info", camera_info(cam.depth, stamp, frame_));
+    ctx.emit("rgb_camera_info", camera_info(cam.rgb, stamp, frame_));
   }
 
   // Organized, in the optical frame; each depth pixel's colour is the rgb pixel on the same ray
@@ -238,6 +239,12 @@ Contract sim_rgbd() {
             return Traffic{400, planned_camera(p).fps};
           },
           "depth intrinsics")
+      .output(
+          "rgb_camera_info", "CameraInfo",
+          [](const Params& p, const InputRates&) {
+            return Traffic{400, planned_camera(p).fps};
+          },
+          "colour intrinsics (a Kinect v2's 1920x1080 differ from its depth's)")
       .required_param("scenario", ParamKind::kString, "", "scenario file (configs/scenarios/)")
       .required_param("camera", ParamKind::kString, "", "the camera's name in the scenario")
       .param("frame_id", std::string(), {}, "frame id of the messages; default CAMERA_optical")
@@ -306,7 +313,6 @@ class SimTof final : public SimulatedCamera {
     for (std::size_t i = 0; i < r.size(); ++i) {
       const auto l = r.labels[i];
       if (!sim::label::is_person(l)) continue;
-      m->mask()[i] = static_cast<std::uint8_t>(std::min<std::uint16_t>(l, 255));
       const int u = static_cast<int>(i) % r.width, v = static_cast<int>(i) / r.width;
       const double z = r.z[i];
       auto& target = targets[l];
@@ -318,7 +324,18 @@ class SimTof final : public SimulatedCamera {
       m->selected().y().push_back(static_cast<float>((v - in.cy) / in.fy * z));
       m->selected().z().push_back(static_cast<float>(z));
     }
+    // As the message defines it: mask value k is targets[k - 1]; target_id is the person's id.
+    std::map<std::uint16_t, std::uint8_t> value_of;
     for (const auto& [id, acc] : targets) {
+      if (value_of.size() == 255) break;  // a mask holds 255 people
+      value_of[id] = static_cast<std::uint8_t>(value_of.size() + 1);
+    }
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (const auto it = value_of.find(r.labels[i]); it != value_of.end())
+        m->mask()[i] = it->second;
+    }
+    for (const auto& [id, acc] : targets) {
+      if (value_of.count(id) == 0) continue;
       msg::SegmentedTarget target;
       target.target_id(id);
       const Eigen::Vector3d c = acc.sum / acc.count;
@@ -349,7 +366,8 @@ Contract sim_tof() {
             const auto c = planned_camera(p);
             return Traffic{kHeader + pixels(c.depth) * 1.5, c.fps};
           },
-          "ground truth of each frame: mask = person id (0: nobody), the people's points")
+          "ground truth of each frame: mask k = targets[k-1] (0: nobody), target_id = the person's "
+          "id, the people's points")
       .required_param("scenario", ParamKind::kString, "", "scenario file (configs/scenarios/)")
       .required_param("camera", ParamKind::kString, "", "the camera's name in the scenario")
       .param("frame_id", std::string(), {}, "frame id of the messages; default CAMERA_optical")
@@ -513,8 +531,15 @@ Contract sim_truth() {
                            p.number("rate_hz")};
           },
           "each person's surface, one point per voxel, stamped and posed delay_s ago (world)")
-      .output("odometry", "Odometry", traffic::at_param_rate(kHeader + 400, "rate_hz"),
-              "the robot's drifting wheel odometry (odom -> robot_base), when the scenario has it")
+      .output(
+          "odometry", "Odometry",
+          [](const Params& p, const InputRates&) {
+            graph::Diagnostics ignored;
+            const auto s = sim::load_scenario(p.text("scenario"), ignored);
+            const bool has = s.robot && s.robot->odometry.enabled;
+            return Traffic{kHeader + 400, has ? s.robot->odometry.rate_hz : 0.0};
+          },
+          "the robot's drifting wheel odometry (odom -> robot_base), when the scenario has it")
       .param("rate_hz", 30.0, "Hz", {1, 200}, "output rate")
       .param("delay_s", 1.0, "s", {0, 10}, "delay of human_clouds")
       .param("voxel_m", 0.05, "m", {0.01, 0.5}, "point spacing of human_clouds")
@@ -549,10 +574,9 @@ class SimDetections final : public Component {
       seen.extend(s.xy);
     }
     // False detections near where people are (2 m around them), or in an 8 x 6 m room.
-    if (!seen.isEmpty()) {
-      noise_.region = {seen.min().x() - 2, seen.min().y() - 2, seen.max().x() + 2,
-                       seen.max().y() + 2};
-    }
+    noise_.region = seen.isEmpty() ? std::array<double, 4>{0, 0, 8, 6}
+                                   : std::array<double, 4>{seen.min().x() - 2, seen.min().y() - 2,
+                                                           seen.max().x() + 2, seen.max().y() + 2};
     msg::Detections out;
     out.header().stamp_ns(truth.header().stamp_ns());
     msgs::set_frame_id(out, "world");

@@ -611,8 +611,17 @@ struct HostRuntime::Impl {
     const std::lock_guard lock(slot.timers_mutex);
     slot.timers = std::move(setup.timers);
     for (auto& t : slot.timers) {
-      t.next = now + t.wall_period;
-      t.next_graph_ns = graph_now + t.graph_period_ns;
+      // On the run's grid: the first multiple of the period after the origin that is still
+      // ahead. Timers of one period tick at the same graph instants on every host of the run, so
+      // simulated cameras of equal rates take their frames together, as if triggered.
+      const std::int64_t since = graph_now - run_origin_ns;
+      const std::int64_t periods =
+          (since >= 0 ? since / t.graph_period_ns
+                      : -((-since + t.graph_period_ns - 1) / t.graph_period_ns)) +
+          1;
+      t.next_graph_ns = run_origin_ns + periods * t.graph_period_ns;
+      t.next =
+          now + options.clock.wall_duration(std::chrono::nanoseconds(t.next_graph_ns - graph_now));
     }
   }
 

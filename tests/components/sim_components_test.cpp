@@ -12,6 +12,7 @@
 
 #include "components/api/registry.hpp"
 #include "components/record/core/mcap.hpp"
+#include "components/sim/core/camera_sim.hpp"
 #include "components/sim/core/motion.hpp"
 #include "graph/check.hpp"
 #include "graph/dds/participant.hpp"
@@ -125,6 +126,118 @@ TEST(SimComponents, PublishTheScenarioAtTheirStampsWithConsistentTruth) {
   EXPECT_GT(masks, 20U);
   EXPECT_GT(clouds, 10U);
   EXPECT_GT(detections, 20U);
+  fs::remove_all(dir);
+}
+
+TEST(SimComponents, CamerasSendExactlyTheCoresFramesOnTheRunsGrid) {
+  const auto dir = fs::temp_directory_path() / ("ptg_sim_cameras_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const auto scenario = fs::path(PTG_SOURCE_DIR) / "configs/scenarios/demo.yaml";
+  const auto file = dir / "graph.yaml";
+  const auto recording = dir / "cameras.mcap";
+  std::ofstream(file) << "graph: sim_cameras\ndds: { domain: " << 20 + getpid() % 40
+                      << " }\nhosts: [h]\ncomponents:\n"
+                      << "  kinect: { type: sim.rgbd, host: h, params: { scenario: "
+                      << scenario.string()
+                      << ", camera: kinect_a }, outputs: { depth: k/depth, cloud: k/points,"
+                      << " camera_info: k/info } }\n"
+                      << "  hd: { type: sim.rgb, host: h, params: { scenario: " << scenario.string()
+                      << ", camera: marker_cam }, outputs: { image: hd/image } }\n"
+                      << "  rec: { type: sink.record, host: h, params: { file: "
+                      << recording.string()
+                      << " }, inputs: { depth_image: k/depth, point_cloud: k/points,"
+                      << " camera_info: k/info, image: hd/image } }\n";
+  const auto checked = graph::check_graph_file(file, component::builtin_registry());
+  ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
+  const std::int64_t origin =
+      std::chrono::system_clock::now().time_since_epoch().count() - 3'000'000'000;
+  {
+    runtime::HostOptions o;
+    o.host = "h";
+    o.clock = runtime::GraphClock::wall(origin);
+    o.participant = dds::loopback_config(0, "sim_cameras");
+    o.log = [](const std::string&) {};
+    runtime::HostRuntime host(checked.graph, o);
+    host.start();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    host.stop();
+  }
+  const auto s = sim::load_scenario_or_throw(scenario);
+  sim::CameraSimulator kinect(s, "kinect_a"), hd(s, "marker_cam");
+  const auto& kc = kinect.camera();
+  const auto contents = record::McapReader().read_all(recording);
+  std::map<std::uint16_t, std::string> topic;
+  for (const auto& c : contents.channels) topic[c.id] = c.topic;
+  std::map<std::int64_t, msg::DepthImage> depths;
+  std::size_t clouds = 0, images = 0, infos = 0;
+  const auto scene_time = [&](std::int64_t stamp, const sim::Camera& c) {
+    // Acquisition stamps: the tick (on the run's grid of 1 / fps) minus the camera's latency.
+    const auto latency = static_cast<std::int64_t>(std::llround(c.latency_s * 1e9));
+    const auto period = static_cast<std::int64_t>(std::llround(1e9 / c.fps));
+    EXPECT_EQ((stamp + latency - origin) % period, 0) << c.name << " off the grid";
+    return static_cast<double>(stamp - origin) / 1e9;
+  };
+  for (const auto& m : contents.messages) {
+    const auto& t = topic[m.channel_id];
+    if (t == "k/depth") {
+      msg::DepthImage d;
+      msgs::deserialize(m.payload, d);
+      ASSERT_EQ(d.width(), 640U);
+      EXPECT_EQ(d.encoding(), "16UC1");
+      const auto expected = kinect.depth(scene_time(d.header().stamp_ns(), kc));
+      ASSERT_EQ(d.data().size(), expected.mm.size() * 2);
+      for (std::size_t i = 0; i < expected.mm.size(); i += 97) {
+        ASSERT_EQ(d.data()[2 * i] | (d.data()[2 * i + 1] << 8), expected.mm[i]) << "pixel " << i;
+      }
+      depths.emplace(d.header().stamp_ns(), std::move(d));
+    }
+  }
+  for (const auto& m : contents.messages) {  // clouds against the depth of the same frame
+    const auto& t = topic[m.channel_id];
+    if (t == "k/points") {
+      msg::PointCloud c;
+      msgs::deserialize(m.payload, c);
+      const auto depth = depths.find(c.header().stamp_ns());
+      // The recorder's queues drop the oldest when it falls behind: compare where both came.
+      if (depth == depths.end()) continue;
+      for (std::size_t i = 0; i < c.points().z().size(); i += 13) {
+        const int mm = depth->second.data()[2 * i] | (depth->second.data()[2 * i + 1] << 8);
+        if (mm == 0) {
+          EXPECT_TRUE(std::isnan(c.points().z()[i]));
+        } else {
+          EXPECT_NEAR(c.points().z()[i], mm / 1000.0, 1e-6);
+          const int u = static_cast<int>(i % 640);
+          EXPECT_NEAR(c.points().x()[i], (u - kc.depth.cx) / kc.depth.fx * mm / 1000.0, 1e-5);
+        }
+      }
+      ++clouds;
+    }
+  }
+  for (const auto& m : contents.messages) {
+    const auto& t = topic[m.channel_id];
+    if (t == "k/info") {
+      msg::CameraInfo info;
+      msgs::deserialize(m.payload, info);
+      EXPECT_EQ(info.k()[0], kc.depth.fx);
+      EXPECT_EQ(info.k()[2], kc.depth.cx);
+      EXPECT_EQ(info.k()[5], kc.depth.cy);
+      ++infos;
+    } else if (t == "hd/image") {
+      msg::Image image;
+      msgs::deserialize(m.payload, image);
+      ASSERT_EQ(image.width(), 1920U);
+      EXPECT_EQ(image.encoding(), "rgb8");
+      if (images == 0) {
+        EXPECT_EQ(image.data(), hd.colour(scene_time(image.header().stamp_ns(), hd.camera())))
+            << "the same scene, seed and frame give the same bytes";
+      }
+      ++images;
+    }
+  }
+  EXPECT_GT(depths.size(), 5U);
+  EXPECT_GT(clouds, 5U);
+  EXPECT_GT(infos, 5U);
+  EXPECT_GT(images, 3U);
   fs::remove_all(dir);
 }
 

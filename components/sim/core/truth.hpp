@@ -12,7 +12,7 @@
 namespace ptg::sim {
 
 // Points on the body's surface, one per voxel of `voxel_m`, in the world frame; at most
-// `max_points` (a 5 cm voxel gives about 1500 for an adult, far below the 8192 a message holds).
+// `max_points` (a 5 cm voxel gives about 900-1000 for an adult; a message holds 8192).
 std::vector<Eigen::Vector3f> body_surface(const PersonState& person, double voxel_m,
                                           std::size_t max_points);
 
