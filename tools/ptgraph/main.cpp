@@ -40,10 +40,12 @@ DESCRIPTION
     ptgraph tracks people and robots with many cameras on several computers: typed components
     exchange IDL messages over DDS, and a YAML graph file places each component on a host.
 
-    This build checks, plans, draws and runs graph files. Of the components, only the util.*
-    family runs (probe streams, a relay, a checking sink, a synthetic FullHD camera and its
-    checker); the others are registered for their contracts: their graphs validate and plan,
-    and `run` refuses them by name (`ptgraph components` says which).
+    This build checks, plans, draws and runs graph files. Runnable components: the simulator
+    (sim.*: cameras, ground truth, detections from truth), recording and playback (sink.record,
+    source.replay), real data (source.pcd, source.images, source.openni2) and utilities (util.*).
+    The others are registered for their contracts: their graphs validate and plan, `run`
+    refuses them by name and `run --runnable-only` leaves them out (`ptgraph components` says
+    which).
 
 COMMANDS
     validate FILE
