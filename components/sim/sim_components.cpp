@@ -534,8 +534,10 @@ Contract sim_truth() {
       .output(
           "odometry", "Odometry",
           [](const Params& p, const InputRates&) {
-            graph::Diagnostics ignored;
-            const auto s = sim::load_scenario(p.text("scenario"), ignored);
+            // An unreadable scenario plans as a robot with odometry at the default 50 Hz.
+            graph::Diagnostics problems;
+            const auto s = sim::load_scenario(p.text("scenario"), problems);
+            if (problems.has_errors()) return Traffic{kHeader + 400, sim::Odometry{}.rate_hz};
             const bool has = s.robot && s.robot->odometry.enabled;
             return Traffic{kHeader + 400, has ? s.robot->odometry.rate_hz : 0.0};
           },

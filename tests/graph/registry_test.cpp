@@ -66,14 +66,14 @@ TEST(Contract, BuilderRefusesIncoherentDeclarations) {
 TEST(Contract, KnownTrafficFigures) {
   const auto* cam = component::builtin_registry().find("sim.rgb");
   ASSERT_NE(cam, nullptr);
-  // The camera's size and rate come from its scenario: marker_cam is an rgb_fullhd at 30 fps.
+  // The camera's size and rate come from its scenario: marker_cam is an rgb_fullhd at 10 fps.
   const component::Params fullhd(
       {{"scenario", std::string(PTG_SOURCE_DIR) + "/configs/scenarios/demo.yaml"},
        {"camera", std::string("marker_cam")},
        {"frame_id", std::string()}});
   const auto t = cam->find_output("image")->traffic(fullhd, {});
-  // 1920 x 1080 x 3 B at 30 fps is 1493 Mbit/s (DESIGN section 2: 6,220,800 B x 30/s).
-  EXPECT_NEAR(t.mbit_per_second(), (6220800.0 + component::traffic::kHeaderBytes) * 30 * 8e-6, 0.1);
+  // 1920 x 1080 x 3 B is 6,220,800 B a frame (DESIGN section 2): 498 Mbit/s at 10 fps.
+  EXPECT_NEAR(t.mbit_per_second(), (6220800.0 + component::traffic::kHeaderBytes) * 10 * 8e-6, 0.1);
 }
 
 }  // namespace
