@@ -80,7 +80,7 @@ class PcdSource final : public Component {
       msgs::set_frame_id(*cloud, frame_);
       ctx.emit("cloud", std::move(cloud));
     } catch (const std::exception& e) {
-      // A bad file is skipped, not the stream: counted as an error, named in the log.
+      // A bad file is skipped, not the stream: named in the log as an error.
       ctx.log(LogLevel::kError, e.what());
     }
   }
@@ -196,7 +196,7 @@ Contract source_openni2() {
       .output("depth", "DepthImage", traffic::at_param_rate(kHeader + 640.0 * 480 * 2, "fps"),
               "16UC1 millimetres, 0 = invalid; stamp: when read")
       .output("rgb", "Image", traffic::at_param_rate(kHeader + 640.0 * 480 * 3, "fps"),
-              "rgb8, registered to depth when registration is on")
+              "rgb8; depth is registered to it when registration is on")
       .output("camera_info", "CameraInfo", traffic::at_param_rate(400, "fps"),
               "depth intrinsics from the device's field of view")
       .param("uri", std::string(), {}, "device URI or .oni file; empty: the first device found")

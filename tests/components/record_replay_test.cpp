@@ -77,7 +77,7 @@ class RecordReplay : public ::testing::Test {
              ", payload_bytes: 3000 }, outputs: { probes: probes/raw } }\n"
              "  rec: { type: sink.record, host: h, params: { file: " +
              file.string() + ", chunk_kib: " + std::to_string(chunk_kib) +
-             " }, inputs: { probe: probes/raw } }\n");
+             " }, inputs: { probe: { topic: probes/raw, depth: 2000 } } }\n");
     const auto log = run(
         g, [&] { return false; }, std::chrono::milliseconds(count * 1000 / 400 + 1500));
     EXPECT_NE(log.find("recorded " + std::to_string(count) + " messages on 1 topics"),
@@ -92,7 +92,9 @@ class RecordReplay : public ::testing::Test {
         load("  player: { type: source.replay, host: h, params: { file: " + file.string() + params +
              " }, outputs: { probe: probes/raw } }\n"
              "  sink: { type: util.probe_sink, host: h, params: { report: " +
-             report.string() + " }, inputs: { probes: probes/raw } }\n");
+             report.string() +
+             // Deep: the player sends a burst per tick, and the count must be exact.
+             " }, inputs: { probes: { topic: probes/raw, depth: 2000 } } }\n");
     const auto log = run(
         g, [] { return false; }, std::chrono::milliseconds(2500));
     std::ifstream in(report);

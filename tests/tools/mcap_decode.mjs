@@ -12,10 +12,10 @@
 // Exit codes: 0 every message decoded, 1 a schema or message did not decode, 2 packages missing.
 import { open } from "node:fs/promises";
 import { createRequire } from "node:module";
-import { join } from "node:path";
+import { join, resolve } from "node:path";
 
 function loader() {
-  const dir = process.env.MCAP_NODE_MODULES;
+  const dir = process.env.MCAP_NODE_MODULES && resolve(process.env.MCAP_NODE_MODULES);
   const req = createRequire(dir ? join(dir, "resolve-from-here.cjs") : import.meta.url);
   return (name) => {
     try {

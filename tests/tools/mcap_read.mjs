@@ -14,12 +14,12 @@
 // 2 @mcap/core cannot be loaded or bad usage.
 import { open } from "node:fs/promises";
 import { createRequire } from "node:module";
-import { join } from "node:path";
+import { join, resolve } from "node:path";
 import zlib from "node:zlib";
 
 async function loadMcapCore() {
   const attempts = [];
-  const modulesDir = process.env.MCAP_NODE_MODULES;
+  const modulesDir = process.env.MCAP_NODE_MODULES && resolve(process.env.MCAP_NODE_MODULES);
   if (modulesDir) {
     try {
       // createRequire wants a file inside the folder to resolve from; it need not exist.

@@ -152,7 +152,8 @@ EXIT STATUS
     1   usage error (unknown option, missing or unreadable FILE) or a failed self-check
     2   the graph (or the --inventory) is invalid: the errors are on stderr; for run also:
         a component of the hosts to start is not runnable in this build (named on stderr)
-    3   run: a host could not start (the reason on stderr) or a --local host failed;
+    3   run: a host could not start (the reason on stderr), a component ended failed (could
+        not start, or failed past its restarts; named on stderr), or a --local host failed;
         status: a host of the graph sent no status
 
 ENVIRONMENT

@@ -302,8 +302,19 @@ int run_host(const RunArgs& a, const graph::ResolvedGraph& g) {
   console.log(runtime::log_line(
       a.host, signal != 0 ? std::string("stopping on ") + (signal == SIGINT ? "SIGINT" : "SIGTERM")
                           : "stopping: --duration reached"));
+  // A component that ended failed (it could not start, or failed past its restarts) makes the
+  // run a failure, so that scripts notice: exit 3, with the names.
+  std::string failed;
+  for (const auto& c : host->status().components()) {
+    if (c.state() == msg::COMPONENT_FAILED)
+      failed += (failed.empty() ? "" : ", ") + std::string(c.name().c_str());
+  }
   host->stop();
   console.log(runtime::log_line(a.host, "stopped"));
+  if (!failed.empty()) {
+    console.log(runtime::log_line(a.host, "failed: " + failed));
+    return kRuntimeFailed;
+  }
   return kOk;
 }
 

@@ -39,8 +39,16 @@ class Library {
   }
 };
 
+// OpenNI's message, on one line: it comes with tabs and line breaks.
 std::string reason() {
-  return openni::OpenNI::getExtendedError();
+  std::string text = openni::OpenNI::getExtendedError();
+  for (auto& c : text) {
+    if (c == '\t' || c == '\n' || c == '\r') c = ' ';
+  }
+  const auto first = text.find_first_not_of(' ');
+  const auto last = text.find_last_not_of(' ');
+  return first == std::string::npos ? std::string("no reason given")
+                                    : text.substr(first, last - first + 1);
 }
 
 }  // namespace
