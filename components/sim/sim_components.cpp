@@ -69,13 +69,27 @@ void set(msg::Pose3D& p, const Eigen::Isometry3d& pose) {
 }
 
 // What every simulated camera shares: the scenario, its clock, and when frames are due.
+// A frame is due at every tick of 1 / fps; frame() renders the scene at its acquisition stamp.
 class SimulatedCamera : public Component {
  protected:
-  explicit SimulatedCamera(Setup& setup)
+  // `renders` says whether this component can render the scenario's camera; `needs` what it
+  // renders, for the error when it cannot.
+  SimulatedCamera(Setup& setup, bool (*renders)(const sim::CameraSimulator&), const char* needs)
       : scenario_(sim::load_scenario_or_throw(setup.params().text("scenario"))),
         sim_(scenario_, setup.params().text("camera")),
         frame_(frame_of(setup.params())),
-        origin_ns_(setup.run_origin_ns()) {}
+        origin_ns_(setup.run_origin_ns()) {
+    if (!renders(sim_)) {
+      throw std::invalid_argument("camera '" + sim_.camera().name + "' is a " +
+                                  sim::model_name(sim_.camera().model) + ": " + needs);
+    }
+    setup.every(period_of(sim_.camera().fps), [this](TimeNs at, Context& ctx) {
+      const auto stamp = stamp_for(at);
+      const double t = scenario_time(stamp);
+      if (t >= 0) frame(stamp, t, ctx);
+    });
+  }
+  virtual void frame(std::int64_t stamp, double t, Context& ctx) = 0;
 
   // The acquisition stamp of the frame a tick at `at` delivers: the device's latency earlier.
   std::int64_t stamp_for(TimeNs at) const {
@@ -84,7 +98,6 @@ class SimulatedCamera : public Component {
   double scenario_time(std::int64_t stamp) const {
     return static_cast<double>(stamp - origin_ns_) / kNsPerS;
   }
-  std::chrono::nanoseconds period() const { return period_of(sim_.camera().fps); }
 
   sim::Scenario scenario_;
   sim::CameraSimulator sim_;
@@ -95,20 +108,13 @@ class SimulatedCamera : public Component {
 class SimRgbd final : public SimulatedCamera {
  public:
   explicit SimRgbd(Setup& setup)
-      : SimulatedCamera(setup), cloud_(setup.params().flag("publish_cloud")) {
-    if (!sim_.has_depth() || sim_.is_tof()) {
-      throw std::invalid_argument(
-          "camera '" + sim_.camera().name + "' is a " + sim::model_name(sim_.camera().model) +
-          ": sim.rgbd renders kinect1 and kinect2 (use sim.tof or sim.rgb)");
-    }
-    setup.every(period(), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
-  }
+      : SimulatedCamera(
+            setup, [](const sim::CameraSimulator& c) { return c.has_depth() && !c.is_tof(); },
+            "sim.rgbd renders kinect1 and kinect2 (use sim.tof or sim.rgb)"),
+        cloud_(setup.params().flag("publish_cloud")) {}
 
  private:
-  void tick(TimeNs at, Context& ctx) {
-    const auto stamp = stamp_for(at);
-    const double t = scenario_time(stamp);
-    if (t < 0) return;
+  void frame(std::int64_t stamp, double t, Context& ctx) override {
     const auto& cam = sim_.camera();
     const auto depth = sim_.depth(t);
     auto image = std::make_shared<msg::DepthImage>();
@@ -254,20 +260,13 @@ Contract sim_rgbd() {
 
 class SimTof final : public SimulatedCamera {
  public:
-  explicit SimTof(Setup& setup) : SimulatedCamera(setup) {
-    if (!sim_.is_tof()) {
-      throw std::invalid_argument("camera '" + sim_.camera().name + "' is a " +
-                                  sim::model_name(sim_.camera().model) +
-                                  ": sim.tof renders tof_p100 and pmd_s3");
-    }
-    setup.every(period(), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
-  }
+  explicit SimTof(Setup& setup)
+      : SimulatedCamera(
+            setup, [](const sim::CameraSimulator& c) { return c.is_tof(); },
+            "sim.tof renders tof_p100 and pmd_s3") {}
 
  private:
-  void tick(TimeNs at, Context& ctx) {
-    const auto stamp = stamp_for(at);
-    const double t = scenario_time(stamp);
-    if (t < 0) return;
+  void frame(std::int64_t stamp, double t, Context& ctx) override {
     const auto& in = sim_.camera().depth;
     const auto image = sim_.tof(t);
     auto f = std::make_shared<msg::ToFFrame>();
@@ -376,18 +375,13 @@ Contract sim_tof() {
 
 class SimRgb final : public SimulatedCamera {
  public:
-  explicit SimRgb(Setup& setup) : SimulatedCamera(setup) {
-    if (!sim_.has_colour()) {
-      throw std::invalid_argument("camera '" + sim_.camera().name + "' has no colour sensor");
-    }
-    setup.every(period(), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
-  }
+  explicit SimRgb(Setup& setup)
+      : SimulatedCamera(
+            setup, [](const sim::CameraSimulator& c) { return c.has_colour(); },
+            "it has no colour sensor") {}
 
  private:
-  void tick(TimeNs at, Context& ctx) {
-    const auto stamp = stamp_for(at);
-    const double t = scenario_time(stamp);
-    if (t < 0) return;
+  void frame(std::int64_t stamp, double t, Context& ctx) override {
     const auto& in = sim_.camera().rgb;
     auto image = std::make_shared<msg::Image>();
     image->header().stamp_ns(stamp);

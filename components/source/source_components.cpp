@@ -1,6 +1,7 @@
 // Real data as streams: PCD files (source.pcd), image files (source.images) and OpenNI2
 // devices or .oni recordings (source.openni2). Each runs on the host that has the data.
 #include <chrono>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,11 +52,16 @@ class FilePlayer {
   std::optional<TimeNs> lap_start_;
 };
 
-class PcdSource final : public Component {
+// One file per due tick, as message M on output `port`. A bad file is skipped, not the stream:
+// named in the log as an error. A single file looped over is read once and kept.
+template <class M, M (*Read)(const std::filesystem::path&)>
+class FileSource final : public Component {
  public:
-  explicit PcdSource(Setup& setup)
-      : player_(source::list_sequence(setup.params().text("path"), {".pcd"}),
-                setup.params().flag("loop"), setup.params().text("timing") == "names"),
+  FileSource(Setup& setup, const char* port, const std::vector<std::string>& extensions,
+             bool timed_by_names)
+      : player_(source::list_sequence(setup.params().text("path"), extensions),
+                setup.params().flag("loop"), timed_by_names),
+        port_(port),
         frame_(setup.params().text("frame_id")) {
     setup.every(period_of(setup.params().number("fps")),
                 [this](TimeNs at, Context& ctx) { tick(at, ctx); });
@@ -72,24 +78,25 @@ class PcdSource final : public Component {
       return;
     }
     try {
-      // One file is read again and again when looping over it: keep it.
-      if (player_.size() > 1 || !cached_)
-        cached_ = std::make_shared<msg::PointCloud>(source::read_pcd(file->path));
-      auto cloud = std::make_shared<msg::PointCloud>(*cached_);
-      cloud->header().stamp_ns(at);
-      msgs::set_frame_id(*cloud, frame_);
-      ctx.emit("cloud", std::move(cloud));
+      if (player_.size() > 1 || !cached_) cached_ = std::make_shared<M>(Read(file->path));
+      auto message = std::make_shared<M>(*cached_);
+      message->header().stamp_ns(at);
+      msgs::set_frame_id(*message, frame_);
+      ctx.emit(port_, std::move(message));
     } catch (const std::exception& e) {
-      // A bad file is skipped, not the stream: named in the log as an error.
       ctx.log(LogLevel::kError, e.what());
     }
   }
 
   FilePlayer player_;
+  std::string port_;
   std::string frame_;
-  std::shared_ptr<msg::PointCloud> cached_;
+  std::shared_ptr<M> cached_;
   bool announced_ = false;
 };
+
+using PcdFiles = FileSource<msg::PointCloud, &source::read_pcd>;
+using ImageFiles = FileSource<msg::Image, &source::read_image>;
 
 Contract source_pcd() {
   return Contract("source.pcd",
@@ -106,42 +113,12 @@ Contract source_pcd() {
              "rate: fps; names: the times in PCL grabber file names (frame_YYYYMMDDTHHMMSS.ffffff)")
       .param("loop", true, "start over after the last file")
       .param("frame_id", std::string("camera_optical"), {}, "frame id of the clouds")
-      .implementation<PcdSource>();
+      .implementation(Factory([](Setup& setup) -> std::unique_ptr<Component> {
+        return std::make_unique<PcdFiles>(setup, "cloud", std::vector<std::string>{".pcd"},
+                                          setup.params().text("timing") == "names");
+      }));
 }
 PTG_REGISTER_COMPONENT(source_pcd)
-
-class ImageSource final : public Component {
- public:
-  explicit ImageSource(Setup& setup)
-      : player_(
-            source::list_sequence(setup.params().text("path"), {".png", ".jpg", ".jpeg", ".ppm",
-                                                                ".pgm", ".bmp", ".tif", ".tiff"}),
-            setup.params().flag("loop"), false),
-        frame_(setup.params().text("frame_id")) {
-    setup.every(period_of(setup.params().number("fps")),
-                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
-  }
-
- private:
-  void tick(TimeNs at, Context& ctx) {
-    const auto* file = player_.due(at);
-    if (file == nullptr) return;
-    try {
-      if (player_.size() > 1 || !cached_)
-        cached_ = std::make_shared<msg::Image>(source::read_image(file->path));
-      auto image = std::make_shared<msg::Image>(*cached_);
-      image->header().stamp_ns(at);
-      msgs::set_frame_id(*image, frame_);
-      ctx.emit("image", std::move(image));
-    } catch (const std::exception& e) {
-      ctx.log(LogLevel::kError, e.what());
-    }
-  }
-
-  FilePlayer player_;
-  std::string frame_;
-  std::shared_ptr<msg::Image> cached_;
-};
 
 Contract source_images() {
   return Contract("source.images", "image files as a camera: one file, or a folder in name order")
@@ -152,7 +129,13 @@ Contract source_images() {
       .param("fps", 10.0, "Hz", {0.1, 120}, "images per second")
       .param("loop", true, "start over after the last file")
       .param("frame_id", std::string("camera_optical"), {}, "frame id of the images")
-      .implementation<ImageSource>();
+      .implementation(Factory([](Setup& setup) -> std::unique_ptr<Component> {
+        return std::make_unique<ImageFiles>(
+            setup, "image",
+            std::vector<std::string>{".png", ".jpg", ".jpeg", ".ppm", ".pgm", ".bmp", ".tif",
+                                     ".tiff"},
+            false);
+      }));
 }
 PTG_REGISTER_COMPONENT(source_images)
 

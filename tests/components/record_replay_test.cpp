@@ -21,6 +21,7 @@
 #include "graph/runtime/host_runtime.hpp"
 #include "idl/fastdds/system.h"
 #include "idl/msgs/serialize.hpp"
+#include "tests/support/run_host.hpp"
 
 namespace ptg {
 namespace {
@@ -45,28 +46,10 @@ class RecordReplay : public ::testing::Test {
     return checked;
   }
 
-  // Runs the graph until `done` holds or `limit` passes; returns the runtime's log.
   template <class Done>
   std::string run(const graph::CheckedGraph& g, Done done,
                   std::chrono::milliseconds limit = std::chrono::milliseconds(15000)) {
-    runtime::HostOptions o;
-    o.host = "h";
-    o.participant = dds::loopback_config(0, "record_test");
-    auto log = std::make_shared<std::string>();
-    auto mutex = std::make_shared<std::mutex>();
-    o.log = [log, mutex](const std::string& line) {
-      const std::lock_guard lock(*mutex);
-      *log += line + "\n";
-    };
-    runtime::HostRuntime host(g.graph, o);
-    host.start();
-    const auto until = std::chrono::steady_clock::now() + limit;
-    while (!done() && std::chrono::steady_clock::now() < until) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    host.stop();
-    const std::lock_guard lock(*mutex);
-    return *log;
+    return testing::run_host_for(g.graph, "h", limit, std::nullopt, done);
   }
 
   fs::path record_probes(int count, int chunk_kib = 1024) {

@@ -21,6 +21,7 @@
 #include "idl/fastdds/sensors.h"
 #include "idl/fastdds/system.h"
 #include "idl/msgs/serialize.hpp"
+#include "tests/support/run_host.hpp"
 
 namespace ptg {
 namespace {
@@ -49,17 +50,7 @@ TEST(SimComponents, PublishTheScenarioAtTheirStampsWithConsistentTruth) {
   // The run starts 2 s into the scenario's past: every stamp is counted from this origin.
   const std::int64_t origin =
       std::chrono::system_clock::now().time_since_epoch().count() - 2'000'000'000;
-  {
-    runtime::HostOptions o;
-    o.host = "h";
-    o.clock = runtime::GraphClock::wall(origin);
-    o.participant = dds::loopback_config(0, "sim_test");
-    o.log = [](const std::string&) {};
-    runtime::HostRuntime host(checked.graph, o);
-    host.start();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    host.stop();
-  }
+  (void)testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(1500), origin);
   const auto contents = record::McapReader().read_all(recording);
   std::map<std::uint16_t, std::string> topic;
   for (const auto& c : contents.channels) topic[c.id] = c.topic;
@@ -151,17 +142,7 @@ TEST(SimComponents, CamerasSendExactlyTheCoresFramesOnTheRunsGrid) {
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
   const std::int64_t origin =
       std::chrono::system_clock::now().time_since_epoch().count() - 3'000'000'000;
-  {
-    runtime::HostOptions o;
-    o.host = "h";
-    o.clock = runtime::GraphClock::wall(origin);
-    o.participant = dds::loopback_config(0, "sim_cameras");
-    o.log = [](const std::string&) {};
-    runtime::HostRuntime host(checked.graph, o);
-    host.start();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
-    host.stop();
-  }
+  (void)testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(1200), origin);
   const auto s = sim::load_scenario_or_throw(scenario);
   sim::CameraSimulator kinect(s, "kinect_a"), hd(s, "marker_cam");
   const auto& kc = kinect.camera();

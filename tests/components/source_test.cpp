@@ -22,6 +22,7 @@
 #include "graph/dds/participant.hpp"
 #include "graph/runtime/host_runtime.hpp"
 #include "idl/msgs/serialize.hpp"
+#include "tests/support/run_host.hpp"
 
 namespace ptg::source {
 namespace {
@@ -170,16 +171,7 @@ TEST_F(Source, PcdSourcePlaysAGrabberRecordingAtItsOwnPace) {
       << " }, inputs: { point_cloud: cam/points } }\n";
   const auto checked = graph::check_graph_file(file, component::builtin_registry());
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-  {
-    runtime::HostOptions o;
-    o.host = "h";
-    o.participant = dds::loopback_config(0, "source_test");
-    o.log = [](const std::string&) {};
-    runtime::HostRuntime host(checked.graph, o);
-    host.start();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    host.stop();
-  }
+  (void)ptg::testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(1500));
   const auto contents = record::McapReader().read_all(recording);
   ASSERT_EQ(contents.messages.size(), 3U);
   std::vector<std::int64_t> stamps;

@@ -51,6 +51,18 @@ std::string reason() {
                                     : text.substr(first, last - first + 1);
 }
 
+// A frame's rows without the driver's padding.
+void copy_rows(const openni::VideoFrameRef& frame, std::uint32_t row_bytes,
+               std::vector<std::uint8_t>& out) {
+  out.resize(static_cast<std::size_t>(row_bytes) * static_cast<std::size_t>(frame.getHeight()));
+  const auto* rows = static_cast<const std::uint8_t*>(frame.getData());
+  const auto stride = static_cast<std::size_t>(frame.getStrideInBytes());
+  for (int v = 0; v < frame.getHeight(); ++v) {
+    const auto row = static_cast<std::size_t>(v);
+    std::memcpy(out.data() + row * row_bytes, rows + row * stride, row_bytes);
+  }
+}
+
 }  // namespace
 
 struct OpenNi2Camera::Impl {
@@ -150,14 +162,7 @@ std::optional<OpenNiFrames> OpenNi2Camera::read(std::chrono::milliseconds timeou
     m->step(static_cast<std::uint32_t>(frame.getWidth() * 2));
     m->encoding("16UC1");
     m->depth_scale(0.001F);
-    m->data().resize(static_cast<std::size_t>(frame.getWidth() * frame.getHeight() * 2));
-    const auto* rows = static_cast<const std::uint8_t*>(frame.getData());
-    for (int v = 0; v < frame.getHeight(); ++v) {
-      std::memcpy(
-          m->data().data() + static_cast<std::size_t>(v) * m->step(),
-          rows + static_cast<std::size_t>(v) * static_cast<std::size_t>(frame.getStrideInBytes()),
-          m->step());
-    }
+    copy_rows(frame, m->step(), m->data());
     out.depth = std::move(m);
   }
   if (d.has_colour && d.colour.readFrame(&frame) == openni::STATUS_OK && frame.isValid() &&
@@ -167,14 +172,7 @@ std::optional<OpenNiFrames> OpenNi2Camera::read(std::chrono::milliseconds timeou
     m->height(static_cast<std::uint32_t>(frame.getHeight()));
     m->step(static_cast<std::uint32_t>(frame.getWidth() * 3));
     m->encoding("rgb8");
-    m->data().resize(static_cast<std::size_t>(frame.getWidth() * frame.getHeight() * 3));
-    const auto* rows = static_cast<const std::uint8_t*>(frame.getData());
-    for (int v = 0; v < frame.getHeight(); ++v) {
-      std::memcpy(
-          m->data().data() + static_cast<std::size_t>(v) * m->step(),
-          rows + static_cast<std::size_t>(v) * static_cast<std::size_t>(frame.getStrideInBytes()),
-          m->step());
-    }
+    copy_rows(frame, m->step(), m->data());
     out.colour = std::move(m);
   }
   if (!out.depth && !out.colour) return std::nullopt;

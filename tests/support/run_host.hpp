@@ -1,0 +1,45 @@
+// Runs one host of a checked graph inside the test process, on loopback, and hands back its log.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "graph/dds/participant.hpp"
+#include "graph/runtime/host_runtime.hpp"
+
+namespace ptg::testing {
+
+// Until `limit` has passed or `done` holds (polled every 50 ms). `origin`: the run's origin on
+// the wall clock, for tests that compute scenario times from stamps.
+inline std::string run_host_for(const graph::ResolvedGraph& graph, const std::string& host,
+                                std::chrono::milliseconds limit,
+                                std::optional<std::int64_t> origin = std::nullopt,
+                                const std::function<bool()>& done = {}) {
+  runtime::HostOptions o;
+  o.host = host;
+  if (origin) o.clock = runtime::GraphClock::wall(*origin);
+  o.participant = dds::loopback_config(0, "test/" + host);
+  auto log = std::make_shared<std::string>();
+  auto mutex = std::make_shared<std::mutex>();
+  o.log = [log, mutex](const std::string& line) {
+    const std::lock_guard lock(*mutex);
+    *log += line + "\n";
+  };
+  runtime::HostRuntime runtime(graph, o);
+  runtime.start();
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (!(done && done()) && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  runtime.stop();
+  const std::lock_guard lock(*mutex);
+  return *log;
+}
+
+}  // namespace ptg::testing
