@@ -168,8 +168,8 @@ class SimRgbd final : public SimulatedCamera {
           const auto rv =
               static_cast<int>(std::lround(rin.fy * row_[static_cast<std::size_t>(v)] + rin.cy));
           if (ru >= 0 && rv >= 0 && ru < rin.width && rv < rin.height) {
-            colour_of_pixel_[static_cast<std::size_t>(v * in.width + u)] =
-                (rv * rin.width + ru) * 3;
+            colour_of_pixel_[static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width) +
+                             static_cast<std::size_t>(u)] = (rv * rin.width + ru) * 3;
           }
         }
       }
@@ -192,7 +192,8 @@ class SimRgbd final : public SimulatedCamera {
     for (int v = 0; v < in.height; ++v) {
       const float fy = row_[static_cast<std::size_t>(v)];
       for (int u = 0; u < in.width; ++u) {
-        const auto i = static_cast<std::size_t>(v * in.width + u);
+        const auto i = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width) +
+                       static_cast<std::size_t>(u);
         if (depth.mm[i] == 0) {
           x[i] = y[i] = z[i] = kNaN;
           dense = false;
@@ -282,7 +283,8 @@ class SimTof final : public SimulatedCamera {
     px.z().resize(image.depth.size());
     for (int v = 0; v < in.height; ++v) {
       for (int u = 0; u < in.width; ++u) {
-        const auto i = static_cast<std::size_t>(v * in.width + u);
+        const auto i = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width) +
+                       static_cast<std::size_t>(u);
         const float z = image.depth[i];  // NaN stays NaN
         px.x()[i] = static_cast<float>((u - in.cx) / in.fx) * z;
         px.y()[i] = static_cast<float>((v - in.cy) / in.fy) * z;

@@ -18,3 +18,4 @@ ptg_test(components_source_test SOURCES source_test.cpp
               "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
          LABELS "components;runtime;sanitize" TIMEOUT 300 FASTDDS)
 target_compile_definitions(components_source_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ptg_test(components_openni2_test SOURCES openni2_test.cpp DEPS ptg_source_core LABELS "components")

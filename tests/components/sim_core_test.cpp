@@ -83,7 +83,8 @@ TEST(SimGeometry, AKnownPointProjectsWhereExpectedAtItsDepth) {
   EXPECT_NEAR(px->x(), cam.depth.cx + cam.depth.fx * (-0.3 / 3.9), 1e-6);
   EXPECT_NEAR(px->y(), cam.depth.cy + cam.depth.fy * (0.3 / 3.9), 1e-6);
   const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
-  const auto i = static_cast<std::size_t>(v * cam.depth.width + u);
+  const auto i = static_cast<std::size_t>(v) * static_cast<std::size_t>(cam.depth.width) +
+                 static_cast<std::size_t>(u);
   EXPECT_EQ(sim.last_depth_rendering().labels[i], label::kFirstBox);
   EXPECT_NEAR(sim.last_depth_rendering().z[i], 3.9, 1e-4);
   EXPECT_EQ(f.mm[i], 3900);  // noise 0: exact to the millimetre
@@ -275,7 +276,9 @@ TEST(SimRgb, TheCubesTagsDecodeWithCornersWhereTheyProject) {
       image_u8_create(in.width, in.height), image_u8_destroy);
   for (int v = 0; v < in.height; ++v) {
     for (int u = 0; u < in.width; ++u) {
-      const auto* p = &rgb[static_cast<std::size_t>((v * in.width + u) * 3)];
+      const auto* p = &rgb[(static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width) +
+                            static_cast<std::size_t>(u)) *
+                           3];
       grey->buf[v * grey->stride + u] =
           static_cast<std::uint8_t>((p[0] * 30 + p[1] * 59 + p[2] * 11) / 100);
     }
@@ -298,7 +301,7 @@ TEST(SimRgb, TheCubesTagsDecodeWithCornersWhereTheyProject) {
     const std::array<Eigen::Vector3d, 5> normals{
         Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(-1, 0, 0),
         Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 0, 1)};
-    const Eigen::Vector3d n = normals[static_cast<std::size_t>(face)];
+    const Eigen::Vector3d& n = normals[static_cast<std::size_t>(face)];
     const Eigen::Vector3d up = face == 4 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d side = up.cross(n);
     for (const double a : {-1.0, 1.0}) {

@@ -1,6 +1,6 @@
 // Real data as streams: file sequences and their times, PCD and image files into messages
-// (PCL's own recordings from ../shared/data), OpenNI2's refusals without a device, and
-// source.pcd playing a grabber recording at its own pace inside the runtime.
+// (PCL's own recordings from ../shared/data), and source.pcd playing a grabber recording at its
+// own pace inside the runtime. OpenNI2 is tested in openni2_test.cpp.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -16,7 +16,6 @@
 #include "components/api/registry.hpp"
 #include "components/record/core/mcap.hpp"
 #include "components/source/core/file_sequence.hpp"
-#include "components/source/core/openni2_camera.hpp"
 #include "components/source/core/readers.hpp"
 #include "graph/check.hpp"
 #include "graph/dds/participant.hpp"
@@ -65,7 +64,7 @@ TEST_F(Source, SequencesAreInNameOrderWithTimesFromGrabberNames) {
 }
 
 TEST_F(Source, ClearErrorsForWhatCannotBePlayed) {
-  auto error = [](const fs::path& p, std::vector<std::string> ext) {
+  auto error = [](const fs::path& p, const std::vector<std::string>& ext) {
     try {
       (void)list_sequence(p, ext);
     } catch (const std::runtime_error& e) {
@@ -136,25 +135,6 @@ TEST_F(Source, ReadsImagesAsRgbOrGrey) {
   EXPECT_EQ(c.encoding(), "rgb8");
   EXPECT_EQ(c.data()[0], 30);  // red first
   EXPECT_EQ(c.data()[2], 10);
-}
-
-TEST_F(Source, OpenNi2SaysWhyItCannotOpen) {
-  auto error = [](const std::string& uri) {
-    try {
-      OpenNi2Camera camera(uri, true, true);
-    } catch (const std::runtime_error& e) {
-      return std::string(e.what());
-    }
-    return std::string("opened");
-  };
-  const auto none = error("");
-  if (none == "opened") GTEST_SKIP() << "an OpenNI2 device is attached";
-  EXPECT_NE(none.find("no OpenNI2 device found"), std::string::npos) << none;
-  EXPECT_EQ(error((dir_ / "missing.oni").string()),
-            (dir_ / "missing.oni").string() + ": no such .oni recording");
-  std::ofstream(dir_ / "garbage.oni") << "not a recording";
-  const auto garbage = error((dir_ / "garbage.oni").string());
-  EXPECT_NE(garbage.find("not an OpenNI recording"), std::string::npos) << garbage;
 }
 
 TEST_F(Source, PcdSourcePlaysAGrabberRecordingAtItsOwnPace) {

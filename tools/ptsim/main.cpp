@@ -313,6 +313,7 @@ int report(const std::string& scenario_file, const std::string& recording, const
     return kInvalid;
   }
   std::vector<ptg::sim::Trail> trails;
+  trails.reserve(truth.size() + tracks.size());
   for (auto& [id, t] : truth) trails.push_back(std::move(t));
   for (auto& [id, t] : tracks) trails.push_back(std::move(t));
   std::error_code ec;
@@ -372,16 +373,15 @@ int main(int argc, char** argv) {
   }
   if (args.size() < 2 || args[1].starts_with("-"))
     return usage(command + ": expected a SCENARIO file");
-  const std::string file = args[1];
+  const std::string& file = args[1];
   std::map<std::string, std::string> opts;
   const std::vector<std::string> with_value = {"--camera", "--t", "--what", "--scale", "-o"};
-  for (std::size_t i = 2; i < args.size(); ++i) {
+  for (std::size_t i = 2; i < args.size(); i += 2) {  // OPTION VALUE pairs
     if (std::find(with_value.begin(), with_value.end(), args[i]) == with_value.end()) {
       return usage(command + ": unknown option '" + args[i] + "'");
     }
     if (i + 1 >= args.size()) return usage(command + ": " + args[i] + " expects a value");
     opts[args[i]] = args[i + 1];
-    ++i;
   }
   const auto out = opts.count("-o") != 0U ? opts["-o"] : std::string();
   if (command == "render") return render(file, opts);

@@ -44,6 +44,7 @@ std::vector<Eigen::Vector2d> footprint(const Camera& c, const Eigen::Vector3d& r
   const Intrinsics& in = c.depth.width > 0 ? c.depth : c.rgb;
   std::vector<std::pair<double, double>> border;
   constexpr int kSteps = 12;
+  border.reserve(4 * kSteps);
   const double w = in.width - 1.0, h = in.height - 1.0;
   for (int k = 0; k < kSteps; ++k) border.emplace_back(w * k / kSteps, 0);
   for (int k = 0; k < kSteps; ++k) border.emplace_back(w, h * k / kSteps);
@@ -236,6 +237,7 @@ TopImage preview_image(const Scenario& s, const std::vector<Trail>& trails, doub
   for (const auto& c : s.cameras) {
     const auto poly = footprint(c, s.room.size);
     std::vector<cv::Point> pts;
+    pts.reserve(poly.size());
     for (const auto& p : poly) pts.push_back(px(p));
     cv::polylines(img, pts, true, cv::Scalar(68, 119, 170));
     cv::circle(img, px(c.pose.translation().head<2>()), 5, cv::Scalar(34, 68, 119), cv::FILLED);

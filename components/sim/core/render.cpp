@@ -19,6 +19,12 @@ constexpr Rgb kMarkerWhite{235, 235, 235};
 constexpr Rgb kMast{120, 120, 125};
 constexpr int kBlock = 8;
 
+// Row-major index of (u, v), computed in size_t so that large images cannot overflow int.
+inline std::size_t at(int u, int v, int width) {
+  return static_cast<std::size_t>(v) * static_cast<std::size_t>(width) +
+         static_cast<std::size_t>(u);
+}
+
 struct Primitive {
   enum class Kind { kCapsule, kBox } kind = Kind::kCapsule;
   Vec3 a = Vec3::Zero(), b = Vec3::Zero();  // capsule axis
@@ -354,8 +360,7 @@ Rgb marker_colour(const Hit& h, const Primitive& cube,
   };
   const int cu = cell(u), cv = cell(v);
   if (cu < 0 || cv < 0 || cu >= texture_width || cv >= texture_width) return kMarkerWhite;
-  const std::uint8_t g =
-      textures[static_cast<std::size_t>(face)][static_cast<std::size_t>(cv * texture_width + cu)];
+  const std::uint8_t g = textures[static_cast<std::size_t>(face)][at(cu, cv, texture_width)];
   return g > 127 ? kMarkerWhite : Rgb{20, 20, 20};
 }
 
@@ -416,10 +421,10 @@ View::View(const Scenario& scenario, const Intrinsics& intrinsics,
           apriltag_to_image(family.get(), scenario.robot->marker.tag_ids[k]), image_u8_destroy);
       tag_texture_width_ = image->width;
       auto& tex = tag_textures_[k];
-      tex.resize(static_cast<std::size_t>(image->width * image->height));
+      tex.resize(at(0, image->height, image->width));
       for (int y = 0; y < image->height; ++y) {
         for (int x = 0; x < image->width; ++x) {
-          tex[static_cast<std::size_t>(y * image->width + x)] = image->buf[y * image->stride + x];
+          tex[at(x, y, image->width)] = image->buf[y * image->stride + x];
         }
       }
     }
@@ -484,7 +489,7 @@ View::View(const Scenario& scenario, const Intrinsics& intrinsics,
     const Rect rect = bounds(cam_T_world * p.bound_centre, p.bound_radius, intrinsics);
     for (int v = rect.v0; v <= rect.v1; ++v) {
       for (int u = rect.u0; u <= rect.u1; ++u) {
-        const auto i = static_cast<std::size_t>(v * intrinsics.width + u);
+        const auto i = at(u, v, intrinsics.width);
         Hit h;
         if (!hit(p, o, rays_[i], target.range[i], h)) continue;
         target.range[i] = h.t;
@@ -566,13 +571,13 @@ void View::render(const DynamicScene& scene, RenderedView& out) const {
       out.dirty.push_back({r.u0, r.v0, r.u1, r.v1});
       for (int bv = r.v0 / kBlock; bv <= r.v1 / kBlock; ++bv) {
         for (int bu = r.u0 / kBlock; bu <= r.u1 / kBlock; ++bu) {
-          const auto block = static_cast<std::size_t>(bv * blocks_x_ + bu);
+          const auto block = at(bu, bv, blocks_x_);
           if (!cone_may_hit(p, o, block_rays_[block], block_tan_[block])) continue;
           const int v_end = std::min(r.v1, bv * kBlock + kBlock - 1);
           const int u_end = std::min(r.u1, bu * kBlock + kBlock - 1);
           for (int v = std::max(r.v0, bv * kBlock); v <= v_end; ++v) {
             for (int u = std::max(r.u0, bu * kBlock); u <= u_end; ++u) {
-              const auto i = static_cast<std::size_t>(v * in.width + u);
+              const auto i = at(u, v, in.width);
               Hit h;
               if (!hit(p, o, rays_[i], out.range[i], h)) continue;
               out.range[i] = h.t;
@@ -594,7 +599,7 @@ void View::render(const DynamicScene& scene, RenderedView& out) const {
   for (const auto& rect : out.dirty) {
     for (int v = rect[1]; v <= rect[3]; ++v) {
       for (int u = rect[0]; u <= rect[2]; ++u) {
-        const auto i = static_cast<std::size_t>(v * in.width + u);
+        const auto i = at(u, v, in.width);
         const std::uint16_t w = out.winner[i];
         if (w == 0) continue;
         out.winner[i] = 0;
@@ -612,7 +617,7 @@ void View::render(const DynamicScene& scene, RenderedView& out) const {
 }
 
 Eigen::Vector3d View::point(int u, int v, double range) const {
-  const auto i = static_cast<std::size_t>(v * intrinsics_.width + u);
+  const auto i = at(u, v, intrinsics_.width);
   return world_T_camera_.translation() + rays_[i].cast<double>() * range;
 }
 

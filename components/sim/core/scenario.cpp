@@ -30,6 +30,7 @@ constexpr std::array<ModelName, 5> kModels{{{CameraModel::kKinect1, "kinect1"},
 
 std::vector<std::string> model_names() {
   std::vector<std::string> out;
+  out.reserve(kModels.size());
   for (const auto& m : kModels) out.emplace_back(m.name);
   return out;
 }
@@ -399,7 +400,7 @@ class ScenarioReader {
             "missing: expected one of waypoints, random_walk, doorway, u_turn, stand");
       return p;
     }
-    const auto k = kind.Scalar();
+    const auto& k = kind.Scalar();
     if (k == "waypoints") {
       p.kind = PathSpec::Kind::kWaypoints;
     } else if (k == "random_walk") {
