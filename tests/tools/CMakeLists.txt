@@ -38,3 +38,9 @@ ptg_test(runtime_run_test SOURCES run_test.cpp DEPS ptg_process LABELS "tools;ru
 target_compile_definitions(runtime_run_test PRIVATE PTG_PTGRAPH="$<TARGET_FILE:ptgraph>"
                            PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(runtime_run_test ptgraph)
+# ptsim as a user runs it.
+ptg_test(ptsim_cli_test SOURCES ptsim_test.cpp
+         DEPS ptg_process ptg_record_core ptg_msgs ptg::dep::opencv LABELS "tools" TIMEOUT 300)
+target_compile_definitions(ptsim_cli_test PRIVATE PTG_PTSIM="$<TARGET_FILE:ptsim>"
+                           PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(ptsim_cli_test ptsim)

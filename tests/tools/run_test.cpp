@@ -212,5 +212,46 @@ components:
       << o4;
 }
 
+TEST_F(RunTest, RunnableOnlyLeavesOutWhatIsNotBuiltAndAFailedComponentFailsTheRun) {
+  const auto file = write_graph("partly_built", R"(hosts: [m]
+components:
+  probes: { type: util.probe_source, host: m, params: { rate_hz: 50 }, outputs: { probes: p } }
+  sink: { type: util.probe_sink, host: m, inputs: { probes: p } }
+  tracker: { type: tracker.people, host: m, inputs: { detections: dets }, outputs: { tracks: tracks } }
+)");
+  const auto run = [&](std::vector<std::string> args, const std::string& log) {
+    auto p = start(std::move(args), log);
+    const int status = p.wait_for(std::chrono::seconds(30)).value_or(-1);
+    return std::make_pair(status, read(log));
+  };
+  auto [refused, why] =
+      run({"run", file.string(), "--host", "m", "--duration", "1"}, "refused.log");
+  EXPECT_EQ(refused, 2) << why;
+  EXPECT_NE(why.find("cannot run components.tracker (tracker.people)"), std::string::npos) << why;
+  auto [ran, log] = run(
+      {"run", file.string(), "--host", "m", "--duration", "1.5", "--no-table", "--runnable-only"},
+      "partial.log");
+  EXPECT_EQ(ran, 0) << log;
+  EXPECT_NE(log.find("left out components.tracker (tracker.people): the tracker is not built yet"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("started 2 component(s)"), std::string::npos) << log;
+  // A recorder refusing to overwrite its file cannot start: the run exits 3 and names it.
+  const auto existing = dir_ / "taken.mcap";
+  std::ofstream(existing) << "an earlier recording";
+  const auto failing = write_graph("failing", R"(hosts: [m]
+components:
+  probes: { type: util.probe_source, host: m, params: { rate_hz: 50 }, outputs: { probes: p } }
+  rec: { type: sink.record, host: m, params: { file: )" +
+                                                  existing.string() +
+                                                  R"( }, inputs: { probe: p } }
+)");
+  auto [failed, flog] =
+      run({"run", failing.string(), "--host", "m", "--duration", "1", "--no-table"}, "failing.log");
+  EXPECT_EQ(failed, 3) << flog;
+  EXPECT_NE(flog.find("failed: rec"), std::string::npos) << flog;
+  EXPECT_EQ(testing::read_text(existing), "an earlier recording");
+}
+
 }  // namespace
 }  // namespace ptg
