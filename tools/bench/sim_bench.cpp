@@ -8,7 +8,8 @@
 // its noise model; rgb with blur and noise; ToF depth and amplitude), and the same frame from a
 // reference renderer that casts the whole scene for every frame (no cached static room, no
 // per-body image bounds): the ratio is what the cache and the bounds buy. Then the real-time
-// factor of the scenario: scenario seconds rendered per CPU second with every camera at its fps.
+// factor of the scenario: scenario seconds rendered per CPU second, with every camera at the
+// scenario's rate and at its device's default rate (Kinects and FullHD 30 Hz, ToF 40 Hz).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
   std::printf("%-12s %-11s %-22s %10s %12s %8s\n", "camera", "model", "frame", "ms/frame",
               "reference ms", "ratio");
   double cpu_per_scenario_second = 0;
+  double cpu_at_device_rates = 0;  // Kinects and FullHD at 30 Hz, ToF at its default 40 Hz
   for (const auto& cam : scenario.cameras) {
     ptg::sim::CameraSimulator sim(scenario, cam.name);
     std::vector<Part> parts;
@@ -122,11 +124,16 @@ int main(int argc, char** argv) {
       std::printf("%-12s %-11s %-22s %10.2f %12.2f %7.1fx\n", cam.name.c_str(),
                   ptg::sim::model_name(cam.model), what, ms, ref, ref / ms);
       cpu_per_scenario_second += ms / 1000 * cam.fps;
+      cpu_at_device_rates += ms / 1000 * ptg::sim::model_defaults(cam.model).fps;
     }
   }
   std::printf(
       "every camera at its fps: %.2f CPU s per scenario second -> %.2fx real time on one "
       "core\n",
       cpu_per_scenario_second, 1 / cpu_per_scenario_second);
+  std::printf(
+      "every camera at its device's default rate: %.2f CPU s per scenario second -> %.2fx real "
+      "time on one core\n",
+      cpu_at_device_rates, 1 / cpu_at_device_rates);
   return 0;
 }

@@ -38,7 +38,27 @@ struct Primitive {
   bool marker = false;  // textured with the cube's tags
   Vec3 bound_centre = Vec3::Zero();
   float bound_radius = 0;
+  // Capsules, for one camera origin o (prepare()): what every ray's test would recompute.
+  Vec3 mid_from_o = Vec3::Zero();  // (a + b) / 2 - o
+  Vec3 o_from_a = Vec3::Zero();    // o - a
+  Vec3 ab = Vec3::Zero();
+  float ab2 = 0;
+  Vec3 bound_from_o = Vec3::Zero();  // bound_centre - o
+  float bound_from_o2 = 0;
+  float bound_r = 0;  // bound_radius, a little larger: a conservative test
+  float bound_r2 = 0;
 };
+
+void prepare(Primitive& p, const Vec3& o) {
+  p.ab = p.b - p.a;
+  p.ab2 = p.ab.squaredNorm();
+  p.mid_from_o = (p.a + p.b) * 0.5F - o;
+  p.o_from_a = o - p.a;
+  p.bound_from_o = p.bound_centre - o;
+  p.bound_from_o2 = p.bound_from_o.squaredNorm();
+  p.bound_r = p.bound_radius * 1.001F + 1e-4F;
+  p.bound_r2 = p.bound_r * p.bound_r;
+}
 
 Primitive capsule(const Capsule& c, Rgb colour, double reflectivity, std::uint16_t l) {
   Primitive p;
@@ -81,50 +101,47 @@ struct Hit {
 // is o + t d with |d| = 1; the capsule is the set of points within r of segment ab. In float,
 // from a ray origin moved next to the capsule first: the quadratic's terms then stay near the
 // capsule's size instead of the camera distance, and the silhouette does not cancel away.
-bool hit_capsule(const Primitive& p, const Vec3& o, const Vec3& d, float t_max, Hit& hit) {
-  const Vec3 mid = (p.a + p.b) * 0.5F;
-  const float t0 = (mid - o).dot(d);
-  const Vec3 near = o + d * t0;
-  const Vec3 ab = p.b - p.a;
-  const Vec3 ao = near - p.a;
-  const float ab2 = ab.squaredNorm();
+bool hit_capsule(const Primitive& p, const Vec3& d, float t_max, bool want_normal, Hit& hit) {
+  const float t0 = p.mid_from_o.dot(d);
+  const Vec3 ao = p.o_from_a + d * t0;  // `near` - a, `near` being o + t0 d
   const float r2 = p.radius * p.radius;
-  auto sphere = [&](const Vec3& c) {
-    const Vec3 oc = near - c;
-    const float q = oc.dot(d);
-    const float h = q * q - (oc.squaredNorm() - r2);
+  auto sphere = [&](const Vec3& near_from_c) {
+    const float q = near_from_c.dot(d);
+    const float h = q * q - (near_from_c.squaredNorm() - r2);
     if (h < 0) return kInf;
     return -q - std::sqrt(h);
   };
-  float t = kInf;  // relative to `near`
-  Vec3 axis_point = p.a;
-  if (ab2 > 1e-10F) {
+  float t = kInf;   // relative to `near`
+  float along = 0;  // where on ab the hit's axis point is, times |ab|
+  if (p.ab2 > 1e-10F) {
     // Infinite cylinder around ab, then clip to the segment; the caps are spheres at a and b.
-    const float ab_d = ab.dot(d), ab_ao = ab.dot(ao);
-    const float qa = ab2 - ab_d * ab_d;
-    const float qb = ab2 * ao.dot(d) - ab_ao * ab_d;
-    const float qc = ab2 * ao.squaredNorm() - ab_ao * ab_ao - r2 * ab2;
+    const float ab_d = p.ab.dot(d), ab_ao = p.ab.dot(ao);
+    const float qa = p.ab2 - ab_d * ab_d;
+    const float qb = p.ab2 * ao.dot(d) - ab_ao * ab_d;
+    const float qc = p.ab2 * ao.squaredNorm() - ab_ao * ab_ao - r2 * p.ab2;
     const float h = qb * qb - qa * qc;
-    if (qa > 1e-10F && h >= 0) {
+    // Missing the infinite cylinder misses the caps too: they lie inside it.
+    if (qa > 1e-10F && h < 0) return false;
+    if (qa > 1e-10F) {
       const float tc = (-qb - std::sqrt(h)) / qa;
-      const float along = ab_ao + tc * ab_d;  // position along ab, times |ab|
-      if (along > 0 && along < ab2) {
-        t = tc;
-        axis_point = p.a + ab * (along / ab2);
-      }
+      along = ab_ao + tc * ab_d;
+      if (along > 0 && along < p.ab2) t = tc;
     }
     if (t == kInf) {
-      const float ta = sphere(p.a), tb = sphere(p.b);
+      const float ta = sphere(ao), tb = sphere(ao - p.ab);
       t = std::min(ta, tb);
-      axis_point = ta < tb ? p.a : p.b;
+      along = ta < tb ? 0 : p.ab2;
     }
   } else {
-    t = sphere(p.a);
+    t = sphere(ao);
   }
   const float total = t0 + t;
   if (t == kInf || !(total > 1e-4F) || !(total < t_max)) return false;
   hit.t = total;
-  hit.normal = (near + d * t - axis_point).normalized();
+  if (want_normal) {
+    const Vec3 axis_point_from_a = p.ab2 > 1e-10F ? Vec3(p.ab * (along / p.ab2)) : Vec3::Zero();
+    hit.normal = (ao + d * t - axis_point_from_a).normalized();
+  }
   return true;
 }
 
@@ -158,14 +175,13 @@ bool hit_box(const Primitive& p, const Vec3& o, const Vec3& d, float t_max, Hit&
   return true;
 }
 
-bool hit(const Primitive& p, const Vec3& o, const Vec3& d, float t_max, Hit& h) {
+bool hit(const Primitive& p, const Vec3& o, const Vec3& d, float t_max, Hit& h,
+         bool want_normal = true) {
   // Most rays of a bounding rectangle miss: the bounding sphere, in float, rejects them.
-  const Vec3 oc = p.bound_centre - o;
-  const float along = oc.dot(d);
-  const float r = p.bound_radius * 1.001F + 1e-4F;
-  if (oc.squaredNorm() - along * along > r * r) return false;
-  if (along + r < 0 || along - r > t_max) return false;
-  return p.kind == Primitive::Kind::kCapsule ? hit_capsule(p, o, d, t_max, h)
+  const float along = p.bound_from_o.dot(d);
+  if (p.bound_from_o2 - along * along > p.bound_r2) return false;
+  if (along + p.bound_r < 0 || along - p.bound_r > t_max) return false;
+  return p.kind == Primitive::Kind::kCapsule ? hit_capsule(p, d, t_max, want_normal, h)
                                              : hit_box(p, o, d, t_max, h);
 }
 
@@ -483,7 +499,8 @@ View::View(const Scenario& scenario, const Intrinsics& intrinsics,
     }
   }
   RenderedView& target = background_;
-  const auto statics = static_primitives(scenario);
+  auto statics = static_primitives(scenario);
+  for (auto& p : statics) prepare(p, o);
   const Eigen::Isometry3f cam_T_world = world_T_camera.inverse().cast<float>();
   for (const auto& p : statics) {
     const Rect rect = bounds(cam_T_world * p.bound_centre, p.bound_radius, intrinsics);
@@ -543,6 +560,7 @@ void View::render(const DynamicScene& scene, RenderedView& out) const {
   auto prims = dynamic_primitives(*scenario_, scene, groups, group_end);
   const Eigen::Isometry3f cam_T_world = world_T_camera_.inverse().cast<float>();
   const Vec3 o = world_T_camera_.translation().cast<float>();
+  for (auto& p : prims) prepare(p, o);
   const auto& in = intrinsics_;
   // Nearest first: a pixel already hit rejects what lies behind in the cheap sphere test.
   const auto nearer = [&](const Primitive& a, const Primitive& b) {
@@ -579,7 +597,8 @@ void View::render(const DynamicScene& scene, RenderedView& out) const {
             for (int u = std::max(r.u0, bu * kBlock); u <= u_end; ++u) {
               const auto i = at(u, v, in.width);
               Hit h;
-              if (!hit(p, o, rays_[i], out.range[i], h)) continue;
+              // Colour views shade afterwards, once per pixel: no normal needed here.
+              if (!hit(p, o, rays_[i], out.range[i], h, options_.incidence)) continue;
               out.range[i] = h.t;
               out.z[i] = h.t * ray_z_[i];
               out.labels[i] = p.label;
