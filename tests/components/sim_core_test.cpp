@@ -18,6 +18,8 @@
 namespace ptg::sim {
 namespace {
 
+namespace fs = std::filesystem;
+
 Scenario parse_ok(const std::string& text) {
   graph::Diagnostics d;
   auto s = parse_scenario(text, "test.yaml", d);
@@ -384,6 +386,20 @@ TEST(SimMotion, DoorwayCrossesBackAndForthAndRandomWalksStayInTheirRegion) {
   // The crowd is drawn from the seed: the same scenario gives the same crowd.
   const Motion again(parse_ok(kPeople));
   EXPECT_EQ(again.people(17).back().xy, m.people(17).back().xy);
+}
+
+TEST(SimMotion, ACompanionTurnsCornersWithoutJumping) {
+  // Person 2 of the demo walks beside person 1, whose path has right-angle corners and pauses.
+  const Motion m(load_scenario_or_throw(fs::path(PTG_SOURCE_DIR) / "configs/scenarios/demo.yaml"));
+  Eigen::Vector2d last = m.people(0)[1].xy;
+  double fastest = 0;
+  for (double t = 0.05; t < 60; t += 0.05) {
+    const auto now = m.people(t)[1];
+    ASSERT_EQ(now.id, 2U);
+    fastest = std::max(fastest, (now.xy - last).norm() / 0.05);
+    last = now.xy;
+  }
+  EXPECT_LT(fastest, 2.5) << "m/s: a walker 0.6 m beside one at 1.1 m/s turns, never teleports";
 }
 
 TEST(SimMotion, OdometryDriftsWithDistanceFromTheStart) {

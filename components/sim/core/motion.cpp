@@ -207,9 +207,27 @@ std::vector<PersonState> Motion::people(double t) const {
       const auto leader = std::find_if(scenario_.people.begin(), scenario_.people.end(),
                                        [&](const Person& q) { return q.id == *spec.beside; });
       if (leader == scenario_.people.end()) continue;
-      sample = paths_[static_cast<std::size_t>(leader - scenario_.people.begin())].at(t);
-      const Eigen::Vector2d left(-std::sin(sample.heading_rad), std::cos(sample.heading_rad));
-      sample.xy += left * spec.beside_offset_m;
+      const auto& path = paths_[static_cast<std::size_t>(leader - scenario_.people.begin())];
+      // The side is taken from the leader's course around now (from where it was to where it
+      // will be, over a window widened until it spans 0.6 m), not its heading this instant: at a
+      // corner, paused or not, the course turns gradually and the companion walks round an arc.
+      const auto beside_at = [&](double when, double* heading_out) {
+        const auto lead = path.at(when);
+        double heading = lead.heading_rad;
+        for (double window = 0.5; window <= 6.0; window += 0.05) {
+          const Eigen::Vector2d course = path.at(when + window).xy - path.at(when - window).xy;
+          if (course.norm() >= 0.6) {
+            heading = std::atan2(course.y(), course.x());
+            break;
+          }
+        }
+        if (heading_out != nullptr) *heading_out = heading;
+        return Eigen::Vector2d(lead.xy + Eigen::Vector2d(-std::sin(heading), std::cos(heading)) *
+                                             spec.beside_offset_m);
+      };
+      sample = path.at(t);
+      sample.xy = beside_at(t, &sample.heading_rad);
+      sample.velocity = (beside_at(t + 0.05, nullptr) - beside_at(t - 0.05, nullptr)) / 0.1;
     } else {
       sample = paths_[i].at(t);
     }
