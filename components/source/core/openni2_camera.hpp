@@ -3,7 +3,7 @@
 //
 // Built against Debian's libopenni2; tested here without hardware: opening fails with a clear
 // error when no device is attached or the .oni file is missing or not a recording (see
-// tests/components/source_test.cpp). Frames from a real device or recording are not tested.
+// tests/components/openni2_test.cpp). Frames from a real device or recording are not tested.
 #pragma once
 
 #include <chrono>
