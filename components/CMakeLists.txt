@@ -5,18 +5,22 @@ ptg_library(ptg_util_core SOURCES util/core/probe_check.cpp util/core/test_patte
 # MCAP files (recorder and player): writer, reader, CRC-32. Plain C++.
 ptg_library(ptg_record_core SOURCES record/core/mcap.cpp record/core/crc32.cpp)
 
-# Real data as streams: file sequences, PCD and image readers (PCL and OpenCV inside), OpenNI2.
-ptg_library(ptg_source_core
-  SOURCES source/core/file_sequence.cpp source/core/readers.cpp source/core/openni2_camera.cpp
-  DEPS ptg_msgs
+# Real data as streams. The core (file sequences and their times) is plain C++; the readers of
+# PCD and image files (PCL and OpenCV inside) and the OpenNI2 camera make messages.
+ptg_library(ptg_source_core SOURCES source/core/file_sequence.cpp)
+ptg_library(ptg_source_io SOURCES source/readers.cpp source/openni2_camera.cpp
+  DEPS ptg_msgs ptg_source_core
   PRIVATE_DEPS ptg_msgs_pcl ptg_msgs_cv ptg::dep::pcl ptg::dep::opencv ptg::dep::openni2)
 
 # The simulator: scenarios, motion, ray casting, device models (issue 5). Plain C++.
 ptg_library(ptg_sim_core
   SOURCES sim/core/scenario.cpp sim/core/motion.cpp sim/core/render.cpp sim/core/sensors.cpp
           sim/core/camera_sim.cpp sim/core/preview.cpp sim/core/truth.cpp
-  DEPS ptg_diagnostics ptg::dep::eigen
-  PRIVATE_DEPS ptg::dep::yaml ptg::dep::apriltag ptg::dep::opencv)
+  DEPS ptg::dep::eigen
+  PRIVATE_DEPS ptg::dep::apriltag ptg::dep::opencv)
+# Scenario files (YAML, line:column diagnostics) into the core's Scenario.
+ptg_library(ptg_sim_scenario SOURCES sim/scenario_file.cpp
+  DEPS ptg_sim_core ptg_diagnostics PRIVATE_DEPS ptg::dep::yaml)
 
 # Every adapter, in one library. Link it with $<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>:
 # adapters are reached only through their static registrations, which a plain static link drops.
@@ -26,4 +30,5 @@ ptg_library(ptg_components
           tracker/tracker_components.cpp counter/counter_components.cpp
           safety/safety_components.cpp util/util_components.cpp record/record_components.cpp
           source/source_components.cpp
-  DEPS ptg_component_api ptg_util_core ptg_sim_core ptg_record_core ptg_source_core ptg_msgs)
+  DEPS ptg_component_api ptg_util_core ptg_sim_core ptg_sim_scenario ptg_record_core ptg_source_io
+       ptg_msgs)

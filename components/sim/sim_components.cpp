@@ -12,6 +12,7 @@
 #include "components/api/registry.hpp"
 #include "components/sim/core/camera_sim.hpp"
 #include "components/sim/core/truth.hpp"
+#include "components/sim/scenario_file.hpp"
 #include "idl/fastdds/perception.h"
 #include "idl/fastdds/sensors.h"
 #include "idl/fastdds/system.h"
@@ -69,14 +70,28 @@ void set(msg::Pose3D& p, const Eigen::Isometry3d& pose) {
 }
 
 // What every simulated camera shares: the scenario, its clock, and when frames are due.
+// An rgb8 image message around pixels that are already made.
+std::shared_ptr<msg::Image> rgb_image(const sim::Intrinsics& in, std::int64_t stamp,
+                                      const std::string& frame, std::vector<std::uint8_t> pixels) {
+  auto image = std::make_shared<msg::Image>();
+  image->header().stamp_ns(stamp);
+  msgs::set_frame_id(*image, frame);
+  image->width(static_cast<std::uint32_t>(in.width));
+  image->height(static_cast<std::uint32_t>(in.height));
+  image->step(static_cast<std::uint32_t>(in.width * 3));
+  image->encoding("rgb8");
+  image->data() = std::move(pixels);
+  return image;
+}
+
 // A frame is due at every tick of 1 / fps; frame() renders the scene at its acquisition stamp.
 class SimulatedCamera : public Component {
  protected:
   // `renders` says whether this component can render the scenario's camera; `needs` what it
   // renders, for the error when it cannot.
   SimulatedCamera(Setup& setup, bool (*renders)(const sim::CameraSimulator&), const char* needs)
-      : scenario_(sim::load_scenario_or_throw(setup.params().text("scenario"))),
-        sim_(scenario_, setup.params().text("camera")),
+      : sim_(sim::load_scenario_or_throw(setup.params().text("scenario")),
+             setup.params().text("camera")),
         frame_(frame_of(setup.params())),
         origin_ns_(setup.run_origin_ns()) {
     if (!renders(sim_)) {
@@ -99,7 +114,6 @@ class SimulatedCamera : public Component {
     return static_cast<double>(stamp - origin_ns_) / kNsPerS;
   }
 
-  sim::Scenario scenario_;
   sim::CameraSimulator sim_;
   std::string frame_;
   std::int64_t origin_ns_;
@@ -111,7 +125,8 @@ class SimRgbd final : public SimulatedCamera {
       : SimulatedCamera(
             setup, [](const sim::CameraSimulator& c) { return c.has_depth() && !c.is_tof(); },
             "sim.rgbd renders kinect1 and kinect2 (use sim.tof or sim.rgb)"),
-        cloud_(setup.params().flag("publish_cloud")) {}
+        cloud_(setup.params().flag("publish_cloud") && !setup.output_topic("cloud").empty()),
+        rgb_read_(!setup.output_topic("rgb").empty()) {}
 
  private:
   void frame(std::int64_t stamp, double t, Context& ctx) override {
@@ -130,18 +145,13 @@ class SimRgbd final : public SimulatedCamera {
       image->data()[2 * i] = static_cast<std::uint8_t>(depth.mm[i] & 0xFFU);
       image->data()[2 * i + 1] = static_cast<std::uint8_t>(depth.mm[i] >> 8U);
     }
-    const auto rgb = sim_.colour(t);
-    if (cloud_) ctx.emit("cloud", cloud(depth, rgb, stamp));
+    // Colour costs as much as depth: rendered only when the rgb image or the cloud is read.
+    if (rgb_read_ || cloud_) {
+      auto rgb = sim_.colour(t);
+      if (cloud_) ctx.emit("cloud", cloud(depth, rgb, stamp));
+      if (rgb_read_) ctx.emit("rgb", rgb_image(cam.rgb, stamp, frame_, std::move(rgb)));
+    }
     ctx.emit("depth", std::move(image));
-    auto colour = std::make_shared<msg::Image>();
-    colour->header().stamp_ns(stamp);
-    msgs::set_frame_id(*colour, frame_);
-    colour->width(static_cast<std::uint32_t>(cam.rgb.width));
-    colour->height(static_cast<std::uint32_t>(cam.rgb.height));
-    colour->step(static_cast<std::uint32_t>(cam.rgb.width * 3));
-    colour->encoding("rgb8");
-    colour->data() = rgb;
-    ctx.emit("rgb", std::move(colour));
     ctx.emit("camera_info", camera_info(cam.depth, stamp, frame_));
     ctx.emit("rgb_camera_info", camera_info(cam.rgb, stamp, frame_));
   }
@@ -214,7 +224,8 @@ class SimRgbd final : public SimulatedCamera {
 
   std::vector<std::int32_t> colour_of_pixel_;  // byte offset in the rgb image, -1: outside
   std::vector<float> column_, row_;            // (u - cx) / fx and (v - cy) / fy
-  bool cloud_;
+  bool cloud_;                                 // publish_cloud, and some topic takes the cloud
+  bool rgb_read_;                              // some topic takes the rgb image
 };
 
 Contract sim_rgbd() {
@@ -385,15 +396,7 @@ class SimRgb final : public SimulatedCamera {
  private:
   void frame(std::int64_t stamp, double t, Context& ctx) override {
     const auto& in = sim_.camera().rgb;
-    auto image = std::make_shared<msg::Image>();
-    image->header().stamp_ns(stamp);
-    msgs::set_frame_id(*image, frame_);
-    image->width(static_cast<std::uint32_t>(in.width));
-    image->height(static_cast<std::uint32_t>(in.height));
-    image->step(static_cast<std::uint32_t>(in.width * 3));
-    image->encoding("rgb8");
-    image->data() = sim_.colour(t);
-    ctx.emit("image", std::move(image));
+    ctx.emit("image", rgb_image(in, stamp, frame_, sim_.colour(t)));
     ctx.emit("camera_info", camera_info(in, stamp, frame_));
   }
 };

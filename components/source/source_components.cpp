@@ -9,8 +9,8 @@
 #include "components/api/component.hpp"
 #include "components/api/registry.hpp"
 #include "components/source/core/file_sequence.hpp"
-#include "components/source/core/openni2_camera.hpp"
-#include "components/source/core/readers.hpp"
+#include "components/source/openni2_camera.hpp"
+#include "components/source/readers.hpp"
 #include "idl/fastdds/sensors.h"
 
 namespace ptg::component {

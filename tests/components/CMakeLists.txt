@@ -1,7 +1,7 @@
 ptg_test(components_util_core_test SOURCES util_core_test.cpp DEPS ptg_util_core
          LABELS "components;sanitize")
 ptg_test(components_sim_core_test SOURCES sim_core_test.cpp
-         DEPS ptg_sim_core ptg::dep::apriltag LABELS "components;sanitize" TIMEOUT 300)
+         DEPS ptg_sim_scenario ptg::dep::apriltag LABELS "components;sanitize" TIMEOUT 300)
 target_compile_definitions(components_sim_core_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(components_record_core_test SOURCES record_core_test.cpp DEPS ptg_record_core
          LABELS "components;sanitize")
@@ -10,12 +10,12 @@ ptg_test(components_record_replay_test SOURCES record_replay_test.cpp
          LABELS "components;runtime;sanitize" TIMEOUT 300 FASTDDS)
 target_compile_definitions(components_record_replay_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(components_sim_test SOURCES sim_components_test.cpp
-         DEPS ptg_runtime ptg_record_core ptg_sim_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         DEPS ptg_runtime ptg_record_core ptg_sim_scenario "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
          LABELS "components;runtime;sanitize" TIMEOUT 300 FASTDDS)
 target_compile_definitions(components_sim_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(components_source_test SOURCES source_test.cpp
-         DEPS ptg_source_core ptg_runtime ptg_record_core ptg::dep::opencv
+         DEPS ptg_source_io ptg_runtime ptg_record_core ptg::dep::opencv
               "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
          LABELS "components;runtime;sanitize" TIMEOUT 300 FASTDDS)
 target_compile_definitions(components_source_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-ptg_test(components_openni2_test SOURCES openni2_test.cpp DEPS ptg_source_core LABELS "components")
+ptg_test(components_openni2_test SOURCES openni2_test.cpp DEPS ptg_source_io LABELS "components")

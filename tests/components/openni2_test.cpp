@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "components/source/core/openni2_camera.hpp"
+#include "components/source/openni2_camera.hpp"
 
 namespace ptg::source {
 namespace {

@@ -13,6 +13,7 @@
 #include "components/api/registry.hpp"
 #include "components/record/core/mcap.hpp"
 #include "components/sim/core/camera_sim.hpp"
+#include "components/sim/scenario_file.hpp"
 #include "components/sim/core/motion.hpp"
 #include "graph/check.hpp"
 #include "graph/dds/participant.hpp"

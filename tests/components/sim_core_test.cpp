@@ -12,6 +12,7 @@
 #include <numeric>
 
 #include "components/sim/core/camera_sim.hpp"
+#include "components/sim/scenario_file.hpp"
 #include "components/sim/core/preview.hpp"
 #include "components/sim/core/scenario.hpp"
 

@@ -16,7 +16,7 @@
 #include "components/api/registry.hpp"
 #include "components/record/core/mcap.hpp"
 #include "components/source/core/file_sequence.hpp"
-#include "components/source/core/readers.hpp"
+#include "components/source/readers.hpp"
 #include "graph/check.hpp"
 #include "graph/dds/participant.hpp"
 #include "graph/runtime/host_runtime.hpp"

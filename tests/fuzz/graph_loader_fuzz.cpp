@@ -3,9 +3,21 @@
 // test over the example graphs and deterministic mutations of them (graph_loader_replay_test).
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "graph/loader/loader.hpp"
+
+namespace {
+// The fuzzer's assertion: a property that fails stops the run (libFuzzer keeps the input),
+// whatever the build type; NDEBUG does not switch it off as it would assert().
+void require(bool holds, const char* property) {
+  if (holds) return;
+  std::fprintf(stderr, "graph_loader_fuzz: property broken: %s\n", property);
+  std::abort();
+}
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -13,10 +25,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto doc = ptg::graph::load_graph_text(text, "fuzz.yaml", diagnostics);
   // Every diagnostic must format; every location must be inside the text.
   for (const auto& d : diagnostics.all()) {
-    if (d.where.line < 0 || d.where.column < 0) __builtin_trap();
+    require(d.where.line >= 0 && d.where.column >= 0, "a diagnostic's location is inside the text");
   }
   // A file that could not be read or parsed whole is always reported.
-  if (!doc.parsed_all && !diagnostics.has_errors()) __builtin_trap();
-  if (diagnostics.has_errors() && diagnostics.format().empty()) __builtin_trap();
+  require(doc.parsed_all || diagnostics.has_errors(), "an unparsed file is reported");
+  require(!diagnostics.has_errors() || !diagnostics.format().empty(), "errors format to text");
   return 0;
 }

@@ -9,25 +9,15 @@
 
 #include "graph/process/child_process.hpp"
 #include "tests/support/files.hpp"
+#include "tests/support/run_program.hpp"
 
 namespace ptg {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
-  int status = -1;
-  std::string output;
-};
-
-Run ptgraph(std::vector<std::string> args) {
-  const auto log = fs::temp_directory_path() / ("ptg_cli_" + std::to_string(getpid()) + ".log");
-  graph::ChildProcess p({.executable = PTG_PTGRAPH, .args = std::move(args), .output = log});
-  Run r;
-  r.status = p.wait_for(std::chrono::seconds(60)).value_or(-1);
-  r.output = testing::read_text(log);
-  fs::remove(log);
-  return r;
+testing::ProgramRun ptgraph(std::vector<std::string> args) {
+  return testing::run_program(PTG_PTGRAPH, std::move(args));
 }
 
 class Cli : public ::testing::Test {

@@ -10,21 +10,16 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "components/record/core/mcap.hpp"
-#include "graph/process/child_process.hpp"
 #include "idl/fastdds/system.h"
 #include "idl/msgs/schema.hpp"
 #include "idl/msgs/serialize.hpp"
 #include "tests/support/files.hpp"
+#include "tests/support/run_program.hpp"
 
 namespace ptg {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int status = -1;
-  std::string output;
-};
 
 class Ptsim : public ::testing::Test {
  protected:
@@ -35,13 +30,8 @@ class Ptsim : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Result ptsim(std::vector<std::string> args) {
-    const auto log = dir_ / "ptsim.log";
-    graph::ChildProcess p({.executable = PTG_PTSIM, .args = std::move(args), .output = log});
-    Result r;
-    r.status = p.wait_for(std::chrono::seconds(120)).value_or(-1);
-    r.output = testing::read_text(log);
-    return r;
+  static testing::ProgramRun ptsim(std::vector<std::string> args) {
+    return testing::run_program(PTG_PTSIM, std::move(args), std::chrono::seconds(120));
   }
   fs::path dir_;
 };

@@ -4,4 +4,4 @@ ptg_executable(ptg_bench_graph SOURCES graph_bench.cpp
                DEPS ptg_graph ptg::dep::yaml "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>")
 ptg_executable(ptg_bench_runtime SOURCES runtime_bench.cpp
                DEPS ptg_runtime ptg_process "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>")
-ptg_executable(ptg_bench_sim SOURCES sim_bench.cpp DEPS ptg_sim_core)
+ptg_executable(ptg_bench_sim SOURCES sim_bench.cpp DEPS ptg_sim_scenario)

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "components/sim/core/camera_sim.hpp"
+#include "components/sim/scenario_file.hpp"
 
 namespace {
 

@@ -1,1 +1,1 @@
-ptg_executable(ptsim SOURCES main.cpp DEPS ptg_sim_core ptg_record_core ptg_msgs ptg::dep::opencv)
+ptg_executable(ptsim SOURCES main.cpp DEPS ptg_sim_scenario ptg_record_core ptg_msgs ptg::dep::opencv)

@@ -17,6 +17,7 @@
 #include "components/sim/core/camera_sim.hpp"
 #include "components/sim/core/preview.hpp"
 #include "components/sim/core/scenario.hpp"
+#include "components/sim/scenario_file.hpp"
 #include "idl/fastdds/perception.h"
 #include "idl/fastdds/system.h"
 #include "idl/msgs/serialize.hpp"
@@ -252,15 +253,6 @@ std::string calibration_yaml(const ptg::sim::Scenario& s) {
   return o.str();
 }
 
-constexpr std::array<ptg::sim::Rgb, 8> kTrailColours{{{214, 39, 40},
-                                                      {44, 160, 44},
-                                                      {231, 162, 27},
-                                                      {31, 119, 180},
-                                                      {148, 103, 189},
-                                                      {140, 86, 75},
-                                                      {227, 119, 194},
-                                                      {23, 190, 207}}};
-
 int report(const std::string& scenario_file, const std::string& recording, const std::string& dir) {
   const auto s = load(scenario_file);
   if (!s) return kInvalid;
@@ -290,7 +282,7 @@ int report(const std::string& scenario_file, const std::string& recording, const
           for (const auto& p : g.people()) {
             auto& t = truth[p.id()];
             t.label = "person " + std::to_string(p.id()) + " (truth)";
-            t.colour = kTrailColours[p.id() % kTrailColours.size()];
+            t.colour = ptg::sim::palette_colour(p.id());
             t.points.emplace_back(p.position().x(), p.position().y());
           }
         } else if (schema->second.name == "ptg::msg::Tracks") {
@@ -299,7 +291,7 @@ int report(const std::string& scenario_file, const std::string& recording, const
           for (const auto& tr : ts.items()) {
             auto& t = tracks[tr.id()];
             t.label = "track " + std::to_string(tr.id());
-            t.colour = kTrailColours[(tr.id() + 3) % kTrailColours.size()];
+            t.colour = ptg::sim::palette_colour(tr.id() + 3);
             t.dashed = true;
             t.points.emplace_back(tr.position().x(), tr.position().y());
           }

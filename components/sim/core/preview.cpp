@@ -14,8 +14,14 @@ namespace {
 
 constexpr double kScale = 90;   // px per metre
 constexpr double kMargin = 40;  // px around the room
-constexpr std::array<const char*, 8> kPalette{"#d62728", "#2ca02c", "#e7a21b", "#1f77b4",
-                                              "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+constexpr std::array<Rgb, 8> kPalette{{{214, 39, 40},
+                                       {44, 160, 44},
+                                       {231, 162, 27},
+                                       {31, 119, 180},
+                                       {148, 103, 189},
+                                       {140, 86, 75},
+                                       {227, 119, 194},
+                                       {23, 190, 207}}};
 
 std::string css(const Rgb& c) {
   char out[8];
@@ -67,6 +73,10 @@ std::vector<Eigen::Vector2d> footprint(const Camera& c, const Eigen::Vector3d& r
 }
 
 }  // namespace
+
+Rgb palette_colour(std::size_t index) {
+  return kPalette[index % kPalette.size()];
+}
 
 std::string preview_svg(const Scenario& s, const std::vector<Trail>& trails) {
   const Svg svg(s);
@@ -139,7 +149,7 @@ std::string preview_svg(const Scenario& s, const std::vector<Trail>& trails) {
   }
   for (std::size_t i = 0; i < s.people.size() && trails.empty(); ++i) {
     const auto& p = s.people[i];
-    const std::string colour = kPalette[i % kPalette.size()];
+    const std::string colour = css(palette_colour(i));
     const double end = p.end_s >= 0 ? p.end_s : s.duration_s;
     auto at = [&](double t) -> Eigen::Vector2d {
       for (const auto& st : motion.people(t)) {
@@ -187,8 +197,8 @@ std::string preview_svg(const Scenario& s, const std::vector<Trail>& trails) {
     ly += 18;
     const auto& p = s.people[i];
     o << "<rect x=\"" << lx << "\" y=\"" << ly - 10 << "\" width=\"12\" height=\"12\" fill=\""
-      << kPalette[i % kPalette.size()] << "\"/><text x=\"" << lx + 18 << "\" y=\"" << ly
-      << "\">person " << p.id << ", " << p.height_m << " m"
+      << css(palette_colour(i)) << "\"/><text x=\"" << lx + 18 << "\" y=\"" << ly << "\">person "
+      << p.id << ", " << p.height_m << " m"
       << (p.beside ? ", beside " + std::to_string(*p.beside) : "") << "</text>\n";
   }
   if (s.robot) {

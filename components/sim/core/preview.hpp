@@ -17,6 +17,9 @@ struct Trail {
   std::vector<Eigen::Vector2d> points;  // world x, y in metres
 };
 
+// The colours of people on the maps, one per index, repeating after 8.
+Rgb palette_colour(std::size_t index);
+
 // With `trails`, the recorded lines replace the planned paths (the room, boxes, cameras stay).
 std::string preview_svg(const Scenario& scenario, const std::vector<Trail>& trails = {});
 

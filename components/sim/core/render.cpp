@@ -185,6 +185,18 @@ bool hit(const Primitive& p, const Vec3& o, const Vec3& d, float t_max, Hit& h,
                                              : hit_box(p, o, d, t_max, h);
 }
 
+// What a pixel keeps of the nearest hit so far (its colour is shaded separately).
+void keep(RenderedView& out, std::size_t i, const Hit& h, const Primitive& p, float ray_z,
+          const Vec3& ray, bool incidence) {
+  out.range[i] = h.t;
+  out.z[i] = h.t * ray_z;
+  out.labels[i] = p.label;
+  if (incidence) {
+    out.cos_incidence[i] = std::fabs(h.normal.dot(ray));
+    out.reflectivity[i] = p.reflectivity;
+  }
+}
+
 // A fixed light from above, a little to the side: enough shading that shapes read in colour.
 float shade(const Vec3& normal) {
   static const Vec3 light = Vec3(0.3F, 0.2F, 1.0F).normalized();
@@ -509,13 +521,7 @@ View::View(const Scenario& scenario, const Intrinsics& intrinsics,
         const auto i = at(u, v, intrinsics.width);
         Hit h;
         if (!hit(p, o, rays_[i], target.range[i], h)) continue;
-        target.range[i] = h.t;
-        target.z[i] = h.t * ray_z_[i];
-        target.labels[i] = p.label;
-        if (options.incidence) {
-          target.cos_incidence[i] = std::fabs(h.normal.dot(rays_[i]));
-          target.reflectivity[i] = p.reflectivity;
-        }
+        keep(target, i, h, p, ray_z_[i], rays_[i], options.incidence);
         if (options.colour) {
           const Rgb c = scaled(p.colour, shade(h.normal));
           std::copy(c.begin(), c.end(), target.colour.begin() + static_cast<std::ptrdiff_t>(i * 3));
@@ -599,13 +605,7 @@ void View::render(const DynamicScene& scene, RenderedView& out) const {
               Hit h;
               // Colour views shade afterwards, once per pixel: no normal needed here.
               if (!hit(p, o, rays_[i], out.range[i], h, options_.incidence)) continue;
-              out.range[i] = h.t;
-              out.z[i] = h.t * ray_z_[i];
-              out.labels[i] = p.label;
-              if (options_.incidence) {
-                out.cos_incidence[i] = std::fabs(h.normal.dot(rays_[i]));
-                out.reflectivity[i] = p.reflectivity;
-              }
+              keep(out, i, h, p, ray_z_[i], rays_[i], options_.incidence);
               if (options_.colour) out.winner[i] = static_cast<std::uint16_t>(k + 1);
             }
           }

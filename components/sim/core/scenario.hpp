@@ -16,8 +16,6 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "graph/model/diagnostics.hpp"
-
 namespace ptg::sim {
 
 using Rgb = std::array<std::uint8_t, 3>;
@@ -46,6 +44,7 @@ struct Room {
 enum class CameraModel { kKinect1, kKinect2, kTofP100, kPmdS3, kRgbFullHd };
 
 const char* model_name(CameraModel model);
+std::vector<std::string> model_names();  // kinect1, kinect2, tof_p100, pmd_s3, rgb_fullhd
 std::optional<CameraModel> parse_model(const std::string& name);
 
 // Pinhole intrinsics in pixels, OpenCV conventions (pixel centres at integer coordinates).
@@ -162,15 +161,5 @@ struct Scenario {
 
   const Camera* camera(const std::string& camera_name) const;
 };
-
-// Parses and checks a scenario file. Errors go to `diagnostics` (file:line:column); the result is
-// meaningful only when no error was added.
-Scenario load_scenario(const std::filesystem::path& file, graph::Diagnostics& diagnostics);
-// The same from text (tests), with `file` used in messages.
-Scenario parse_scenario(const std::string& text, const std::string& file,
-                        graph::Diagnostics& diagnostics);
-
-// Loads or throws std::runtime_error carrying every diagnostic (components use it at start).
-Scenario load_scenario_or_throw(const std::filesystem::path& file);
 
 }  // namespace ptg::sim

@@ -46,9 +46,7 @@ NoiseTable::NoiseTable(std::uint64_t seed)
   std::shuffle(bytes_.begin(), bytes_.end(), rng);
 }
 
-const std::int8_t* NoiseTable::row(std::uint64_t frame, std::size_t row_index,
-                                   std::size_t count) const {
-  (void)count;  // at most kMaxRow, checked by the callers' image widths (<= 8192 px)
+const std::int8_t* NoiseTable::row(std::uint64_t frame, std::size_t row_index) const {
   return bytes_.data() + index(frame, row_index);
 }
 
@@ -141,7 +139,7 @@ std::vector<std::uint8_t> colour_image(const RenderedView& view, const Camera& c
   const auto row_bytes = static_cast<std::size_t>(view.width) * 3;
   const auto scale = static_cast<std::int16_t>(std::lround(camera.noise * 16));
   for (int v = 0; v < view.height; ++v) {
-    const std::int8_t* n = noise.row(frame, static_cast<std::size_t>(v), row_bytes);
+    const std::int8_t* n = noise.row(frame, static_cast<std::size_t>(v));
     std::uint8_t* px = out.data() + static_cast<std::size_t>(v) * row_bytes;
     // Plain 16-bit arithmetic, so that the compiler vectorises the 6 MB of a FullHD frame.
     for (std::size_t k = 0; k < row_bytes; ++k) {

@@ -18,8 +18,8 @@ class NoiseTable {
   float uniform(std::uint64_t frame, std::size_t i) const {
     return uniform_[index(frame ^ 0x5bd1e995U, i)];
   }
-  // `count` consecutive small integer noise values (1 sigma = 2) for one image row.
-  const std::int8_t* row(std::uint64_t frame, std::size_t row_index, std::size_t count) const;
+  // Small integer noise values (1 sigma = 2) for one image row, at most 3 * 8192 of them.
+  const std::int8_t* row(std::uint64_t frame, std::size_t row_index) const;
 
  private:
   static constexpr std::size_t kSize = std::size_t{1} << 20U;

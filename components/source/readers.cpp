@@ -1,4 +1,4 @@
-#include "components/source/core/readers.hpp"
+#include "components/source/readers.hpp"
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>

@@ -1,4 +1,4 @@
-#include "components/source/core/openni2_camera.hpp"
+#include "components/source/openni2_camera.hpp"
 
 #include <OpenNI.h>
 
