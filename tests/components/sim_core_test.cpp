@@ -12,9 +12,9 @@
 #include <numeric>
 
 #include "components/sim/core/camera_sim.hpp"
-#include "components/sim/scenario_file.hpp"
 #include "components/sim/core/preview.hpp"
 #include "components/sim/core/scenario.hpp"
+#include "components/sim/scenario_file.hpp"
 
 namespace ptg::sim {
 namespace {
