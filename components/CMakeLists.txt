@@ -22,6 +22,12 @@ ptg_library(ptg_sim_core
 ptg_library(ptg_sim_scenario SOURCES sim/scenario_file.cpp
   DEPS ptg_sim_core ptg_diagnostics PRIVATE_DEPS ptg::dep::yaml)
 
+# The people tracker (issue 6): assignment, constant-velocity Kalman filter, multi-camera fusion
+# in stamp order, EM estimation of its noise. Plain C++.
+ptg_library(ptg_tracker_core
+  SOURCES tracker/core/assignment.cpp tracker/core/kalman.cpp tracker/core/tracker.cpp
+  DEPS ptg::dep::eigen)
+
 # Every adapter, in one library. Link it with $<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>:
 # adapters are reached only through their static registrations, which a plain static link drops.
 ptg_library(ptg_components
@@ -30,5 +36,5 @@ ptg_library(ptg_components
           tracker/tracker_components.cpp counter/counter_components.cpp
           safety/safety_components.cpp util/util_components.cpp record/record_components.cpp
           source/source_components.cpp
-  DEPS ptg_component_api ptg_util_core ptg_sim_core ptg_sim_scenario ptg_record_core ptg_source_io
+  DEPS ptg_component_api ptg_util_core ptg_tracker_core ptg_sim_core ptg_sim_scenario ptg_record_core ptg_source_io
        ptg_msgs)

@@ -2,9 +2,11 @@
 // truth turned into detections. The algorithms live in components/sim/core; this file turns
 // their frames into messages. Scenario time is graph time since the run's origin, so cameras on
 // different hosts of one run render the same instants.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 
@@ -554,6 +556,24 @@ class SimDetections final : public Component {
   explicit SimDetections(Setup& setup)
       : seed_(static_cast<std::uint64_t>(setup.params().integer("seed"))) {
     const auto& p = setup.params();
+    if (!p.text("camera").empty()) {
+      if (p.text("scenario").empty()) {
+        throw std::invalid_argument("param camera '" + p.text("camera") +
+                                    "' needs param scenario, the file that places it");
+      }
+      const auto scenario = sim::load_scenario_or_throw(p.text("scenario"));
+      const auto found =
+          std::find_if(scenario.cameras.begin(), scenario.cameras.end(),
+                       [&](const sim::Camera& c) { return c.name == p.text("camera"); });
+      if (found == scenario.cameras.end()) {
+        throw std::invalid_argument("camera '" + p.text("camera") + "' is not in scenario " +
+                                    p.text("scenario"));
+      }
+      camera_ = *found;
+      // A fixed calibration error: the whole camera's view shifted, direction from the seed.
+      const double angle = static_cast<double>(seed_ % 360) * std::numbers::pi / 180.0;
+      bias_ = p.number("calibration_error_m") * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    }
     noise_.position_sigma_m = p.number("noise_m");
     noise_.miss_rate = p.number("miss_rate");
     noise_.false_positives = p.number("false_positives");
@@ -581,9 +601,12 @@ class SimDetections final : public Component {
     msg::Detections out;
     out.header().stamp_ns(truth.header().stamp_ns());
     msgs::set_frame_id(out, "world");
-    out.camera(ctx.name().substr(0, msgs::kMaxNameLength));
+    out.camera((camera_ ? camera_->name : ctx.name()).substr(0, msgs::kMaxNameLength));
     std::uint32_t index = 0;
-    for (const auto& d : sim::simulate_detections(people, noise_, seed_, truth.header().seq())) {
+    for (auto d : sim::simulate_detections(people, noise_, seed_, truth.header().seq())) {
+      if (camera_ && !sim::camera_sees(*camera_, d.centroid)) continue;
+      d.centroid.head<2>() += bias_;
+      ++(d.truth_id == 0 ? false_ : true_);
       msg::Detection det;
       det.index(index++);
       set(det.centroid(), d.centroid.x(), d.centroid.y(), d.centroid.z());
@@ -597,8 +620,19 @@ class SimDetections final : public Component {
     ctx.emit("detections", std::move(out));
   }
 
+  void stop(Context& ctx) override {
+    const double total = static_cast<double>(true_ + false_);
+    ctx.log(LogLevel::kInfo, std::to_string(true_ + false_) + " detections sent, " +
+                                 std::to_string(false_) + " of them false (" +
+                                 std::to_string(total > 0 ? 100.0 * false_ / total : 0.0) + "%)");
+  }
+
   std::uint64_t seed_;
   sim::DetectionNoise noise_;
+  std::optional<sim::Camera> camera_;  // set: only what this camera sees
+  Eigen::Vector2d bias_ = Eigen::Vector2d::Zero();
+  std::uint64_t true_ = 0;
+  std::uint64_t false_ = 0;
 };
 
 Contract sim_detections() {
@@ -611,6 +645,12 @@ Contract sim_detections() {
       .param("miss_rate", 0.05, "", {0, 1}, "probability that a person is not detected")
       .param("false_positives", 0.1, "1/frame", {0, 10}, "mean false detections per frame")
       .param("seed", std::int64_t{0}, "", {0, 4294967295.0}, "noise seed")
+      .param("scenario", std::string(), {}, "scenario file, for camera")
+      .param("camera", std::string(), {},
+             "a camera of the scenario: only people it sees (frustum and range, no occlusion) "
+             "are detected; empty: everyone")
+      .param("calibration_error_m", 0.0, "m", {0, 1},
+             "with camera: every detection shifted this far (a camera's extrinsic error)")
       .implementation<SimDetections>();
 }
 

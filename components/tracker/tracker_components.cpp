@@ -1,12 +1,153 @@
-// Contract of the multi-camera people tracker (seeds 003, 004), on the master. Not built yet.
+// tracker.people (seeds 003, 004), on the master: every detector's Detections in, Tracks out at
+// a fixed rate whatever the number of cameras. The algorithm is components/tracker/core.
+#include <cmath>
+#include <sstream>
+
+#include "components/api/component.hpp"
 #include "components/api/registry.hpp"
+#include "components/tracker/core/tracker.hpp"
+#include "idl/fastdds/perception.h"
 
 namespace ptg::component {
 namespace {
 
+constexpr TimeNs kReportEveryNs = 5'000'000'000;
+
+tracking::TrackerConfig config_from(const Params& p) {
+  tracking::TrackerConfig c;
+  c.noise.accel_density = p.number("accel_density");
+  c.noise.measurement_cov << p.number("r_xx"), p.number("r_xy"), p.number("r_xy"), p.number("r_yy");
+  c.association = p.text("association") == "greedy" ? tracking::Association::kGreedy
+                                                    : tracking::Association::kHungarian;
+  c.gate_chi2 = p.number("gate_chi2");
+  c.gate_m = p.number("gate_m");
+  c.v_max_mps = p.number("v_max");
+  c.min_new_confidence = p.number("min_confidence");
+  c.confirm_hits = static_cast<int>(p.integer("confirm_hits"));
+  c.lost_after_s = p.number("lost_after_s");
+  c.delete_after_s = p.number("delete_after_s");
+  c.duplicate_radius_m = p.number("duplicate_radius_m");
+  c.reorder_window_s = p.number("reorder_window_s");
+  c.max_tracks = static_cast<std::size_t>(p.integer("max_tracks"));
+  return c;
+}
+
+msg::TrackState to_msg(tracking::TrackState s) {
+  switch (s) {
+    case tracking::TrackState::kTentative:
+      return msg::TrackState::TRACK_TENTATIVE;
+    case tracking::TrackState::kConfirmed:
+      return msg::TrackState::TRACK_CONFIRMED;
+    case tracking::TrackState::kLost:
+      return msg::TrackState::TRACK_LOST;
+  }
+  return msg::TrackState::TRACK_LOST;
+}
+
+class PeopleTracker final : public Component {
+ public:
+  explicit PeopleTracker(Setup& setup)
+      : tracker_(config_from(setup.params())), frame_(setup.params().text("frame")) {
+    setup.on<msg::Detections>("detections",
+                              [this](const msg::Detections& d, Context& ctx) { on_input(d, ctx); });
+    setup.every(period_of(setup.params().number("rate_hz")),
+                [this](TimeNs at, Context& ctx) { emit(tracker_.advance(at), ctx); });
+  }
+  void stop(Context& ctx) override {
+    emit(tracker_.flush(), ctx);
+    report(ctx, true);
+  }
+
+ private:
+  void on_input(const msg::Detections& d, Context& ctx) {
+    tracking::DetectionBatch batch;
+    batch.stamp_ns = d.header().stamp_ns();
+    batch.source = std::string(msgs::source(d)) + "/" + d.camera().to_string();
+    batch.sequence = d.header().seq();
+    const std::string frame(msgs::frame_id(d));
+    Eigen::Isometry3d to_world = Eigen::Isometry3d::Identity();
+    if (frame != frame_) {
+      const auto found = ctx.transform(frame_, frame, batch.stamp_ns);
+      if (const auto* error = std::get_if<TransformError>(&found)) {
+        ++unknown_frame_;
+        warn(ctx, "detections from " + batch.source + " dropped: " + error->message);
+        return;
+      }
+      to_world = std::get<Eigen::Isometry3d>(found);
+    }
+    for (const auto& det : d.items()) {
+      const auto& c = det.centroid();
+      batch.items.push_back(
+          {to_world * Eigen::Vector3d(c.x(), c.y(), c.z()), det.height_m(), det.confidence()});
+    }
+    tracker_.add(std::move(batch), ctx.now_ns());
+    report(ctx, false);
+  }
+
+  void emit(const tracking::MultiTargetTracker::Output& out, Context& ctx) {
+    msg::Tracks tracks;
+    tracks.header().stamp_ns(out.stamp_ns);
+    msgs::set_frame_id(tracks, frame_);
+    tracks.items().reserve(out.tracks.size());
+    for (const auto& t : out.tracks) {
+      msg::Track m;
+      m.id(t.id);
+      m.state(to_msg(t.state));
+      m.position().x(t.position.x());
+      m.position().y(t.position.y());
+      m.position().z(t.centroid_z);
+      m.velocity().x(t.velocity.x());
+      m.velocity().y(t.velocity.y());
+      m.position_covariance(
+          {t.position_cov(0, 0), t.position_cov(0, 1), t.position_cov(1, 0), t.position_cov(1, 1)});
+      m.height_m(static_cast<float>(t.height_m));
+      m.confidence(static_cast<float>(t.confidence));
+      m.age_s(t.age_s);
+      m.since_update_s(t.since_update_s);
+      tracks.items().push_back(m);
+    }
+    ctx.emit("tracks", std::move(tracks));
+  }
+
+  // What was refused, at most every 5 s while it grows, and once at the end.
+  void report(Context& ctx, bool final_report) {
+    const auto& n = tracker_.counters();
+    const std::uint64_t refused = n.late_messages + n.future_messages + n.duplicate_messages +
+                                  n.overflow_messages + n.invalid_detections + n.flood_dropped +
+                                  unknown_frame_;
+    const TimeNs now = ctx.now_ns();
+    if (!final_report && (refused == reported_ || now - reported_at_ < kReportEveryNs)) return;
+    reported_ = refused;
+    reported_at_ = now;
+    std::ostringstream s;
+    s << n.messages << " messages, " << n.detections << " detections, " << n.tracks_started
+      << " tracks started, " << n.tracks_confirmed << " confirmed, " << n.merged_tracks
+      << " merged; refused: " << n.late_messages << " late, " << n.future_messages
+      << " from the future, " << n.duplicate_messages << " duplicate, " << unknown_frame_
+      << " in an unknown frame, " << n.invalid_detections << " NaN detections, " << n.flood_dropped
+      << " beyond the per-message cap; " << n.overflow_messages << " fused early (window full), "
+      << n.clock_backwards << " clock steps back";
+    ctx.log(refused == 0 ? LogLevel::kInfo : LogLevel::kWarning, s.str());
+  }
+
+  void warn(Context& ctx, const std::string& text) {
+    if (ctx.now_ns() - warned_at_ < kReportEveryNs) return;
+    warned_at_ = ctx.now_ns();
+    ctx.log(LogLevel::kWarning, text);
+  }
+
+  tracking::MultiTargetTracker tracker_;
+  std::string frame_;
+  std::uint64_t unknown_frame_ = 0;
+  std::uint64_t reported_ = 0;
+  TimeNs reported_at_ = 0;
+  TimeNs warned_at_ = 0;
+};
+
 Contract people() {
+  const tracking::TrackerConfig d;
   return Contract("tracker.people", "multi-camera constant-velocity Kalman tracker on the floor")
-      .input("detections", "Detections", "from every detector, world frame")
+      .input("detections", "Detections", "from every detector; any frame the transforms know")
       .output(
           "tracks", "Tracks",
           [](const Params& p, const InputRates&) {
@@ -14,13 +155,33 @@ Contract people() {
                 traffic::kHeaderBytes + 88.0 * static_cast<double>(p.integer("max_tracks")),
                 p.number("rate_hz")};
           },
-          "tracks at a fixed rate")
+          "every track (tentative, confirmed, lost) at a fixed rate, stamped with the time it "
+          "describes: the tick minus reorder_window_s")
       .param("rate_hz", 30.0, "Hz", {1, 200}, "output rate")
-      .param("gate_m", 1.0, "m", {0.1, 5}, "association gate")
-      .param("max_tracks", std::int64_t{64}, "", {1, 1024}, "tracks kept at most")
+      .param("frame", std::string("world"), {}, "frame the tracks are in (z up, floor z = 0)")
       .param("association", std::string("hungarian"), {"hungarian", "greedy"},
              "global assignment, or seed 003's greedy method")
-      .not_runnable("the tracker is not built yet (issue 6)");
+      .param("gate_chi2", d.gate_chi2, "", {0.1, 100},
+             "Mahalanobis gate (chi-square, 2 dof: 9.21 = 99%)")
+      .param("gate_m", d.gate_m, "m", {0.1, 5}, "distance gate, plus v_max x time unseen")
+      .param("v_max", d.v_max_mps, "m/s", {0, 10}, "fastest a person walks (seed 003 eq. 2.12)")
+      .param("accel_density", d.noise.accel_density, "m^2/s^3", {1e-4, 100},
+             "process noise q (white acceleration); `pteval em` estimates it")
+      .param("r_xx", 0.01, "m^2", {1e-6, 10}, "measurement noise variance along x")
+      .param("r_yy", 0.01, "m^2", {1e-6, 10}, "measurement noise variance along y")
+      .param("r_xy", 0.0, "m^2", {-10, 10}, "measurement noise covariance x-y")
+      .param("min_confidence", d.min_new_confidence, "", {-1e9, 1e9},
+             "detections below never start a track")
+      .param("confirm_hits", std::int64_t{d.confirm_hits}, "", {1, 100},
+             "detections before a track is confirmed")
+      .param("lost_after_s", d.lost_after_s, "s", {0.01, 60}, "unseen this long: lost")
+      .param("delete_after_s", d.delete_after_s, "s", {0.01, 600}, "unseen this long: deleted")
+      .param("duplicate_radius_m", d.duplicate_radius_m, "m", {0, 2},
+             "no second track this close to one (camera borders); closer for 0.5 s: merged")
+      .param("reorder_window_s", d.reorder_window_s, "s", {0, 5},
+             "how late a camera's message may arrive and still be fused in stamp order")
+      .param("max_tracks", std::int64_t{64}, "", {1, 1024}, "tracks kept at most")
+      .implementation<PeopleTracker>();
 }
 
 }  // namespace

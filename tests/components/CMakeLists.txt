@@ -19,3 +19,5 @@ ptg_test(components_source_test SOURCES source_test.cpp
          LABELS "components;runtime;sanitize" TIMEOUT 300 FASTDDS)
 target_compile_definitions(components_source_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(components_openni2_test SOURCES openni2_test.cpp DEPS ptg_source_io LABELS "components")
+ptg_test(components_tracker_core_test SOURCES tracker_core_test.cpp DEPS ptg_tracker_core
+         LABELS "components;sanitize")

@@ -61,7 +61,7 @@ TEST_F(Cli, PlanJsonNamesEveryTopic) {
 TEST_F(Cli, ComponentsShowsWhatIsNotRunnable) {
   const auto r = ptgraph({"components"});
   EXPECT_EQ(r.status, 0);
-  EXPECT_NE(r.output.find("tracker.people  (not runnable: the tracker is not built yet (issue 6))"),
+  EXPECT_NE(r.output.find("safety.distance  (not runnable: the safety monitor is not built yet)"),
             std::string::npos)
       << r.output.substr(0, 2000);
   const auto md = ptgraph({"components", "--markdown"});

@@ -217,7 +217,7 @@ TEST_F(RunTest, RunnableOnlyLeavesOutWhatIsNotBuiltAndAFailedComponentFailsTheRu
 components:
   probes: { type: util.probe_source, host: m, params: { rate_hz: 50 }, outputs: { probes: p } }
   sink: { type: util.probe_sink, host: m, inputs: { probes: p } }
-  tracker: { type: tracker.people, host: m, inputs: { detections: dets }, outputs: { tracks: tracks } }
+  safety: { type: safety.distance, host: m, inputs: { humans: h, robot: r }, outputs: { status: s } }
 )");
   const auto run = [&](std::vector<std::string> args, const std::string& log) {
     auto p = start(std::move(args), log);
@@ -227,13 +227,14 @@ components:
   auto [refused, why] =
       run({"run", file.string(), "--host", "m", "--duration", "1"}, "refused.log");
   EXPECT_EQ(refused, 2) << why;
-  EXPECT_NE(why.find("cannot run components.tracker (tracker.people)"), std::string::npos) << why;
+  EXPECT_NE(why.find("cannot run components.safety (safety.distance)"), std::string::npos) << why;
   auto [ran, log] = run(
       {"run", file.string(), "--host", "m", "--duration", "1.5", "--no-table", "--runnable-only"},
       "partial.log");
   EXPECT_EQ(ran, 0) << log;
-  EXPECT_NE(log.find("left out components.tracker (tracker.people): the tracker is not built yet"),
-            std::string::npos)
+  EXPECT_NE(
+      log.find("left out components.safety (safety.distance): the safety monitor is not built yet"),
+      std::string::npos)
       << log;
   EXPECT_NE(log.find("started 2 component(s)"), std::string::npos) << log;
   // A recorder refusing to overwrite its file cannot start: the run exits 3 and names it.

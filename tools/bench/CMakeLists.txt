@@ -5,3 +5,4 @@ ptg_executable(ptg_bench_graph SOURCES graph_bench.cpp
 ptg_executable(ptg_bench_runtime SOURCES runtime_bench.cpp
                DEPS ptg_runtime ptg_process "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>")
 ptg_executable(ptg_bench_sim SOURCES sim_bench.cpp DEPS ptg_sim_scenario)
+ptg_executable(ptg_bench_tracker SOURCES tracker_bench.cpp DEPS ptg_tracker_core)

@@ -68,6 +68,16 @@ std::vector<Eigen::Vector3f> body_surface(const PersonState& person, double voxe
   return out;
 }
 
+bool camera_sees(const Camera& camera, const Eigen::Vector3d& world) {
+  const Intrinsics& k = camera.depth.width > 0 ? camera.depth : camera.rgb;
+  const Eigen::Vector3d p = camera.pose.inverse() * world;
+  const double range = p.norm();
+  if (p.z() <= 0 || range < camera.min_range_m || range > camera.max_range_m) return false;
+  const double u = k.fx * p.x() / p.z() + k.cx;
+  const double v = k.fy * p.y() / p.z() + k.cy;
+  return u >= 0 && v >= 0 && u < k.width && v < k.height;
+}
+
 std::vector<SimulatedDetection> simulate_detections(const std::vector<PersonState>& people,
                                                     const DetectionNoise& noise, std::uint64_t seed,
                                                     std::uint64_t frame) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "components/sim/core/motion.hpp"
+#include "components/sim/core/scenario.hpp"
 
 namespace ptg::sim {
 
@@ -31,6 +32,10 @@ struct SimulatedDetection {
   double confidence = 0;
   std::uint32_t truth_id = 0;  // 0: a false positive
 };
+
+// Whether `camera` sees a world point: in front of it, inside its depth image (its colour
+// image for a colour-only camera) and within its range. No occlusion.
+bool camera_sees(const Camera& camera, const Eigen::Vector3d& world);
 
 // Deterministic from `seed` and `frame`.
 std::vector<SimulatedDetection> simulate_detections(const std::vector<PersonState>& people,
