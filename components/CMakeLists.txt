@@ -26,7 +26,28 @@ ptg_library(ptg_sim_scenario SOURCES sim/scenario_file.cpp
 # in stamp order, EM estimation of its noise. Plain C++.
 ptg_library(ptg_tracker_core
   SOURCES tracker/core/assignment.cpp tracker/core/kalman.cpp tracker/core/tracker.cpp
+          tracker/core/em.cpp
   DEPS ptg::dep::eigen)
+
+# The people-flow counter (issue 6, seed 003 section 2.4.4): zones, trajectories, the event log
+# that keeps totals across restarts. Plain C++.
+ptg_library(ptg_counter_core
+  SOURCES counter/core/zones.cpp counter/core/flow_counter.cpp counter/core/event_log.cpp
+  DEPS ptg_record_core)
+# Zones files (YAML, line:column diagnostics) into the core's Zones.
+ptg_library(ptg_counter_zones SOURCES counter/zones_file.cpp
+  DEPS ptg_counter_core ptg_diagnostics PRIVATE_DEPS ptg::dep::yaml)
+
+# pteval's metrics (issue 6): CLEAR MOT, IDF1, HOTA, flow counts, masks, poses, tables, JSON,
+# SVG plots. Plain C++; pairs objects with the tracker's own assignment.
+ptg_library(ptg_eval_core
+  SOURCES eval/core/align.cpp eval/core/clear_mot.cpp eval/core/idf1.cpp eval/core/hota.cpp
+          eval/core/detail.cpp eval/core/flow_metrics.cpp eval/core/mask_metrics.cpp
+          eval/core/pose_metrics.cpp eval/core/json_writer.cpp eval/core/report.cpp
+          eval/core/plots.cpp
+  DEPS ptg_tracker_core ptg::dep::eigen)
+# Catalog messages into pteval's types.
+ptg_library(ptg_eval_msgs SOURCES eval/convert.cpp DEPS ptg_eval_core ptg_counter_core ptg_msgs)
 
 # Every adapter, in one library. Link it with $<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>:
 # adapters are reached only through their static registrations, which a plain static link drops.
@@ -36,5 +57,5 @@ ptg_library(ptg_components
           tracker/tracker_components.cpp counter/counter_components.cpp
           safety/safety_components.cpp util/util_components.cpp record/record_components.cpp
           source/source_components.cpp
-  DEPS ptg_component_api ptg_util_core ptg_tracker_core ptg_sim_core ptg_sim_scenario ptg_record_core ptg_source_io
+  DEPS ptg_component_api ptg_util_core ptg_tracker_core ptg_counter_zones ptg_sim_core ptg_sim_scenario ptg_record_core ptg_source_io
        ptg_msgs)

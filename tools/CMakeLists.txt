@@ -1,5 +1,6 @@
 add_subdirectory(ptgraph)
 add_subdirectory(ptsim)
+add_subdirectory(pteval)
 if(PTG_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -20,7 +20,7 @@ replicate:
           camera: "kinect{i}"
           seed: "{i}"
           miss_rate: 0.1
-          false_positives: 0.25
+          false_positives: 0.42
           noise_m: 0.05
           calibration_error_m: 0.05
         inputs: { truth: truth }
@@ -35,7 +35,8 @@ components:
   tracker:
     type: tracker.people
     host: master
-    params: { rate_hz: 30 }
+    # sim.detections gives true detections a confidence of 0.7..1, false ones 0.2..0.7.
+    params: { rate_hz: 30, min_confidence: 0.6 }
     inputs: { detections: detections }
     outputs: { tracks: tracks }
   record:

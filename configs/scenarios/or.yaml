@@ -28,9 +28,9 @@ cameras:
 people:
   - { id: 1, height_m: 1.80, shirt: [60, 140, 120], path: { kind: waypoints, points: [[2.0, 1.9], [4.8, 1.9]], pause_s: 4, loop: true, speed_mps: 0.6 } }
   - { id: 2, height_m: 1.65, shirt: [60, 140, 120], path: { kind: waypoints, points: [[2.2, 4.1], [4.6, 4.1]], pause_s: 6, loop: true, speed_mps: 0.5 } }
-  - { id: 3, height_m: 1.72, shirt: [90, 110, 160], path: { kind: random_walk, region: [0.8, 0.8, 6.2, 1.6], speed_mps: 0.9 } }
+  - { id: 3, height_m: 1.72, shirt: [90, 110, 160], path: { kind: random_walk, region: [0.8, 0.6, 6.2, 1.3], speed_mps: 0.9 } }
   - { id: 4, height_m: 1.68, shirt: [60, 140, 120], path: { kind: random_walk, region: [1.0, 2.4, 1.9, 3.6], speed_mps: 0.4 } }
-  - { id: 5, height_m: 1.85, shirt: [90, 110, 160], path: { kind: waypoints, points: [[1.0, 5.2], [6.0, 5.2], [6.0, 2.2], [6.2, 0.9]], pause_s: 3, loop: true, speed_mps: 1.0 } }
+  - { id: 5, height_m: 1.85, shirt: [90, 110, 160], path: { kind: waypoints, points: [[0.9, 5.3], [6.2, 5.3], [6.5, 2.4], [6.2, 5.3]], pause_s: 3, loop: true, speed_mps: 1.0 } }
 
 robot:
   path: { kind: waypoints, points: [[5.8, 4.6], [5.0, 4.6]], pause_s: 5, loop: true, speed_mps: 0.2 }

@@ -21,3 +21,9 @@ target_compile_definitions(components_source_test PRIVATE PTG_SOURCE_DIR="${PROJ
 ptg_test(components_openni2_test SOURCES openni2_test.cpp DEPS ptg_source_io LABELS "components")
 ptg_test(components_tracker_core_test SOURCES tracker_core_test.cpp DEPS ptg_tracker_core
          LABELS "components;sanitize")
+ptg_test(components_counter_core_test SOURCES counter_core_test.cpp DEPS ptg_counter_core
+         LABELS "components;sanitize")
+ptg_test(components_eval_core_test SOURCES eval_core_test.cpp DEPS ptg_eval_core
+         LABELS "components;sanitize")
+ptg_test(components_tracker_em_test SOURCES tracker_em_test.cpp DEPS ptg_tracker_core
+         LABELS "components;sanitize")

@@ -52,6 +52,7 @@ std::vector<std::string> TrackerConfig::problems() const {
   require(p, gate_m > 0, "gate_m must be > 0 m");
   require(p, v_max_mps >= 0, "v_max must be >= 0 m/s");
   require(p, confirm_hits >= 1, "confirm_hits must be >= 1");
+  require(p, confirm_gap_s > 0, "confirm_gap_s must be > 0 s");
   require(p, lost_after_s > 0, "lost_after_s must be > 0 s");
   require(p, delete_after_s >= lost_after_s, "delete_after_s must be >= lost_after_s");
   require(p, tentative_timeout_s > 0, "tentative_timeout_s must be > 0 s");
@@ -193,6 +194,8 @@ void MultiTargetTracker::fuse(const DetectionBatch& batch) {
     Track& t = tracks_[r];
     const Measurement& m = items[c];
     t.filter.update(m.centroid.head<2>());
+    const bool in_a_row = seconds(batch.stamp_ns - t.last_update_ns) <= config_.confirm_gap_s;
+    t.streak = in_a_row ? t.streak + 1 : 1;
     t.last_update_ns = batch.stamp_ns;
     ++t.hits;
     // Running means: height and confidence are steady per person, noisy per frame.
@@ -200,10 +203,11 @@ void MultiTargetTracker::fuse(const DetectionBatch& batch) {
     t.centroid_z += w * (m.centroid.z() - t.centroid_z);
     t.height_m += w * (m.height_m - t.height_m);
     t.confidence += w * (std::clamp(m.confidence, 0.0, 1.0) - t.confidence);
-    if (t.state != TrackState::kConfirmed && t.hits >= config_.confirm_hits) {
+    if (t.state != TrackState::kConfirmed && t.streak >= config_.confirm_hits) {
       if (t.state == TrackState::kTentative) ++counters_.tracks_confirmed;
       t.state = TrackState::kConfirmed;
     }
+    if (t.state == TrackState::kConfirmed) t.last_confirmed_ns = batch.stamp_ns;
   }
   counters_.detections += items.size();
   for (std::size_t c = 0; c < items.size(); ++c) {
@@ -230,7 +234,9 @@ void MultiTargetTracker::start_track(const Measurement& m, std::int64_t stamp_ns
           .time_ns = stamp_ns,
           .first_ns = stamp_ns,
           .last_update_ns = stamp_ns,
+          .last_confirmed_ns = stamp_ns,
           .hits = 1,
+          .streak = 1,
           .centroid_z = m.centroid.z(),
           .height_m = m.height_m,
           .confidence = std::clamp(m.confidence, 0.0, 1.0)};
@@ -242,8 +248,9 @@ void MultiTargetTracker::start_track(const Measurement& m, std::int64_t stamp_ns
 void MultiTargetTracker::update_lifecycle(std::int64_t now_ns) {
   std::erase_if(tracks_, [&](Track& t) {
     const double unseen = seconds(now_ns - t.last_update_ns);
-    const bool gone = t.state == TrackState::kTentative ? unseen > config_.tentative_timeout_s
-                                                        : unseen > config_.delete_after_s;
+    const bool gone = t.state == TrackState::kTentative
+                          ? unseen > config_.tentative_timeout_s
+                          : seconds(now_ns - t.last_confirmed_ns) > config_.delete_after_s;
     if (gone) {
       ++counters_.tracks_deleted;
       return true;

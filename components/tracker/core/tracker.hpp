@@ -26,16 +26,20 @@ struct TrackerConfig {
   double gate_chi2 = 9.21;
   // ... and it lies within gate_m + v_max * (time since the track's last detection): seed 003's
   // d_max = v_max dT (eq. 2.12), with a floor for the measurement noise of one frame.
-  double gate_m = 1.0;
-  double v_max_mps = 2.5;
+  double gate_m = 0.5;
+  double v_max_mps = 2.0;
   // Weight of (1 - confidence) in the association cost, so that among detections at equal
   // distance the more certain one wins; confidences are clamped to [0, 1].
   double confidence_weight = 2.0;
-  double min_new_confidence = 0.0;   // a detection below this never starts a track
-  int confirm_hits = 3;              // tentative -> confirmed after this many detections
+  double min_new_confidence = 0.0;  // a detection below this never starts a track
+  // Tentative -> confirmed, and lost -> confirmed again, after this many detections in a row,
+  // each within confirm_gap_s of the previous: a person in view is detected many times a second,
+  // while false detections fall into a young or lost track's wide gate only now and then.
+  int confirm_hits = 3;
+  double confirm_gap_s = 0.2;
   double tentative_timeout_s = 0.5;  // a tentative track unseen this long is deleted
   double lost_after_s = 0.5;         // a confirmed track unseen this long is lost
-  double delete_after_s = 2.0;       // a track unseen this long is deleted (lost ones too)
+  double delete_after_s = 5.0;       // this long after its last detection while confirmed: deleted
   // No new track within this distance of an existing one: a person seen by two cameras at the
   // border of their fields of view must stay one track (a known OpenPTrack complaint).
   double duplicate_radius_m = 0.4;
@@ -129,7 +133,11 @@ class MultiTargetTracker {
     std::int64_t time_ns = 0;  // the filter's time
     std::int64_t first_ns = 0;
     std::int64_t last_update_ns = 0;
+    // The last detection while confirmed (or the one that confirmed it): a lost track is
+    // deleted delete_after_s after it, whatever stray detections it picks up meanwhile.
+    std::int64_t last_confirmed_ns = 0;
     int hits = 0;
+    int streak = 0;  // detections in a row, each within confirm_gap_s of the one before
     double centroid_z = 0;
     double height_m = 0;
     double confidence = 0;

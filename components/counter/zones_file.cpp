@@ -1,0 +1,104 @@
+#include "components/counter/zones_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace ptg::counting {
+namespace {
+
+constexpr std::uintmax_t kMaxBytes = 1 << 20;
+
+graph::SourceLocation at(const std::string& file, const YAML::Mark& m) {
+  if (m.is_null()) return {file, 0, 0};
+  return {file, m.line + 1, m.column + 1};
+}
+
+Polygon read_polygon(const YAML::Node& node, const std::string& key, const std::string& file,
+                     graph::Diagnostics& diags) {
+  Polygon p;
+  if (!node) {
+    diags.error({file, 0, 0}, key, "missing: expected a polygon [[x, y], ...] in metres");
+    return p;
+  }
+  if (!node.IsSequence()) {
+    diags.error(at(file, node.Mark()), key, "expected a list of [x, y] points in metres");
+    return p;
+  }
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const auto& v = node[i];
+    const std::string where = key + "[" + std::to_string(i) + "]";
+    try {
+      if (!v.IsSequence() || v.size() != 2) throw YAML::Exception(v.Mark(), "");
+      const FloorPoint point{v[0].as<double>(), v[1].as<double>()};
+      if (!std::isfinite(point.x) || !std::isfinite(point.y)) throw YAML::Exception(v.Mark(), "");
+      p.vertices.push_back(point);
+    } catch (const YAML::Exception&) {
+      diags.error(at(file, v.Mark()), where, "expected a point [x, y] of two finite numbers (m)");
+    }
+  }
+  if (const auto problem = polygon_problem(p)) diags.error(at(file, node.Mark()), key, *problem);
+  return p;
+}
+
+}  // namespace
+
+Zones parse_zones(const std::string& text, const std::string& file,
+                  graph::Diagnostics& diagnostics) {
+  Zones z;
+  try {
+    const YAML::Node root = YAML::Load(text);
+    if (!root.IsMap()) {
+      diagnostics.error(at(file, root.Mark()), "", "expected a map with keys a and b");
+      return z;
+    }
+    for (const auto& kv : root) {
+      const auto k = kv.first.Scalar();
+      if (k != "a" && k != "b") {
+        diagnostics.error(at(file, kv.first.Mark()), k, "unknown key '" + k + "'",
+                          graph::suggestion(k, {"a", "b"}));
+      }
+    }
+    const std::size_t before = diagnostics.errors();
+    z.a = read_polygon(root["a"], "a", file, diagnostics);
+    z.b = read_polygon(root["b"], "b", file, diagnostics);
+    if (diagnostics.errors() == before) {
+      if (const auto problem = zones_problem(z)) {
+        diagnostics.error(at(file, root["b"].Mark()), "b", *problem);
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    diagnostics.error(at(file, e.mark), "", e.msg);
+  }
+  return z;
+}
+
+Zones load_zones(const std::filesystem::path& file, graph::Diagnostics& diagnostics) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    diagnostics.error(
+        {file.string(), 0, 0}, "",
+        std::filesystem::exists(file, ec) ? "not a regular file" : "zones file does not exist");
+    return {};
+  }
+  if (std::filesystem::file_size(file, ec) > kMaxBytes) {
+    diagnostics.error({file.string(), 0, 0}, "", "zones file is over 1 MiB");
+    return {};
+  }
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_zones(text.str(), file.string(), diagnostics);
+}
+
+Zones load_zones_or_throw(const std::filesystem::path& file) {
+  graph::Diagnostics diagnostics;
+  auto z = load_zones(file, diagnostics);
+  if (diagnostics.has_errors()) throw std::runtime_error(diagnostics.format());
+  return z;
+}
+
+}  // namespace ptg::counting

@@ -1,0 +1,569 @@
+// pteval: how good is it? Tracks against the truth (CLEAR MOT, IDF1, HOTA), flow counts against
+// the real crossings, segmentation masks and poses against theirs, read from recordings; and the
+// EM estimate of the tracker's noise from recorded detections.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <unistd.h>
+
+#include "components/counter/zones_file.hpp"
+#include "components/eval/convert.hpp"
+#include "components/eval/core/mask_metrics.hpp"
+#include "components/eval/core/plots.hpp"
+#include "components/eval/core/report.hpp"
+#include "components/record/core/mcap.hpp"
+#include "components/tracker/core/em.hpp"
+#include "idl/msgs/serialize.hpp"
+
+namespace {
+
+constexpr int kOk = 0;
+constexpr int kUsage = 1;
+constexpr int kInvalid = 2;
+constexpr int kBelowGoal = 4;
+
+constexpr std::string_view kHelp = R"(NAME
+    pteval - ptgraph's measuring stick: accuracy of tracks, flow counts, masks and poses
+
+SYNOPSIS
+    pteval tracks RECORDING.mcap [--truth TOPIC] [--tracks TOPIC] [--states confirmed|lost|all]
+                  [--threshold M]... [--json FILE] [--svg FILE] [--min-mota X] [--min-idf1 X]
+    pteval flow RECORDING.mcap --zones FILE [--truth TOPIC] [--events TOPIC] [--tolerance-s S]
+                  [--json FILE] [--min-accuracy X]
+    pteval masks RECORDING.mcap --truth TOPIC --estimate TOPIC [--json FILE]
+    pteval poses RECORDING.mcap --estimate TOPIC [--truth TOPIC] [--max-gap-s S] [--json FILE]
+    pteval em RECORDING.mcap [--truth TOPIC] [--detections TOPIC] [--radius M] [--iterations N]
+    pteval sweep PARAM VALUE=RECORDING.mcap... -o OUT.svg [--threshold M] [--states S]
+    pteval --help
+
+DESCRIPTION
+    pteval reads what sink.record wrote (MCAP with the catalog's CDR payloads) and compares
+    what the components said with what was true: the simulator's GroundTruth (sim.truth), the
+    simulated ToF truth masks (sim.tof truth_mask), or labels recorded from a real rig. Topics
+    default to the only topic of the needed type in the recording; name one when there are
+    several. Every figure it prints says what it was computed from.
+
+COMMANDS
+    tracks RECORDING [options]
+        Tracks (Tracks) against the truth (GroundTruth) on the floor. Each tracks message is
+        compared with the truth interpolated at its stamp. Prints CLEAR MOT (MOTA, MOTP in
+        metres, ID switches, fragmentations, mostly tracked / partially / mostly lost), IDF1
+        (IDP, IDR) and HOTA (DetA, AssA, LocA) at each --threshold (default 1.0 and 0.5 m).
+        --states: which tracks count: confirmed (default), lost (confirmed and lost), all.
+        --json FILE: every result as one JSON array. --svg FILE: tracks against the truth from
+        above, each track in the colour of the person IDF1 matched it to.
+        --min-mota X, --min-idf1 X: exit 4 when the first threshold's value is below X.
+
+    flow RECORDING --zones FILE [options]
+        Counted crossings (FlowEvent, from counter.flow) against the real ones: every time a
+        person of the GroundTruth goes from zone A to zone B or back (the zones file of the
+        counter; a U-turn is no crossing). A counted event stands for the instant halfway
+        between its first point in its first zone and its last point in the other; it matches
+        a real crossing of the same direction within --tolerance-s (default 2 s), one to one.
+        Prints TP, FN, FP, precision, recall and accuracy = TP / (TP + FN + FP) (seed 003
+        section 2.8.2) for A->B, B->A and both. --min-accuracy X: exit 4 below X.
+
+    masks RECORDING --truth TOPIC --estimate TOPIC
+        Per-pixel precision and recall of HumanSegmentation masks (any label > 0 is human)
+        against the truth masks of the same stamp, summed over the frames.
+
+    poses RECORDING --estimate TOPIC [--truth TOPIC] [--max-gap-s S]
+        Position error (m) and orientation error (degrees) of PoseWithCovariance messages
+        against the GroundTruth robot pose nearest in time (within --max-gap-s, default 0.05).
+
+    em RECORDING [--truth TOPIC] [--detections TOPIC] [--radius M] [--iterations N]
+        Estimates the tracker's process noise q (white acceleration, m^2/s^3) and measurement
+        noise R (m^2) by expectation-maximisation (seed 003 section 2.5) from recorded
+        detections: each detection within --radius (default 0.5 m) of exactly one person of
+        the truth joins that person's trajectory (one detection per person and stamp). Prints
+        progress per iteration and the tracker.people params to use.
+
+    sweep PARAM VALUE=RECORDING... -o OUT.svg
+        MOTA, IDF1 and HOTA of several recordings made with different values of one
+        parameter, drawn against it, with the table on stdout.
+
+EXIT STATUS
+    0 done; 1 usage error; 2 a file or recording could not be read or lacks what is needed;
+    4 a --min-... goal was not met.
+)";
+
+int usage(const std::string& message) {
+  std::cerr << "pteval: " << message << "\nTry 'pteval --help'.\n";
+  return kUsage;
+}
+
+// A command's arguments: positionals, and --name value options (repeatable).
+struct Args {
+  std::vector<std::string> positional;
+  std::multimap<std::string, std::string> options;
+
+  std::optional<std::string> get(const std::string& name) const {
+    const auto it = options.find(name);
+    if (it == options.end()) return std::nullopt;
+    return it->second;
+  }
+  std::string text(const std::string& name, const std::string& fallback = {}) const {
+    return get(name).value_or(fallback);
+  }
+  double number(const std::string& name, double fallback) const {
+    const auto v = get(name);
+    if (!v) return fallback;
+    double out = 0;
+    const auto [end, ec] = std::from_chars(v->data(), v->data() + v->size(), out);
+    if (ec != std::errc() || end != v->data() + v->size() || !std::isfinite(out)) {
+      throw std::invalid_argument("--" + name + " '" + *v + "': expected a number");
+    }
+    return out;
+  }
+  std::vector<double> numbers(const std::string& name) const {
+    std::vector<double> out;
+    for (auto [it, end] = options.equal_range(name); it != end; ++it) {
+      Args one;
+      one.options.emplace(name, it->second);
+      out.push_back(one.number(name, 0));
+    }
+    return out;
+  }
+};
+
+Args parse(const std::vector<std::string>& args, std::size_t from,
+           const std::set<std::string>& known) {
+  Args a;
+  for (std::size_t i = from; i < args.size(); ++i) {
+    const std::string& s = args[i];
+    if (s.rfind("--", 0) == 0 || s == "-o") {
+      const std::string name = s == "-o" ? "o" : s.substr(2);
+      if (known.count(name) == 0) throw std::invalid_argument("unknown option '" + s + "'");
+      if (i + 1 >= args.size()) throw std::invalid_argument(s + " needs a value");
+      a.options.emplace(name, args[++i]);
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+// Every message of a recording, decoded by the caller per schema ("ptg::msg::Tracks").
+struct Recording {
+  explicit Recording(std::string path) : file(std::move(path)) {}
+
+  std::string file;
+  std::map<std::string, std::string> topic_types;  // topic -> schema name
+  std::uint64_t malformed = 0;
+
+  using Handler = std::function<void(const std::string& topic, std::span<const std::byte>)>;
+  void each(const Handler& handler) {
+    ptg::record::McapCursor cursor(file);
+    while (const auto m = cursor.next()) {
+      const auto& channel = cursor.channels().at(m->channel_id);
+      const auto schema = cursor.schemas().find(channel.schema_id);
+      if (schema == cursor.schemas().end()) continue;
+      topic_types[channel.topic] = schema->second.name;
+      try {
+        handler(channel.topic, m->payload);
+      } catch (const ptg::msgs::MalformedMessage&) {
+        ++malformed;
+      }
+    }
+  }
+
+  // The topic to read for `type`: the one asked for, else the only one of that type.
+  std::string topic_for(const std::string& type, const std::string& asked) {
+    if (topic_types.empty()) {
+      each([](const std::string&, std::span<const std::byte>) {});
+    }
+    std::vector<std::string> found;
+    for (const auto& [topic, t] : topic_types) {
+      if (t == "ptg::msg::" + type) found.push_back(topic);
+    }
+    if (!asked.empty()) {
+      if (std::find(found.begin(), found.end(), asked) == found.end()) {
+        throw std::invalid_argument(file + ": no " + type + " topic '" + asked + "'" +
+                                    (found.empty() ? "" : " (there is '" + found[0] + "')"));
+      }
+      return asked;
+    }
+    if (found.size() == 1) return found[0];
+    if (found.empty()) throw std::invalid_argument(file + ": no " + type + " topic recorded");
+    std::string list;
+    for (const auto& t : found) list += " " + t;
+    throw std::invalid_argument(file + ": several " + type + " topics (" + list.substr(1) +
+                                "): name one");
+  }
+};
+
+template <class T>
+T decode(std::span<const std::byte> payload) {
+  T m;
+  ptg::msgs::deserialize(payload, m);
+  return m;
+}
+
+bool write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (out) return true;
+  std::cerr << "pteval: cannot write " << path << "\n";
+  return false;
+}
+
+struct TrackStreams {
+  std::vector<ptg::eval::Sample> truth;
+  std::vector<ptg::eval::Sample> tracks;
+};
+
+TrackStreams read_tracks(Recording& rec, const Args& a) {
+  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
+  const auto tracks_topic = rec.topic_for("Tracks", a.text("tracks"));
+  const auto states = ptg::eval::parse_track_states(a.text("states", "confirmed"));
+  TrackStreams s;
+  rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
+    if (topic == truth_topic) {
+      s.truth.push_back(ptg::eval::truth_sample(decode<ptg::msg::GroundTruth>(payload)));
+    } else if (topic == tracks_topic) {
+      s.tracks.push_back(ptg::eval::track_sample(decode<ptg::msg::Tracks>(payload), states));
+    }
+  });
+  return s;
+}
+
+std::vector<ptg::eval::Frame> frames_of(TrackStreams s) {
+  // Truth comes at the simulator's rate (30 Hz): interpolate across at most two of its periods.
+  return ptg::eval::align(std::move(s.truth), std::move(s.tracks), 70'000'000);
+}
+
+std::string seconds_text(const std::vector<ptg::eval::Frame>& frames) {
+  if (frames.empty()) return "0 s";
+  std::ostringstream o;
+  o.precision(1);
+  o << std::fixed << static_cast<double>(frames.back().stamp_ns - frames.front().stamp_ns) / 1e9
+    << " s";
+  return o.str();
+}
+
+int tracks_command(const Args& a) {
+  if (a.positional.size() != 1) return usage("tracks: expected one RECORDING.mcap");
+  Recording rec{a.positional[0]};
+  const auto frames = frames_of(read_tracks(rec, a));
+  if (frames.empty()) {
+    std::cerr << "pteval: " << rec.file << ": no tracks message has truth within 70 ms\n";
+    return kInvalid;
+  }
+  auto thresholds = a.numbers("threshold");
+  if (thresholds.empty()) thresholds = {1.0, 0.5};
+  std::cout << rec.file << ": " << frames.size() << " frames of tracks against the truth over "
+            << seconds_text(frames) << " (" << a.text("states", "confirmed") << " tracks)\n";
+  std::string json = "[";
+  std::optional<ptg::eval::Idf1> first_idf1;
+  std::optional<ptg::eval::ClearMot> first_mot;
+  for (const double t : thresholds) {
+    const auto mot = ptg::eval::score_clear_mot(frames, t);
+    const auto idf1 = ptg::eval::score_idf1(frames, t);
+    const auto hota = ptg::eval::score_hota(frames, t);
+    std::cout << "\n"
+              << ptg::eval::to_table(mot) << "\n"
+              << ptg::eval::to_table(idf1) << "\n"
+              << ptg::eval::to_table(hota);
+    json += (json.size() > 1 ? "," : "") + ptg::eval::to_json(mot) + "," +
+            ptg::eval::to_json(idf1) + "," + ptg::eval::to_json(hota);
+    if (!first_mot) first_mot = mot;
+    if (!first_idf1) first_idf1 = idf1;
+  }
+  json += "]\n";
+  if (rec.malformed > 0) std::cout << "\n" << rec.malformed << " messages did not decode\n";
+  if (const auto f = a.get("json"); f && !write_file(*f, json)) return kInvalid;
+  if (const auto f = a.get("svg")) {
+    ptg::eval::TrackPlotOptions options;
+    options.title = "Tracks (solid) against truth (dashed): " + rec.file;
+    for (const auto& m : first_idf1->matches) {
+      options.hypothesis_to_truth[m.hypothesis_id] = m.truth_id;
+    }
+    if (!write_file(*f, ptg::eval::plot_tracks(frames, options))) return kInvalid;
+  }
+  const double min_mota = a.number("min-mota", -1e300);
+  const double min_idf1 = a.number("min-idf1", -1e300);
+  if (!(first_mot->mota >= min_mota) || !(first_idf1->idf1 >= min_idf1)) {
+    std::cerr << "pteval: below the goal at " << thresholds[0] << " m: MOTA " << first_mot->mota
+              << " (min " << min_mota << "), IDF1 " << first_idf1->idf1 << " (min " << min_idf1
+              << ")\n";
+    return kBelowGoal;
+  }
+  return kOk;
+}
+
+int flow_command(const Args& a) {
+  if (a.positional.size() != 1) return usage("flow: expected one RECORDING.mcap");
+  if (!a.get("zones")) return usage("flow: --zones FILE is required (the counter's zones)");
+  const auto zones = ptg::counting::load_zones_or_throw(a.text("zones"));
+  Recording rec{a.positional[0]};
+  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
+  const auto events_topic = rec.topic_for("FlowEvent", a.text("events"));
+  std::map<std::uint32_t, std::vector<ptg::counting::TrajectoryPoint>> paths;
+  std::vector<ptg::eval::FlowEvent> counted;
+  rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
+    if (topic == truth_topic) {
+      const auto g = decode<ptg::msg::GroundTruth>(payload);
+      for (const auto& p : g.people()) {
+        paths[p.id()].push_back({g.header().stamp_ns(), p.position().x(), p.position().y()});
+      }
+    } else if (topic == events_topic) {
+      counted.push_back(ptg::eval::flow_event(decode<ptg::msg::FlowEvent>(payload)));
+    }
+  });
+  std::vector<ptg::eval::FlowEvent> truth;
+  for (auto& [id, path] : paths) {
+    std::stable_sort(path.begin(), path.end(),
+                     [](const auto& x, const auto& y) { return x.stamp_ns < y.stamp_ns; });
+    for (const auto& e : ptg::counting::zone_crossings(zones, id, path)) {
+      truth.push_back(ptg::eval::flow_event(e));
+    }
+  }
+  const auto tolerance = static_cast<std::int64_t>(a.number("tolerance-s", 2.0) * 1e9);
+  const auto m = ptg::eval::score_flow(truth, counted, tolerance);
+  std::cout << rec.file << ": " << counted.size() << " counted events against " << truth.size()
+            << " real crossings of " << paths.size() << " people (zones " << a.text("zones")
+            << ")\n\n"
+            << ptg::eval::to_table(m);
+  if (const auto f = a.get("json"); f && !write_file(*f, ptg::eval::to_json(m) + "\n")) {
+    return kInvalid;
+  }
+  const double goal = a.number("min-accuracy", -1e300);
+  if (!(m.both.accuracy >= goal)) {
+    std::cerr << "pteval: flow accuracy " << m.both.accuracy << " is below " << goal << "\n";
+    return kBelowGoal;
+  }
+  return kOk;
+}
+
+ptg::eval::MaskView view_of(const ptg::msg::HumanSegmentation& s) {
+  return {s.width(), s.height(),
+          std::span(reinterpret_cast<const std::uint8_t*>(s.mask().data()), s.mask().size())};
+}
+
+int masks_command(const Args& a) {
+  if (a.positional.size() != 1) return usage("masks: expected one RECORDING.mcap");
+  if (!a.get("truth") || !a.get("estimate")) return usage("masks: --truth and --estimate needed");
+  Recording rec{a.positional[0]};
+  const auto truth_topic = rec.topic_for("HumanSegmentation", a.text("truth"));
+  const auto estimate_topic = rec.topic_for("HumanSegmentation", a.text("estimate"));
+  std::map<std::int64_t, ptg::msg::HumanSegmentation> truth, estimate;
+  rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
+    if (topic != truth_topic && topic != estimate_topic) return;
+    auto s = decode<ptg::msg::HumanSegmentation>(payload);
+    (topic == truth_topic ? truth : estimate)[s.header().stamp_ns()] = std::move(s);
+  });
+  ptg::eval::MaskScorer scorer;
+  std::size_t unpaired = 0;
+  for (const auto& [stamp, e] : estimate) {
+    const auto t = truth.find(stamp);
+    if (t == truth.end()) {
+      ++unpaired;
+      continue;
+    }
+    scorer.add(stamp, view_of(e), view_of(t->second));
+  }
+  std::cout << rec.file << ": " << scorer.metrics().per_frame.size() << " masks paired by stamp, "
+            << unpaired << " without truth\n\n"
+            << ptg::eval::to_table(scorer.metrics());
+  if (const auto f = a.get("json");
+      f && !write_file(*f, ptg::eval::to_json(scorer.metrics()) + "\n")) {
+    return kInvalid;
+  }
+  return kOk;
+}
+
+int poses_command(const Args& a) {
+  if (a.positional.size() != 1) return usage("poses: expected one RECORDING.mcap");
+  Recording rec{a.positional[0]};
+  const auto estimate_topic = rec.topic_for("PoseWithCovariance", a.text("estimate"));
+  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
+  std::map<std::int64_t, ptg::eval::Pose> truth;
+  std::vector<std::pair<std::int64_t, ptg::eval::Pose>> estimates;
+  rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
+    if (topic == truth_topic) {
+      const auto g = decode<ptg::msg::GroundTruth>(payload);
+      if (g.has_robot()) truth[g.header().stamp_ns()] = ptg::eval::pose_of(g.robot_pose());
+    } else if (topic == estimate_topic) {
+      const auto p = decode<ptg::msg::PoseWithCovariance>(payload);
+      estimates.emplace_back(p.header().stamp_ns(), ptg::eval::pose_of(p.pose()));
+    }
+  });
+  const auto gap = static_cast<std::int64_t>(a.number("max-gap-s", 0.05) * 1e9);
+  std::vector<ptg::eval::PosePair> pairs;
+  for (const auto& [stamp, pose] : estimates) {
+    auto it = truth.lower_bound(stamp);
+    std::optional<std::pair<std::int64_t, ptg::eval::Pose>> best;
+    for (auto c : {it, it == truth.begin() ? truth.end() : std::prev(it)}) {
+      if (c == truth.end()) continue;
+      if (!best || std::llabs(c->first - stamp) < std::llabs(best->first - stamp)) best = *c;
+    }
+    if (best && std::llabs(best->first - stamp) <= gap) pairs.push_back({pose, best->second});
+  }
+  const auto errors = ptg::eval::score_poses(pairs);
+  std::cout << rec.file << ": " << pairs.size() << " of " << estimates.size()
+            << " poses with a truth pose within " << a.number("max-gap-s", 0.05) << " s\n\n"
+            << ptg::eval::to_table(errors);
+  if (const auto f = a.get("json"); f && !write_file(*f, ptg::eval::to_json(errors) + "\n")) {
+    return kInvalid;
+  }
+  return kOk;
+}
+
+int em_command(const Args& a) {
+  if (a.positional.size() != 1) return usage("em: expected one RECORDING.mcap");
+  Recording rec{a.positional[0]};
+  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
+  const auto detections_topic = rec.topic_for("Detections", a.text("detections"));
+  const double radius = a.number("radius", 0.5);
+  std::vector<ptg::eval::Sample> truth;
+  std::vector<ptg::msg::Detections> detections;
+  rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
+    if (topic == truth_topic) {
+      truth.push_back(ptg::eval::truth_sample(decode<ptg::msg::GroundTruth>(payload)));
+    } else if (topic == detections_topic) {
+      detections.push_back(decode<ptg::msg::Detections>(payload));
+    }
+  });
+  // Each detection joins the one person within `radius` (the truth at its stamp); ambiguous
+  // ones, near two people, are left out. One sample per person and stamp: the first camera's.
+  std::vector<ptg::eval::Sample> measured;
+  for (const auto& d : detections) {
+    ptg::eval::Sample s{d.header().stamp_ns(), {}};
+    for (const auto& det : d.items())
+      s.objects.push_back({0, det.centroid().x(), det.centroid().y()});
+    measured.push_back(std::move(s));
+  }
+  const auto frames = ptg::eval::align(truth, measured, 70'000'000);
+  std::map<std::uint32_t, std::map<std::int64_t, Eigen::Vector2d>> by_person;
+  for (const auto& f : frames) {
+    for (const auto& m : f.hypotheses) {
+      std::vector<std::uint32_t> near;
+      for (const auto& t : f.truth) {
+        if (std::hypot(t.x - m.x, t.y - m.y) <= radius) near.push_back(t.id);
+      }
+      if (near.size() == 1) by_person[near[0]].emplace(f.stamp_ns, Eigen::Vector2d(m.x, m.y));
+    }
+  }
+  std::vector<ptg::tracking::Trajectory> trajectories;
+  for (const auto& [id, samples] : by_person) {
+    // A gap of a second or more is another appearance of the person: another trajectory.
+    ptg::tracking::Trajectory t;
+    std::int64_t previous = 0;
+    for (const auto& [stamp, p] : samples) {
+      if (!t.stamps_ns.empty() && stamp - previous > 1'000'000'000) {
+        trajectories.push_back(std::move(t));
+        t = {};
+      }
+      t.stamps_ns.push_back(stamp);
+      t.positions.push_back(p);
+      previous = stamp;
+    }
+    if (!t.stamps_ns.empty()) trajectories.push_back(std::move(t));
+  }
+  ptg::tracking::EmOptions options;
+  options.max_iterations = static_cast<int>(a.number("iterations", 100));
+  // On a terminal one line rewritten in place; in a log, every tenth iteration.
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  options.on_iteration = [terminal](int i, double ll) {
+    if (terminal) {
+      std::cerr << "\rpteval em: iteration " << i << ", log-likelihood " << ll << "   "
+                << std::flush;
+    } else if (i % 10 == 0) {
+      std::cerr << "pteval em: iteration " << i << ", log-likelihood " << ll << "\n";
+    }
+  };
+  std::cout << rec.file << ": " << trajectories.size() << " trajectories of " << by_person.size()
+            << " people from " << detections.size() << " detection messages\n";
+  const auto r = ptg::tracking::estimate_noise(trajectories, options);
+  if (terminal) std::cerr << "\n";
+  const auto& R = r.model.measurement_cov;
+  std::cout << "EM: " << r.iterations << " iterations, "
+            << (r.converged ? "converged" : "not converged") << ", " << r.samples << " samples, "
+            << r.skipped_trajectories << " trajectories too short\n"
+            << "q = " << r.model.accel_density << " m^2/s^3, R = [[" << R(0, 0) << ", " << R(0, 1)
+            << "], [" << R(1, 0) << ", " << R(1, 1) << "]] m^2 (sigma " << std::sqrt(R(0, 0))
+            << " m, " << std::sqrt(R(1, 1)) << " m)\n\n"
+            << "tracker.people params:\n  params: { accel_density: " << r.model.accel_density
+            << ", r_xx: " << R(0, 0) << ", r_yy: " << R(1, 1) << ", r_xy: " << R(0, 1) << " }\n";
+  return r.samples > 0 ? kOk : kInvalid;
+}
+
+int sweep_command(const Args& a) {
+  if (a.positional.size() < 2) return usage("sweep: expected PARAM and VALUE=RECORDING...");
+  if (!a.get("o")) return usage("sweep: -o OUT.svg is required");
+  const std::string& param = a.positional[0];
+  const double threshold = a.number("threshold", 1.0);
+  std::vector<ptg::eval::Series> series{{"MOTA", {}}, {"IDF1", {}}, {"HOTA", {}}};
+  std::cout << param << "  MOTA  IDF1  HOTA  (at " << threshold << " m)\n";
+  for (std::size_t i = 1; i < a.positional.size(); ++i) {
+    const auto& pair = a.positional[i];
+    const auto eq = pair.find('=');
+    if (eq == std::string::npos) return usage("sweep: '" + pair + "': expected VALUE=RECORDING");
+    Args one;
+    one.options.emplace("v", pair.substr(0, eq));
+    const double x = one.number("v", 0);
+    Recording rec{pair.substr(eq + 1)};
+    const auto frames = frames_of(read_tracks(rec, a));
+    const auto mot = ptg::eval::score_clear_mot(frames, threshold);
+    const auto idf1 = ptg::eval::score_idf1(frames, threshold);
+    const auto hota = ptg::eval::score_hota(frames, threshold);
+    series[0].points.push_back({x, mot.mota});
+    series[1].points.push_back({x, idf1.idf1});
+    series[2].points.push_back({x, hota.hota});
+    std::cout << x << "  " << mot.mota << "  " << idf1.idf1 << "  " << hota.hota << "\n";
+  }
+  ptg::eval::SeriesPlotOptions options;
+  options.title = "Tracking accuracy against " + param;
+  options.x_label = param;
+  options.y_label = "score at " + std::to_string(threshold).substr(0, 4) + " m";
+  return write_file(a.text("o"), ptg::eval::plot_series(series, options)) ? kOk : kInvalid;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) return usage("expected a command: tracks, flow, masks, poses, em or sweep");
+  if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::cout << kHelp;
+    return kOk;
+  }
+  const std::map<std::string, std::pair<std::set<std::string>, int (*)(const Args&)>> commands{
+      {"tracks",
+       {{"truth", "tracks", "states", "threshold", "json", "svg", "min-mota", "min-idf1"},
+        tracks_command}},
+      {"flow", {{"zones", "truth", "events", "tolerance-s", "json", "min-accuracy"}, flow_command}},
+      {"masks", {{"truth", "estimate", "json"}, masks_command}},
+      {"poses", {{"estimate", "truth", "max-gap-s", "json"}, poses_command}},
+      {"em", {{"truth", "detections", "radius", "iterations"}, em_command}},
+      {"sweep", {{"o", "threshold", "states", "truth", "tracks"}, sweep_command}},
+  };
+  const auto command = commands.find(args[0]);
+  if (command == commands.end()) return usage("unknown command '" + args[0] + "'");
+  Args parsed;
+  try {
+    parsed = parse(args, 1, command->second.first);
+  } catch (const std::invalid_argument& e) {
+    return usage(args[0] + ": " + e.what());
+  }
+  try {
+    return command->second.second(parsed);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "pteval: " << e.what() << "\n";
+    return kInvalid;
+  } catch (const std::exception& e) {
+    std::cerr << "pteval: " << e.what() << "\n";
+    return kInvalid;
+  }
+}
