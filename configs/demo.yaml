@@ -4,8 +4,12 @@
 #            AprilTag detector
 #   client2  Kinect v1 "kinect_b" with its people detector; the top-view ToF camera with the ToF
 #            propagator, which gets the master's (late) human clouds as ground truth
-#   master   the ground truth, the tracker, the robot's marker fusion, and a recorder of what
-#            crosses to the master (truth, detections, tracks, the robot pose)
+#   master   the ground truth, the tracker, the robot's marker fusion, the tracker's live scores
+#            (eval.tracks), and a recorder of what crosses to the master (truth, detections,
+#            tracks, the robot pose)
+#
+# Until the people detectors run (issue 7), sim.detections stands in for each of them next to
+# its Kinect: detections of what that camera sees, made from the ground truth.
 #
 # Only detections, tag detections, human clouds, tracks and poses cross the LAN; images, depth,
 # clouds and ToF frames stay on the client that makes them. `bash tools/demo` runs every host
@@ -40,6 +44,16 @@ components:
     inputs: { image: marker_cam/image }
     outputs: { tags: tags }
 
+  # Until detector.ground_based runs (issue 7): what kinect_a sees, from the ground truth, with
+  # detector-like noise, misses and false detections. Remove it then.
+  people_a_sim:
+    type: sim.detections
+    host: client1
+    params: { scenario: configs/scenarios/demo.yaml, camera: kinect_a, seed: 1, miss_rate: 0.1,
+              false_positives: 0.2 }
+    inputs: { truth: truth }
+    outputs: { detections: detections }
+
   # --- client2 ---------------------------------------------------------------------------
   kinect_b:
     type: sim.rgbd
@@ -50,6 +64,13 @@ components:
     type: detector.ground_based
     host: client2
     inputs: { cloud: kinect_b/points, rgb: kinect_b/rgb }
+    outputs: { detections: detections }
+  people_b_sim:   # kinect_b's stand-in, as people_a_sim
+    type: sim.detections
+    host: client2
+    params: { scenario: configs/scenarios/demo.yaml, camera: kinect_b, seed: 2, miss_rate: 0.1,
+              false_positives: 0.2 }
+    inputs: { truth: truth }
     outputs: { detections: detections }
   tof_top:
     type: sim.tof
@@ -71,8 +92,14 @@ components:
   tracker:
     type: tracker.people
     host: master
+    params: { min_confidence: 0.6 }   # sim.detections: false ones have 0.2..0.7
     inputs: { detections: detections }
     outputs: { tracks: tracks }
+  scores:   # the tracker against the truth, live (pteval scores the recording too)
+    type: eval.tracks
+    host: master
+    params: { report: report/tracking.txt }
+    inputs: { truth: truth, tracks: tracks }
   robot:
     type: marker.fusion
     host: master

@@ -71,6 +71,9 @@ class FlowCounter final : public Component {
     std::vector<counting::TrackPoint> points;
     points.reserve(tracks.items().size());
     for (const auto& t : tracks.items()) {
+      // A lost track is a person no camera sees any more: for the counter they are gone (seed
+      // 003's complete trajectory), not coasting on through the other zone.
+      if (t.state() == msg::TrackState::TRACK_LOST) continue;
       points.push_back({t.id(), t.position().x(), t.position().y(),
                         t.state() == msg::TrackState::TRACK_CONFIRMED});
     }

@@ -432,7 +432,8 @@ class SimTruth final : public Component {
         origin_ns_(setup.run_origin_ns()),
         delay_ns_(
             static_cast<std::int64_t>(std::llround(setup.params().number("delay_s") * kNsPerS))),
-        voxel_m_(setup.params().number("voxel_m")) {
+        voxel_m_(setup.params().number("voxel_m")),
+        clouds_read_(!setup.output_topic("human_clouds").empty()) {
     setup.every(period_of(setup.params().number("rate_hz")),
                 [this](TimeNs at, Context& ctx) { tick(at, ctx); });
     const auto& robot = motion_.scenario().robot;
@@ -468,10 +469,11 @@ class SimTruth final : public Component {
       set(truth.robot_pose(), robot->base);
     }
     ctx.emit("truth", std::move(truth));
-    // The delayed clouds: what the scene looked like delay_s ago, stamped then.
+    // The delayed clouds: what the scene looked like delay_s ago, stamped then. Surfaces cost
+    // most of this component's time: only when someone reads them.
     const std::int64_t past = at - delay_ns_;
     const double tp = scenario_time(past);
-    if (tp < 0) return;
+    if (tp < 0 || !clouds_read_) return;
     msg::HumanClouds clouds;
     clouds.header().stamp_ns(past);
     msgs::set_frame_id(clouds, "world");
@@ -514,6 +516,7 @@ class SimTruth final : public Component {
   std::int64_t origin_ns_;
   std::int64_t delay_ns_;
   double voxel_m_;
+  bool clouds_read_;
 };
 
 Contract sim_truth() {

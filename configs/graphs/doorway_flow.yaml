@@ -22,14 +22,16 @@ components:
       camera: ceiling
       seed: 5
       miss_rate: 0.1
-      false_positives: 0.05
+      false_positives: 0.3
       noise_m: 0.05
     inputs: { truth: truth }
     outputs: { detections: detections }
   tracker:
     type: tracker.people
     host: door
-    params: { rate_hz: 30 }
+    # People leave the small view for good: forget them soon, so that the next person in the
+    # door does not inherit a lost track's id.
+    params: { rate_hz: 30, lost_after_s: 0.3, delete_after_s: 0.6 }
     inputs: { detections: detections }
     outputs: { tracks: tracks }
   counter:

@@ -44,3 +44,11 @@ ptg_test(ptsim_cli_test SOURCES ptsim_test.cpp
 target_compile_definitions(ptsim_cli_test PRIVATE PTG_PTSIM="$<TARGET_FILE:ptsim>"
                            PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ptsim_cli_test ptsim)
+# Issue 6's accuracy goals, scored by pteval on the simulated scenes, and the flow counter killed
+# mid-run. Alone on the machine: a loaded machine delays messages on the simulated clock.
+ptg_test(accuracy_test SOURCES accuracy_test.cpp DEPS ptg_process ptg_record_core ptg_msgs
+         LABELS "tools;accuracy" TIMEOUT 400 FASTDDS)
+target_compile_definitions(accuracy_test PRIVATE PTG_PTGRAPH="$<TARGET_FILE:ptgraph>"
+                           PTG_PTEVAL="$<TARGET_FILE:pteval>" PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(accuracy_test ptgraph pteval)
+set_tests_properties(accuracy_test PROPERTIES RUN_SERIAL TRUE)

@@ -74,7 +74,7 @@ COMMANDS
         What a run recorded (sink.record) drawn over the scenario's map: each person's true
         path (GroundTruth topics, solid) and each track (Tracks topics, dashed), as
         DIR/top.svg and DIR/top.png, and DIR/report.md with the topics, message counts and time
-        span of the recording. Accuracy metrics against the truth are pteval's (not built yet).
+        span of the recording. Accuracy metrics against the truth: `pteval tracks`.
 
 EXIT STATUS
     0 done; 1 usage error; 2 the scenario is invalid; 3 a file could not be written.
@@ -330,11 +330,10 @@ int report(const std::string& scenario_file, const std::string& recording, const
   for (const auto& [topic, count] : per_topic) md << "| " << topic << " | " << count << " |\n";
   md << "\nPeople in the truth: " << truth.size() << "; tracks: " << tracks.size() << ".\n";
   if (tracks.empty()) {
-    md << "\nNo Tracks topic was recorded: without a tracker (tracker.people is not built yet) "
-          "there is nothing to compare with the truth.\n";
+    md << "\nNo Tracks topic was recorded: there is nothing to compare with the truth.\n";
   }
-  md << "Accuracy metrics (MOTA, position error, identity switches) are pteval's, which is not "
-        "built yet.\n";
+  md << "Accuracy metrics (MOTA, IDF1, HOTA, identity switches): `pteval tracks " << recording
+     << "`.\n";
   if (malformed > 0) md << "\n" << malformed << " messages did not decode and were skipped.\n";
   if (!write_text((base / "report.md").string(), md.str())) return kFailed;
   std::cerr << "ptsim: report of " << recording << " in " << dir

@@ -55,7 +55,6 @@ std::vector<std::string> TrackerConfig::problems() const {
   require(p, confirm_gap_s > 0, "confirm_gap_s must be > 0 s");
   require(p, lost_after_s > 0, "lost_after_s must be > 0 s");
   require(p, delete_after_s >= lost_after_s, "delete_after_s must be >= lost_after_s");
-  require(p, tentative_timeout_s > 0, "tentative_timeout_s must be > 0 s");
   require(p, reorder_window_s >= 0, "reorder_window_s must be >= 0 s");
   require(p, max_tracks >= 1, "max_tracks must be >= 1");
   require(p, max_detections_per_message >= 1, "max_detections_per_message must be >= 1");
@@ -249,7 +248,7 @@ void MultiTargetTracker::update_lifecycle(std::int64_t now_ns) {
   std::erase_if(tracks_, [&](Track& t) {
     const double unseen = seconds(now_ns - t.last_update_ns);
     const bool gone = t.state == TrackState::kTentative
-                          ? unseen > config_.tentative_timeout_s
+                          ? unseen > config_.confirm_gap_s
                           : seconds(now_ns - t.last_confirmed_ns) > config_.delete_after_s;
     if (gone) {
       ++counters_.tracks_deleted;

@@ -35,11 +35,13 @@ struct TrackerConfig {
   // Tentative -> confirmed, and lost -> confirmed again, after this many detections in a row,
   // each within confirm_gap_s of the previous: a person in view is detected many times a second,
   // while false detections fall into a young or lost track's wide gate only now and then.
+  // A tentative track unseen for longer than confirm_gap_s can no longer be confirmed by its
+  // history and is deleted: left alive, its widening gate would take the next person who comes
+  // near and hand them a track that was born elsewhere.
   int confirm_hits = 3;
   double confirm_gap_s = 0.2;
-  double tentative_timeout_s = 0.5;  // a tentative track unseen this long is deleted
-  double lost_after_s = 0.5;         // a confirmed track unseen this long is lost
-  double delete_after_s = 5.0;       // this long after its last detection while confirmed: deleted
+  double lost_after_s = 0.5;    // a confirmed track unseen this long is lost
+  double delete_after_s = 5.0;  // this long after its last detection while confirmed: deleted
   // No new track within this distance of an existing one: a person seen by two cameras at the
   // border of their fields of view must stay one track (a known OpenPTrack complaint).
   double duplicate_radius_m = 0.4;

@@ -1,0 +1,94 @@
+// eval.tracks: pteval on live topics. Tracks and the truth in, the tracker's accuracy so far in
+// the log every `log_every_s`, and the full tables and JSON in a file when the run stops.
+#include <fstream>
+
+#include "components/api/component.hpp"
+#include "components/api/registry.hpp"
+#include "components/eval/convert.hpp"
+#include "components/eval/core/report.hpp"
+
+namespace ptg::component {
+namespace {
+
+class TrackScorer final : public Component {
+ public:
+  explicit TrackScorer(Setup& setup)
+      : states_(eval::parse_track_states(setup.params().text("states"))),
+        threshold_m_(setup.params().number("threshold_m")),
+        report_(setup.params().text("report")) {
+    setup.on<msg::GroundTruth>("truth", [this](const msg::GroundTruth& t, Context&) {
+      truth_.push_back(eval::truth_sample(t));
+    });
+    setup.on<msg::Tracks>("tracks", [this](const msg::Tracks& t, Context&) {
+      tracks_.push_back(eval::track_sample(t, states_));
+    });
+    setup.every(period_of(1.0 / setup.params().number("log_every_s")),
+                [this](TimeNs, Context& ctx) { log_so_far(ctx); });
+  }
+
+  void stop(Context& ctx) override {
+    log_so_far(ctx);
+    if (report_.empty()) return;
+    const auto frames = eval::align(truth_, tracks_, kMaxGapNs);
+    std::ofstream out(report_);
+    std::string json = "[";
+    for (const double t : {threshold_m_, threshold_m_ / 2}) {
+      const auto mot = eval::score_clear_mot(frames, t);
+      const auto idf1 = eval::score_idf1(frames, t);
+      const auto hota = eval::score_hota(frames, t);
+      out << eval::to_table(mot) << "\n"
+          << eval::to_table(idf1) << "\n"
+          << eval::to_table(hota) << "\n";
+      json += (json.size() > 1 ? "," : "") + eval::to_json(mot) + "," + eval::to_json(idf1) + "," +
+              eval::to_json(hota);
+    }
+    std::ofstream(report_ + ".json") << json << "]\n";
+    if (!out) ctx.log(LogLevel::kError, "cannot write " + report_);
+  }
+
+ private:
+  static constexpr std::int64_t kMaxGapNs = 70'000'000;  // two truth periods at 30 Hz
+
+  void log_so_far(Context& ctx) const {
+    const auto frames = eval::align(truth_, tracks_, kMaxGapNs);
+    if (frames.empty()) {
+      ctx.log(LogLevel::kInfo, "no tracks with truth yet (" + std::to_string(truth_.size()) +
+                                   " truth, " + std::to_string(tracks_.size()) +
+                                   " tracks messages)");
+      return;
+    }
+    const auto mot = eval::score_clear_mot(frames, threshold_m_);
+    const auto idf1 = eval::score_idf1(frames, threshold_m_);
+    ctx.log(LogLevel::kInfo, std::to_string(frames.size()) + " frames: MOTA " +
+                                 std::to_string(mot.mota) + ", IDF1 " + std::to_string(idf1.idf1) +
+                                 ", ID switches " + std::to_string(mot.id_switches) + " (within " +
+                                 std::to_string(threshold_m_).substr(0, 4) + " m)");
+  }
+
+  eval::TrackStates states_;
+  double threshold_m_;
+  std::string report_;
+  std::vector<eval::Sample> truth_;
+  std::vector<eval::Sample> tracks_;
+};
+
+Contract tracks() {
+  return Contract("eval.tracks",
+                  "pteval on live topics: the tracker's CLEAR MOT, IDF1 and HOTA against the truth")
+      .input("truth", "GroundTruth", "from sim.truth (or labelled truth played back)")
+      .input("tracks", "Tracks", "from tracker.people")
+      .param("threshold_m", 1.0, "m", {0.05, 10},
+             "match distance; the report also scores at half of it")
+      .param("states", std::string("confirmed"), {"confirmed", "lost", "all"},
+             "which tracks count: confirmed, also lost, or every track")
+      .param("log_every_s", 10.0, "s", {0.5, 3600}, "how often the scores so far are logged")
+      .param("report", std::string(), {},
+             "file for the tables when the run stops (and FILE.json); empty: log only")
+      .implementation<TrackScorer>();
+}
+
+}  // namespace
+
+PTG_REGISTER_COMPONENT(tracks)
+
+}  // namespace ptg::component
