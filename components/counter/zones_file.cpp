@@ -77,21 +77,8 @@ Zones parse_zones(const std::string& text, const std::string& file,
 }
 
 Zones load_zones(const std::filesystem::path& file, graph::Diagnostics& diagnostics) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    diagnostics.error(
-        {file.string(), 0, 0}, "",
-        std::filesystem::exists(file, ec) ? "not a regular file" : "zones file does not exist");
-    return {};
-  }
-  if (std::filesystem::file_size(file, ec) > kMaxBytes) {
-    diagnostics.error({file.string(), 0, 0}, "", "zones file is over 1 MiB");
-    return {};
-  }
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_zones(text.str(), file.string(), diagnostics);
+  const auto text = graph::read_config_file(file, kMaxBytes, "zones file", diagnostics);
+  return text ? parse_zones(*text, file.string(), diagnostics) : Zones{};
 }
 
 Zones load_zones_or_throw(const std::filesystem::path& file) {

@@ -719,21 +719,9 @@ Scenario parse_scenario(const std::string& text, const std::string& file,
 }
 
 Scenario load_scenario(const std::filesystem::path& file, graph::Diagnostics& diagnostics) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    diagnostics.error(
-        {file.string(), 0, 0}, "",
-        std::filesystem::exists(file, ec) ? "not a regular file" : "scenario file does not exist");
-    return {};
-  }
-  if (std::filesystem::file_size(file, ec) > kMaxBytes) {
-    diagnostics.error({file.string(), 0, 0}, "", "scenario file is over 4 MiB");
-    return {};
-  }
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  auto s = parse_scenario(text.str(), file.string(), diagnostics);
+  const auto text = graph::read_config_file(file, kMaxBytes, "scenario file", diagnostics);
+  if (!text) return {};
+  auto s = parse_scenario(*text, file.string(), diagnostics);
   s.file = file;
   return s;
 }

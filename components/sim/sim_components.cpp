@@ -625,9 +625,11 @@ class SimDetections final : public Component {
 
   void stop(Context& ctx) override {
     const double total = static_cast<double>(true_ + false_);
-    ctx.log(LogLevel::kInfo, std::to_string(true_ + false_) + " detections sent, " +
-                                 std::to_string(false_) + " of them false (" +
-                                 std::to_string(total > 0 ? 100.0 * false_ / total : 0.0) + "%)");
+    ctx.log(LogLevel::kInfo,
+            std::to_string(true_ + false_) + " detections sent, " + std::to_string(false_) +
+                " of them false (" +
+                std::to_string(total > 0 ? 100.0 * static_cast<double>(false_) / total : 0.0) +
+                "%)");
   }
 
   std::uint64_t seed_;

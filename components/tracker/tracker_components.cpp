@@ -24,6 +24,7 @@ tracking::TrackerConfig config_from(const Params& p) {
   c.v_max_mps = p.number("v_max");
   c.min_new_confidence = p.number("min_confidence");
   c.confirm_hits = static_cast<int>(p.integer("confirm_hits"));
+  c.confirm_gap_s = p.number("confirm_gap_s");
   c.lost_after_s = p.number("lost_after_s");
   c.delete_after_s = p.number("delete_after_s");
   c.duplicate_radius_m = p.number("duplicate_radius_m");
@@ -174,8 +175,12 @@ Contract people() {
              "detections below never start a track")
       .param("confirm_hits", std::int64_t{d.confirm_hits}, "", {1, 100},
              "detections before a track is confirmed")
-      .param("lost_after_s", d.lost_after_s, "s", {0.01, 60}, "unseen this long: lost")
-      .param("delete_after_s", d.delete_after_s, "s", {0.01, 600}, "unseen this long: deleted")
+      .param("confirm_gap_s", d.confirm_gap_s, "s", {0.01, 10},
+             "detections in a row are at most this far apart (above a detector's frame period)")
+      .param("lost_after_s", d.lost_after_s, "s", {0.01, 60},
+             "no confirm_hits detections in a row for this long: lost")
+      .param("delete_after_s", d.delete_after_s, "s", {0.01, 600},
+             "no confirm_hits detections in a row for this long: deleted")
       .param("duplicate_radius_m", d.duplicate_radius_m, "m", {0, 2},
              "no second track this close to one (camera borders); closer for 0.5 s: merged")
       .param("reorder_window_s", d.reorder_window_s, "s", {0, 5},

@@ -1,6 +1,8 @@
 #include "graph/model/diagnostics.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 #include <tuple>
 
 namespace ptg::graph {
@@ -78,6 +80,28 @@ std::string suggestion(std::string_view word, const std::vector<std::string>& ca
   std::string list;
   for (const auto& c : candidates) list += (list.empty() ? "" : ", ") + c;
   return "expected one of: " + list;
+}
+
+std::optional<std::string> read_config_file(const std::filesystem::path& file,
+                                            std::uintmax_t max_bytes, std::string_view what,
+                                            Diagnostics& diagnostics) {
+  std::error_code ec;
+  const std::string name(what);
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    diagnostics.error(
+        {file.string(), 0, 0}, "",
+        std::filesystem::exists(file, ec) ? "not a regular file" : name + " does not exist");
+    return std::nullopt;
+  }
+  if (std::filesystem::file_size(file, ec) > max_bytes) {
+    diagnostics.error({file.string(), 0, 0}, "",
+                      name + " is over " + std::to_string(max_bytes >> 20) + " MiB");
+    return std::nullopt;
+  }
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 }  // namespace ptg::graph

@@ -2,6 +2,9 @@
 // hint. Every error is collected; nothing stops at the first.
 #pragma once
 
+#include <cstdint>
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,6 +48,13 @@ class Diagnostics {
 };
 
 std::string format(const Diagnostic& d);
+
+// The text of a configuration file (a scenario, a zones file) of at most `max_bytes`, or
+// nullopt with the reason added to `diagnostics` as FILE: error ("zones file does not exist").
+// `what` names the kind of file in the message.
+std::optional<std::string> read_config_file(const std::filesystem::path& file,
+                                            std::uintmax_t max_bytes, std::string_view what,
+                                            Diagnostics& diagnostics);
 
 // The candidate closest to `word` by edit distance, or "" when none is close enough to be a
 // plausible typo (distance at most max(2, length / 3)).

@@ -27,3 +27,7 @@ ptg_test(components_eval_core_test SOURCES eval_core_test.cpp DEPS ptg_eval_core
          LABELS "components;sanitize")
 ptg_test(components_tracker_em_test SOURCES tracker_em_test.cpp DEPS ptg_tracker_core
          LABELS "components;sanitize")
+ptg_test(components_tracker_counter_test SOURCES tracker_counter_test.cpp
+         DEPS ptg_runtime ptg_record_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         LABELS "components;runtime;sanitize" TIMEOUT 300 FASTDDS)
+target_compile_definitions(components_tracker_counter_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

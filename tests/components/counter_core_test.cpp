@@ -20,6 +20,7 @@
 #include "components/counter/core/event_log.hpp"
 #include "components/counter/core/flow_counter.hpp"
 #include "components/counter/core/zones.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace ptg::counting {
 namespace {
@@ -544,29 +545,10 @@ TEST(ClassifyTrajectory, SkipsNaNAndBackwardsPoints) {
 // ---------------------------------------------------------------------------------------------
 // EventLog
 
-// A fresh directory under the system temp dir, removed with everything in it.
-class TempDir {
+// Each test's own folder, removed afterwards.
+class TempDir : public testing::TempDir {
  public:
-  TempDir() {
-    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::random_device random;
-    path_ = fs::temp_directory_path() / ("ptg_counter_core_" + std::string(test->name()) + "_" +
-                                         std::to_string(random()) + std::to_string(random()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  TempDir(TempDir&&) = delete;
-  TempDir& operator=(TempDir&&) = delete;
-
-  [[nodiscard]] fs::path file(std::string_view name) const { return path_ / name; }
-
- private:
-  fs::path path_;
+  TempDir() : testing::TempDir("ptg_counter_core_") {}
 };
 
 std::string read_text(const fs::path& path) {

@@ -20,6 +20,7 @@
 
 #include "components/record/core/crc32.hpp"
 #include "components/record/core/mcap.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace ptg::record {
 namespace {
@@ -28,29 +29,10 @@ namespace fs = std::filesystem;
 
 using Bytes = std::vector<std::byte>;
 
-// A fresh directory under the system temp dir, removed with everything in it.
-class TempDir {
+// Each test's own folder, removed afterwards.
+class TempDir : public testing::TempDir {
  public:
-  TempDir() {
-    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::random_device random;
-    path_ = fs::temp_directory_path() / ("ptg_record_core_" + std::string(test->name()) + "_" +
-                                         std::to_string(random()) + std::to_string(random()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  TempDir(TempDir&&) = delete;
-  TempDir& operator=(TempDir&&) = delete;
-
-  [[nodiscard]] fs::path file(std::string_view name) const { return path_ / name; }
-
- private:
-  fs::path path_;
+  TempDir() : testing::TempDir("ptg_record_core_") {}
 };
 
 Bytes bytes_of(std::string_view text) {

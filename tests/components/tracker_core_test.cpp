@@ -2,6 +2,7 @@
 // lifecycle, ordering and refusals, driven by hand-made detections.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -120,7 +121,7 @@ TEST(Kalman, LearnsAVelocityAndShrinksItsUncertainty) {
 }
 
 DetectionBatch batch(std::int64_t stamp, std::string source, std::uint64_t seq,
-                     std::vector<Eigen::Vector2d> points, double confidence = 0.9) {
+                     const std::vector<Eigen::Vector2d>& points, double confidence = 0.9) {
   DetectionBatch b;
   b.stamp_ns = stamp;
   b.source = std::move(source);
@@ -309,6 +310,45 @@ TEST(Tracker, RefusesBadInputAndCountsIt) {
   EXPECT_LE(out.tracks.size(), 64U);
   EXPECT_GT(n.refused_new + n.suppressed_new, 0U);
   EXPECT_EQ(out.stamp_ns, 3 * kFrame);  // time did not rewind
+}
+
+TEST(Tracker, StrayDetectionsNeitherReviveNorKeepALostTrack) {
+  auto config = quick_config();
+  config.lost_after_s = 0.5;
+  config.delete_after_s = 2.0;
+  MultiTargetTracker tracker(config);
+  std::uint64_t seq = 0;
+  for (int k = 0; k < 10; ++k) tracker.add(batch(k * kFrame, "cam", seq++, {{2, 2}}), k * kFrame);
+  auto out = tracker.advance(9 * kFrame + 50 * kMs);
+  ASSERT_EQ(confirmed(out).size(), 1U);
+  // The person is gone; every 0.3 s a false detection falls 0.3 m from where they were.
+  const std::int64_t last = 9 * kFrame;
+  bool deleted = false;
+  for (std::int64_t t = last + 300 * kMs; t < last + 4000 * kMs; t += 300 * kMs) {
+    tracker.add(batch(t, "cam", seq++, {{2.3, 2}}), t);
+    out = tracker.advance(t + 50 * kMs);
+    EXPECT_TRUE(confirmed(out).empty() || t < last + 500 * kMs) << "revived at " << t - last;
+    const bool present = std::any_of(out.tracks.begin(), out.tracks.end(),
+                                     [](const TrackSnapshot& s) { return s.id == 1U; });
+    if (t - last > 2100 * kMs) deleted = deleted || !present;
+  }
+  EXPECT_TRUE(deleted);  // 2 s after its last confirmed detection, whatever it caught since
+}
+
+TEST(Tracker, ATentativeTrackUnseenPastTheConfirmGapIsDeleted) {
+  auto config = quick_config();
+  config.confirm_gap_s = 0.2;
+  MultiTargetTracker tracker(config);
+  tracker.add(batch(0, "cam", 0, {{1, 1}}), 0);
+  auto out = tracker.advance(50 * kMs);
+  ASSERT_EQ(out.tracks.size(), 1U);
+  out = tracker.advance(300 * kMs);  // 0.25 s after its only detection
+  EXPECT_TRUE(out.tracks.empty());
+  // A detection arriving later near that place starts a new track: no inherited history.
+  tracker.add(batch(300 * kMs, "cam", 1, {{1.5, 1}}), 300 * kMs);
+  out = tracker.advance(350 * kMs);
+  ASSERT_EQ(out.tracks.size(), 1U);
+  EXPECT_EQ(out.tracks[0].id, 2U);
 }
 
 TEST(Tracker, ABadConfigurationNamesTheField) {

@@ -52,3 +52,16 @@ target_compile_definitions(accuracy_test PRIVATE PTG_PTGRAPH="$<TARGET_FILE:ptgr
                            PTG_PTEVAL="$<TARGET_FILE:pteval>" PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(accuracy_test ptgraph pteval)
 set_tests_properties(accuracy_test PROPERTIES RUN_SERIAL TRUE)
+# pteval as a user runs it: the manual, and the errors that name what is wrong.
+add_test(NAME pteval_help COMMAND pteval --help)
+set_tests_properties(pteval_help PROPERTIES LABELS "tools"
+                     PASS_REGULAR_EXPRESSION "SYNOPSIS.*tracks.*flow.*em.*EXIT STATUS")
+add_test(NAME pteval_missing_recording COMMAND pteval tracks /nonexistent/run.mcap)
+set_tests_properties(pteval_missing_recording PROPERTIES LABELS "tools"
+                     PASS_REGULAR_EXPRESSION "pteval: .*/nonexistent/run.mcap")
+add_test(NAME pteval_unknown_option COMMAND pteval tracks run.mcap --bogus 1)
+set_tests_properties(pteval_unknown_option PROPERTIES LABELS "tools"
+                     PASS_REGULAR_EXPRESSION "tracks: unknown option '--bogus'")
+add_test(NAME pteval_flow_needs_zones COMMAND pteval flow run.mcap)
+set_tests_properties(pteval_flow_needs_zones PROPERTIES LABELS "tools"
+                     PASS_REGULAR_EXPRESSION "--zones FILE is required")

@@ -35,7 +35,7 @@ class Accuracy : public ::testing::Test {
   fs::path graph_copy(const std::string& name) {
     std::string text = testing::read_text(fs::path("configs/graphs") / (name + ".yaml"));
     text = std::regex_replace(text, std::regex("report/"), (dir_ / "").string());
-    const auto file = dir_ / (name + ".yaml");
+    auto file = dir_ / (name + ".yaml");
     std::ofstream(file) << text;
     return file;
   }
@@ -68,6 +68,19 @@ TEST_F(Accuracy, OperatingRoomTracksMeetTheGoals) {
   // Every tentative track counted too: more false positives, a lower MOTA than the default.
   const auto all = pteval({"tracks", rec, "--states", "all", "--threshold", "1"});
   EXPECT_EQ(all.status, 0) << all.output;
+  // A sweep of one parameter (here the same recording twice) draws every metric against it.
+  const auto sweep =
+      pteval({"sweep", "speed", "1=" + rec, "2=" + rec, "-o", (dir_ / "sweep.svg").string()});
+  EXPECT_EQ(sweep.status, 0) << sweep.output;
+  EXPECT_NE(testing::read_text(dir_ / "sweep.svg").find("MOTA"), std::string::npos);
+  // The EM estimate finds the simulated 5 cm detection noise.
+  const auto em = pteval({"em", rec, "--iterations", "30"});
+  EXPECT_EQ(em.status, 0) << em.output;
+  const std::regex sigma(R"(sigma (0\.0[0-9]+) m, (0\.0[0-9]+) m)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(em.output, m, sigma)) << em.output;
+  EXPECT_NEAR(std::stod(m[1]), 0.05, 0.01);
+  EXPECT_NEAR(std::stod(m[2]), 0.05, 0.01);
 }
 
 TEST_F(Accuracy, DoorwayFlowCountMeetsTheGoal) {

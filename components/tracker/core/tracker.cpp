@@ -206,7 +206,11 @@ void MultiTargetTracker::fuse(const DetectionBatch& batch) {
       if (t.state == TrackState::kTentative) ++counters_.tracks_confirmed;
       t.state = TrackState::kConfirmed;
     }
-    if (t.state == TrackState::kConfirmed) t.last_confirmed_ns = batch.stamp_ns;
+    // Only a detection in a row counts as seeing the person: a stray one after a gap moves the
+    // filter but does not keep the track confirmed.
+    if (t.state == TrackState::kConfirmed && t.streak >= config_.confirm_hits) {
+      t.last_confirmed_ns = batch.stamp_ns;
+    }
   }
   counters_.detections += items.size();
   for (std::size_t c = 0; c < items.size(); ++c) {
@@ -254,7 +258,8 @@ void MultiTargetTracker::update_lifecycle(std::int64_t now_ns) {
       ++counters_.tracks_deleted;
       return true;
     }
-    if (t.state == TrackState::kConfirmed && unseen > config_.lost_after_s) {
+    if (t.state == TrackState::kConfirmed &&
+        seconds(now_ns - t.last_confirmed_ns) > config_.lost_after_s) {
       t.state = TrackState::kLost;
     }
     return false;

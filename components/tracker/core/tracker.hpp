@@ -135,8 +135,8 @@ class MultiTargetTracker {
     std::int64_t time_ns = 0;  // the filter's time
     std::int64_t first_ns = 0;
     std::int64_t last_update_ns = 0;
-    // The last detection while confirmed (or the one that confirmed it): a lost track is
-    // deleted delete_after_s after it, whatever stray detections it picks up meanwhile.
+    // The last detection of a streak of confirm_hits in a row: the track is lost lost_after_s
+    // and deleted delete_after_s after it, whatever stray detections it picks up meanwhile.
     std::int64_t last_confirmed_ns = 0;
     int hits = 0;
     int streak = 0;  // detections in a row, each within confirm_gap_s of the one before
