@@ -41,7 +41,7 @@ SYNOPSIS
                   [--threshold M]... [--json FILE] [--svg FILE] [--min-mota X] [--min-idf1 X]
     pteval flow RECORDING.mcap --zones FILE [--truth TOPIC] [--events TOPIC] [--tolerance-s S]
                   [--json FILE] [--min-accuracy X]
-    pteval masks RECORDING.mcap --truth TOPIC --estimate TOPIC [--json FILE]
+    pteval masks RECORDING.mcap --truth TOPIC --estimate TOPIC [--truth-file REC] [--json FILE]
     pteval poses RECORDING.mcap --estimate TOPIC [--truth TOPIC] [--max-gap-s S] [--json FILE]
     pteval em RECORDING.mcap [--truth TOPIC] [--detections TOPIC] [--radius M] [--iterations N]
     pteval sweep PARAM VALUE=RECORDING.mcap... -o OUT.svg [--threshold M] [--states S]
@@ -76,7 +76,8 @@ COMMANDS
 
     masks RECORDING --truth TOPIC --estimate TOPIC
         Per-pixel precision and recall of HumanSegmentation masks (any label > 0 is human)
-        against the truth masks of the same stamp, summed over the frames.
+        against the truth masks of the same stamp, summed over the frames. --truth-file: the
+        truth masks are in another recording (sink.record keeps one topic per type).
 
     poses RECORDING --estimate TOPIC [--truth TOPIC] [--max-gap-s S]
         Position error (m) and orientation error (degrees) of PoseWithCovariance messages
@@ -354,15 +355,21 @@ ptg::eval::MaskView view_of(const ptg::msg::HumanSegmentation& s) {
 int masks_command(const Args& a) {
   if (a.positional.size() != 1) return usage("masks: expected one RECORDING.mcap");
   if (!a.get("truth") || !a.get("estimate")) return usage("masks: --truth and --estimate needed");
+  // sink.record takes one topic per type: the truth masks may come from a second recording.
   Recording rec{a.positional[0]};
-  const auto truth_topic = rec.topic_for("HumanSegmentation", a.text("truth"));
+  Recording truth_rec{a.text("truth-file", a.positional[0])};
+  const auto truth_topic = truth_rec.topic_for("HumanSegmentation", a.text("truth"));
   const auto estimate_topic = rec.topic_for("HumanSegmentation", a.text("estimate"));
   std::map<std::int64_t, ptg::msg::HumanSegmentation> truth, estimate;
-  rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
-    if (topic != truth_topic && topic != estimate_topic) return;
-    auto s = decode<ptg::msg::HumanSegmentation>(payload);
-    (topic == truth_topic ? truth : estimate)[s.header().stamp_ns()] = std::move(s);
-  });
+  const auto collect = [](const std::string& wanted, auto& into) {
+    return [&wanted, &into](const std::string& topic, std::span<const std::byte> payload) {
+      if (topic != wanted) return;
+      auto s = decode<ptg::msg::HumanSegmentation>(payload);
+      into[s.header().stamp_ns()] = std::move(s);
+    };
+  };
+  rec.each(collect(estimate_topic, estimate));
+  truth_rec.each(collect(truth_topic, truth));
   ptg::eval::MaskScorer scorer;
   std::size_t unpaired = 0;
   for (const auto& [stamp, e] : estimate) {
@@ -544,7 +551,7 @@ int main(int argc, char** argv) {
        {{"truth", "tracks", "states", "threshold", "json", "svg", "min-mota", "min-idf1"},
         tracks_command}},
       {"flow", {{"zones", "truth", "events", "tolerance-s", "json", "min-accuracy"}, flow_command}},
-      {"masks", {{"truth", "estimate", "json"}, masks_command}},
+      {"masks", {{"truth", "estimate", "truth-file", "json"}, masks_command}},
       {"poses", {{"estimate", "truth", "max-gap-s", "json"}, poses_command}},
       {"em", {{"truth", "detections", "radius", "iterations"}, em_command}},
       {"sweep", {{"o", "threshold", "states", "truth", "tracks"}, sweep_command}},
