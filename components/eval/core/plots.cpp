@@ -311,9 +311,8 @@ std::vector<Trace> track_traces(std::span<const Frame> frames, const TrackPlotOp
   return traces;
 }
 
-// Equal aspect: one metre is as many pixels across as up; the tighter axis decides the scale
-// and the other shows more floor, centred.
-void fit_equal_aspect(Viewport& v, const std::vector<Trace>& traces) {
+// The x and y extents of every point of every trace.
+std::pair<Range, Range> data_ranges(const std::vector<Trace>& traces) {
   Range x;
   Range y;
   for (const Trace& t : traces) {
@@ -322,6 +321,13 @@ void fit_equal_aspect(Viewport& v, const std::vector<Trace>& traces) {
       y.include(p.y);
     }
   }
+  return {x, y};
+}
+
+// Equal aspect: one metre is as many pixels across as up; the tighter axis decides the scale
+// and the other shows more floor, centred.
+void fit_equal_aspect(Viewport& v, const std::vector<Trace>& traces) {
+  auto [x, y] = data_ranges(traces);
   x = padded(x, 0.05, 0.25);
   y = padded(y, 0.05, 0.25);
   const double metres_per_px = std::max(x.span() / v.width, y.span() / v.height);
@@ -360,14 +366,7 @@ std::vector<Trace> series_traces(std::span<const Series> series) {
 }
 
 void fit_series(Viewport& v, const std::vector<Trace>& traces, const SeriesPlotOptions& options) {
-  Range x;
-  Range y;
-  for (const Trace& t : traces) {
-    for (const SeriesPoint& p : t.points) {
-      x.include(p.x);
-      y.include(p.y);
-    }
-  }
+  auto [x, y] = data_ranges(traces);
   v.x = padded(x, 0.03, x.empty() || x.span() > 0 ? 0.0 : 0.5);
   v.y = padded(y, 0.06, y.empty() || y.span() > 0 ? 0.0 : 0.5);
   if (options.y_range && options.y_range->first < options.y_range->second) {
