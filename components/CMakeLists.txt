@@ -41,7 +41,7 @@ ptg_library(ptg_counter_zones SOURCES counter/zones_file.cpp
 # pteval's metrics (issue 6): CLEAR MOT, IDF1, HOTA, flow counts, masks, poses, tables, JSON,
 # SVG plots. Plain C++; pairs objects with the tracker's own assignment.
 ptg_library(ptg_eval_core
-  SOURCES eval/core/align.cpp eval/core/clear_mot.cpp eval/core/idf1.cpp eval/core/hota.cpp
+  SOURCES eval/core/align.cpp eval/core/clear_mot.cpp eval/core/detection_metrics.cpp eval/core/idf1.cpp eval/core/hota.cpp
           eval/core/detail.cpp eval/core/flow_metrics.cpp eval/core/mask_metrics.cpp
           eval/core/pose_metrics.cpp eval/core/json_writer.cpp eval/core/report.cpp
           eval/core/plots.cpp

@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "components/eval/core/align.hpp"
+#include "components/eval/core/detection_metrics.hpp"
 #include "components/eval/core/flow_metrics.hpp"
 #include "components/eval/core/json_writer.hpp"
 #include "components/eval/core/mask_metrics.hpp"
@@ -819,6 +821,45 @@ TEST(Plots, SeriesPlotHasOneLinePerSeriesLabelsAndLegend) {
   EXPECT_NE(svg.find(">score</text>"), std::string::npos);
   EXPECT_NE(svg.find(">1.0</text>"), std::string::npos);  // a y tick at the top of the range
   EXPECT_NE(plot_series({}, options).find("no data"), std::string::npos);
+}
+
+TEST(Detections, PairsOneToOneWithinTheThresholdWithoutIdentities) {
+  // Frame 1: two people, detections at 0.1 m and 0.4 m from them, and one far away.
+  // Frame 2: one person, two detections near them (one is a duplicate), ids repeated freely.
+  const std::vector<Frame> frames{
+      frame(0, {{1, 0, 0}, {2, 5, 0}}, {{0, 0.1, 0}, {0, 5.4, 0}, {0, 9, 9}}),
+      frame(1, {{1, 0, 0}}, {{7, 0.05, 0}, {7, 0.2, 0}}),
+  };
+  const auto at_half = score_detections(frames, 0.5);
+  EXPECT_EQ(at_half.frames, 2U);
+  EXPECT_EQ(at_half.tp, 3U);  // 0.1, 0.4, 0.05
+  EXPECT_EQ(at_half.fp, 2U);  // (9, 9) and the duplicate
+  EXPECT_EQ(at_half.fn, 0U);
+  EXPECT_DOUBLE_EQ(at_half.precision, 3.0 / 5.0);
+  EXPECT_DOUBLE_EQ(at_half.recall, 1.0);
+  const auto at_0_3 = score_detections(frames, 0.3);  // the 0.4 m one no longer counts
+  EXPECT_EQ(at_0_3.tp, 2U);
+  EXPECT_EQ(at_0_3.fp, 3U);
+  EXPECT_EQ(at_0_3.fn, 1U);
+  EXPECT_NE(to_table(at_0_3).find("within 0.3 m"), std::string::npos);
+  EXPECT_NE(to_json(at_0_3).find("\"metric\":\"detections\""), std::string::npos)
+      << to_json(at_0_3);
+  EXPECT_TRUE(std::isnan(score_detections({}, 0.3).precision));
+  EXPECT_THROW(score_detections(frames, 0), std::invalid_argument);
+}
+
+TEST(Align, InterpolatesTheTruthAtEachSampleAndSkipsSamplesFarFromIt) {
+  std::vector<Sample> truth{{0, {{1, 0, 0}, {2, 4, 4}}}, {100, {{1, 1, 0}, {3, 8, 8}}}};
+  std::vector<Sample> tracks{{25, {{9, 0, 0}}}, {90, {}}, {1000, {{9, 0, 0}}}};
+  const auto frames = align(truth, tracks, 150);
+  ASSERT_EQ(frames.size(), 2U);           // the sample at 1000 is 900 ns from any truth
+  ASSERT_EQ(frames[0].truth.size(), 2U);  // 1 interpolated, 2 kept (its side of the midpoint)
+  EXPECT_DOUBLE_EQ(frames[0].truth[0].x, 0.25);
+  EXPECT_EQ(frames[0].truth[1].id, 2U);
+  ASSERT_EQ(frames[1].truth.size(), 2U);  // 1 interpolated, 3 from the later sample
+  EXPECT_DOUBLE_EQ(frames[1].truth[0].x, 0.9);
+  EXPECT_EQ(frames[1].truth[1].id, 3U);
+  EXPECT_EQ(frames[0].hypotheses.size(), 1U);
 }
 
 }  // namespace

@@ -73,6 +73,13 @@ TEST_F(Accuracy, OperatingRoomTracksMeetTheGoals) {
       pteval({"sweep", "speed", "1=" + rec, "2=" + rec, "-o", (dir_ / "sweep.svg").string()});
   EXPECT_EQ(sweep.status, 0) << sweep.output;
   EXPECT_NE(testing::read_text(dir_ / "sweep.svg").find("MOTA"), std::string::npos);
+  // The detections themselves: ~5% of them false, 10% of the people a camera sees missed.
+  const auto detections = pteval({"detections", rec, "--threshold", "0.3"});
+  EXPECT_EQ(detections.status, 0) << detections.output;
+  const std::regex precision(R"(all cameras: [^\n]*\n  precision +([0-9.]+))");
+  std::smatch p;
+  ASSERT_TRUE(std::regex_search(detections.output, p, precision)) << detections.output;
+  EXPECT_NEAR(std::stod(p[1]), 0.95, 0.02);
   // The EM estimate finds the simulated 5 cm detection noise.
   const auto em = pteval({"em", rec, "--iterations", "30"});
   EXPECT_EQ(em.status, 0) << em.output;

@@ -19,6 +19,7 @@
 
 #include "components/counter/zones_file.hpp"
 #include "components/eval/convert.hpp"
+#include "components/eval/core/detection_metrics.hpp"
 #include "components/eval/core/mask_metrics.hpp"
 #include "components/eval/core/plots.hpp"
 #include "components/eval/core/report.hpp"
@@ -41,6 +42,8 @@ SYNOPSIS
                   [--threshold M]... [--json FILE] [--svg FILE] [--min-mota X] [--min-idf1 X]
     pteval flow RECORDING.mcap --zones FILE [--truth TOPIC] [--events TOPIC] [--tolerance-s S]
                   [--json FILE] [--min-accuracy X]
+    pteval detections RECORDING.mcap [--truth TOPIC] [--detections TOPIC] [--threshold M]
+                  [--json FILE]
     pteval masks RECORDING.mcap --truth TOPIC --estimate TOPIC [--truth-file REC] [--json FILE]
     pteval poses RECORDING.mcap --estimate TOPIC [--truth TOPIC] [--max-gap-s S] [--json FILE]
     pteval em RECORDING.mcap [--truth TOPIC] [--detections TOPIC] [--radius M] [--iterations N]
@@ -73,6 +76,14 @@ COMMANDS
         a real crossing of the same direction within --tolerance-s (default 2 s), one to one.
         Prints TP, FN, FP, precision, recall and accuracy = TP / (TP + FN + FP) (seed 003
         section 2.8.2) for A->B, B->A and both. --min-accuracy X: exit 4 below X.
+
+    detections RECORDING [options]
+        A detector's Detections against the people of the GroundTruth interpolated at each
+        message's stamp, per camera (the messages' camera field) and for all together: each
+        frame's detections paired one to one with people within --threshold (default 0.3 m)
+        on the floor; precision and recall. Every person of the truth counts, seen by the
+        camera or not: give sim.detections the camera's view, or score one camera's field of
+        view with a scenario whose people stay in it.
 
     masks RECORDING --truth TOPIC --estimate TOPIC
         Per-pixel precision and recall of HumanSegmentation masks (any label > 0 is human)
@@ -347,6 +358,43 @@ int flow_command(const Args& a) {
   return kOk;
 }
 
+int detections_command(const Args& a) {
+  if (a.positional.size() != 1) return usage("detections: expected one RECORDING.mcap");
+  Recording rec{a.positional[0]};
+  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
+  const auto detections_topic = rec.topic_for("Detections", a.text("detections"));
+  std::vector<ptg::eval::Sample> truth;
+  std::map<std::string, std::vector<ptg::eval::Sample>> per_camera;
+  rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
+    if (topic == truth_topic) {
+      truth.push_back(ptg::eval::truth_sample(decode<ptg::msg::GroundTruth>(payload)));
+    } else if (topic == detections_topic) {
+      const auto d = decode<ptg::msg::Detections>(payload);
+      ptg::eval::Sample s{d.header().stamp_ns(), {}};
+      for (const auto& det : d.items()) {
+        s.objects.push_back({det.index(), det.centroid().x(), det.centroid().y()});
+      }
+      per_camera[d.camera().to_string()].push_back(std::move(s));
+    }
+  });
+  const double threshold = a.number("threshold", 0.3);
+  std::vector<ptg::eval::Frame> all;
+  std::string json = "[";
+  std::cout << rec.file << ": " << per_camera.size() << " cameras\n";
+  for (auto& [camera, samples] : per_camera) {
+    const auto frames = ptg::eval::align(truth, std::move(samples), 70'000'000);
+    const auto scores = ptg::eval::score_detections(frames, threshold);
+    std::cout << "\n" << camera << ": " << ptg::eval::to_table(scores);
+    json += (json.size() > 1 ? "," : "") + ptg::eval::to_json(scores);
+    all.insert(all.end(), frames.begin(), frames.end());
+  }
+  const auto total = ptg::eval::score_detections(all, threshold);
+  std::cout << "\nall cameras: " << ptg::eval::to_table(total);
+  json += (json.size() > 1 ? "," : "") + ptg::eval::to_json(total) + "]\n";
+  if (const auto f = a.get("json"); f && !write_file(*f, json)) return kInvalid;
+  return kOk;
+}
+
 ptg::eval::MaskView view_of(const ptg::msg::HumanSegmentation& s) {
   return {s.width(), s.height(),
           std::span(reinterpret_cast<const std::uint8_t*>(s.mask().data()), s.mask().size())};
@@ -552,6 +600,7 @@ int main(int argc, char** argv) {
         tracks_command}},
       {"flow", {{"zones", "truth", "events", "tolerance-s", "json", "min-accuracy"}, flow_command}},
       {"masks", {{"truth", "estimate", "truth-file", "json"}, masks_command}},
+      {"detections", {{"truth", "detections", "threshold", "json"}, detections_command}},
       {"poses", {{"estimate", "truth", "max-gap-s", "json"}, poses_command}},
       {"em", {{"truth", "detections", "radius", "iterations"}, em_command}},
       {"sweep", {{"o", "threshold", "states", "truth", "tracks"}, sweep_command}},

@@ -215,6 +215,25 @@ std::string to_json(const Hota& r) {
 
 // ---- flow ----
 
+std::string to_table(const DetectionScores& r) {
+  TextGrid g = metric_grid();
+  g.row({"precision", score(r.precision), "", "TP / (TP + FP)"});
+  g.row({"recall", score(r.recall), "", "TP / (TP + FN)"});
+  g.row({"true positives", whole(r.tp), "", "detections paired with a person"});
+  g.row({"false positives", whole(r.fp), "", "detections of nobody"});
+  g.row({"false negatives", whole(r.fn), "", "people not detected"});
+  g.row({"frames", whole(r.frames)});
+  return g.str("Detections, paired with people within " + shortest(r.threshold_m) + " m");
+}
+
+std::string to_json(const DetectionScores& r) {
+  JsonWriter w;
+  w.begin_object().key("metric").string("detections").key("threshold_m").number(r.threshold_m);
+  w.key("frames").count(r.frames).key("tp").count(r.tp).key("fp").count(r.fp);
+  w.key("fn").count(r.fn).key("precision").number(r.precision).key("recall").number(r.recall);
+  return w.end_object().str();
+}
+
 std::string to_table(const FlowMetrics& r) {
   TextGrid g({true, false, false, false});
   g.row({"", "A->B", "B->A", "both"});

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "components/eval/core/detection_metrics.hpp"
 #include "components/eval/core/flow_metrics.hpp"
 #include "components/eval/core/mask_metrics.hpp"
 #include "components/eval/core/pose_metrics.hpp"
@@ -15,6 +16,7 @@ namespace ptg::eval {
 std::string to_table(const ClearMot& result);
 std::string to_table(const Idf1& result);
 std::string to_table(const Hota& result);
+std::string to_table(const DetectionScores& result);
 std::string to_table(const FlowMetrics& result);
 std::string to_table(const MaskMetrics& result);  // totals; per-frame values are in the JSON
 std::string to_table(const PoseErrors& result);   // summaries; per-pair errors are in the JSON
@@ -22,6 +24,7 @@ std::string to_table(const PoseErrors& result);   // summaries; per-pair errors 
 std::string to_json(const ClearMot& result);
 std::string to_json(const Idf1& result);
 std::string to_json(const Hota& result);
+std::string to_json(const DetectionScores& result);
 std::string to_json(const FlowMetrics& result);
 std::string to_json(const MaskMetrics& result);
 std::string to_json(const PoseErrors& result);

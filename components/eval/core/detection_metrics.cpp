@@ -1,0 +1,40 @@
+#include "components/eval/core/detection_metrics.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "components/tracker/core/assignment.hpp"
+
+namespace ptg::eval {
+
+DetectionScores score_detections(std::span<const Frame> frames, double threshold_m) {
+  if (!std::isfinite(threshold_m) || threshold_m <= 0) {
+    throw std::invalid_argument("detection threshold must be finite and > 0 m");
+  }
+  DetectionScores s;
+  s.threshold_m = threshold_m;
+  for (const Frame& f : frames) {
+    ++s.frames;
+    tracking::CostMatrix d(f.truth.size(), f.hypotheses.size(), 0.0);
+    for (std::size_t r = 0; r < f.truth.size(); ++r) {
+      for (std::size_t c = 0; c < f.hypotheses.size(); ++c) {
+        d.at(r, c) = std::hypot(f.truth[r].x - f.hypotheses[c].x, f.truth[r].y - f.hypotheses[c].y);
+      }
+    }
+    std::size_t matched = 0;
+    for (const int c : tracking::hungarian(d, threshold_m)) matched += c != tracking::kUnassigned;
+    s.tp += matched;
+    s.fn += f.truth.size() - matched;
+    s.fp += f.hypotheses.size() - matched;
+  }
+  const auto ratio = [](std::size_t num, std::size_t den) {
+    return den == 0 ? std::numeric_limits<double>::quiet_NaN()
+                    : static_cast<double>(num) / static_cast<double>(den);
+  };
+  s.precision = ratio(s.tp, s.tp + s.fp);
+  s.recall = ratio(s.tp, s.tp + s.fn);
+  return s;
+}
+
+}  // namespace ptg::eval
