@@ -381,6 +381,7 @@ TEST(Idf1, TheMatchingMaximisesIdtpRatherThanTakingTheBestPairFirst) {
   // truth 1 and 101. Covered frames: 1-101 5 (a perfect pair on its own), 1-102 4, 2-101 4,
   // 2-102 none (1.2 m). Taking 1-101 first gives IDTP 5; 1-102 with 2-101 gives 8.
   std::vector<Frame> frames;
+  frames.reserve(4);
   for (int f = 0; f < 4; ++f) {
     frames.push_back(frame(f, {{1, 0, 0}, {2, 0.8, 0}}, {{101, 0.4, 0}, {102, -0.4, 0}}));
   }
@@ -406,6 +407,7 @@ TEST(Idf1, WithoutHypothesesRecallIsZeroAndPrecisionUndefined) {
 
 TEST(Hota, APerfectTrackScoresOne) {
   std::vector<Frame> frames;
+  frames.reserve(5);
   for (int f = 0; f < 5; ++f) frames.push_back(frame(f, {{1, f * 0.3, 1}}, {{9, f * 0.3, 1}}));
   const Hota r = score_hota(frames, 1.0);
   EXPECT_NEAR(r.hota, 1.0, kTight);
@@ -422,6 +424,7 @@ TEST(Hota, ATrackAtHalfTheThresholdMatchesForTenOfNineteenAlphas) {
   // d = 0.5 m, threshold 1 m: S = 0.5. Alphas 0.05..0.50 (10): everything matches, HOTA 1.
   // Alphas 0.55..0.95 (9): nothing does, HOTA 0. LocA 0.5 where defined.
   std::vector<Frame> frames;
+  frames.reserve(4);
   for (int f = 0; f < 4; ++f) frames.push_back(frame(f, {{1, 0, f * 1.0}}, {{2, 0.5, f * 1.0}}));
   const Hota r = score_hota(frames, 1.0);
   EXPECT_NEAR(r.hota, 10.0 / 19.0, kTight);
@@ -443,6 +446,7 @@ TEST(Hota, AnIdentityChangeHalvesAssociation) {
   // Truth 1 for 4 frames, exactly on 101 then on 102: TP 4 at every alpha (DetA 1); each pair
   // has TPA 2, FNA 2, FPA 0: A = 0.5, so AssA 0.5 and HOTA sqrt(0.5).
   std::vector<Frame> frames;
+  frames.reserve(4);
   for (int f = 0; f < 4; ++f) {
     frames.push_back(frame(f, {{1, f * 1.0, 0}}, {{f < 2 ? 101U : 102U, f * 1.0, 0}}));
   }
@@ -461,6 +465,7 @@ TEST(Hota, MatchingPrefersTheAssociationOverASlightlyCloserSwap) {
   // (A = 4/6), 1-102 and 2-101 one (A = 1/9): AssA = (2*4*4/6 + 2*1/9) / 10 = 5/9, DetA 1.
   // alpha 0.95: f4 unmatched: TP 8, FN 2, FP 2: DetA 2/3, AssA 4/6.
   std::vector<Frame> frames;
+  frames.reserve(4);
   for (int f = 0; f < 4; ++f) {
     frames.push_back(frame(f, {{1, 0, 0}, {2, 10, 0}}, {{101, 0, 0}, {102, 10, 0}}));
   }
