@@ -3,7 +3,6 @@
 // before it is sent, and the log is replayed at start: a restart or a power cut loses no
 // counted event. The algorithm is components/counter/core.
 #include <filesystem>
-#include <optional>
 
 #include "components/api/component.hpp"
 #include "components/api/registry.hpp"
@@ -29,9 +28,10 @@ std::filesystem::path log_path(const Setup& setup) {
 
 class FlowCounter final : public Component {
  public:
-  explicit FlowCounter(Setup& setup) : opened_(counting::EventLog::open(log_path(setup))) {
-    counter_.emplace(counting::load_zones_or_throw(setup.params().text("zones")),
-                     params_from(setup.params()), counting::totals_of(opened_->events));
+  explicit FlowCounter(Setup& setup)
+      : opened_(counting::EventLog::open(log_path(setup))),
+        counter_(counting::load_zones_or_throw(setup.params().text("zones")),
+                 params_from(setup.params()), counting::totals_of(opened_.events)) {
     setup.on<msg::Tracks>("tracks",
                           [this](const msg::Tracks& t, Context& ctx) { on_tracks(t, ctx); });
     setup.every(period_of(setup.params().number("rate_hz")),
@@ -39,27 +39,27 @@ class FlowCounter final : public Component {
   }
 
   void start(Context& ctx) override {
-    const auto& t = counter_->totals();
-    ctx.log(LogLevel::kInfo, opened_->log.path().string() + ": " +
-                                 std::to_string(opened_->events.size()) + " events restored (" +
+    const auto& t = counter_.totals();
+    ctx.log(LogLevel::kInfo, opened_.log.path().string() + ": " +
+                                 std::to_string(opened_.events.size()) + " events restored (" +
                                  std::to_string(t.a_to_b) + " A->B, " + std::to_string(t.b_to_a) +
                                  " B->A)");
-    if (opened_->torn_lines > 0) {
-      ctx.log(LogLevel::kWarning, opened_->log.path().string() + ": a torn last line (" +
-                                      std::to_string(opened_->truncated_bytes) +
+    if (opened_.torn_lines > 0) {
+      ctx.log(LogLevel::kWarning, opened_.log.path().string() + ": a torn last line (" +
+                                      std::to_string(opened_.truncated_bytes) +
                                       " bytes, never reported) was cut off");
     }
-    opened_->events.clear();
+    opened_.events.clear();
   }
 
   void stop(Context& ctx) override {
-    send(counter_->finish(last_stamp_), ctx);
-    const auto& s = counter_->stats();
+    send(counter_.finish(last_stamp_), ctx);
+    const auto& s = counter_.stats();
     ctx.log(s.backwards_messages + s.nan_points + s.dropped_points > 0 ? LogLevel::kWarning
                                                                        : LogLevel::kInfo,
             std::to_string(s.completed_tracks) + " trajectories, " +
-                std::to_string(counter_->totals().a_to_b) + " A->B, " +
-                std::to_string(counter_->totals().b_to_a) + " B->A; ignored: " +
+                std::to_string(counter_.totals().a_to_b) + " A->B, " +
+                std::to_string(counter_.totals().b_to_a) + " B->A; ignored: " +
                 std::to_string(s.backwards_messages) + " messages older than the last, " +
                 std::to_string(s.nan_points) + " NaN positions, " +
                 std::to_string(s.dropped_points) + " points past the open-track cap, " +
@@ -78,13 +78,13 @@ class FlowCounter final : public Component {
                         t.state() == msg::TrackState::TRACK_CONFIRMED});
     }
     last_stamp_ = std::max(last_stamp_, tracks.header().stamp_ns());
-    send(counter_->update(tracks.header().stamp_ns(), points), ctx);
+    send(counter_.update(tracks.header().stamp_ns(), points), ctx);
   }
 
   // Persisted first: an event that was sent is an event on disk.
   void send(const std::vector<counting::FlowEvent>& events, Context& ctx) {
     if (events.empty()) return;
-    opened_->log.append_all(events);
+    opened_.log.append_all(events);
     for (const auto& e : events) {
       msg::FlowEvent m;
       m.header().stamp_ns(e.stamp_ns);
@@ -102,14 +102,14 @@ class FlowCounter final : public Component {
     msg::FlowCount c;
     c.header().stamp_ns(at);
     msgs::set_frame_id(c, "world");
-    c.a_to_b(counter_->totals().a_to_b);
-    c.b_to_a(counter_->totals().b_to_a);
-    c.net(counter_->totals().net());
+    c.a_to_b(counter_.totals().a_to_b);
+    c.b_to_a(counter_.totals().b_to_a);
+    c.net(counter_.totals().net());
     ctx.emit("count", std::move(c));
   }
 
-  std::optional<counting::OpenedEventLog> opened_;
-  std::optional<counting::FlowCounter> counter_;
+  counting::OpenedEventLog opened_;  // before counter_, which starts from its events
+  counting::FlowCounter counter_;
   TimeNs last_stamp_ = 0;
 };
 

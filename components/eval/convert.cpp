@@ -33,10 +33,14 @@ Sample track_sample(const msg::Tracks& tracks, TrackStates states) {
 }
 
 FlowEvent flow_event(const msg::FlowEvent& event) {
-  return {event.track_id(),
-          event.direction() == msg::FlowDirection::FLOW_A_TO_B ? FlowDirection::kAToB
-                                                               : FlowDirection::kBToA,
-          event.entered_ns() + (event.exited_ns() - event.entered_ns()) / 2};
+  return flow_event(
+      counting::FlowEvent{.track_id = event.track_id(),
+                          .direction = event.direction() == msg::FlowDirection::FLOW_A_TO_B
+                                           ? counting::Direction::kAToB
+                                           : counting::Direction::kBToA,
+                          .entered_ns = event.entered_ns(),
+                          .exited_ns = event.exited_ns(),
+                          .stamp_ns = event.header().stamp_ns()});
 }
 
 FlowEvent flow_event(const counting::FlowEvent& event) {

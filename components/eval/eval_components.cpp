@@ -29,28 +29,20 @@ class TrackScorer final : public Component {
   void stop(Context& ctx) override {
     log_so_far(ctx);
     if (report_.empty()) return;
-    const auto frames = eval::align(truth_, tracks_, kMaxGapNs);
+    const auto frames = eval::align(truth_, tracks_, eval::kTruthGapNs);
     std::ofstream out(report_);
-    std::string json = "[";
+    std::vector<eval::TrackingScores> scores;
     for (const double t : {threshold_m_, threshold_m_ / 2}) {
-      const auto mot = eval::score_clear_mot(frames, t);
-      const auto idf1 = eval::score_idf1(frames, t);
-      const auto hota = eval::score_hota(frames, t);
-      out << eval::to_table(mot) << "\n"
-          << eval::to_table(idf1) << "\n"
-          << eval::to_table(hota) << "\n";
-      json += (json.size() > 1 ? "," : "") + eval::to_json(mot) + "," + eval::to_json(idf1) + "," +
-              eval::to_json(hota);
+      scores.push_back(eval::score_tracking(frames, t));
+      out << eval::to_table(scores.back()) << "\n";
     }
-    std::ofstream(report_ + ".json") << json << "]\n";
+    std::ofstream(report_ + ".json") << eval::to_json(scores) << "\n";
     if (!out) ctx.log(LogLevel::kError, "cannot write " + report_);
   }
 
  private:
-  static constexpr std::int64_t kMaxGapNs = 70'000'000;  // two truth periods at 30 Hz
-
   void log_so_far(Context& ctx) const {
-    const auto frames = eval::align(truth_, tracks_, kMaxGapNs);
+    const auto frames = eval::align(truth_, tracks_, eval::kTruthGapNs);
     if (frames.empty()) {
       ctx.log(LogLevel::kInfo, "no tracks with truth yet (" + std::to_string(truth_.size()) +
                                    " truth, " + std::to_string(tracks_.size()) +

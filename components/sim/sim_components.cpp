@@ -565,10 +565,8 @@ class SimDetections final : public Component {
                                     "' needs param scenario, the file that places it");
       }
       const auto scenario = sim::load_scenario_or_throw(p.text("scenario"));
-      const auto found =
-          std::find_if(scenario.cameras.begin(), scenario.cameras.end(),
-                       [&](const sim::Camera& c) { return c.name == p.text("camera"); });
-      if (found == scenario.cameras.end()) {
+      const sim::Camera* found = scenario.camera(p.text("camera"));
+      if (found == nullptr) {
         throw std::invalid_argument("camera '" + p.text("camera") + "' is not in scenario " +
                                     p.text("scenario"));
       }

@@ -115,6 +115,16 @@ int usage(const std::string& message) {
   return kUsage;
 }
 
+// A finite number, or std::invalid_argument naming `what` (an option, a sweep value).
+double parse_number(const std::string& text, const std::string& what) {
+  double out = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(out)) {
+    throw std::invalid_argument(what + " '" + text + "': expected a number");
+  }
+  return out;
+}
+
 // A command's arguments: positionals, and --name value options (repeatable).
 struct Args {
   std::vector<std::string> positional;
@@ -130,20 +140,12 @@ struct Args {
   }
   double number(const std::string& name, double fallback) const {
     const auto v = get(name);
-    if (!v) return fallback;
-    double out = 0;
-    const auto [end, ec] = std::from_chars(v->data(), v->data() + v->size(), out);
-    if (ec != std::errc() || end != v->data() + v->size() || !std::isfinite(out)) {
-      throw std::invalid_argument("--" + name + " '" + *v + "': expected a number");
-    }
-    return out;
+    return v ? parse_number(*v, "--" + name) : fallback;
   }
   std::vector<double> numbers(const std::string& name) const {
     std::vector<double> out;
     for (auto [it, end] = options.equal_range(name); it != end; ++it) {
-      Args one;
-      one.options.emplace(name, it->second);
-      out.push_back(one.number(name, 0));
+      out.push_back(parse_number(it->second, "--" + name));
     }
     return out;
   }
@@ -175,6 +177,19 @@ struct Recording {
   std::uint64_t malformed = 0;
 
   using Handler = std::function<void(const std::string& topic, std::span<const std::byte>)>;
+  // A complete file lists its channels in its summary; only a cut one needs a pass to find them.
+  void learn_topics() {
+    ptg::record::McapCursor cursor(file);
+    if (!cursor.summary()) {
+      while (cursor.next()) {
+      }
+    }
+    for (const auto& [id, channel] : cursor.channels()) {
+      const auto schema = cursor.schemas().find(channel.schema_id);
+      if (schema != cursor.schemas().end()) topic_types[channel.topic] = schema->second.name;
+    }
+  }
+
   void each(const Handler& handler) {
     ptg::record::McapCursor cursor(file);
     while (const auto m = cursor.next()) {
@@ -192,9 +207,7 @@ struct Recording {
 
   // The topic to read for `type`: the one asked for, else the only one of that type.
   std::string topic_for(const std::string& type, const std::string& asked) {
-    if (topic_types.empty()) {
-      each([](const std::string&, std::span<const std::byte>) {});
-    }
+    if (topic_types.empty()) learn_topics();
     std::vector<std::string> found;
     for (const auto& [topic, t] : topic_types) {
       if (t == "ptg::msg::" + type) found.push_back(topic);
@@ -251,8 +264,7 @@ TrackStreams read_tracks(Recording& rec, const Args& a) {
 }
 
 std::vector<ptg::eval::Frame> frames_of(TrackStreams s) {
-  // Truth comes at the simulator's rate (30 Hz): interpolate across at most two of its periods.
-  return ptg::eval::align(std::move(s.truth), std::move(s.tracks), 70'000'000);
+  return ptg::eval::align(std::move(s.truth), std::move(s.tracks), ptg::eval::kTruthGapNs);
 }
 
 std::string seconds_text(const std::vector<ptg::eval::Frame>& frames) {
@@ -269,45 +281,38 @@ int tracks_command(const Args& a) {
   Recording rec{a.positional[0]};
   const auto frames = frames_of(read_tracks(rec, a));
   if (frames.empty()) {
-    std::cerr << "pteval: " << rec.file << ": no tracks message has truth within 70 ms\n";
+    std::cerr << "pteval: " << rec.file << ": no tracks message has truth within "
+              << ptg::eval::kTruthGapNs / 1'000'000 << " ms\n";
     return kInvalid;
   }
   auto thresholds = a.numbers("threshold");
   if (thresholds.empty()) thresholds = {1.0, 0.5};
   std::cout << rec.file << ": " << frames.size() << " frames of tracks against the truth over "
             << seconds_text(frames) << " (" << a.text("states", "confirmed") << " tracks)\n";
-  std::string json = "[";
-  std::optional<ptg::eval::Idf1> first_idf1;
-  std::optional<ptg::eval::ClearMot> first_mot;
+  std::vector<ptg::eval::TrackingScores> scores;
   for (const double t : thresholds) {
-    const auto mot = ptg::eval::score_clear_mot(frames, t);
-    const auto idf1 = ptg::eval::score_idf1(frames, t);
-    const auto hota = ptg::eval::score_hota(frames, t);
-    std::cout << "\n"
-              << ptg::eval::to_table(mot) << "\n"
-              << ptg::eval::to_table(idf1) << "\n"
-              << ptg::eval::to_table(hota);
-    json += (json.size() > 1 ? "," : "") + ptg::eval::to_json(mot) + "," +
-            ptg::eval::to_json(idf1) + "," + ptg::eval::to_json(hota);
-    if (!first_mot) first_mot = mot;
-    if (!first_idf1) first_idf1 = idf1;
+    scores.push_back(ptg::eval::score_tracking(frames, t));
+    std::cout << "\n" << ptg::eval::to_table(scores.back());
   }
-  json += "]\n";
   if (rec.malformed > 0) std::cout << "\n" << rec.malformed << " messages did not decode\n";
-  if (const auto f = a.get("json"); f && !write_file(*f, json)) return kInvalid;
+  if (const auto f = a.get("json"); f && !write_file(*f, ptg::eval::to_json(scores) + "\n")) {
+    return kInvalid;
+  }
+  const auto& first_mot = scores.front().clear_mot;
+  const auto& first_idf1 = scores.front().idf1;
   if (const auto f = a.get("svg")) {
     ptg::eval::TrackPlotOptions options;
     options.title = "Tracks (solid) against truth (dashed): " + rec.file;
-    for (const auto& m : first_idf1->matches) {
+    for (const auto& m : first_idf1.matches) {
       options.hypothesis_to_truth[m.hypothesis_id] = m.truth_id;
     }
     if (!write_file(*f, ptg::eval::plot_tracks(frames, options))) return kInvalid;
   }
   const double min_mota = a.number("min-mota", -1e300);
   const double min_idf1 = a.number("min-idf1", -1e300);
-  if (!(first_mot->mota >= min_mota) || !(first_idf1->idf1 >= min_idf1)) {
-    std::cerr << "pteval: below the goal at " << thresholds[0] << " m: MOTA " << first_mot->mota
-              << " (min " << min_mota << "), IDF1 " << first_idf1->idf1 << " (min " << min_idf1
+  if (!(first_mot.mota >= min_mota) || !(first_idf1.idf1 >= min_idf1)) {
+    std::cerr << "pteval: below the goal at " << thresholds[0] << " m: MOTA " << first_mot.mota
+              << " (min " << min_mota << "), IDF1 " << first_idf1.idf1 << " (min " << min_idf1
               << ")\n";
     return kBelowGoal;
   }
@@ -382,7 +387,7 @@ int detections_command(const Args& a) {
   std::string json = "[";
   std::cout << rec.file << ": " << per_camera.size() << " cameras\n";
   for (auto& [camera, samples] : per_camera) {
-    const auto frames = ptg::eval::align(truth, std::move(samples), 70'000'000);
+    const auto frames = ptg::eval::align(truth, std::move(samples), ptg::eval::kTruthGapNs);
     const auto scores = ptg::eval::score_detections(frames, threshold);
     std::cout << "\n" << camera << ": " << ptg::eval::to_table(scores);
     json += (json.size() > 1 ? "," : "") + ptg::eval::to_json(scores);
@@ -499,7 +504,7 @@ int em_command(const Args& a) {
       s.objects.push_back({0, det.centroid().x(), det.centroid().y()});
     measured.push_back(std::move(s));
   }
-  const auto frames = ptg::eval::align(truth, measured, 70'000'000);
+  const auto frames = ptg::eval::align(truth, measured, ptg::eval::kTruthGapNs);
   std::map<std::uint32_t, std::map<std::int64_t, Eigen::Vector2d>> by_person;
   for (const auto& f : frames) {
     for (const auto& m : f.hypotheses) {
@@ -565,18 +570,14 @@ int sweep_command(const Args& a) {
     const auto& pair = a.positional[i];
     const auto eq = pair.find('=');
     if (eq == std::string::npos) return usage("sweep: '" + pair + "': expected VALUE=RECORDING");
-    Args one;
-    one.options.emplace("v", pair.substr(0, eq));
-    const double x = one.number("v", 0);
+    const double x = parse_number(pair.substr(0, eq), "sweep value");
     Recording rec{pair.substr(eq + 1)};
-    const auto frames = frames_of(read_tracks(rec, a));
-    const auto mot = ptg::eval::score_clear_mot(frames, threshold);
-    const auto idf1 = ptg::eval::score_idf1(frames, threshold);
-    const auto hota = ptg::eval::score_hota(frames, threshold);
-    series[0].points.push_back({x, mot.mota});
-    series[1].points.push_back({x, idf1.idf1});
-    series[2].points.push_back({x, hota.hota});
-    std::cout << x << "  " << mot.mota << "  " << idf1.idf1 << "  " << hota.hota << "\n";
+    const auto r = ptg::eval::score_tracking(frames_of(read_tracks(rec, a)), threshold);
+    series[0].points.push_back({x, r.clear_mot.mota});
+    series[1].points.push_back({x, r.idf1.idf1});
+    series[2].points.push_back({x, r.hota.hota});
+    std::cout << x << "  " << r.clear_mot.mota << "  " << r.idf1.idf1 << "  " << r.hota.hota
+              << "\n";
   }
   ptg::eval::SeriesPlotOptions options;
   options.title = "Tracking accuracy against " + param;

@@ -11,6 +11,10 @@
 
 namespace ptg::eval {
 
+// How far from a truth sample a tracker sample may lie and still be scored: two periods of the
+// simulator's 30 Hz truth, so that one lost truth message does not drop a frame.
+inline constexpr std::int64_t kTruthGapNs = 70'000'000;
+
 // The objects of one message of a stream, at its stamp.
 struct Sample {
   std::int64_t stamp_ns = 0;

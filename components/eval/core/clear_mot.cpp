@@ -155,4 +155,9 @@ ClearMot score_clear_mot(std::span<const Frame> frames, double threshold_m) {
   return result;
 }
 
+TrackingScores score_tracking(std::span<const Frame> frames, double threshold_m) {
+  return {score_clear_mot(frames, threshold_m), score_idf1(frames, threshold_m),
+          score_hota(frames, threshold_m)};
+}
+
 }  // namespace ptg::eval

@@ -215,6 +215,19 @@ std::string to_json(const Hota& r) {
 
 // ---- flow ----
 
+std::string to_table(const TrackingScores& r) {
+  return to_table(r.clear_mot) + "\n" + to_table(r.idf1) + "\n" + to_table(r.hota);
+}
+
+std::string to_json(std::span<const TrackingScores> results) {
+  JsonWriter w;
+  w.begin_array();
+  for (const auto& r : results) {
+    w.raw(to_json(r.clear_mot)).raw(to_json(r.idf1)).raw(to_json(r.hota));
+  }
+  return w.end_array().str();
+}
+
 std::string to_table(const DetectionScores& r) {
   TextGrid g = metric_grid();
   g.row({"precision", score(r.precision), "", "TP / (TP + FP)"});

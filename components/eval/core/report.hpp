@@ -3,6 +3,7 @@
 // each JSON object carries "metric" and its parameters, so documents can be combined.
 #pragma once
 
+#include <span>
 #include <string>
 
 #include "components/eval/core/detection_metrics.hpp"
@@ -16,6 +17,8 @@ namespace ptg::eval {
 std::string to_table(const ClearMot& result);
 std::string to_table(const Idf1& result);
 std::string to_table(const Hota& result);
+// The three tables, one after the other.
+std::string to_table(const TrackingScores& result);
 std::string to_table(const DetectionScores& result);
 std::string to_table(const FlowMetrics& result);
 std::string to_table(const MaskMetrics& result);  // totals; per-frame values are in the JSON
@@ -24,6 +27,8 @@ std::string to_table(const PoseErrors& result);   // summaries; per-pair errors 
 std::string to_json(const ClearMot& result);
 std::string to_json(const Idf1& result);
 std::string to_json(const Hota& result);
+// One flat JSON array: CLEAR MOT, IDF1, HOTA of the first threshold, then of the next, ...
+std::string to_json(std::span<const TrackingScores> results);
 std::string to_json(const DetectionScores& result);
 std::string to_json(const FlowMetrics& result);
 std::string to_json(const MaskMetrics& result);

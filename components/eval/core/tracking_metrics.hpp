@@ -105,4 +105,12 @@ struct Hota {
 // similarity (Luiten et al. 2021, section 5).
 Hota score_hota(std::span<const Frame> frames, double threshold_m);
 
+// The three measures of a tracker at one threshold, as pteval and eval.tracks report them.
+struct TrackingScores {
+  ClearMot clear_mot;
+  Idf1 idf1;
+  Hota hota;
+};
+TrackingScores score_tracking(std::span<const Frame> frames, double threshold_m);
+
 }  // namespace ptg::eval
