@@ -17,28 +17,41 @@ namespace ptg::component {
 namespace {
 
 constexpr double kHeader = traffic::kHeaderBytes;
-constexpr double kNsPerS = 1e9;
 
 // Which file is due at each tick: at the rate given, or at the pace of the times in the files'
 // names (PCL grabber recordings), looping or stopping at the end.
 class FilePlayer {
  public:
-  FilePlayer(std::vector<source::SequenceFile> files, bool loop, bool use_names)
-      : files_(std::move(files)), loop_(loop), use_names_(use_names && files_.front().taken_s) {}
+  static constexpr TimeNs kMaxLagNs = 500'000'000;
 
-  // The file to send at this tick, or nullptr when none is due.
-  const source::SequenceFile* due(TimeNs at) {
-    if (!start_) start_ = at;
+  struct Due {
+    const source::SequenceFile* file = nullptr;  // nullptr: none is due
+    TimeNs stamp = 0;
+  };
+
+  FilePlayer(std::vector<source::SequenceFile> files, bool loop, bool use_names)
+      : files_(std::move(files)), loop_(loop), use_names_(use_names && files_.front().taken_ns) {}
+
+  // The file to send at this tick and its stamp: the tick, or, when timed by the names, the
+  // instant the name gives on this lap, so that a late tick (a loaded host) does not shift the
+  // recording's own spacing.
+  Due due(TimeNs at) {
+    if (!lap_origin_) lap_origin_ = at;
     if (next_ >= files_.size()) {
-      if (!loop_) return nullptr;
+      if (!loop_) return {};
       next_ = 0;
-      lap_start_ = at;
+      lap_origin_ = at;
     }
-    if (use_names_) {
-      const double elapsed = static_cast<double>(at - lap_start_.value_or(*start_)) / kNsPerS;
-      if (*files_[next_].taken_s > elapsed) return nullptr;
+    if (!use_names_) return {&files_[next_++], at};
+    TimeNs place = *lap_origin_ + *files_[next_].taken_ns;
+    if (place > at) return {};
+    // Far behind (fps below the recording's rate, a stalled host): the names' clock restarts
+    // here rather than stamping ever older clouds that every reader would refuse as late.
+    if (at - place > kMaxLagNs) {
+      *lap_origin_ += at - place;
+      place = at;
     }
-    return &files_[next_++];
+    return {&files_[next_++], place};
   }
   bool finished() const { return !loop_ && next_ >= files_.size(); }
   std::size_t size() const { return files_.size(); }
@@ -48,8 +61,7 @@ class FilePlayer {
   bool loop_;
   bool use_names_;
   std::size_t next_ = 0;
-  std::optional<TimeNs> start_;
-  std::optional<TimeNs> lap_start_;
+  std::optional<TimeNs> lap_origin_;  // the tick the names' times count from on this lap
 };
 
 // One file per due tick, as message M on output `port`. A bad file is skipped, not the stream:
@@ -69,7 +81,7 @@ class FileSource final : public Component {
 
  private:
   void tick(TimeNs at, Context& ctx) {
-    const auto* file = player_.due(at);
+    const auto [file, stamp] = player_.due(at);
     if (file == nullptr) {
       if (player_.finished() && !announced_) {
         ctx.log(LogLevel::kInfo, "sent all " + std::to_string(player_.size()) + " files");
@@ -80,7 +92,7 @@ class FileSource final : public Component {
     try {
       if (player_.size() > 1 || !cached_) cached_ = std::make_shared<M>(Read(file->path));
       auto message = std::make_shared<M>(*cached_);
-      message->header().stamp_ns(at);
+      message->header().stamp_ns(stamp);
       msgs::set_frame_id(*message, frame_);
       ctx.emit(port_, std::move(message));
     } catch (const std::exception& e) {
@@ -106,7 +118,8 @@ Contract source_pcd() {
           [](const Params& p, const InputRates&) {
             return Traffic{kHeader + 640.0 * 480 * 15, p.number("fps")};  // a Kinect-size cloud
           },
-          "xyz (+ rgb when the file has it), organized when the file is; stamp: the tick")
+          "xyz (+ rgb when the file has it), organized when the file is; stamp: the tick, or the "
+          "time in the file name with timing: names")
       .required_param("path", ParamKind::kString, "", "a .pcd file or a folder of them")
       .param("fps", 10.0, "Hz", {0.1, 120}, "clouds per second (timing: rate)")
       .param("timing", std::string("rate"), {"rate", "names"},

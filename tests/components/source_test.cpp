@@ -51,16 +51,17 @@ TEST_F(Source, SequencesAreInNameOrderWithTimesFromGrabberNames) {
   const auto files = list_sequence(dir_, {".pcd"});
   ASSERT_EQ(files.size(), 3U);
   EXPECT_EQ(files[0].path.filename(), "frame_20121214T142255.814212.pcd");
-  ASSERT_TRUE(files[2].taken_s);
-  EXPECT_NEAR(*files[0].taken_s, 0, 1e-9);
-  EXPECT_NEAR(*files[1].taken_s, 0.254471, 1e-6);
-  EXPECT_NEAR(*files[2].taken_s, 0.518183, 1e-6);
-  EXPECT_NEAR(*stamp_from_name("frame_19700101T000010.5.pcd"), 10.5, 1e-9);
+  ASSERT_TRUE(files[2].taken_ns);
+  EXPECT_EQ(*files[0].taken_ns, 0);
+  EXPECT_EQ(*files[1].taken_ns, 254'471'000);
+  EXPECT_EQ(*files[2].taken_ns, 518'183'000);
+  EXPECT_EQ(*stamp_from_name("frame_19700101T000010.5.pcd"), 10'500'000'000);
+  EXPECT_EQ(*stamp_from_name("frame_19700102T000000.0000000019.pcd"), 86'400'000'000'001);
   EXPECT_FALSE(stamp_from_name("frame_20121399T142256.pcd"));  // month 13
   EXPECT_FALSE(stamp_from_name("cloud_0001.pcd"));
   // One file without a time in its name: the sequence plays at its rate instead.
   std::ofstream(dir_ / "extra.pcd") << "x";
-  for (const auto& f : list_sequence(dir_, {".pcd"})) EXPECT_FALSE(f.taken_s);
+  for (const auto& f : list_sequence(dir_, {".pcd"})) EXPECT_FALSE(f.taken_ns);
 }
 
 TEST_F(Source, ClearErrorsForWhatCannotBePlayed) {
@@ -161,9 +162,11 @@ TEST_F(Source, PcdSourcePlaysAGrabberRecordingAtItsOwnPace) {
     EXPECT_EQ(c.width(), 640U);
     stamps.push_back(c.header().stamp_ns());
   }
-  // The names say 0.254 s and 0.264 s between the frames; the 100 Hz ticks keep within 10 ms.
-  EXPECT_NEAR((stamps[1] - stamps[0]) / 1e9, 0.254, 0.015);
-  EXPECT_NEAR((stamps[2] - stamps[1]) / 1e9, 0.264, 0.015);
+  // The names (…55.814212, …56.068683, …56.332395) say 0.254471 s and 0.263712 s between the
+  // frames: the stamps keep that spacing even when a tick comes late (reading a 640x480 file
+  // under the sanitizers takes longer than one tick).
+  EXPECT_EQ(stamps[1] - stamps[0], 254'471'000);
+  EXPECT_EQ(stamps[2] - stamps[1], 263'712'000);
 }
 
 }  // namespace

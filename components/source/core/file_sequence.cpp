@@ -21,7 +21,7 @@ std::string joined(const std::vector<std::string>& v) {
 }
 }  // namespace
 
-std::optional<double> stamp_from_name(const std::string& file_name) {
+std::optional<std::int64_t> stamp_from_name(const std::string& file_name) {
   static const std::regex pattern(R"((\d{4})(\d{2})(\d{2})T(\d{2})(\d{2})(\d{2})(\.\d+)?)");
   std::smatch m;
   if (!std::regex_search(file_name, m, pattern)) return std::nullopt;
@@ -36,8 +36,17 @@ std::optional<double> stamp_from_name(const std::string& file_name) {
       t.tm_sec > 60) {
     return std::nullopt;
   }
-  const double fraction = m[7].matched ? std::stod("0" + m[7].str()) : 0.0;
-  return static_cast<double>(timegm(&t)) + fraction;
+  constexpr std::int64_t kNsPerS = 1'000'000'000;
+  std::int64_t fraction_ns = 0;
+  if (m[7].matched) {
+    // ".ffffff": digits after the point, nanoseconds from the first nine
+    std::int64_t scale = kNsPerS;
+    for (const char digit : m[7].str().substr(1)) {
+      scale /= 10;
+      fraction_ns += (digit - '0') * scale;
+    }
+  }
+  return static_cast<std::int64_t>(timegm(&t)) * kNsPerS + fraction_ns;
 }
 
 std::vector<SequenceFile> list_sequence(const std::filesystem::path& path,
@@ -67,7 +76,7 @@ std::vector<SequenceFile> list_sequence(const std::filesystem::path& path,
     throw std::runtime_error(path.string() + ": no such file or folder");
   }
   std::vector<SequenceFile> out;
-  std::optional<double> first;
+  std::optional<std::int64_t> first;
   bool all_stamped = true;
   for (const auto& f : files) {
     const auto stamp = stamp_from_name(f.filename().string());
@@ -77,11 +86,11 @@ std::vector<SequenceFile> list_sequence(const std::filesystem::path& path,
   }
   for (auto& f : out) {
     // Times only when every file has one and they never go back: else play at the given rate.
-    f.taken_s = all_stamped ? std::optional<double>(*f.taken_s - *first) : std::nullopt;
+    f.taken_ns = all_stamped ? std::optional<std::int64_t>(*f.taken_ns - *first) : std::nullopt;
   }
   for (std::size_t i = 1; i < out.size() && all_stamped; ++i) {
-    if (*out[i].taken_s < *out[i - 1].taken_s) {
-      for (auto& f : out) f.taken_s.reset();
+    if (*out[i].taken_ns < *out[i - 1].taken_ns) {
+      for (auto& f : out) f.taken_ns.reset();
       break;
     }
   }

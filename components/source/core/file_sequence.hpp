@@ -3,6 +3,7 @@
 // the times they were taken, so that a recording plays at its own pace.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -12,7 +13,7 @@ namespace ptg::source {
 
 struct SequenceFile {
   std::filesystem::path path;
-  std::optional<double> taken_s;  // seconds after the first file, from the name
+  std::optional<std::int64_t> taken_ns;  // nanoseconds after the first file, from the name
 };
 
 // `extensions` lower case with the dot (".pcd"). Throws std::runtime_error naming the path when
@@ -20,7 +21,8 @@ struct SequenceFile {
 std::vector<SequenceFile> list_sequence(const std::filesystem::path& path,
                                         const std::vector<std::string>& extensions);
 
-// Seconds since the epoch of a name like frame_20121214T142255.814212.pcd, or nullopt.
-std::optional<double> stamp_from_name(const std::string& file_name);
+// Nanoseconds since the epoch (UTC) of a name like frame_20121214T142255.814212.pcd, or nullopt.
+// Integer so that differences of microsecond names stay exact (a double of 1.3e9 s does not).
+std::optional<std::int64_t> stamp_from_name(const std::string& file_name);
 
 }  // namespace ptg::source
