@@ -49,6 +49,17 @@ ptg_library(ptg_eval_core
 # Catalog messages into pteval's types.
 ptg_library(ptg_eval_msgs SOURCES eval/convert.cpp DEPS ptg_eval_core ptg_counter_core ptg_msgs)
 
+# Point-cloud geometry shared by the detectors, the user fusion and the ToF propagator: voxel
+# grid. Plain C++.
+ptg_library(ptg_geometry_core SOURCES util/core/voxel_grid.cpp DEPS ptg::dep::eigen)
+
+# The people detectors (issue 7): ground-based (seed 004). Plain C++.
+ptg_library(ptg_detector_core SOURCES detector/core/ground_based.cpp
+  DEPS ptg_geometry_core ptg::dep::eigen)
+# PCL's HOG + SVM person classifier behind a plain header (PCL inside the .cpp only).
+ptg_library(ptg_detector_hog SOURCES detector/hog_classifier.cpp
+  DEPS ptg_detector_core PRIVATE_DEPS ptg::dep::pcl)
+
 # Every adapter, in one library. Link it with $<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>:
 # adapters are reached only through their static registrations, which a plain static link drops.
 ptg_library(ptg_components
@@ -57,5 +68,5 @@ ptg_library(ptg_components
           tracker/tracker_components.cpp counter/counter_components.cpp
           safety/safety_components.cpp util/util_components.cpp record/record_components.cpp
           source/source_components.cpp eval/eval_components.cpp
-  DEPS ptg_component_api ptg_util_core ptg_tracker_core ptg_counter_zones ptg_eval_msgs ptg_sim_core ptg_sim_scenario ptg_record_core ptg_source_io
+  DEPS ptg_component_api ptg_util_core ptg_detector_core ptg_detector_hog ptg_tracker_core ptg_counter_zones ptg_eval_msgs ptg_sim_core ptg_sim_scenario ptg_record_core ptg_source_io
        ptg_msgs)

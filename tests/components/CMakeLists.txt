@@ -31,3 +31,8 @@ ptg_test(components_tracker_counter_test SOURCES tracker_counter_test.cpp
          DEPS ptg_runtime ptg_record_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
          LABELS "components;runtime;sanitize" TIMEOUT 300 FASTDDS)
 target_compile_definitions(components_tracker_counter_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ptg_test(components_detector_ground_based_test SOURCES detector_ground_based_test.cpp
+         DEPS ptg_detector_core ptg_detector_hog ptg_sim_scenario ptg_source_io
+         LABELS "components;sanitize")
+target_compile_definitions(components_detector_ground_based_test
+                           PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

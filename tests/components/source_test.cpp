@@ -21,6 +21,7 @@
 #include "graph/dds/participant.hpp"
 #include "graph/runtime/host_runtime.hpp"
 #include "idl/msgs/serialize.hpp"
+#include "tests/support/files.hpp"
 #include "tests/support/run_host.hpp"
 
 namespace ptg::source {
@@ -28,10 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path shared_data() {
-  const char* env = std::getenv("PTG_SHARED_DATA");
-  return env != nullptr ? fs::path(env) : fs::path(PTG_SOURCE_DIR) / "../shared/data";
-}
+using ptg::testing::shared_data;
 
 class Source : public ::testing::Test {
  protected:
