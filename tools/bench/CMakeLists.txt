@@ -6,3 +6,8 @@ ptg_executable(ptg_bench_runtime SOURCES runtime_bench.cpp
                DEPS ptg_runtime ptg_process "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>")
 ptg_executable(ptg_bench_sim SOURCES sim_bench.cpp DEPS ptg_sim_scenario)
 ptg_executable(ptg_bench_tracker SOURCES tracker_bench.cpp DEPS ptg_tracker_core)
+# Ours against PCL's GroundBasedPeopleDetectionApp (about 11 s and 1 GB to compile: PCL's app
+# is instantiated here only).
+ptg_executable(ptg_bench_ground_based SOURCES ground_based_bench.cpp
+               DEPS ptg_detector_core ptg_detector_hog ptg_sim_scenario ptg::dep::pcl)
+target_compile_definitions(ptg_bench_ground_based PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
