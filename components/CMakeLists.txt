@@ -50,11 +50,18 @@ ptg_library(ptg_eval_core
 ptg_library(ptg_eval_msgs SOURCES eval/convert.cpp DEPS ptg_eval_core ptg_counter_core ptg_msgs)
 
 # Point-cloud geometry shared by the detectors, the user fusion and the ToF propagator: voxel
-# grid. Plain C++.
-ptg_library(ptg_geometry_core SOURCES util/core/voxel_grid.cpp DEPS ptg::dep::eigen)
+# grid, k-d tree, statistical outlier removal. Plain C++.
+ptg_library(ptg_geometry_core SOURCES util/core/voxel_grid.cpp util/core/kd_tree.cpp
+  DEPS ptg::dep::eigen)
 
-# The people detectors (issue 7): ground-based (seed 004). Plain C++.
-ptg_library(ptg_detector_core SOURCES detector/core/ground_based.cpp
+# The people detectors (issue 7): ground-based (seed 004), ground planes by RANSAC, top-view
+# heads (seed 003), per-user segmentation (seed 001). Plain C++.
+ptg_library(ptg_detector_core
+  SOURCES detector/core/ground_based.cpp detector/core/ground_plane.cpp
+          detector/core/topview_heads.cpp detector/core/user_segmentation.cpp
+  DEPS ptg_geometry_core ptg::dep::eigen)
+# Users of several cameras fused into one cloud per person (seed 001). Plain C++.
+ptg_library(ptg_fusion_core SOURCES fusion/core/user_fusion.cpp
   DEPS ptg_geometry_core ptg::dep::eigen)
 # PCL's HOG + SVM person classifier behind a plain header (PCL inside the .cpp only).
 ptg_library(ptg_detector_hog SOURCES detector/hog_classifier.cpp

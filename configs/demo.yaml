@@ -8,8 +8,10 @@
 #            (eval.tracks), and a recorder of what crosses to the master (truth, detections,
 #            tracks, the robot pose)
 #
-# Until the people detectors run (issue 7), sim.detections stands in for each of them next to
-# its Kinect: detections of what that camera sees, made from the ground truth.
+# The people detectors find people in their Kinect's cloud and send them in the world frame,
+# placed with the camera poses of calibration/demo.yaml (`ptsim calibration
+# configs/scenarios/demo.yaml -o configs/calibration/demo.yaml` writes it: run it again after
+# moving a camera in the scenario).
 #
 # Only detections, tag detections, human clouds, tracks and poses cross the LAN; images, depth,
 # clouds and ToF frames stay on the client that makes them. `bash tools/demo` runs every host
@@ -19,6 +21,8 @@ dds: { domain: 44 }
 hosts: [master, client1, client2]
 lan:
   budget_mbps: 100
+frames:
+  calibration: calibration/demo.yaml   # relative to this file
 
 components:
   # --- client1 ---------------------------------------------------------------------------
@@ -26,11 +30,13 @@ components:
     type: sim.rgbd
     host: client1
     params: { scenario: configs/scenarios/demo.yaml, camera: kinect_a }
-    outputs: { cloud: kinect_a/points, rgb: kinect_a/rgb }
+    outputs: { cloud: kinect_a/points }
   people_a:
     type: detector.ground_based
     host: client1
-    inputs: { cloud: kinect_a/points, rgb: kinect_a/rgb }
+    # The robot carries its marker cube 1.25 m high: people here are taller than 1.3 m.
+    params: { min_height_m: 1.3 }
+    inputs: { cloud: kinect_a/points }
     outputs: { detections: detections }
   marker_cam:
     type: sim.rgb
@@ -44,33 +50,17 @@ components:
     inputs: { image: marker_cam/image }
     outputs: { tags: tags }
 
-  # Until detector.ground_based runs (issue 7): what kinect_a sees, from the ground truth, with
-  # detector-like noise, misses and false detections. Remove it then.
-  people_a_sim:
-    type: sim.detections
-    host: client1
-    params: { scenario: configs/scenarios/demo.yaml, camera: kinect_a, seed: 1, miss_rate: 0.1,
-              false_positives: 0.2 }
-    inputs: { truth: truth }
-    outputs: { detections: detections }
-
   # --- client2 ---------------------------------------------------------------------------
   kinect_b:
     type: sim.rgbd
     host: client2
     params: { scenario: configs/scenarios/demo.yaml, camera: kinect_b }
-    outputs: { cloud: kinect_b/points, rgb: kinect_b/rgb }
+    outputs: { cloud: kinect_b/points }
   people_b:
     type: detector.ground_based
     host: client2
-    inputs: { cloud: kinect_b/points, rgb: kinect_b/rgb }
-    outputs: { detections: detections }
-  people_b_sim:   # kinect_b's stand-in, as people_a_sim
-    type: sim.detections
-    host: client2
-    params: { scenario: configs/scenarios/demo.yaml, camera: kinect_b, seed: 2, miss_rate: 0.1,
-              false_positives: 0.2 }
-    inputs: { truth: truth }
+    params: { min_height_m: 1.3 }   # as people_a
+    inputs: { cloud: kinect_b/points }
     outputs: { detections: detections }
   tof_top:
     type: sim.tof
@@ -92,7 +82,10 @@ components:
   tracker:
     type: tracker.people
     host: master
-    params: { min_confidence: 0.6 }   # sim.detections: false ones have 0.2..0.7
+    # A cloud's detections reach the master some 70-170 ms after its stamp here (rendering,
+    # detection and DDS on one 2-core machine for all three hosts): a wider window than the
+    # default 0.1 s keeps them.
+    params: { reorder_window_s: 0.3 }
     inputs: { detections: detections }
     outputs: { tracks: tracks }
   scores:   # the tracker against the truth, live (pteval scores the recording too)
@@ -110,5 +103,8 @@ components:
     type: sink.record
     host: master
     params: { file: report/demo.mcap, overwrite: true }
-    inputs: { ground_truth: truth, detections: detections, tracks: tracks,
-              pose_with_covariance: robot/pose, odometry: odometry }
+    # Deep queues: on a loaded machine the recorder must not drop the truth the tracks and
+    # detections are scored against.
+    inputs: { ground_truth: { topic: truth, depth: 2000 }, detections: { topic: detections, depth: 2000 },
+              tracks: { topic: tracks, depth: 2000 }, pose_with_covariance: robot/pose,
+              odometry: odometry }

@@ -18,14 +18,13 @@ replicate:
           camera: "kinect{i}"
           scenario: configs/scenarios/lab.yaml
         outputs:
-          cloud: kinect{i}/points
-          rgb: kinect{i}/rgb
+          cloud: kinect{i}/points   # with its colour, for the people detector's HOG
+          rgb: kinect{i}/rgb         # for the tag detector
       people{i}:
         type: detector.ground_based
         host: client1
         inputs:
           cloud: kinect{i}/points
-          rgb: kinect{i}/rgb
         outputs:
           detections: detections
       tags{i}:

@@ -36,3 +36,12 @@ ptg_test(components_detector_ground_based_test SOURCES detector_ground_based_tes
          LABELS "components;sanitize")
 target_compile_definitions(components_detector_ground_based_test
                            PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ptg_test(components_detector_topview_test
+         SOURCES detector_topview_test.cpp detector_ground_plane_test.cpp
+         DEPS ptg_detector_core LABELS "components;sanitize")
+ptg_test(components_detector_users_test SOURCES detector_users_test.cpp DEPS ptg_detector_core
+         LABELS "components;sanitize")
+ptg_test(components_fusion_users_test SOURCES fusion_users_test.cpp DEPS ptg_fusion_core
+         LABELS "components;sanitize")
+ptg_test(components_util_kd_tree_test SOURCES util_kd_tree_test.cpp DEPS ptg_geometry_core
+         LABELS "components;sanitize")

@@ -72,9 +72,9 @@ TEST_F(Cli, ComponentsShowsWhatIsNotRunnable) {
 }
 
 TEST_F(Cli, RunRefusesContractOnlyComponentsByName) {
-  const auto r = ptgraph({"run", "configs/graphs/demo.yaml", "--host", "client1"});
+  const auto r = ptgraph({"run", "configs/graphs/doorway_counter.yaml", "--host", "door"});
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("cannot run components.detector1 (detector.ground_based): the detector "
+  EXPECT_NE(r.output.find("cannot run components.heads (detector.topview_heads): the detector "
                           "is not built yet (issue 7)"),
             std::string::npos)
       << r.output;

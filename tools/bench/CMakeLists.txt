@@ -11,3 +11,5 @@ ptg_executable(ptg_bench_tracker SOURCES tracker_bench.cpp DEPS ptg_tracker_core
 ptg_executable(ptg_bench_ground_based SOURCES ground_based_bench.cpp
                DEPS ptg_detector_core ptg_detector_hog ptg_sim_scenario ptg::dep::pcl)
 target_compile_definitions(ptg_bench_ground_based PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# detector.topview_heads' core at 320x240 against the seed's iterative morphology.
+ptg_executable(ptg_bench_topview SOURCES topview_bench.cpp DEPS ptg_detector_core)
