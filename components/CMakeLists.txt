@@ -75,5 +75,5 @@ ptg_library(ptg_components
           tracker/tracker_components.cpp counter/counter_components.cpp
           safety/safety_components.cpp util/util_components.cpp record/record_components.cpp
           source/source_components.cpp eval/eval_components.cpp
-  DEPS ptg_component_api ptg_util_core ptg_detector_core ptg_detector_hog ptg_tracker_core ptg_counter_zones ptg_eval_msgs ptg_sim_core ptg_sim_scenario ptg_record_core ptg_source_io
+  DEPS ptg_component_api ptg_util_core ptg_detector_core ptg_detector_hog ptg_fusion_core ptg_tracker_core ptg_counter_zones ptg_eval_msgs ptg_sim_core ptg_sim_scenario ptg_record_core ptg_source_io
        ptg_msgs)

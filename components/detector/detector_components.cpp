@@ -1,5 +1,7 @@
 // The people detectors (issue 7), which run on the host of their camera and send only
 // Detections in the world frame. The algorithms are components/detector/core.
+#include <cstring>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -7,14 +9,16 @@
 #include "components/api/component.hpp"
 #include "components/api/registry.hpp"
 #include "components/detector/core/ground_based.hpp"
+#include "components/detector/core/topview_heads.hpp"
+#include "components/detector/core/user_segmentation.hpp"
 #include "components/detector/hog_classifier.hpp"
+#include "components/util/core/voxel_grid.hpp"
 #include "idl/fastdds/perception.h"
 #include "idl/fastdds/sensors.h"
 
 namespace ptg::component {
 namespace {
 
-constexpr const char* kNotBuilt = "the detector is not built yet (issue 7)";
 // Header + camera name + up to 16 detections of 3 points and 4 floats.
 constexpr double kDetectionsBytes = traffic::kHeaderBytes + 16 * 96;
 constexpr TimeNs kWarnEveryNs = 5'000'000'000;
@@ -59,6 +63,7 @@ class GroundBasedPeople final : public Component {
     if (const auto& file = setup.params().text("classifier"); !file.empty()) {
       classifier_.emplace(file);
     }
+    exclusions_ = parse_boxes(setup.params().text("exclude"));
     setup.on<msg::PointCloud>("cloud",
                               [this](const msg::PointCloud& c, Context& ctx) { on_cloud(c, ctx); });
   }
@@ -92,6 +97,26 @@ class GroundBasedPeople final : public Component {
     return plane;
   }
 
+  // "x0 y0 z0 x1 y1 z1; ..." in the detections' frame.
+  static std::vector<Eigen::AlignedBox3d> parse_boxes(const std::string& text) {
+    std::vector<Eigen::AlignedBox3d> boxes;
+    std::istringstream all(text);
+    std::string one;
+    while (std::getline(all, one, ';')) {
+      if (one.find_first_not_of(" \t") == std::string::npos) continue;
+      std::istringstream in(one);
+      Eigen::Vector3d a, b;
+      if (!(in >> a.x() >> a.y() >> a.z() >> b.x() >> b.y() >> b.z()) || !(in >> std::ws).eof()) {
+        throw std::invalid_argument(
+            "param exclude: expected boxes 'x0 y0 z0 x1 y1 z1' (m, in "
+            "the detections' frame) separated by ';', got '" +
+            one + "'");
+      }
+      boxes.emplace_back(a.cwiseMin(b), a.cwiseMax(b));
+    }
+    return boxes;
+  }
+
   void on_cloud(const msg::PointCloud& cloud, Context& ctx) {
     const auto& pts = cloud.points();
     const std::size_t n = static_cast<std::size_t>(cloud.width()) * cloud.height();
@@ -119,6 +144,7 @@ class GroundBasedPeople final : public Component {
                                    world_T_camera.translation().z()};
       detector_.emplace(config_, plane);
     }
+    if (!exclusions_.empty()) detector_->set_exclusions(world_T_camera, exclusions_);
     const detection::CloudView view{static_cast<int>(cloud.width()),
                                     static_cast<int>(cloud.height()),
                                     pts.x().data(),
@@ -169,6 +195,7 @@ class GroundBasedPeople final : public Component {
   std::optional<detection::GroundPlane> ground_;
   std::optional<detection::GroundBasedDetector> detector_;  // from the first pose, or the param
   std::optional<detection::HogClassifier> classifier_;
+  std::vector<Eigen::AlignedBox3d> exclusions_;
   detection::Intrinsics intrinsics_;
   std::size_t intrinsics_size_ = 0;
   std::uint64_t refused_ = 0;
@@ -203,36 +230,312 @@ Contract ground_based() {
              "HOG, confidence 1")
       .param("min_confidence", d.min_confidence, "", {-10, 10},
              "with a classifier: people at or below are dropped")
+      .param("exclude", std::string(), {},
+             "boxes never holding people, 'x0 y0 z0 x1 y1 z1; ...' (m, frame): equipment, a "
+             "robot arm")
       .param("frame", std::string("world"), {}, "frame of the detections")
       .param("camera", std::string(), {}, "camera name in the detections; default: NAME")
       .implementation<GroundBasedPeople>();
 }
 
-Contract topview_heads() {
-  return Contract("detector.topview_heads",
-                  "heads seen from a ceiling depth camera, for doorway counting (seed 003)")
-      .input("depth", "DepthImage", "top-view depth image")
-      .output("detections", "Detections", traffic::per_input_message(kDetectionsBytes, "depth"),
-              "heads in the world frame, one message per frame")
-      .param("h_m", 0.15, "m", {0.02, 0.5}, "h-maxima height")
-      .param("min_height_m", 1.0, "m", {0.3, 2.5}, "height threshold above the floor")
-      .param("min_area_px", std::int64_t{150}, "px", {1, 100000}, "smallest head region at 320x240")
-      .not_runnable(kNotBuilt);
+// What the depth-image detectors share: the latest CameraInfo, a DepthImage in metres, the
+// camera's pose at the frame's stamp and the world's floor seen from the camera; refusals
+// (wrong encoding, size mismatch, no intrinsics, no pose) counted and logged every 5 s at most.
+class DepthDetector : public Component {
+ protected:
+  explicit DepthDetector(Setup& setup)
+      : frame_(setup.params().text("frame")),
+        camera_(setup.params().text("camera").empty() ? setup.name()
+                                                      : setup.params().text("camera")) {
+    setup.on<msg::CameraInfo>("camera_info", [this](const msg::CameraInfo& info, Context&) {
+      intrinsics_ = {info.k()[0], info.k()[4], info.k()[2], info.k()[5]};
+      info_size_ = {info.width(), info.height()};
+    });
+    setup.on<msg::DepthImage>("depth",
+                              [this](const msg::DepthImage& d, Context& ctx) { on_depth(d, ctx); });
+  }
+
+  // The frame in metres with its intrinsics, in the camera frame, and the camera's pose.
+  virtual void frame(const std::vector<float>& metres, int width, int height,
+                     const Eigen::Isometry3d& world_T_camera, const msg::DepthImage& depth,
+                     Context& ctx) = 0;
+
+  msg::Detections detections_message(const msg::DepthImage& depth,
+                                     const std::vector<detection::PersonDetection>& people,
+                                     const Eigen::Isometry3d& world_T_camera) const {
+    msg::Detections out;
+    out.header().stamp_ns(depth.header().stamp_ns());
+    msgs::set_frame_id(out, frame_);
+    out.camera(camera_.substr(0, msgs::kMaxNameLength));
+    std::uint32_t index = 0;
+    for (const auto& p : people) {
+      msg::Detection d;
+      d.index(index++);
+      set(d.centroid(), world_T_camera * p.centroid);
+      set(d.bottom(), world_T_camera * p.bottom);
+      set(d.top(), world_T_camera * p.top);
+      d.height_m(static_cast<float>(p.height_m));
+      d.width_m(static_cast<float>(p.width_m));
+      d.confidence(static_cast<float>(p.confidence));
+      d.distance_m(static_cast<float>(p.distance_m));
+      out.items().push_back(d);
+    }
+    return out;
+  }
+
+  static detection::GroundPlane floor_of(const Eigen::Isometry3d& world_T_camera) {
+    return {world_T_camera.linear().transpose() * Eigen::Vector3d::UnitZ(),
+            world_T_camera.translation().z()};
+  }
+
+  void refuse(Context& ctx, const std::string& why) {
+    ++refused_;
+    if (warned_at_ != 0 && ctx.now_ns() - warned_at_ < kWarnEveryNs) return;
+    warned_at_ = ctx.now_ns();
+    ctx.log(LogLevel::kWarning,
+            "depth frame refused: " + why + " (" + std::to_string(refused_) + " so far)");
+  }
+
+  const detection::Intrinsics& intrinsics() const { return intrinsics_; }
+  std::uint64_t refused() const { return refused_; }
+  std::string frame_;
+  std::string camera_;
+
+ private:
+  void on_depth(const msg::DepthImage& d, Context& ctx) {
+    const auto width = static_cast<int>(d.width());
+    const auto height = static_cast<int>(d.height());
+    const std::string encoding = d.encoding().to_string();
+    const std::size_t n = static_cast<std::size_t>(d.width()) * d.height();
+    const std::size_t bytes = encoding == "16UC1" ? 2 : encoding == "32FC1" ? 4 : 0;
+    if (bytes == 0) return refuse(ctx, "encoding '" + encoding + "', expected 16UC1 or 32FC1");
+    if (n == 0 || d.step() < d.width() * bytes ||
+        d.data().size() != static_cast<std::size_t>(d.step()) * d.height()) {
+      return refuse(ctx, std::to_string(d.width()) + "x" + std::to_string(d.height()) +
+                             " pixels, step " + std::to_string(d.step()) + " but " +
+                             std::to_string(d.data().size()) + " bytes");
+    }
+    if (!intrinsics_.valid()) return refuse(ctx, "no camera_info yet (its intrinsics are needed)");
+    if (info_size_.first != d.width() || info_size_.second != d.height()) {
+      return refuse(ctx, "camera_info is " + std::to_string(info_size_.first) + "x" +
+                             std::to_string(info_size_.second) + ", the depth " +
+                             std::to_string(d.width()) + "x" + std::to_string(d.height()));
+    }
+    const auto found = ctx.transform(frame_, std::string(msgs::frame_id(d)), d.header().stamp_ns());
+    if (const auto* error = std::get_if<TransformError>(&found)) {
+      return refuse(ctx, "no pose for its camera: " + error->message);
+    }
+    metres_.resize(n);
+    const float scale = d.depth_scale() > 0 ? d.depth_scale() : 0.001F;
+    for (int v = 0; v < height; ++v) {
+      const auto* row = d.data().data() + static_cast<std::size_t>(v) * d.step();
+      for (int u = 0; u < width; ++u) {
+        float m = 0;
+        if (bytes == 2) {
+          const auto raw = static_cast<std::uint16_t>(row[2 * u] | (row[2 * u + 1] << 8));
+          m = raw == 0 ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(raw) * scale;
+        } else {
+          std::memcpy(&m, row + 4 * u, 4);
+        }
+        metres_[static_cast<std::size_t>(v) * static_cast<std::size_t>(width) +
+                static_cast<std::size_t>(u)] = m;
+      }
+    }
+    frame(metres_, width, height, std::get<Eigen::Isometry3d>(found), d, ctx);
+  }
+
+  detection::Intrinsics intrinsics_;
+  std::pair<std::uint32_t, std::uint32_t> info_size_{0, 0};
+  std::vector<float> metres_;
+  std::uint64_t refused_ = 0;
+  TimeNs warned_at_ = 0;
+};
+
+detection::TopviewConfig topview_config_from(const Params& p) {
+  detection::TopviewConfig c;
+  c.h_m = p.number("h_m");
+  c.min_height_m = p.number("min_height_m");
+  c.max_height_m = p.number("max_height_m");
+  c.min_area_px = static_cast<double>(p.integer("min_area_px"));
+  c.min_aspect = p.number("min_aspect");
+  c.max_width_m = p.number("max_width_m");
+  if (const auto problems = c.problems(); !problems.empty()) {
+    throw std::invalid_argument("params: " + problems.front());
+  }
+  return c;
 }
 
-Contract users() {
-  return Contract("detector.users",
-                  "per-user clouds by background subtraction, centroid on the floor (seed 001)")
-      .input("depth", "DepthImage", "depth image")
+// detector.topview_heads: heads under a ceiling camera, in the world frame.
+class TopviewHeads final : public DepthDetector {
+ public:
+  explicit TopviewHeads(Setup& setup)
+      : DepthDetector(setup), config_(topview_config_from(setup.params())) {}
+
+  void stop(Context& ctx) override {
+    if (!detector_) return;
+    const auto& s = detector_->stats();
+    ctx.log(LogLevel::kInfo, std::to_string(s.frames) + " frames, " + std::to_string(s.detections) +
+                                 " heads; refused: " + std::to_string(refused()) +
+                                 " frames, regions by area " + std::to_string(s.rejected_area) +
+                                 ", aspect " + std::to_string(s.rejected_aspect) + ", width " +
+                                 std::to_string(s.rejected_width));
+  }
+
+ private:
+  void frame(const std::vector<float>& metres, int width, int height,
+             const Eigen::Isometry3d& world_T_camera, const msg::DepthImage& depth,
+             Context& ctx) override {
+    if (!detector_) detector_.emplace(config_, floor_of(world_T_camera));
+    const auto& k = intrinsics();
+    frame_in_.width = width;
+    frame_in_.height = height;
+    frame_in_.metres = metres;
+    frame_in_.fx = k.fx;
+    frame_in_.fy = k.fy;
+    frame_in_.cx = k.cx;
+    frame_in_.cy = k.cy;
+    detector_->detect(frame_in_, people_);
+    ctx.emit("detections", detections_message(depth, people_, world_T_camera));
+  }
+
+  detection::TopviewConfig config_;
+  std::optional<detection::TopviewHeadDetector> detector_;  // from the first pose
+  detection::DepthFrame frame_in_;
+  std::vector<detection::PersonDetection> people_;
+};
+
+Contract depth_detector_ports(Contract c, const char* what) {
+  return c.input("depth", "DepthImage", "16UC1 (depth_scale m per unit, 0 = none) or 32FC1 m")
+      .optional_input("camera_info", "CameraInfo", "the depth's intrinsics (needed)")
       .output("detections", "Detections", traffic::per_input_message(kDetectionsBytes, "depth"),
-              "users' floor positions in the world frame")
-      .output("users", "HumanClouds",
-              traffic::per_input_message(traffic::kHeaderBytes + 4 * 2000 * 12, "depth"),
-              "each user's downsampled cloud in the world frame")
-      .param("erosion_px", std::int64_t{2}, "px", {0, 10}, "rectangular erosion kernel")
-      .param("outlier_k", std::int64_t{50}, "", {1, 500}, "statistical outlier removal neighbours")
-      .param("outlier_alpha", 1.0, "", {0.1, 10}, "standard deviations kept")
-      .not_runnable(kNotBuilt);
+              what)
+      .param("frame", std::string("world"), {}, "frame of the detections")
+      .param("camera", std::string(), {}, "camera name in the detections; default: NAME");
+}
+
+Contract topview_heads() {
+  const detection::TopviewConfig d;
+  return depth_detector_ports(
+             Contract("detector.topview_heads",
+                      "heads seen from a ceiling depth camera, for doorway counting (seed 003)"),
+             "heads in the world frame, one message per frame")
+      .param("h_m", d.h_m, "m", {0.02, 0.5}, "h-maxima height")
+      .param("min_height_m", d.min_height_m, "m", {0.3, 2.5}, "height threshold above the floor")
+      .param("max_height_m", d.max_height_m, "m", {0.5, 3.0}, "tallest head above the floor")
+      .param("min_area_px", std::int64_t{150}, "px", {1, 100000}, "smallest head region at 320x240")
+      .param("min_aspect", d.min_aspect, "", {0.01, 1}, "short / long axis of a head region")
+      .param("max_width_m", d.max_width_m, "m", {0.1, 5}, "widest head region (not a counter)")
+      .implementation<TopviewHeads>();
+}
+
+detection::UserConfig users_config_from(const Params& p) {
+  detection::UserConfig c;
+  c.erosion_size = static_cast<int>(p.integer("erosion_px"));
+  c.sor_k = static_cast<int>(p.integer("outlier_k"));
+  c.sor_alpha = p.number("outlier_alpha");
+  c.voxel_m = p.number("voxel_m");
+  c.min_user_height_m = p.number("min_height_m");
+  if (const auto problems = c.problems(); !problems.empty()) {
+    throw std::invalid_argument("params: " + problems.front());
+  }
+  return c;
+}
+
+// detector.users: each user's floor position and downsampled cloud, in the world frame.
+class Users final : public DepthDetector {
+ public:
+  explicit Users(Setup& setup)
+      : DepthDetector(setup),
+        config_(users_config_from(setup.params())),
+        cloud_voxel_(static_cast<float>(setup.params().number("cloud_voxel_m"))),
+        clouds_read_(!setup.output_topic("users").empty()) {}
+
+  void stop(Context& ctx) override {
+    if (!segmenter_) return;
+    const auto& s = segmenter_->stats();
+    ctx.log(LogLevel::kInfo, std::to_string(s.frames) + " frames, " + std::to_string(s.users) +
+                                 " users; refused: " + std::to_string(refused()) +
+                                 " frames; outliers removed " + std::to_string(s.outliers_removed));
+  }
+
+ private:
+  void frame(const std::vector<float>& metres, int width, int height,
+             const Eigen::Isometry3d& world_T_camera, const msg::DepthImage& depth,
+             Context& ctx) override {
+    if (!segmenter_) segmenter_.emplace(config_, floor_of(world_T_camera));
+    const auto& k = intrinsics();
+    frame_in_.width = width;
+    frame_in_.height = height;
+    frame_in_.metres = metres;
+    frame_in_.fx = k.fx;
+    frame_in_.fy = k.fy;
+    frame_in_.cx = k.cx;
+    frame_in_.cy = k.cy;
+    segmenter_->segment(frame_in_, result_);
+    ctx.emit("detections", detections_message(depth, result_.detections, world_T_camera));
+    if (!clouds_read_) return;
+    msg::HumanClouds clouds;
+    clouds.header().stamp_ns(depth.header().stamp_ns());
+    msgs::set_frame_id(clouds, frame_);
+    const Eigen::Isometry3f to_world = world_T_camera.cast<float>();
+    for (std::size_t i = 0; i < result_.clouds.size() && i < kMaxClouds; ++i) {
+      std::vector<Eigen::Vector3f> world;
+      world.reserve(result_.clouds[i].size());
+      for (const auto& p : result_.clouds[i]) world.push_back(to_world * p);
+      // The LAN carries each user downsampled to cloud_voxel_m, at most 8192 points.
+      auto sparse = geometry::voxel_grid(world, cloud_voxel_).points;
+      if (sparse.size() > kMaxPoints) sparse.resize(kMaxPoints);
+      msg::HumanCloud c;
+      c.person_id(static_cast<std::uint32_t>(i + 1));  // per frame; fusion.users gives ids
+      c.voxel_m(cloud_voxel_);
+      set(c.centroid(), world_T_camera * result_.detections[i].bottom);
+      for (const auto& p : sparse) {
+        c.points().x().push_back(p.x());
+        c.points().y().push_back(p.y());
+        c.points().z().push_back(p.z());
+      }
+      clouds.items().push_back(std::move(c));
+    }
+    ctx.emit("users", std::move(clouds));
+  }
+
+  static constexpr std::size_t kMaxClouds = 16;    // HumanClouds' bound
+  static constexpr std::size_t kMaxPoints = 8192;  // BoundedPoints' bound
+  detection::UserConfig config_;
+  float cloud_voxel_;
+  bool clouds_read_;
+  std::optional<detection::UserSegmenter> segmenter_;  // from the first pose
+  detection::UserFrame frame_in_;
+  detection::UserFrameResult result_;
+};
+
+Contract users() {
+  const detection::UserConfig d;
+  return depth_detector_ports(
+             Contract(
+                 "detector.users",
+                 "per-user clouds by background subtraction, centroid on the floor (seed 001)"),
+             "users' floor positions in the world frame")
+      .output(
+          "users", "HumanClouds",
+          [](const Params& p, const InputRates& rates) {
+            // A person's visible surface is about 1.0 m^2: one point per cloud_voxel_m^2, 12
+            // bytes each, for up to 4 people.
+            const double v = p.number("cloud_voxel_m");
+            const double points = std::min(8192.0, 1.0 / (v * v));
+            return Traffic{traffic::kHeaderBytes + 4 * points * 12,
+                           traffic::input_rate(rates, "depth")};
+          },
+          "each user's downsampled cloud in the world frame")
+      .param("erosion_px", std::int64_t{d.erosion_size}, "px", {0, 10},
+             "rectangular erosion kernel")
+      .param("outlier_k", std::int64_t{d.sor_k}, "", {1, 500},
+             "statistical outlier removal neighbours")
+      .param("outlier_alpha", d.sor_alpha, "", {0.1, 10}, "standard deviations kept")
+      .param("voxel_m", d.voxel_m, "m", {0.005, 0.2}, "voxel grid before the outlier removal")
+      .param("min_height_m", d.min_user_height_m, "m", {0.3, 2.5}, "shortest user")
+      .param("cloud_voxel_m", 0.05, "m", {0.005, 0.5}, "voxel grid of the clouds sent")
+      .implementation<Users>();
 }
 
 }  // namespace

@@ -128,6 +128,7 @@ class SimRgbd final : public SimulatedCamera {
             setup, [](const sim::CameraSimulator& c) { return c.has_depth() && !c.is_tof(); },
             "sim.rgbd renders kinect1 and kinect2 (use sim.tof or sim.rgb)"),
         cloud_(setup.params().flag("publish_cloud") && !setup.output_topic("cloud").empty()),
+        cloud_colour_(setup.params().flag("cloud_colour")),
         rgb_read_(!setup.output_topic("rgb").empty()) {}
 
  private:
@@ -147,15 +148,19 @@ class SimRgbd final : public SimulatedCamera {
       image->data()[2 * i] = static_cast<std::uint8_t>(depth.mm[i] & 0xFFU);
       image->data()[2 * i + 1] = static_cast<std::uint8_t>(depth.mm[i] >> 8U);
     }
-    // Colour costs as much as depth: rendered only when the rgb image or the cloud is read.
-    if (rgb_read_ || cloud_) {
+    // The intrinsics first: a reader that needs them for the depth has them with the first frame.
+    ctx.emit("camera_info", camera_info(cam.depth, stamp, frame_));
+    ctx.emit("rgb_camera_info", camera_info(cam.rgb, stamp, frame_));
+    // Colour costs as much as depth (a Kinect v2's is FullHD): rendered only when the rgb image
+    // or a coloured cloud is read.
+    if (rgb_read_ || (cloud_ && cloud_colour_)) {
       auto rgb = sim_.colour(t);
       if (cloud_) ctx.emit("cloud", cloud(depth, rgb, stamp));
       if (rgb_read_) ctx.emit("rgb", rgb_image(cam.rgb, stamp, frame_, std::move(rgb)));
+    } else if (cloud_) {
+      ctx.emit("cloud", cloud(depth, {}, stamp));
     }
     ctx.emit("depth", std::move(image));
-    ctx.emit("camera_info", camera_info(cam.depth, stamp, frame_));
-    ctx.emit("rgb_camera_info", camera_info(cam.rgb, stamp, frame_));
   }
 
   // Organized, in the optical frame; each depth pixel's colour is the rgb pixel on the same ray
@@ -198,7 +203,8 @@ class SimRgbd final : public SimulatedCamera {
     y.resize(n);
     z.resize(n);
     auto& colour = c->rgb();
-    colour.assign(n * 3, 0);
+    const bool coloured = !rgb.empty();  // an xyz-only cloud has no rgb at all
+    if (coloured) colour.assign(n * 3, 0);
     bool dense = true;
     constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
     for (int v = 0; v < in.height; ++v) {
@@ -215,7 +221,7 @@ class SimRgbd final : public SimulatedCamera {
         x[i] = column_[static_cast<std::size_t>(u)] * zm;
         y[i] = fy * zm;
         z[i] = zm;
-        if (const auto from = colour_of_pixel_[i]; from >= 0) {
+        if (const auto from = colour_of_pixel_[i]; coloured && from >= 0) {
           std::memcpy(&colour[i * 3], &rgb[static_cast<std::size_t>(from)], 3);
         }
       }
@@ -227,6 +233,7 @@ class SimRgbd final : public SimulatedCamera {
   std::vector<std::int32_t> colour_of_pixel_;  // byte offset in the rgb image, -1: outside
   std::vector<float> column_, row_;            // (u - cx) / fx and (v - cy) / fy
   bool cloud_;                                 // publish_cloud, and some topic takes the cloud
+  bool cloud_colour_;                          // the cloud carries rgb
   bool rgb_read_;                              // some topic takes the rgb image
 };
 
@@ -269,6 +276,8 @@ Contract sim_rgbd() {
       .required_param("camera", ParamKind::kString, "", "the camera's name in the scenario")
       .param("frame_id", std::string(), {}, "frame id of the messages; default CAMERA_optical")
       .param("publish_cloud", true, "publish the organized point cloud (false: depth and rgb only)")
+      .param("cloud_colour", true,
+             "colour the cloud (false: xyz only, and no colour rendering unless rgb is read)")
       .implementation<SimRgbd>();
 }
 

@@ -5,18 +5,20 @@ dds: { domain: 23 }
 hosts: [door, master]
 lan:
   budget_mbps: 10
+frames:
+  calibration: ../calibration/doorway.yaml   # `ptsim calibration configs/scenarios/doorway.yaml`
 
 components:
   ceiling_camera:
     type: sim.rgbd
     host: door
     params: { camera: ceiling, scenario: configs/scenarios/doorway.yaml }
-    outputs: { depth: door/depth }
+    outputs: { depth: door/depth, camera_info: door/camera_info }
   heads:
     type: detector.topview_heads
     host: door
     params: { h_m: 0.15, min_height_m: 1.0 }
-    inputs: { depth: door/depth }
+    inputs: { depth: door/depth, camera_info: door/camera_info }
     outputs: { detections: door/heads }
   tracker:
     type: tracker.people

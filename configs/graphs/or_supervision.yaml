@@ -13,6 +13,8 @@ dds: { domain: 21 }
 hosts: [master, client1, client2, client3, client4, tof1, tof2, tof3, tof4, tof5, tof6, marker]
 lan:
   budget_mbps: 400   # gigabit OR network, with headroom
+frames:
+  calibration: ../calibration/or.yaml   # `ptsim calibration configs/scenarios/or.yaml`
 
 replicate:
   - count: 4
@@ -25,11 +27,13 @@ replicate:
           scenario: configs/scenarios/or.yaml
         outputs:
           depth: kinect{i}/depth
+          camera_info: kinect{i}/camera_info
       users{i}:
         type: detector.users
         host: client{i}
         inputs:
           depth: kinect{i}/depth
+          camera_info: kinect{i}/camera_info
         outputs:
           detections: detections
           users: users

@@ -35,6 +35,9 @@ class Accuracy : public ::testing::Test {
   fs::path graph_copy(const std::string& name) {
     std::string text = testing::read_text(fs::path("configs/graphs") / (name + ".yaml"));
     text = std::regex_replace(text, std::regex("report/"), (dir_ / "").string());
+    // Calibration files are named relative to the graph's own folder.
+    text = std::regex_replace(text, std::regex(R"(\.\./calibration/)"),
+                              (fs::absolute("configs/calibration") / "").string());
     auto file = dir_ / (name + ".yaml");
     std::ofstream(file) << text;
     return file;
@@ -49,6 +52,25 @@ class Accuracy : public ::testing::Test {
 
   fs::path dir_;
 };
+
+TEST_F(Accuracy, OperatingRoomTrackedWithTheRealDetectors) {
+  // Issue 7: the four corner Kinect v2 clouds through detector.ground_based instead of
+  // sim.detections, into the tracker; MOTA at least 0.9 within 1 m.
+  const auto run = ptgraph({"run", graph_copy("or_detectors").string(), "--local", "--clock", "sim",
+                            "--speed", "0.5", "--duration", "32", "--no-table"});
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto rec = (dir_ / "or_detectors.mcap").string();
+  const auto scored = pteval({"tracks", rec, "--min-mota", "0.9"});
+  EXPECT_EQ(scored.status, 0) << scored.output;
+  const auto detections = pteval({"detections", rec, "--threshold", "0.3"});
+  EXPECT_EQ(detections.status, 0) << detections.output;
+  const std::regex scores(
+      R"(all cameras: [^\n]*\n  precision +([0-9.]+)[^\n]*\n  recall +([0-9.]+))");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(detections.output, m, scores)) << detections.output;
+  EXPECT_GE(std::stod(m[1]), 0.95) << detections.output;  // precision
+  EXPECT_GE(std::stod(m[2]), 0.85) << detections.output;  // recall
+}
 
 TEST_F(Accuracy, OperatingRoomTracksMeetTheGoals) {
   // Five people, four cameras, 120 s of scenario time; 10% missed and ~5% false detections.

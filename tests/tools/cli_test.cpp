@@ -72,10 +72,10 @@ TEST_F(Cli, ComponentsShowsWhatIsNotRunnable) {
 }
 
 TEST_F(Cli, RunRefusesContractOnlyComponentsByName) {
-  const auto r = ptgraph({"run", "configs/graphs/doorway_counter.yaml", "--host", "door"});
+  const auto r = ptgraph({"run", "configs/graphs/or_supervision.yaml", "--host", "master"});
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("cannot run components.heads (detector.topview_heads): the detector "
-                          "is not built yet (issue 7)"),
+  EXPECT_NE(r.output.find("cannot run components.safety (safety.distance): the safety monitor "
+                          "is not built yet"),
             std::string::npos)
       << r.output;
   EXPECT_EQ(r.output.find("components.tracker"), std::string::npos) << "tracker is on master";

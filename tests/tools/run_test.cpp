@@ -206,10 +206,9 @@ components:
   auto [s3, o3] = run({"run", file.string(), "--host", "m", "--clock", "fast"});
   EXPECT_EQ(s3, 1);
   EXPECT_NE(o3.find("--clock expects wall or sim"), std::string::npos) << o3;
-  auto [s4, o4] = run({"run", "configs/graphs/doorway_counter.yaml", "--local"});
+  auto [s4, o4] = run({"run", "configs/graphs/or_supervision.yaml", "--local"});
   EXPECT_EQ(s4, 2);
-  EXPECT_NE(o4.find("cannot run components.heads (detector.topview_heads)"), std::string::npos)
-      << o4;
+  EXPECT_NE(o4.find("cannot run components.safety (safety.distance)"), std::string::npos) << o4;
 }
 
 TEST_F(RunTest, RunnableOnlyLeavesOutWhatIsNotBuiltAndAFailedComponentFailsTheRun) {

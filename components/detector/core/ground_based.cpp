@@ -124,6 +124,14 @@ GroundBasedDetector::GroundBasedDetector(GroundBasedConfig config, GroundPlane g
   slot_voxel_.assign(keys_.size(), 0);
 }
 
+void GroundBasedDetector::set_exclusions(const Eigen::Isometry3d& frame_T_camera,
+                                         std::vector<Eigen::AlignedBox3d> boxes) {
+  exclusion_T_camera_ = frame_T_camera.cast<float>();
+  exclusions_.clear();
+  for (const auto& b : boxes)
+    exclusions_.emplace_back(b.min().cast<float>(), b.max().cast<float>());
+}
+
 std::uint32_t GroundBasedDetector::find(std::uint32_t v) {
   while (parent_[v] != v) {
     parent_[v] = parent_[parent_[v]];
@@ -152,7 +160,7 @@ void GroundBasedDetector::voxelise(const CloudView& cloud) {
   int shift = 64 - static_cast<int>(std::log2(keys_.size()));
   std::uint64_t last_key = kEmpty;
   std::uint32_t last_voxel = 0;
-  std::uint64_t non_finite = 0, ground = 0;
+  std::uint64_t non_finite = 0, ground = 0, excluded = 0;
 
   const auto grow = [&] {
     // Keep the load under a half: double the table and reinsert every voxel.
@@ -183,6 +191,14 @@ void GroundBasedDetector::voxelise(const CloudView& cloud) {
       }
       if (pz < min_z || pz > max_z) continue;
       const Eigen::Vector3f p(px, py, pz);
+      if (!exclusions_.empty()) {
+        const Eigen::Vector3f q = exclusion_T_camera_ * p;
+        if (std::any_of(exclusions_.begin(), exclusions_.end(),
+                        [&](const Eigen::AlignedBox3f& b) { return b.contains(q); })) {
+          ++excluded;
+          continue;
+        }
+      }
       const float h = up.dot(p) + d;
       if (h < band) {
         if (h > -band) {
@@ -226,6 +242,7 @@ void GroundBasedDetector::voxelise(const CloudView& cloud) {
   }
   stats_.non_finite_points += non_finite;
   stats_.ground_points = ground;
+  stats_.excluded_points = excluded;
   stats_.voxels = voxels_.size();
 }
 

@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "components/detector/core/person_detection.hpp"
 
 namespace ptg::detection {
@@ -106,6 +108,7 @@ struct GroundBasedStats {
   std::uint64_t rejected_height = 0;      // outside the height limits, all frames
   std::uint64_t rejected_confidence = 0;  // at or below min_confidence, all frames
   std::uint64_t rejected_cut = 0;         // top cut by the image's top edge, all frames
+  std::uint64_t excluded_points = 0;      // inside an excluded box (last frame)
   std::uint64_t ground_refits = 0;
   std::uint64_t ground_refits_refused = 0;  // the refit moved the plane implausibly far
 };
@@ -122,6 +125,12 @@ class GroundBasedDetector {
   // is counted and returns nothing.
   std::vector<PersonDetection> detect(const CloudView& cloud, const Intrinsics& intrinsics = {},
                                       const WindowClassifier& classifier = {});
+
+  // Regions whose points are never people (equipment, a robot arm bolted to the table), as
+  // axis-aligned boxes in a frame `frame_T_camera` maps the cloud into (the world). Replaces the
+  // previous ones; an empty list removes them.
+  void set_exclusions(const Eigen::Isometry3d& frame_T_camera,
+                      std::vector<Eigen::AlignedBox3d> boxes);
 
   const GroundPlane& configured_ground() const { return ground_; }
   // The plane the last frame measured heights from (refitted, or the configured one).
@@ -149,6 +158,8 @@ class GroundBasedDetector {
   GroundPlane frame_ground_;
   Eigen::Vector3d axis_x_, axis_y_;  // the ground frame's horizontal axes, in the camera frame
   GroundBasedStats stats_;
+  Eigen::Isometry3f exclusion_T_camera_ = Eigen::Isometry3f::Identity();
+  std::vector<Eigen::AlignedBox3f> exclusions_;
   Intrinsics fitted_;  // from the cloud, for fitted_size_ points
   std::size_t fitted_size_ = 0;
 
