@@ -29,6 +29,26 @@ void set(msg::Vector3& v, const Eigen::Vector3d& p) {
   v.z(p.z());
 }
 
+// "x0 y0 z0 x1 y1 z1; ..." in the detections' frame.
+std::vector<Eigen::AlignedBox3d> parse_boxes(const std::string& text) {
+  std::vector<Eigen::AlignedBox3d> boxes;
+  std::istringstream all(text);
+  std::string one;
+  while (std::getline(all, one, ';')) {
+    if (one.find_first_not_of(" \t") == std::string::npos) continue;
+    std::istringstream in(one);
+    Eigen::Vector3d a, b;
+    if (!(in >> a.x() >> a.y() >> a.z() >> b.x() >> b.y() >> b.z()) || !(in >> std::ws).eof()) {
+      throw std::invalid_argument(
+          "param exclude: expected boxes 'x0 y0 z0 x1 y1 z1' (m, in "
+          "the detections' frame) separated by ';', got '" +
+          one + "'");
+    }
+    boxes.emplace_back(a.cwiseMin(b), a.cwiseMax(b));
+  }
+  return boxes;
+}
+
 detection::GroundBasedConfig config_from(const Params& p) {
   detection::GroundBasedConfig c;
   c.voxel_m = p.number("voxel_m");
@@ -97,26 +117,6 @@ class GroundBasedPeople final : public Component {
     return plane;
   }
 
-  // "x0 y0 z0 x1 y1 z1; ..." in the detections' frame.
-  static std::vector<Eigen::AlignedBox3d> parse_boxes(const std::string& text) {
-    std::vector<Eigen::AlignedBox3d> boxes;
-    std::istringstream all(text);
-    std::string one;
-    while (std::getline(all, one, ';')) {
-      if (one.find_first_not_of(" \t") == std::string::npos) continue;
-      std::istringstream in(one);
-      Eigen::Vector3d a, b;
-      if (!(in >> a.x() >> a.y() >> a.z() >> b.x() >> b.y() >> b.z()) || !(in >> std::ws).eof()) {
-        throw std::invalid_argument(
-            "param exclude: expected boxes 'x0 y0 z0 x1 y1 z1' (m, in "
-            "the detections' frame) separated by ';', got '" +
-            one + "'");
-      }
-      boxes.emplace_back(a.cwiseMin(b), a.cwiseMax(b));
-    }
-    return boxes;
-  }
-
   void on_cloud(const msg::PointCloud& cloud, Context& ctx) {
     const auto& pts = cloud.points();
     const std::size_t n = static_cast<std::size_t>(cloud.width()) * cloud.height();
@@ -134,7 +134,8 @@ class GroundBasedPeople final : public Component {
     const auto found = ctx.transform(frame_, camera_frame, stamp);
     if (const auto* error = std::get_if<TransformError>(&found)) {
       ++refused_;
-      warn(ctx, "cloud dropped, no pose for its camera: " + error->message);
+      warn(ctx, "cloud dropped, no pose for its camera '" + camera_frame + "' in '" + frame_ +
+                    "': " + error->message);
       return;
     }
     const auto& world_T_camera = std::get<Eigen::Isometry3d>(found);
@@ -323,7 +324,8 @@ class DepthDetector : public Component {
     }
     const auto found = ctx.transform(frame_, std::string(msgs::frame_id(d)), d.header().stamp_ns());
     if (const auto* error = std::get_if<TransformError>(&found)) {
-      return refuse(ctx, "no pose for its camera: " + error->message);
+      return refuse(ctx, "no pose for its camera '" + std::string(msgs::frame_id(d)) + "' in '" +
+                             frame_ + "': " + error->message);
     }
     metres_.resize(n);
     const float scale = d.depth_scale() > 0 ? d.depth_scale() : 0.001F;
@@ -369,7 +371,9 @@ detection::TopviewConfig topview_config_from(const Params& p) {
 class TopviewHeads final : public DepthDetector {
  public:
   explicit TopviewHeads(Setup& setup)
-      : DepthDetector(setup), config_(topview_config_from(setup.params())) {}
+      : DepthDetector(setup),
+        config_(topview_config_from(setup.params())),
+        exclusions_(parse_boxes(setup.params().text("exclude"))) {}
 
   void stop(Context& ctx) override {
     if (!detector_) return;
@@ -386,6 +390,7 @@ class TopviewHeads final : public DepthDetector {
              const Eigen::Isometry3d& world_T_camera, const msg::DepthImage& depth,
              Context& ctx) override {
     if (!detector_) detector_.emplace(config_, floor_of(world_T_camera));
+    if (!exclusions_.empty()) detector_->set_exclusions(world_T_camera, exclusions_);
     const auto& k = intrinsics();
     frame_in_.width = width;
     frame_in_.height = height;
@@ -399,6 +404,7 @@ class TopviewHeads final : public DepthDetector {
   }
 
   detection::TopviewConfig config_;
+  std::vector<Eigen::AlignedBox3d> exclusions_;
   std::optional<detection::TopviewHeadDetector> detector_;  // from the first pose
   detection::DepthFrame frame_in_;
   std::vector<detection::PersonDetection> people_;
@@ -425,6 +431,9 @@ Contract topview_heads() {
       .param("min_area_px", std::int64_t{150}, "px", {1, 100000}, "smallest head region at 320x240")
       .param("min_aspect", d.min_aspect, "", {0.01, 1}, "short / long axis of a head region")
       .param("max_width_m", d.max_width_m, "m", {0.1, 5}, "widest head region (not a counter)")
+      .param("exclude", std::string(), {},
+             "structure that is never a head, boxes 'x0 y0 z0 x1 y1 z1; ...' (m, frame): a "
+             "door frame")
       .implementation<TopviewHeads>();
 }
 

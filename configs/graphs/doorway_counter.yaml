@@ -17,7 +17,13 @@ components:
   heads:
     type: detector.topview_heads
     host: door
-    params: { h_m: 0.15, min_height_m: 1.0 }
+    params:
+      h_m: 0.15
+      min_height_m: 1.0
+      # The wall and the lintel (configs/scenarios/doorway.yaml) with 5 cm around them: their
+      # tops are nearer the camera than it measures, and the edges of the door frame would
+      # otherwise be heads.
+      exclude: "-0.05 2.875 0 2.45 3.125 2.9; 3.55 2.875 0 6.05 3.125 2.9; 2.35 2.875 2.05 3.65 3.125 2.9"
     inputs: { depth: door/depth, camera_info: door/camera_info }
     outputs: { detections: door/heads }
   tracker:

@@ -45,3 +45,8 @@ ptg_test(components_fusion_users_test SOURCES fusion_users_test.cpp DEPS ptg_fus
          LABELS "components;sanitize")
 ptg_test(components_util_kd_tree_test SOURCES util_kd_tree_test.cpp DEPS ptg_geometry_core
          LABELS "components;sanitize")
+ptg_test(components_detector_components_test SOURCES detector_components_test.cpp
+         DEPS ptg_runtime ptg_record_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         LABELS "components;runtime" TIMEOUT 300 FASTDDS)
+target_compile_definitions(components_detector_components_test
+                           PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

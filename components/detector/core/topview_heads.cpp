@@ -366,6 +366,14 @@ TopviewHeadDetector::TopviewHeadDetector(TopviewConfig config, GroundPlane floor
   throw std::invalid_argument(text);
 }
 
+void TopviewHeadDetector::set_exclusions(const Eigen::Isometry3d& frame_T_camera,
+                                         std::vector<Eigen::AlignedBox3d> boxes) {
+  exclusion_T_camera_ = frame_T_camera.cast<float>();
+  exclusions_.clear();
+  for (const auto& b : boxes)
+    exclusions_.emplace_back(b.min().cast<float>(), b.max().cast<float>());
+}
+
 std::vector<PersonDetection> TopviewHeadDetector::detect(const DepthFrame& frame) {
   std::vector<PersonDetection> out;
   run(frame, out, false);
@@ -456,6 +464,29 @@ void TopviewHeadDetector::run(const DepthFrame& frame, std::vector<PersonDetecti
       height_[p] = ok ? static_cast<float>(
                             z * (nrm.x() * ray_x_[static_cast<std::size_t>(x)] + base) + floor_.d)
                       : 0.0f;
+    }
+  }
+
+  // 3b. Excluded structure is floor.
+  stats_.excluded_pixels = 0;
+  if (!exclusions_.empty()) {
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const auto p = static_cast<std::size_t>(y * w + x);
+        if (!valid_[p]) continue;
+        const float z = depth_[p];
+        const Eigen::Vector3f q =
+            exclusion_T_camera_ *
+            Eigen::Vector3f(static_cast<float>(ray_x_[static_cast<std::size_t>(x)]) * z,
+                            static_cast<float>(ray_y_[static_cast<std::size_t>(y)]) * z, z);
+        for (const auto& b : exclusions_) {
+          if (b.contains(q)) {
+            height_[p] = 0.0F;
+            ++stats_.excluded_pixels;
+            break;
+          }
+        }
+      }
     }
   }
 

@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "components/detector/core/person_detection.hpp"
 
 namespace ptg::detection {
@@ -112,6 +114,7 @@ struct TopviewStats {
   std::uint64_t rejected_aspect = 0;
   std::uint64_t rejected_width = 0;
   std::uint64_t detections = 0;
+  std::uint64_t excluded_pixels = 0;  // inside an excluded box: floor (last frame)
 };
 
 // The morphological building blocks on row-major float images of width x height pixels,
@@ -177,6 +180,12 @@ class TopviewHeadDetector {
   //     least twice the minimum area, less for small or elongated ones. The seed has none;
   //   distance_m: |centroid|.
   std::vector<PersonDetection> detect(const DepthFrame& frame);
+  // Structure that is never a head (a door frame, a lintel, shelves): axis-aligned boxes in the
+  // frame `frame_T_camera` maps the camera's points into (the world). Their pixels count as
+  // floor, so that neither they nor the invalid pixels beside them (too near the camera) become
+  // regional maxima. Replaces the previous ones.
+  void set_exclusions(const Eigen::Isometry3d& frame_T_camera,
+                      std::vector<Eigen::AlignedBox3d> boxes);
   // The same into `out` (cleared first), so that a caller reusing `out` allocates nothing per
   // frame once the buffers have grown to the frame size and the number of people.
   void detect(const DepthFrame& frame, std::vector<PersonDetection>& out);
@@ -204,6 +213,8 @@ class TopviewHeadDetector {
   GroundPlane floor_;
   TopviewStats stats_;
   int ww_ = 0, wh_ = 0;
+  Eigen::Isometry3f exclusion_T_camera_ = Eigen::Isometry3f::Identity();
+  std::vector<Eigen::AlignedBox3f> exclusions_;
   // Work buffers, reused across frames.
   std::vector<float> depth_, height_, thresh_, recon_;
   std::vector<std::uint8_t> valid_;
