@@ -35,7 +35,7 @@ components:
     type: detector.ground_based
     host: client1
     # The robot carries its marker cube 1.25 m high: people here are taller than 1.3 m.
-    params: { min_height_m: 1.3 }
+    params: { min_height_m: 1.3, camera: kinect_a }
     inputs: { cloud: kinect_a/points }
     outputs: { detections: detections }
   marker_cam:
@@ -59,7 +59,7 @@ components:
   people_b:
     type: detector.ground_based
     host: client2
-    params: { min_height_m: 1.3 }   # as people_a
+    params: { min_height_m: 1.3, camera: kinect_b }   # as people_a
     inputs: { cloud: kinect_b/points }
     outputs: { detections: detections }
   tof_top:

@@ -20,6 +20,7 @@ components:
     params:
       h_m: 0.15
       min_height_m: 1.0
+      camera: ceiling   # the scenario's name
       # The wall and the lintel (configs/scenarios/doorway.yaml) with 5 cm around them: their
       # tops are nearer the camera than it measures, and the edges of the door frame would
       # otherwise be heads.

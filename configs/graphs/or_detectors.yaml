@@ -23,6 +23,7 @@ replicate:
         type: detector.ground_based
         host: master
         params:
+          camera: "kinect{i}"   # the scenario's name, for pteval detections --scenario
           # The mobile robot's cube is 1.25 m high: people here are taller than 1.3 m.
           min_height_m: 1.3
           # The robot arm bolted to the OR table (configs/scenarios/or.yaml arm), with 10 cm

@@ -1,2 +1,2 @@
 ptg_executable(pteval SOURCES main.cpp
-  DEPS ptg_eval_msgs ptg_counter_zones ptg_record_core ptg_tracker_core ptg_msgs)
+  DEPS ptg_eval_msgs ptg_counter_zones ptg_record_core ptg_tracker_core ptg_msgs ptg_sim_scenario)

@@ -24,6 +24,8 @@
 #include "components/eval/core/plots.hpp"
 #include "components/eval/core/report.hpp"
 #include "components/record/core/mcap.hpp"
+#include "components/sim/core/truth.hpp"
+#include "components/sim/scenario_file.hpp"
 #include "components/tracker/core/em.hpp"
 #include "idl/msgs/serialize.hpp"
 
@@ -43,6 +45,7 @@ SYNOPSIS
     pteval flow RECORDING.mcap --zones FILE [--truth TOPIC] [--events TOPIC] [--tolerance-s S]
                   [--json FILE] [--min-accuracy X]
     pteval detections RECORDING.mcap [--truth TOPIC] [--detections TOPIC] [--threshold M]
+                      [--scenario FILE [--max-range M] [--seen-at middle|head]]
                   [--json FILE]
     pteval masks RECORDING.mcap --truth TOPIC --estimate TOPIC [--truth-file REC] [--json FILE]
     pteval poses RECORDING.mcap --estimate TOPIC [--truth TOPIC] [--max-gap-s S] [--json FILE]
@@ -81,9 +84,14 @@ COMMANDS
         A detector's Detections against the people of the GroundTruth interpolated at each
         message's stamp, per camera (the messages' camera field) and for all together: each
         frame's detections paired one to one with people within --threshold (default 0.3 m)
-        on the floor; precision and recall. Every person of the truth counts, seen by the
-        camera or not: give sim.detections the camera's view, or score one camera's field of
-        view with a scenario whose people stay in it.
+        on the floor; precision and recall. Without --scenario every person of the truth
+        counts, seen by the camera or not. --scenario FILE: a camera of that name in the
+        scenario (set the detector's camera param to it) counts only the people whose middle
+        (--seen-at middle, the default: half their height) or head (--seen-at head, 0.1 m
+        below its top: for a top-view camera) is inside its image and range, and, with the
+        detections, only those within
+        --max-range (default 6 m) of it on the floor; occlusion is not known, so people hidden
+        behind others still count as missed.
 
     masks RECORDING --truth TOPIC --estimate TOPIC
         Per-pixel precision and recall of HumanSegmentation masks (any label > 0 is human)
@@ -363,16 +371,27 @@ int flow_command(const Args& a) {
   return kOk;
 }
 
+// Recall (TP, FN) from the people seen, precision (FP) from everyone: equal without --scenario.
+ptg::eval::DetectionScores merged(ptg::eval::DetectionScores seen,
+                                  const ptg::eval::DetectionScores& everyone) {
+  seen.fp = everyone.fp;
+  seen.precision = everyone.precision;
+  return seen;
+}
+
 int detections_command(const Args& a) {
   if (a.positional.size() != 1) return usage("detections: expected one RECORDING.mcap");
   Recording rec{a.positional[0]};
   const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
   const auto detections_topic = rec.topic_for("Detections", a.text("detections"));
   std::vector<ptg::eval::Sample> truth;
+  std::map<std::uint32_t, double> height_of;  // person id -> height, m
   std::map<std::string, std::vector<ptg::eval::Sample>> per_camera;
   rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
     if (topic == truth_topic) {
-      truth.push_back(ptg::eval::truth_sample(decode<ptg::msg::GroundTruth>(payload)));
+      const auto g = decode<ptg::msg::GroundTruth>(payload);
+      for (const auto& p : g.people()) height_of[p.id()] = p.height_m();
+      truth.push_back(ptg::eval::truth_sample(g));
     } else if (topic == detections_topic) {
       const auto d = decode<ptg::msg::Detections>(payload);
       ptg::eval::Sample s{d.header().stamp_ns(), {}};
@@ -383,17 +402,50 @@ int detections_command(const Args& a) {
     }
   });
   const double threshold = a.number("threshold", 0.3);
-  std::vector<ptg::eval::Frame> all;
+  std::optional<ptg::sim::Scenario> scenario;
+  if (const auto file = a.get("scenario")) scenario = ptg::sim::load_scenario_or_throw(*file);
+  const double max_range = a.number("max-range", 6.0);
+  const std::string seen_at = a.text("seen-at", "middle");
+  if (seen_at != "middle" && seen_at != "head") {
+    return usage("detections: --seen-at expects middle or head, got '" + seen_at + "'");
+  }
+  std::vector<ptg::eval::Frame> all, all_everyone;
   std::string json = "[";
   std::cout << rec.file << ": " << per_camera.size() << " cameras\n";
   for (auto& [camera, samples] : per_camera) {
-    const auto frames = ptg::eval::align(truth, std::move(samples), ptg::eval::kTruthGapNs);
-    const auto scores = ptg::eval::score_detections(frames, threshold);
+    const ptg::sim::Camera* cam = scenario ? scenario->camera(camera) : nullptr;
+    if (scenario && cam == nullptr) {
+      std::cerr << "pteval: camera '" << camera
+                << "' is not in the scenario: all its truth counts\n";
+    }
+    std::vector<ptg::eval::Sample> seen = truth;
+    if (cam != nullptr) {
+      const Eigen::Vector2d at = cam->pose.translation().head<2>();
+      const auto near = [&](const ptg::eval::Object& o) {
+        return (Eigen::Vector2d(o.x, o.y) - at).norm() <= max_range;
+      };
+      for (auto& s : seen) {
+        std::erase_if(s.objects, [&](const ptg::eval::Object& o) {
+          const double h = height_of.count(o.id) != 0 ? height_of.at(o.id) : 1.75;
+          const double z = seen_at == "head" ? h - 0.1 : h / 2;
+          return !near(o) || !ptg::sim::camera_sees(*cam, Eigen::Vector3d(o.x, o.y, z));
+        });
+      }
+      for (auto& s : samples) std::erase_if(s.objects, [&](const auto& o) { return !near(o); });
+    }
+    // Recall against the people the camera sees; precision against everyone, so that a person
+    // at the edge of the view, found though counted unseen, is not a false detection.
+    const auto frames = ptg::eval::align(seen, samples, ptg::eval::kTruthGapNs);
+    const auto everyone = ptg::eval::align(truth, std::move(samples), ptg::eval::kTruthGapNs);
+    const auto scores = merged(ptg::eval::score_detections(frames, threshold),
+                               ptg::eval::score_detections(everyone, threshold));
     std::cout << "\n" << camera << ": " << ptg::eval::to_table(scores);
     json += (json.size() > 1 ? "," : "") + ptg::eval::to_json(scores);
     all.insert(all.end(), frames.begin(), frames.end());
+    all_everyone.insert(all_everyone.end(), everyone.begin(), everyone.end());
   }
-  const auto total = ptg::eval::score_detections(all, threshold);
+  const auto total = merged(ptg::eval::score_detections(all, threshold),
+                            ptg::eval::score_detections(all_everyone, threshold));
   std::cout << "\nall cameras: " << ptg::eval::to_table(total);
   json += (json.size() > 1 ? "," : "") + ptg::eval::to_json(total) + "]\n";
   if (const auto f = a.get("json"); f && !write_file(*f, json)) return kInvalid;
@@ -601,7 +653,9 @@ int main(int argc, char** argv) {
         tracks_command}},
       {"flow", {{"zones", "truth", "events", "tolerance-s", "json", "min-accuracy"}, flow_command}},
       {"masks", {{"truth", "estimate", "truth-file", "json"}, masks_command}},
-      {"detections", {{"truth", "detections", "threshold", "json"}, detections_command}},
+      {"detections",
+       {{"truth", "detections", "threshold", "json", "scenario", "max-range", "seen-at"},
+        detections_command}},
       {"poses", {{"estimate", "truth", "max-gap-s", "json"}, poses_command}},
       {"em", {{"truth", "detections", "radius", "iterations"}, em_command}},
       {"sweep", {{"o", "threshold", "states", "truth", "tracks"}, sweep_command}},
