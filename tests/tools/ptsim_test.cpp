@@ -100,6 +100,20 @@ TEST_F(Ptsim, PreviewAndCalibrationDescribeTheRig) {
       ptsim({"preview", "configs/scenarios/demo.yaml", "-o", "/nonexistent/dir/x.svg"}).status, 3);
 }
 
+// The graphs' calibration files are ptsim's output for their scenarios: a camera moved in a
+// scenario without rewriting its calibration would place every detection wrongly.
+TEST_F(Ptsim, CommittedCalibrationsMatchTheirScenarios) {
+  for (const char* rig : {"demo", "or", "doorway"}) {
+    const auto written = dir_ / (std::string(rig) + ".yaml");
+    const auto scenario = "configs/scenarios/" + std::string(rig) + ".yaml";
+    ASSERT_EQ(ptsim({"calibration", scenario, "-o", written.string()}).status, 0) << rig;
+    EXPECT_EQ(testing::read_text(written),
+              testing::read_text("configs/calibration/" + std::string(rig) + ".yaml"))
+        << rig << ": run ptsim calibration " << scenario << " -o configs/calibration/" << rig
+        << ".yaml";
+  }
+}
+
 TEST_F(Ptsim, ReportsWhatARecordingHolds) {
   const auto recording = dir_ / "run.mcap";
   {
