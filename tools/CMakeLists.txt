@@ -1,6 +1,7 @@
 add_subdirectory(ptgraph)
 add_subdirectory(ptsim)
 add_subdirectory(pteval)
+add_subdirectory(ptfloor)
 if(PTG_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

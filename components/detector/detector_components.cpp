@@ -9,6 +9,7 @@
 #include "components/api/component.hpp"
 #include "components/api/registry.hpp"
 #include "components/detector/core/ground_based.hpp"
+#include "components/detector/core/ground_plane.hpp"
 #include "components/detector/core/topview_heads.hpp"
 #include "components/detector/core/user_segmentation.hpp"
 #include "components/detector/hog_classifier.hpp"
@@ -117,6 +118,24 @@ class GroundBasedPeople final : public Component {
     return plane;
   }
 
+  // The floor among the cloud's planes (RANSAC, seed 004's automatic mode): the lowest plane
+  // whose normal is within 45 degrees of `up` (camera frame).
+  static std::optional<detection::PlaneCandidate> estimate_ground(const msg::PointCloud& cloud,
+                                                                  const Eigen::Vector3d& up) {
+    const auto& pts = cloud.points();
+    std::vector<Eigen::Vector3f> points;
+    points.reserve(pts.x().size());
+    for (std::size_t i = 0; i < pts.x().size(); ++i) {
+      points.emplace_back(pts.x()[i], pts.y()[i], pts.z()[i]);
+    }
+    const auto planes = detection::find_planes(points, {});
+    detection::GroundChoice choice;
+    choice.up_hint = up;
+    const auto chosen = detection::choose_ground(planes, choice);
+    if (!chosen) return std::nullopt;
+    return planes[*chosen];
+  }
+
   void on_cloud(const msg::PointCloud& cloud, Context& ctx) {
     const auto& pts = cloud.points();
     const std::size_t n = static_cast<std::size_t>(cloud.width()) * cloud.height();
@@ -143,6 +162,21 @@ class GroundBasedPeople final : public Component {
       // The world's floor (z = 0) seen from the camera: n = R^T e_z, d = the camera's height.
       detection::GroundPlane plane{world_T_camera.linear().transpose() * Eigen::Vector3d::UnitZ(),
                                    world_T_camera.translation().z()};
+      if (ground_mode_ == "auto") {
+        const auto estimated = estimate_ground(cloud, plane.normal);
+        if (!estimated) {
+          ++refused_;
+          warn(ctx,
+               "cloud dropped: ground auto found no plane within 45 degrees of the "
+               "calibration's up among this cloud's points (tried again on the next)");
+          return;
+        }
+        ctx.log(LogLevel::kInfo,
+                "ground estimated: camera " + std::to_string(estimated->camera_height_m) +
+                    " m above it, tilted " + std::to_string(estimated->tilt_deg) +
+                    " degrees (the calibration says " + std::to_string(plane.d) + " m)");
+        plane = estimated->plane;
+      }
       detector_.emplace(config_, plane);
     }
     if (!exclusions_.empty()) detector_->set_exclusions(world_T_camera, exclusions_);
@@ -220,9 +254,10 @@ Contract ground_based() {
       .param("max_width_m", d.max_width_m, "m", {0.1, 20}, "widest cluster (voxel count)")
       .param("heads_min_distance_m", d.heads_min_distance_m, "m", {0.05, 2},
              "two heads closer than this on the floor are one person")
-      .param("ground", std::string("calibration"), {"calibration", "plane"},
+      .param("ground", std::string("calibration"), {"calibration", "plane", "auto"},
              "calibration: the world's floor (z = 0) through the camera's pose; plane: "
-             "ground_plane")
+             "ground_plane; auto: the lowest plane of the first cloud near the calibration's up "
+             "(RANSAC)")
       .param("ground_plane", std::string(), {},
              "'a b c d': a x + b y + c z + d = 0 in the camera frame (PCL's convention)")
       .param("refit_ground", d.refit_ground, "refit the plane to each cloud's floor points")

@@ -44,6 +44,12 @@ ptg_test(ptsim_cli_test SOURCES ptsim_test.cpp
 target_compile_definitions(ptsim_cli_test PRIVATE PTG_PTSIM="$<TARGET_FILE:ptsim>"
                            PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ptsim_cli_test ptsim)
+# ptfloor as a user runs it.
+ptg_test(ptfloor_cli_test SOURCES ptfloor_test.cpp DEPS ptg_process ptg::dep::eigen
+         LABELS "tools" TIMEOUT 120)
+target_compile_definitions(ptfloor_cli_test PRIVATE PTG_PTFLOOR="$<TARGET_FILE:ptfloor>"
+                           PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(ptfloor_cli_test ptfloor)
 # Issue 6's accuracy goals, scored by pteval on the simulated scenes, and the flow counter killed
 # mid-run. Alone on the machine: a loaded machine delays messages on the simulated clock.
 ptg_test(accuracy_test SOURCES accuracy_test.cpp DEPS ptg_process ptg_record_core ptg_msgs
