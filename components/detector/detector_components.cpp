@@ -366,7 +366,7 @@ class DepthDetector : public Component {
     const float scale = d.depth_scale() > 0 ? d.depth_scale() : 0.001F;
     for (int v = 0; v < height; ++v) {
       const auto* row = d.data().data() + static_cast<std::size_t>(v) * d.step();
-      for (int u = 0; u < width; ++u) {
+      for (std::size_t u = 0; u < static_cast<std::size_t>(width); ++u) {
         float m = 0;
         if (bytes == 2) {
           const auto raw = static_cast<std::uint16_t>(row[2 * u] | (row[2 * u + 1] << 8));
@@ -374,8 +374,7 @@ class DepthDetector : public Component {
         } else {
           std::memcpy(&m, row + 4 * u, 4);
         }
-        metres_[static_cast<std::size_t>(v) * static_cast<std::size_t>(width) +
-                static_cast<std::size_t>(u)] = m;
+        metres_[static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + u] = m;
       }
     }
     frame(metres_, width, height, std::get<Eigen::Isometry3d>(found), d, ctx);

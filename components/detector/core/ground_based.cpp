@@ -105,8 +105,9 @@ struct GroundBasedDetector::Cluster {
   double min_x = 0, max_x = 0;          // along the ground's horizontal axis across the view
 };
 
-GroundBasedDetector::GroundBasedDetector(GroundBasedConfig config, GroundPlane ground_in_camera)
-    : config_(std::move(config)), ground_(ground_in_camera), frame_ground_(ground_in_camera) {
+GroundBasedDetector::GroundBasedDetector(const GroundBasedConfig& config,
+                                         const GroundPlane& ground_in_camera)
+    : config_(config), ground_(ground_in_camera), frame_ground_(ground_in_camera) {
   if (const auto p = config_.problems(); !p.empty()) {
     std::string message = "ground-based detector:";
     for (const auto& line : p) message += " " + line + ";";
@@ -125,7 +126,7 @@ GroundBasedDetector::GroundBasedDetector(GroundBasedConfig config, GroundPlane g
 }
 
 void GroundBasedDetector::set_exclusions(const Eigen::Isometry3d& frame_T_camera,
-                                         std::vector<Eigen::AlignedBox3d> boxes) {
+                                         const std::vector<Eigen::AlignedBox3d>& boxes) {
   exclusion_T_camera_ = frame_T_camera.cast<float>();
   exclusions_.clear();
   for (const auto& b : boxes)

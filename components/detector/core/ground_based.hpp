@@ -117,7 +117,7 @@ class GroundBasedDetector {
  public:
   // Throws std::invalid_argument listing config.problems(), or for a plane whose normal is not
   // a unit vector.
-  GroundBasedDetector(GroundBasedConfig config, GroundPlane ground_in_camera);
+  GroundBasedDetector(const GroundBasedConfig& config, const GroundPlane& ground_in_camera);
 
   // People in the camera frame. Without a classifier confidence is 1 for every person kept.
   // Without valid intrinsics they are fitted from the cloud's own points (once per cloud size);
@@ -130,7 +130,7 @@ class GroundBasedDetector {
   // axis-aligned boxes in a frame `frame_T_camera` maps the cloud into (the world). Replaces the
   // previous ones; an empty list removes them.
   void set_exclusions(const Eigen::Isometry3d& frame_T_camera,
-                      std::vector<Eigen::AlignedBox3d> boxes);
+                      const std::vector<Eigen::AlignedBox3d>& boxes);
 
   const GroundPlane& configured_ground() const { return ground_; }
   // The plane the last frame measured heights from (refitted, or the configured one).

@@ -367,7 +367,7 @@ TopviewHeadDetector::TopviewHeadDetector(TopviewConfig config, GroundPlane floor
 }
 
 void TopviewHeadDetector::set_exclusions(const Eigen::Isometry3d& frame_T_camera,
-                                         std::vector<Eigen::AlignedBox3d> boxes) {
+                                         const std::vector<Eigen::AlignedBox3d>& boxes) {
   exclusion_T_camera_ = frame_T_camera.cast<float>();
   exclusions_.clear();
   for (const auto& b : boxes)

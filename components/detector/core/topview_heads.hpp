@@ -185,7 +185,7 @@ class TopviewHeadDetector {
   // floor, so that neither they nor the invalid pixels beside them (too near the camera) become
   // regional maxima. Replaces the previous ones.
   void set_exclusions(const Eigen::Isometry3d& frame_T_camera,
-                      std::vector<Eigen::AlignedBox3d> boxes);
+                      const std::vector<Eigen::AlignedBox3d>& boxes);
   // The same into `out` (cleared first), so that a caller reusing `out` allocates nothing per
   // frame once the buffers have grown to the frame size and the number of people.
   void detect(const DepthFrame& frame, std::vector<PersonDetection>& out);
