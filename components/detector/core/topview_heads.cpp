@@ -347,8 +347,9 @@ void reconstruct(int w, int h, std::vector<float>& marker, const std::vector<flo
 // ---------------------------------------------------------------------------------------------
 // The detector.
 
-TopviewHeadDetector::TopviewHeadDetector(TopviewConfig config, GroundPlane floor_in_camera)
-    : config_(std::move(config)), floor_(floor_in_camera) {
+TopviewHeadDetector::TopviewHeadDetector(const TopviewConfig& config,
+                                         const GroundPlane& floor_in_camera)
+    : config_(config), floor_(floor_in_camera) {
   auto problems = config_.problems();
   const double norm = floor_.normal.norm();
   if (!std::isfinite(norm) || norm == 0) {
@@ -584,7 +585,7 @@ void TopviewHeadDetector::run(const DepthFrame& frame, std::vector<PersonDetecti
     }
     double su = 0, sv = 0, suu = 0, svv = 0, suv = 0;
     for (int i = 0; i < end; ++i) {
-      const double u = list[i] % w, v = list[i] / w;
+      const auto u = static_cast<double>(list[i] % w), v = static_cast<double>(list[i] / w);
       su += u;
       sv += v;
       suu += u * u;

@@ -165,7 +165,7 @@ class TopviewHeadDetector {
   // floor_in_camera.d is the camera's height above the floor (e.g. from find_planes and
   // choose_ground). Throws std::invalid_argument for config problems, a zero or non-finite
   // normal (it is normalised), or d <= 0 (the camera is not above the floor).
-  TopviewHeadDetector(TopviewConfig config, GroundPlane floor_in_camera);
+  TopviewHeadDetector(const TopviewConfig& config, const GroundPlane& floor_in_camera);
 
   // The heads in the frame, in the camera's optical frame, in raster order of the regions'
   // first pixels. A bad frame (width or height <= 0, metres.size() != width * height, intrinsics

@@ -56,8 +56,8 @@ std::vector<std::string> UserConfig::problems() const {
   return p;
 }
 
-UserSegmenter::UserSegmenter(UserConfig config, GroundPlane floor_in_camera)
-    : config_(std::move(config)), floor_(std::move(floor_in_camera)) {
+UserSegmenter::UserSegmenter(const UserConfig& config, const GroundPlane& floor_in_camera)
+    : config_(config), floor_(floor_in_camera) {
   auto problems = config_.problems();
   if (!floor_.normal.allFinite() || std::abs(floor_.normal.norm() - 1.0) > 1e-3 ||
       !std::isfinite(floor_.d)) {
@@ -372,7 +372,8 @@ bool UserSegmenter::make_user(const UserFrame& frame, const Component& comp, std
   det.height_m = top_h;
   det.width_m = hi_x - lo_x;
   // Confidence: the share of the user's points that SOR kept (1 for a clean silhouette).
-  det.confidence = before_sor > 0 ? static_cast<double>(cloud.size()) / before_sor : 0.0;
+  det.confidence =
+      before_sor > 0 ? static_cast<double>(cloud.size()) / static_cast<double>(before_sor) : 0.0;
   det.distance_m = centroid.norm();
   return true;
 }

@@ -130,7 +130,7 @@ class UserSegmenter {
  public:
   // Throws std::invalid_argument when the config has problems or the floor's normal is not a
   // finite unit vector.
-  UserSegmenter(UserConfig config, GroundPlane floor_in_camera);
+  UserSegmenter(const UserConfig& config, const GroundPlane& floor_in_camera);
 
   UserFrameResult segment(const UserFrame& frame);
   // The same, into a caller-kept result whose vectors are reused.

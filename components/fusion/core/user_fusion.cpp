@@ -47,7 +47,7 @@ std::vector<std::string> FusionConfig::problems() const {
   return p;
 }
 
-UserFusion::UserFusion(FusionConfig config) : config_(std::move(config)) {
+UserFusion::UserFusion(const FusionConfig& config) : config_(config) {
   const auto problems = config_.problems();
   if (problems.empty()) return;
   std::string text = "user fusion configuration:";

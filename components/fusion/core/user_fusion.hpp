@@ -76,7 +76,7 @@ struct FusionStats {
 
 class UserFusion {
  public:
-  explicit UserFusion(FusionConfig config);  // throws std::invalid_argument
+  explicit UserFusion(const FusionConfig& config);  // throws std::invalid_argument
 
   // Keeps the camera's latest users (replacing its previous ones).
   void add(const CameraUsers& users);

@@ -27,9 +27,9 @@ float squared_distance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
 // this measured faster than a bounded binary heap (its sift branches mispredict) and than sorted
 // insertion (1.2 - 1.5x).
 struct KdTree::KnnCandidates {
-  std::uint64_t* keys;
-  std::size_t k;
-  std::size_t capacity;  // >= k + 1
+  std::uint64_t* keys = nullptr;  // the caller's scratch buffer, not owned
+  std::size_t k = 0;
+  std::size_t capacity = 0;  // >= k + 1
   std::size_t count = 0;
   float bound = std::numeric_limits<float>::infinity();
 
