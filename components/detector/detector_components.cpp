@@ -50,6 +50,53 @@ std::vector<Eigen::AlignedBox3d> parse_boxes(const std::string& text) {
   return boxes;
 }
 
+// What a detector refused, counted; logged at most every 5 s with the count so far.
+class Refusals {
+ public:
+  void add(Context& ctx, const std::string& text) {
+    ++count_;
+    if (warned_at_ != 0 && ctx.now_ns() - warned_at_ < kWarnEveryNs) return;
+    warned_at_ = ctx.now_ns();
+    ctx.log(LogLevel::kWarning, text + " (" + std::to_string(count_) + " so far)");
+  }
+  std::uint64_t count() const { return count_; }
+
+ private:
+  std::uint64_t count_ = 0;
+  TimeNs warned_at_ = 0;
+};
+
+// The world's floor (z = 0) seen from the camera: n = R^T e_z, d = the camera's height.
+detection::GroundPlane floor_of(const Eigen::Isometry3d& world_T_camera) {
+  return {world_T_camera.linear().transpose() * Eigen::Vector3d::UnitZ(),
+          world_T_camera.translation().z()};
+}
+
+// A camera frame's people as Detections in `frame` (world_T_camera: the pose at the stamp).
+msg::Detections detections_message(TimeNs stamp, const std::string& frame,
+                                   const std::string& camera,
+                                   const std::vector<detection::PersonDetection>& people,
+                                   const Eigen::Isometry3d& world_T_camera) {
+  msg::Detections out;
+  out.header().stamp_ns(stamp);
+  msgs::set_frame_id(out, frame);
+  out.camera(camera.substr(0, msgs::kMaxNameLength));
+  std::uint32_t index = 0;
+  for (const auto& p : people) {
+    msg::Detection d;
+    d.index(index++);
+    set(d.centroid(), world_T_camera * p.centroid);
+    set(d.bottom(), world_T_camera * p.bottom);
+    set(d.top(), world_T_camera * p.top);
+    d.height_m(static_cast<float>(p.height_m));
+    d.width_m(static_cast<float>(p.width_m));
+    d.confidence(static_cast<float>(p.confidence));
+    d.distance_m(static_cast<float>(p.distance_m));
+    out.items().push_back(d);
+  }
+  return out;
+}
+
 detection::GroundBasedConfig config_from(const Params& p) {
   detection::GroundBasedConfig c;
   c.voxel_m = p.number("voxel_m");
@@ -93,7 +140,7 @@ class GroundBasedPeople final : public Component {
     if (!detector_) return;
     const auto& s = detector_->stats();
     ctx.log(LogLevel::kInfo, std::to_string(s.frames) + " clouds, " + std::to_string(people_) +
-                                 " people; refused: " + std::to_string(refused_) +
+                                 " people; refused: " + std::to_string(refusals_.count()) +
                                  " clouds (size, calibration), " + std::to_string(s.rejected_size) +
                                  " clusters by size, " + std::to_string(s.rejected_height) +
                                  " by height, " + std::to_string(s.rejected_confidence) +
@@ -141,34 +188,30 @@ class GroundBasedPeople final : public Component {
     const std::size_t n = static_cast<std::size_t>(cloud.width()) * cloud.height();
     if (n == 0 || pts.x().size() != n || pts.y().size() != n || pts.z().size() != n ||
         (!cloud.rgb().empty() && cloud.rgb().size() != 3 * n)) {
-      ++refused_;
-      warn(ctx, "cloud refused: " + std::to_string(cloud.width()) + "x" +
-                    std::to_string(cloud.height()) + " points but " +
-                    std::to_string(pts.x().size()) + " x, " + std::to_string(pts.z().size()) +
-                    " z values and " + std::to_string(cloud.rgb().size()) + " colour bytes");
+      refusals_.add(ctx, "cloud refused: " + std::to_string(cloud.width()) + "x" +
+                             std::to_string(cloud.height()) + " points but " +
+                             std::to_string(pts.x().size()) + " x, " +
+                             std::to_string(pts.z().size()) + " z values and " +
+                             std::to_string(cloud.rgb().size()) + " colour bytes");
       return;
     }
     const std::string camera_frame(msgs::frame_id(cloud));
     const auto stamp = cloud.header().stamp_ns();
     const auto found = ctx.transform(frame_, camera_frame, stamp);
     if (const auto* error = std::get_if<TransformError>(&found)) {
-      ++refused_;
-      warn(ctx, "cloud dropped, no pose for its camera '" + camera_frame + "' in '" + frame_ +
-                    "': " + error->message);
+      refusals_.add(ctx, "cloud dropped, no pose for its camera '" + camera_frame + "' in '" +
+                             frame_ + "': " + error->message);
       return;
     }
     const auto& world_T_camera = std::get<Eigen::Isometry3d>(found);
     if (!detector_) {
-      // The world's floor (z = 0) seen from the camera: n = R^T e_z, d = the camera's height.
-      detection::GroundPlane plane{world_T_camera.linear().transpose() * Eigen::Vector3d::UnitZ(),
-                                   world_T_camera.translation().z()};
+      auto plane = floor_of(world_T_camera);
       if (ground_mode_ == "auto") {
         const auto estimated = estimate_ground(cloud, plane.normal);
         if (!estimated) {
-          ++refused_;
-          warn(ctx,
-               "cloud dropped: ground auto found no plane within 45 degrees of the "
-               "calibration's up among this cloud's points (tried again on the next)");
+          refusals_.add(ctx,
+                        "cloud dropped: ground auto found no plane within 45 degrees of the "
+                        "calibration's up among this cloud's points (tried again on the next)");
           return;
         }
         ctx.log(LogLevel::kInfo,
@@ -196,31 +239,8 @@ class GroundBasedPeople final : public Component {
       score = [this](const detection::PersonWindow& w) { return classifier_->evaluate(w); };
     }
     const auto people = detector_->detect(view, intrinsics_, score);
-    msg::Detections out;
-    out.header().stamp_ns(stamp);
-    msgs::set_frame_id(out, frame_);
-    out.camera(camera_.substr(0, msgs::kMaxNameLength));
-    std::uint32_t index = 0;
-    for (const auto& p : people) {
-      msg::Detection d;
-      d.index(index++);
-      set(d.centroid(), world_T_camera * p.centroid);
-      set(d.bottom(), world_T_camera * p.bottom);
-      set(d.top(), world_T_camera * p.top);
-      d.height_m(static_cast<float>(p.height_m));
-      d.width_m(static_cast<float>(p.width_m));
-      d.confidence(static_cast<float>(p.confidence));
-      d.distance_m(static_cast<float>(p.distance_m));
-      out.items().push_back(d);
-    }
     people_ += people.size();
-    ctx.emit("detections", std::move(out));
-  }
-
-  void warn(Context& ctx, const std::string& text) {
-    if (ctx.now_ns() - warned_at_ < kWarnEveryNs && warned_at_ != 0) return;
-    warned_at_ = ctx.now_ns();
-    ctx.log(LogLevel::kWarning, text + " (" + std::to_string(refused_) + " so far)");
+    ctx.emit("detections", detections_message(stamp, frame_, camera_, people, world_T_camera));
   }
 
   detection::GroundBasedConfig config_;
@@ -233,9 +253,8 @@ class GroundBasedPeople final : public Component {
   std::vector<Eigen::AlignedBox3d> exclusions_;
   detection::Intrinsics intrinsics_;
   std::size_t intrinsics_size_ = 0;
-  std::uint64_t refused_ = 0;
+  Refusals refusals_;
   std::uint64_t people_ = 0;
-  TimeNs warned_at_ = 0;
 };
 
 Contract ground_based() {
@@ -291,49 +310,22 @@ class DepthDetector : public Component {
                               [this](const msg::DepthImage& d, Context& ctx) { on_depth(d, ctx); });
   }
 
-  // The frame in metres with its intrinsics, in the camera frame, and the camera's pose.
-  virtual void frame(const std::vector<float>& metres, int width, int height,
-                     const Eigen::Isometry3d& world_T_camera, const msg::DepthImage& depth,
-                     Context& ctx) = 0;
+  // The frame in metres with its intrinsics (camera frame), and the camera's pose at its stamp.
+  virtual void frame(const detection::DepthFrame& depth, const Eigen::Isometry3d& world_T_camera,
+                     const msg::DepthImage& image, Context& ctx) = 0;
 
-  msg::Detections detections_message(const msg::DepthImage& depth,
+  msg::Detections detections_message(const msg::DepthImage& image,
                                      const std::vector<detection::PersonDetection>& people,
                                      const Eigen::Isometry3d& world_T_camera) const {
-    msg::Detections out;
-    out.header().stamp_ns(depth.header().stamp_ns());
-    msgs::set_frame_id(out, frame_);
-    out.camera(camera_.substr(0, msgs::kMaxNameLength));
-    std::uint32_t index = 0;
-    for (const auto& p : people) {
-      msg::Detection d;
-      d.index(index++);
-      set(d.centroid(), world_T_camera * p.centroid);
-      set(d.bottom(), world_T_camera * p.bottom);
-      set(d.top(), world_T_camera * p.top);
-      d.height_m(static_cast<float>(p.height_m));
-      d.width_m(static_cast<float>(p.width_m));
-      d.confidence(static_cast<float>(p.confidence));
-      d.distance_m(static_cast<float>(p.distance_m));
-      out.items().push_back(d);
-    }
-    return out;
-  }
-
-  static detection::GroundPlane floor_of(const Eigen::Isometry3d& world_T_camera) {
-    return {world_T_camera.linear().transpose() * Eigen::Vector3d::UnitZ(),
-            world_T_camera.translation().z()};
+    return component::detections_message(image.header().stamp_ns(), frame_, camera_, people,
+                                         world_T_camera);
   }
 
   void refuse(Context& ctx, const std::string& why) {
-    ++refused_;
-    if (warned_at_ != 0 && ctx.now_ns() - warned_at_ < kWarnEveryNs) return;
-    warned_at_ = ctx.now_ns();
-    ctx.log(LogLevel::kWarning,
-            "depth frame refused: " + why + " (" + std::to_string(refused_) + " so far)");
+    refusals_.add(ctx, "depth frame refused: " + why);
   }
 
-  const detection::Intrinsics& intrinsics() const { return intrinsics_; }
-  std::uint64_t refused() const { return refused_; }
+  std::uint64_t refused() const { return refusals_.count(); }
   std::string frame_;
   std::string camera_;
 
@@ -362,7 +354,14 @@ class DepthDetector : public Component {
       return refuse(ctx, "no pose for its camera '" + std::string(msgs::frame_id(d)) + "' in '" +
                              frame_ + "': " + error->message);
     }
-    metres_.resize(n);
+    frame_in_.width = width;
+    frame_in_.height = height;
+    frame_in_.fx = intrinsics_.fx;
+    frame_in_.fy = intrinsics_.fy;
+    frame_in_.cx = intrinsics_.cx;
+    frame_in_.cy = intrinsics_.cy;
+    auto& metres = frame_in_.metres;
+    metres.resize(n);
     const float scale = d.depth_scale() > 0 ? d.depth_scale() : 0.001F;
     for (int v = 0; v < height; ++v) {
       const auto* row = d.data().data() + static_cast<std::size_t>(v) * d.step();
@@ -374,17 +373,16 @@ class DepthDetector : public Component {
         } else {
           std::memcpy(&m, row + 4 * u, 4);
         }
-        metres_[static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + u] = m;
+        metres[static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + u] = m;
       }
     }
-    frame(metres_, width, height, std::get<Eigen::Isometry3d>(found), d, ctx);
+    frame(frame_in_, std::get<Eigen::Isometry3d>(found), d, ctx);
   }
 
   detection::Intrinsics intrinsics_;
   std::pair<std::uint32_t, std::uint32_t> info_size_{0, 0};
-  std::vector<float> metres_;
-  std::uint64_t refused_ = 0;
-  TimeNs warned_at_ = 0;
+  detection::DepthFrame frame_in_;  // reused: no allocation per frame once grown
+  Refusals refusals_;
 };
 
 detection::TopviewConfig topview_config_from(const Params& p) {
@@ -420,27 +418,17 @@ class TopviewHeads final : public DepthDetector {
   }
 
  private:
-  void frame(const std::vector<float>& metres, int width, int height,
-             const Eigen::Isometry3d& world_T_camera, const msg::DepthImage& depth,
-             Context& ctx) override {
+  void frame(const detection::DepthFrame& depth, const Eigen::Isometry3d& world_T_camera,
+             const msg::DepthImage& image, Context& ctx) override {
     if (!detector_) detector_.emplace(config_, floor_of(world_T_camera));
     if (!exclusions_.empty()) detector_->set_exclusions(world_T_camera, exclusions_);
-    const auto& k = intrinsics();
-    frame_in_.width = width;
-    frame_in_.height = height;
-    frame_in_.metres = metres;
-    frame_in_.fx = k.fx;
-    frame_in_.fy = k.fy;
-    frame_in_.cx = k.cx;
-    frame_in_.cy = k.cy;
-    detector_->detect(frame_in_, people_);
-    ctx.emit("detections", detections_message(depth, people_, world_T_camera));
+    detector_->detect(depth, people_);
+    ctx.emit("detections", detections_message(image, people_, world_T_camera));
   }
 
   detection::TopviewConfig config_;
   std::vector<Eigen::AlignedBox3d> exclusions_;
   std::optional<detection::TopviewHeadDetector> detector_;  // from the first pose
-  detection::DepthFrame frame_in_;
   std::vector<detection::PersonDetection> people_;
 };
 
@@ -502,23 +490,14 @@ class Users final : public DepthDetector {
   }
 
  private:
-  void frame(const std::vector<float>& metres, int width, int height,
-             const Eigen::Isometry3d& world_T_camera, const msg::DepthImage& depth,
-             Context& ctx) override {
+  void frame(const detection::DepthFrame& depth, const Eigen::Isometry3d& world_T_camera,
+             const msg::DepthImage& image, Context& ctx) override {
     if (!segmenter_) segmenter_.emplace(config_, floor_of(world_T_camera));
-    const auto& k = intrinsics();
-    frame_in_.width = width;
-    frame_in_.height = height;
-    frame_in_.metres = metres;
-    frame_in_.fx = k.fx;
-    frame_in_.fy = k.fy;
-    frame_in_.cx = k.cx;
-    frame_in_.cy = k.cy;
-    segmenter_->segment(frame_in_, result_);
-    ctx.emit("detections", detections_message(depth, result_.detections, world_T_camera));
+    segmenter_->segment(depth, result_);
+    ctx.emit("detections", detections_message(image, result_.detections, world_T_camera));
     if (!clouds_read_) return;
     msg::HumanClouds clouds;
-    clouds.header().stamp_ns(depth.header().stamp_ns());
+    clouds.header().stamp_ns(image.header().stamp_ns());
     msgs::set_frame_id(clouds, frame_);
     const Eigen::Isometry3f to_world = world_T_camera.cast<float>();
     for (std::size_t i = 0; i < result_.clouds.size() && i < kMaxClouds; ++i) {
@@ -548,7 +527,6 @@ class Users final : public DepthDetector {
   float cloud_voxel_;
   bool clouds_read_;
   std::optional<detection::UserSegmenter> segmenter_;  // from the first pose
-  detection::UserFrame frame_in_;
   detection::UserFrameResult result_;
 };
 

@@ -127,7 +127,7 @@ std::optional<double> hit_box(const Box& box, const Eigen::Vector3d& o, const Ei
 }
 
 struct Render {
-  UserFrame frame;
+  DepthFrame frame;
   std::vector<std::uint8_t> is_person;  // per pixel
 };
 
@@ -135,7 +135,7 @@ struct Render {
 Render render(const Scene& scene, const Camera& cam, std::mt19937& rng, bool noise = true,
               bool holes = true) {
   Render r;
-  UserFrame& f = r.frame;
+  DepthFrame& f = r.frame;
   f.width = cam.width;
   f.height = cam.height;
   f.fx = cam.fx;
@@ -403,21 +403,21 @@ TEST(UserSegmenterTest, BadFramesAreCountedAndNeverCrash) {
   learn_empty(seg, Scene{}, cam, rng, 15);
   Scene scene;
   scene.people = {{0.0, 3.2, 1.8}};
-  const UserFrame good = render(scene, cam, rng).frame;
+  const DepthFrame good = render(scene, cam, rng).frame;
 
-  UserFrame mismatch = good;
+  DepthFrame mismatch = good;
   mismatch.metres.pop_back();
-  UserFrame no_fx = good;
+  DepthFrame no_fx = good;
   no_fx.fx = 0;
-  UserFrame nan_fy = good;
+  DepthFrame nan_fy = good;
   nan_fy.fy = std::numeric_limits<double>::quiet_NaN();
-  UserFrame inf_cx = good;
+  DepthFrame inf_cx = good;
   inf_cx.cx = std::numeric_limits<double>::infinity();
-  UserFrame empty;
-  UserFrame negative = good;
+  DepthFrame empty;
+  DepthFrame negative = good;
   negative.width = -160;
   negative.height = -120;
-  for (const UserFrame* f : {&mismatch, &no_fx, &nan_fy, &inf_cx, &empty, &negative}) {
+  for (const DepthFrame* f : {&mismatch, &no_fx, &nan_fy, &inf_cx, &empty, &negative}) {
     const auto r = seg.segment(*f);
     EXPECT_TRUE(r.detections.empty());
     EXPECT_TRUE(r.clouds.empty());
@@ -426,12 +426,12 @@ TEST(UserSegmenterTest, BadFramesAreCountedAndNeverCrash) {
   EXPECT_EQ(seg.stats().bad_frames, 6U);
 
   // A frame with no depth at all, and one of zeros and negatives: no users, pixels counted.
-  UserFrame all_nan = good;
+  DepthFrame all_nan = good;
   std::fill(all_nan.metres.begin(), all_nan.metres.end(), kNaN);
   const std::uint64_t invalid_before = seg.stats().invalid_pixels;
   EXPECT_TRUE(seg.segment(all_nan).detections.empty());
   EXPECT_EQ(seg.stats().invalid_pixels - invalid_before, all_nan.metres.size());
-  UserFrame zeros = good;
+  DepthFrame zeros = good;
   for (std::size_t i = 0; i < zeros.metres.size(); ++i) zeros.metres[i] = i % 2 ? 0.0F : -1.0F;
   EXPECT_TRUE(seg.segment(zeros).detections.empty());
 
@@ -458,7 +458,7 @@ TEST(UserSegmenterTest, ReusedResultAndTimingOnVga) {
     config.sor_k = sor_k;
     UserSegmenter seg(config, cam.floor());
     learn_empty(seg, Scene{}, cam, rng, config.learning_frames);
-    std::vector<UserFrame> frames;
+    std::vector<DepthFrame> frames;
     for (int i = 0; i < 5; ++i) frames.push_back(render(scene, cam, rng).frame);
     UserFrameResult result;
     const int runs = 20;

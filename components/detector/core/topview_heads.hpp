@@ -25,21 +25,10 @@
 
 #include <Eigen/Geometry>
 
+#include "components/detector/core/depth_frame.hpp"
 #include "components/detector/core/person_detection.hpp"
 
 namespace ptg::detection {
-
-// One depth image. Pixel (u, v) is metres[v * width + u], the depth along the optical axis z in
-// metres; NaN, infinite or <= 0 marks a pixel without a measurement. Pinhole intrinsics (pixels)
-// of this resolution: the point is ((u - cx) z / fx, (v - cy) z / fy, z) in the camera's optical
-// frame (x right, y down, z forward). Seed 003 eq. 2.4 has the opposite signs for X and Y
-// because its frame differs; the optical frame is the one the rest of ptgraph uses.
-struct DepthFrame {
-  int width = 0;
-  int height = 0;
-  std::vector<float> metres;
-  double fx = 0, fy = 0, cx = 0, cy = 0;
-};
 
 // Kinect v1 raw 11-bit disparity to depth in metres, seed 003 eq. 2.1 (after Konolige &
 // Mihelich 2011, "Technical description of Kinect calibration", ROS wiki kinect_calibration):

@@ -74,7 +74,7 @@ float UserSegmenter::background(int u, int v) const {
   return background_[static_cast<std::size_t>(v) * width_ + u];
 }
 
-bool UserSegmenter::valid(const UserFrame& f) const {
+bool UserSegmenter::valid(const DepthFrame& f) const {
   if (f.width <= 0 || f.height <= 0) return false;
   // 2^31 pixels would overflow the 32-bit pixel indices; no depth camera comes near.
   if (static_cast<std::uint64_t>(f.width) * static_cast<std::uint64_t>(f.height) >= (1ULL << 31)) {
@@ -101,13 +101,13 @@ void UserSegmenter::reset_model(int width, int height) {
   labels_.assign(n, -1);
 }
 
-UserFrameResult UserSegmenter::segment(const UserFrame& frame) {
+UserFrameResult UserSegmenter::segment(const DepthFrame& frame) {
   UserFrameResult out;
   segment(frame, out);
   return out;
 }
 
-void UserSegmenter::segment(const UserFrame& frame, UserFrameResult& out) {
+void UserSegmenter::segment(const DepthFrame& frame, UserFrameResult& out) {
   ++stats_.frames;
   out.detections.clear();
   out.pixels.clear();
@@ -174,7 +174,7 @@ void UserSegmenter::segment(const UserFrame& frame, UserFrameResult& out) {
   finish();
 }
 
-void UserSegmenter::update_background_and_foreground(const UserFrame& frame, bool ready) {
+void UserSegmenter::update_background_and_foreground(const DepthFrame& frame, bool ready) {
   const float base = static_cast<float>(config_.noise_base_m);
   const float k = static_cast<float>(config_.noise_k_per_m);
   const float rate = static_cast<float>(config_.background_rate);
@@ -243,7 +243,7 @@ void UserSegmenter::update_background_and_foreground(const UserFrame& frame, boo
   stats_.foreground_pixels += fg_count;
 }
 
-void UserSegmenter::label_components(const UserFrame& frame) {
+void UserSegmenter::label_components(const DepthFrame& frame) {
   const float base = static_cast<float>(config_.join_base_m);
   const float k = static_cast<float>(config_.join_k_per_m);
   const float* depth = frame.metres.data();
@@ -289,7 +289,7 @@ void UserSegmenter::label_components(const UserFrame& frame) {
   }
 }
 
-bool UserSegmenter::make_user(const UserFrame& frame, const Component& comp, std::int32_t label,
+bool UserSegmenter::make_user(const DepthFrame& frame, const Component& comp, std::int32_t label,
                               PersonDetection& det, std::vector<Eigen::Vector3f>& cloud) {
   // Erosion of this user's mask (seed 001 section 2.6.2): kernel offsets [lo, hi] per axis, the
   // anchor at size / 2 as OpenCV places it; pixels outside the image do not erode.

@@ -6,7 +6,7 @@
 // with plain C++ so that any depth camera will do. Plain C++ and Eigen: the adapter turns the
 // result into HumanClouds / Detections in the world frame.
 //
-// Camera frame: x right, y down, z forward (the optical frame); UserFrame::metres holds the depth
+// Camera frame: x right, y down, z forward (the optical frame); DepthFrame::metres holds the depth
 // along z (what a Kinect or a ToF driver's depth image gives), not the range along the ray.
 #pragma once
 
@@ -17,23 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "components/detector/core/depth_frame.hpp"
 #include "components/detector/core/person_detection.hpp"
 #include "components/util/core/kd_tree.hpp"
 
 namespace ptg::detection {
-
-// One depth image, the same fields as topview_heads.hpp's DepthFrame (written alongside this
-// file; kept a separate type so that neither header depends on the other: copy the fields, or
-// make one an alias of the other once both have settled).
-struct UserFrame {
-  int width = 0;
-  int height = 0;
-  std::vector<float> metres;  // row-major, width * height; NaN, inf, <= 0: none
-  double fx = 0.0;            // pixels
-  double fy = 0.0;
-  double cx = 0.0;
-  double cy = 0.0;
-};
 
 struct UserConfig {
   // --- Background model: the farthest stable depth of each pixel -------------------------------
@@ -132,9 +120,9 @@ class UserSegmenter {
   // finite unit vector.
   UserSegmenter(const UserConfig& config, const GroundPlane& floor_in_camera);
 
-  UserFrameResult segment(const UserFrame& frame);
+  UserFrameResult segment(const DepthFrame& frame);
   // The same, into a caller-kept result whose vectors are reused.
-  void segment(const UserFrame& frame, UserFrameResult& out);
+  void segment(const DepthFrame& frame, UserFrameResult& out);
 
   const UserStats& stats() const { return stats_; }
   const UserConfig& config() const { return config_; }
@@ -148,11 +136,11 @@ class UserSegmenter {
     float max_height = 0;  // m above the floor, over the component's pixels
   };
 
-  bool valid(const UserFrame& frame) const;
+  bool valid(const DepthFrame& frame) const;
   void reset_model(int width, int height);
-  void update_background_and_foreground(const UserFrame& frame, bool ready);
-  void label_components(const UserFrame& frame);
-  bool make_user(const UserFrame& frame, const Component& c, std::int32_t label,
+  void update_background_and_foreground(const DepthFrame& frame, bool ready);
+  void label_components(const DepthFrame& frame);
+  bool make_user(const DepthFrame& frame, const Component& c, std::int32_t label,
                  PersonDetection& det, std::vector<Eigen::Vector3f>& cloud);
 
   UserConfig config_;
