@@ -75,7 +75,7 @@ ptg_library(ptg_components
           tracker/tracker_components.cpp counter/counter_components.cpp
           safety/safety_components.cpp util/util_components.cpp record/record_components.cpp
           source/source_components.cpp eval/eval_components.cpp
-  DEPS ptg_component_api ptg_util_core ptg_detector_core ptg_detector_hog ptg_fusion_core ptg_tof_core ptg_tracker_core ptg_counter_zones ptg_eval_msgs ptg_sim_core ptg_sim_scenario ptg_record_core ptg_source_io
+  DEPS ptg_component_api ptg_util_core ptg_detector_core ptg_detector_hog ptg_fusion_core ptg_tof_core ptg_tracker_core ptg_counter_zones ptg_marker_core ptg_marker_model ptg_eval_msgs ptg_sim_core ptg_sim_scenario ptg_record_core ptg_source_io
        ptg_msgs)
 
 # The ToF propagator's background model (seed 000 section 3.2): Zivkovic's adaptive GMM on depth,
@@ -95,3 +95,11 @@ ptg_library(ptg_tof_replay SOURCES tof/sim_replay.cpp
 # OpenCV's IPPE_SQUARE, region-of-interest tracking. Plain header; both libraries inside the .cpp.
 ptg_library(ptg_marker_core SOURCES marker/core/tag_detector.cpp
   DEPS ptg::dep::eigen PRIVATE_DEPS ptg::dep::apriltag ptg::dep::opencv)
+# marker.fusion's core (issue 9, seed 004): the cube model, the two Kalman levels, odometry
+# refinement. Plain C++ and Eigen.
+ptg_library(ptg_marker_fusion SOURCES marker/core/cube_model.cpp marker/core/cube_fusion.cpp
+                                      marker/core/odometry_refinement.cpp
+  DEPS ptg::dep::eigen)
+# Cube model files (configs/markers/*.yaml) with line:column diagnostics.
+ptg_library(ptg_marker_model SOURCES marker/cube_model_file.cpp
+  DEPS ptg_marker_fusion ptg_diagnostics PRIVATE_DEPS ptg::dep::yaml)

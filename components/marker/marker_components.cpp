@@ -1,39 +1,439 @@
-// Contracts of marker-based robot localisation (seed 004). Not built yet.
+// marker.tag_detector (next to each FullHD camera) and marker.fusion (on the master): the robot's
+// AprilTag cube located in the world (issue 9, seed 004). The algorithms are components/marker/
+// core; these adapters check messages, look up camera poses at each image's stamp and convert.
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+
+#include "components/api/component.hpp"
+#include "components/api/refusals.hpp"
 #include "components/api/registry.hpp"
+#include "components/marker/core/cube_fusion.hpp"
+#include "components/marker/core/odometry_refinement.hpp"
+#include "components/marker/core/tag_detector.hpp"
+#include "components/marker/cube_model_file.hpp"
+#include "idl/fastdds/perception.h"
+#include "idl/fastdds/sensors.h"
+#include "idl/msgs/geometry.hpp"
 
 namespace ptg::component {
 namespace {
 
-constexpr const char* kNotBuilt = "marker fusion is not built yet (issue 9)";
+std::string join(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const auto& l : lines) out += (out.empty() ? "" : "; ") + l;
+  return out;
+}
+
+marker::TagDetectorConfig detector_config_from(const Params& p) {
+  marker::TagDetectorConfig c;
+  c.tag_size_m = p.number("tag_size_m");
+  c.decimate = static_cast<float>(p.number("decimate"));
+  c.threads = static_cast<int>(p.integer("threads"));
+  c.sigma = p.number("sigma");
+  c.full_scan_every = static_cast<int>(p.integer("full_scan_every"));
+  c.max_hamming = static_cast<int>(p.integer("max_hamming"));
+  c.min_decision_margin = static_cast<float>(p.number("min_decision_margin"));
+  if (const auto problems = c.problems(); !problems.empty()) {
+    throw std::invalid_argument("params: " + join(problems));
+  }
+  return c;
+}
+
+msg::TagDetection tag_message(const marker::TagObservation& o, double tag_size_m) {
+  msg::TagDetection t;
+  t.id(o.id);
+  t.family("tag36h11");
+  t.hamming(o.hamming);
+  t.decision_margin(o.decision_margin);
+  for (std::size_t k = 0; k < 4; ++k) {
+    t.corners_px()[2 * k] = static_cast<float>(o.corners_px[k].x());
+    t.corners_px()[2 * k + 1] = static_cast<float>(o.corners_px[k].y());
+  }
+  t.tag_size_m(static_cast<float>(tag_size_m));
+  msgs::set_pose(t.pose(), o.camera_T_tag);
+  std::copy(o.covariance.begin(), o.covariance.end(), t.pose_covariance().begin());
+  t.reprojection_error_px(static_cast<float>(o.reprojection_error_px));
+  return t;
+}
+
+// marker.tag_detector: every image in, its tags out (an empty list too: "none seen" is news).
+class TagDetectorComponent final : public Component {
+ public:
+  explicit TagDetectorComponent(Setup& setup)
+      : config_(detector_config_from(setup.params())), camera_(setup.params().text("camera")) {
+    setup.on<msg::CameraInfo>("camera_info", [this](const msg::CameraInfo& info, Context& ctx) {
+      intrinsics(info, ctx);
+    });
+    setup.on<msg::Image>("image",
+                         [this](const msg::Image& image, Context& ctx) { frame(image, ctx); });
+  }
+
+  void stop(Context& ctx) override {
+    const auto s = detector_ ? detector_->stats() : marker::TagDetectorStats{};
+    ctx.log(LogLevel::kInfo, std::to_string(s.frames) + " images, " + std::to_string(s.tags) +
+                                 " tags; " + std::to_string(s.full_scans) + " full scans, " +
+                                 std::to_string(s.roi_scans) + " region searches (" +
+                                 std::to_string(s.roi_misses) + " fell back); refused " +
+                                 std::to_string(refusals_.count()) + " images");
+  }
+
+ private:
+  void intrinsics(const msg::CameraInfo& info, Context& ctx) {
+    marker::CameraIntrinsics in;
+    in.fx = info.k()[0];
+    in.fy = info.k()[4];
+    in.cx = info.k()[2];
+    in.cy = info.k()[5];
+    in.width = static_cast<int>(info.width());
+    in.height = static_cast<int>(info.height());
+    if (info.distortion_model().to_string() == "plumb_bob") {
+      for (std::size_t k = 0; k < std::min<std::size_t>(5, info.d().size()); ++k) {
+        in.distortion[k] = info.d()[k];
+      }
+    }
+    if (detector_ && in.fx == intrinsics_.fx && in.fy == intrinsics_.fy &&
+        in.cx == intrinsics_.cx && in.cy == intrinsics_.cy &&
+        in.distortion == intrinsics_.distortion && in.width == intrinsics_.width &&
+        in.height == intrinsics_.height) {
+      return;
+    }
+    if (!in.valid()) {
+      return refusals_.add(ctx, "camera_info refused: " + join(in.problems()));
+    }
+    detector_.emplace(config_, in);
+    intrinsics_ = in;
+  }
+
+  void frame(const msg::Image& image, Context& ctx) {
+    if (!detector_) return refuse(ctx, "no camera_info yet (the tag poses need the intrinsics)");
+    const auto w = static_cast<int>(image.width()), h = static_cast<int>(image.height());
+    const std::string encoding = image.encoding().to_string();
+    const std::size_t channels = encoding == "mono8"                          ? 1
+                                 : (encoding == "rgb8" || encoding == "bgr8") ? 3
+                                                                              : 0;
+    if (channels == 0)
+      return refuse(ctx, "encoding '" + encoding + "', expected rgb8, bgr8 or mono8");
+    if (w != intrinsics_.width || h != intrinsics_.height) {
+      return refuse(ctx, std::to_string(w) + "x" + std::to_string(h) + " but camera_info is " +
+                             std::to_string(intrinsics_.width) + "x" +
+                             std::to_string(intrinsics_.height));
+    }
+    const std::size_t row = static_cast<std::size_t>(w) * channels;
+    if (image.step() < row ||
+        image.data().size() != static_cast<std::size_t>(image.step()) * image.height()) {
+      return refuse(ctx, "step " + std::to_string(image.step()) + " and " +
+                             std::to_string(image.data().size()) + " bytes do not hold " +
+                             std::to_string(w) + "x" + std::to_string(h) + " " + encoding);
+    }
+    gray_.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    for (int v = 0; v < h; ++v) {
+      const auto* src = image.data().data() + static_cast<std::size_t>(v) * image.step();
+      const std::span<std::uint8_t> dst(gray_.data() + static_cast<std::size_t>(v) * w,
+                                        static_cast<std::size_t>(w));
+      if (channels == 1) {
+        std::copy_n(src, w, dst.begin());
+      } else if (encoding == "rgb8") {
+        marker::rgb_to_gray({src, row}, w, 1, dst);
+      } else {  // bgr8: the same weights, channels swapped
+        for (int u = 0; u < w; ++u) {
+          const auto* p = src + 3 * u;
+          dst[static_cast<std::size_t>(u)] =
+              static_cast<std::uint8_t>((29 * p[0] + 150 * p[1] + 77 * p[2] + 128) >> 8);
+        }
+      }
+    }
+    const auto tags = detector_->detect(gray_, w, h);
+    auto out = std::make_shared<msg::TagDetections>();
+    out->header().stamp_ns(image.header().stamp_ns());
+    msgs::set_frame_id(*out, msgs::frame_id(image));
+    std::string camera = camera_;
+    if (camera.empty()) {  // the optical frame's camera: kinect1_optical -> kinect1
+      camera = std::string(msgs::frame_id(image));
+      if (camera.ends_with("_optical")) camera.resize(camera.size() - 8);
+    }
+    out->camera(camera);
+    out->items().reserve(tags.size());
+    for (const auto& t : tags) out->items().push_back(tag_message(t, config_.tag_size_m));
+    ctx.emit("tags", std::move(out));
+  }
+
+  void refuse(Context& ctx, const std::string& why) { refusals_.add(ctx, "image refused: " + why); }
+
+  marker::TagDetectorConfig config_;
+  std::string camera_;
+  marker::CameraIntrinsics intrinsics_;
+  std::optional<marker::TagDetector> detector_;
+  std::vector<std::uint8_t> gray_;
+  Refusals refusals_;
+};
 
 Contract tag_detector() {
   return Contract("marker.tag_detector",
                   "AprilTag 36h11 poses on FullHD images, next to the camera (seed 004)")
-      .input("image", "Image", "rgb8 or mono8 image")
+      .input("image", "Image", "rgb8, bgr8 or mono8 image")
+      .input("camera_info", "CameraInfo", "the image's intrinsics (needed for the tag poses)")
       .output("tags", "TagDetections",
               traffic::per_input_message(traffic::kHeaderBytes + 5 * 420, "image"),
-              "tag poses in the camera frame, one message per image")
-      .param("tag_size_m", 0.08, "m", {0.01, 1}, "black square edge")
-      .param("decimate", 2.0, "", {1, 8}, "quad decimation")
-      .param("threads", std::int64_t{1}, "", {1, 16}, "detector threads")
+              "tag poses in the camera's optical frame, one message per image (empty: none seen)")
+      .param("tag_size_m", 0.24, "m", {0.01, 1}, "black square edge (the cube model's tag_size_m)")
+      .param("decimate", 2.0, "", {1, 8}, "quad decimation: 1, 1.5 or an integer")
+      .param("threads", std::int64_t{1}, "", {1, 16}, "libapriltag worker threads")
+      .param("sigma", 0.8, "px", {0, 5}, "Gaussian blur before segmentation (noisy images)")
       .param("full_scan_every", std::int64_t{10}, "frames", {1, 1000},
-             "full-frame search period between region-of-interest searches")
-      .not_runnable(kNotBuilt);
+             "full-frame search at least this often between region-of-interest searches")
+      .param("max_hamming", std::int64_t{1}, "bits", {0, 2}, "corrected bits accepted")
+      .param("min_decision_margin", 20.0, "", {0, 255}, "weaker decodes are rejected")
+      .param("camera", std::string(), {},
+             "camera name in the messages; default: the frame id "
+             "without _optical")
+      .implementation<TagDetectorComponent>();
 }
 
+marker::CubeFusionConfig fusion_config_from(const Params& p) {
+  marker::CubeFusionConfig c;
+  c.tag_position_noise = p.number("tag_position_noise");
+  c.tag_rotation_noise = p.number("tag_rotation_noise");
+  c.acceleration_noise = p.number("acceleration_noise");
+  c.angular_acceleration_noise = p.number("angular_acceleration_noise");
+  c.min_position_sigma_m = p.number("min_position_sigma_m");
+  c.min_rotation_sigma_deg = p.number("min_rotation_sigma_deg");
+  c.max_disagreement_m = p.number("max_disagreement_m");
+  c.max_disagreement_deg = p.number("max_disagreement_deg");
+  c.max_lag_s = p.number("max_lag_s");
+  c.reacquire_after_s = p.number("reacquire_after_s");
+  c.lost_after_s = p.number("lost_after_s");
+  return c;
+}
+
+marker::Matrix6d covariance_of(const std::array<double, 36>& c) {
+  return Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(c.data());
+}
+
+// The pose covariance of a frame rigidly attached below the cube (the chassis): the cube's
+// rotation error moves it through the lever arm.
+marker::Matrix6d moved_covariance(const marker::CubeEstimate& e, const Eigen::Vector3d& lever) {
+  marker::Matrix6d j = marker::Matrix6d::Identity();
+  const Eigen::Vector3d l = e.world_T_cube.linear() * lever;
+  Eigen::Matrix3d skew;
+  skew << 0, -l.z(), l.y(), l.z(), 0, -l.x(), -l.y(), l.x(), 0;
+  j.topRightCorner<3, 3>() = -skew;
+  return j * e.covariance * j.transpose();
+}
+
+// marker.fusion: tags of every camera in; the robot's pose and the frames world -> cube ->
+// chassis -> robot cameras out, at rate_hz.
+class FusionComponent final : public Component {
+ public:
+  explicit FusionComponent(Setup& setup)
+      : fusion_(marker::load_cube_model_or_throw(setup.params().text("cube")),
+                fusion_config_from(setup.params())),
+        odometry_({setup.params().number("odometry_gate_m"),
+                   setup.params().number("odometry_gate_deg"), 1.0, 5.0, 0.1}),
+        world_(setup.params().text("world_frame")),
+        pose_of_chassis_(setup.params().text("pose_frame") == "chassis"),
+        predict_(setup.params().flag("predict")),
+        max_reprojection_px_(setup.params().number("max_reprojection_px")) {
+    setup.on<msg::TagDetections>(
+        "tags", [this](const msg::TagDetections& m, Context& ctx) { tags(m, ctx); });
+    if (!setup.input_topic("odometry").empty()) {
+      setup.on<msg::Odometry>("odometry",
+                              [this](const msg::Odometry& m, Context& ctx) { odometry(m, ctx); });
+    }
+    setup.every(period_of(setup.params().number("rate_hz")),
+                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+  }
+
+  void stop(Context& ctx) override {
+    const auto& s = fusion_.stats();
+    const auto& o = odometry_.stats();
+    ctx.log(LogLevel::kInfo,
+            std::to_string(s.fixes) + " fixes from " + std::to_string(s.fused_views) + " of " +
+                std::to_string(s.views) + " tag views; ignored: " + std::to_string(s.unknown_tags) +
+                " not on the cube, " + std::to_string(s.malformed) + " malformed, " +
+                std::to_string(s.late_views) + " late, " + std::to_string(s.rejected_views) +
+                " outside their tag's gate, " + std::to_string(inaccurate_) +
+                " above max_reprojection_px; centres: " + std::to_string(s.inconsistent_tags) +
+                " inconsistent, " + std::to_string(s.pose_jumps) + " pose jumps; " +
+                std::to_string(s.restarts) + " (re)starts; " + std::to_string(refusals_.count()) +
+                " messages refused" +
+                (o.odometry > 0 ? "; odometry: " + std::to_string(o.anchored) + " anchorings, " +
+                                      std::to_string(o.inconsistent) + " inconsistent fixes, " +
+                                      std::to_string(o.reanchored) +
+                                      " re-anchorings, largest "
+                                      "correction " +
+                                      std::to_string(o.max_correction_m) + " m"
+                                : std::string()));
+  }
+
+ private:
+  void tags(const msg::TagDetections& m, Context& ctx) {
+    const std::string camera_frame(msgs::frame_id(m));
+    const auto stamp = m.header().stamp_ns();
+    const auto found = ctx.transform(world_, camera_frame, stamp);
+    if (const auto* error = std::get_if<TransformError>(&found)) {
+      return refusals_.add(
+          ctx, "tags of '" + camera_frame + "' refused, no pose for the camera: " + error->message);
+    }
+    const auto& world_T_camera = std::get<Eigen::Isometry3d>(found);
+    const double model_size = fusion_.model().tag_size_m;
+    for (const auto& t : m.items()) {
+      if (t.reprojection_error_px() > max_reprojection_px_) {
+        ++inaccurate_;
+        continue;
+      }
+      Eigen::Isometry3d camera_T_tag = msgs::to_isometry(t.pose());
+      marker::Matrix6d cov = covariance_of(t.pose_covariance());
+      // A detector told another tag size scales every distance: put it right, and say so once.
+      if (t.tag_size_m() > 0 && std::abs(t.tag_size_m() - model_size) > 1e-4) {
+        const double k = model_size / t.tag_size_m();
+        camera_T_tag.translation() *= k;
+        cov.topRows<3>() *= k;
+        cov.leftCols<3>() *= k;
+        if (!size_warned_) {
+          size_warned_ = true;
+          ctx.log(LogLevel::kWarning, "'" + camera_frame + "' detects tags of " +
+                                          std::to_string(t.tag_size_m()) + " m, the cube's are " +
+                                          std::to_string(model_size) +
+                                          " m: positions rescaled (set the detector's tag_size_m)");
+        }
+      }
+      marker::TagView view;
+      view.id = t.id();
+      view.camera = m.camera().to_string();
+      view.stamp_ns = stamp;
+      view.world_T_tag = world_T_camera * camera_T_tag;
+      view.covariance = marker::world_covariance(world_T_camera, camera_T_tag, cov);
+      fusion_.add(view);
+    }
+  }
+
+  void odometry(const msg::Odometry& m, Context&) {
+    odometry_.add_odometry(m.header().stamp_ns(), msgs::to_isometry(m.pose()));
+    pending_odometry_.push_back(m.header().stamp_ns());
+  }
+
+  void tick(TimeNs at, Context& ctx) {
+    const auto& model = fusion_.model();
+    const Eigen::Isometry3d chassis_T_cube = model.cube_T_chassis.inverse();
+    auto out = std::make_shared<msg::Transforms>();
+    auto world_to_cube = [&](std::int64_t stamp, const Eigen::Isometry3d& pose) {
+      out->items().push_back(msgs::transform_message(stamp, world_, model.cube_frame, pose, false));
+    };
+    std::int64_t newest = 0;
+    if (const auto fix = fusion_.step()) {
+      newest = fix->stamp_ns;
+      world_to_cube(fix->stamp_ns, fix->world_T_cube);
+      emit_pose(*fix, ctx);
+      if (odometry_.stats().odometry > 0) {
+        odometry_.add_fix(fix->stamp_ns, fix->world_T_cube * model.cube_T_chassis);
+      }
+    }
+    const auto odometry_ns = odometry_.newest_odometry_ns();
+    const bool odometry_live =
+        odometry_.anchored() && odometry_ns && at - *odometry_ns < 500'000'000;
+    if (odometry_live) {  // the odometry carries the pose between fixes, at its own stamps
+      for (const auto stamp : pending_odometry_) {
+        if (stamp <= newest) continue;
+        if (const auto base = odometry_.world_T_base(stamp))
+          world_to_cube(stamp, *base * chassis_T_cube);
+        newest = std::max(newest, stamp);
+      }
+    } else if (predict_ && at > newest) {
+      if (const auto p = fusion_.predict(at); p && p->stamp_ns > newest) {
+        world_to_cube(p->stamp_ns, p->world_T_cube);
+        newest = p->stamp_ns;
+      }
+    }
+    pending_odometry_.clear();
+    if (out->items().empty()) return;
+    out->items().push_back(msgs::transform_message(newest, model.cube_frame, model.chassis_frame,
+                                                   model.cube_T_chassis, true));
+    for (const auto& c : model.cameras) {
+      out->items().push_back(
+          msgs::transform_message(newest, model.chassis_frame, c.frame, c.chassis_T_camera, true));
+    }
+    out->header().stamp_ns(newest);
+    msgs::set_frame_id(*out, world_);
+    ctx.emit("transforms", std::move(out));
+  }
+
+  void emit_pose(const marker::CubeEstimate& fix, Context& ctx) {
+    const auto& model = fusion_.model();
+    msg::PoseWithCovariance pose;
+    pose.header().stamp_ns(fix.stamp_ns);
+    msgs::set_frame_id(pose, world_);
+    marker::Matrix6d cov = fix.covariance;
+    Eigen::Isometry3d world_T_child = fix.world_T_cube;
+    if (pose_of_chassis_) {
+      world_T_child = fix.world_T_cube * model.cube_T_chassis;
+      cov = moved_covariance(fix, model.cube_T_chassis.translation());
+    }
+    pose.child_frame_id(pose_of_chassis_ ? model.chassis_frame : model.cube_frame);
+    msgs::set_pose(pose.pose(), world_T_child);
+    Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(pose.covariance().data()) = cov;
+    ctx.emit("pose", std::move(pose));
+  }
+
+  marker::CubeFusion fusion_;
+  marker::OdometryRefinement odometry_;
+  std::string world_;
+  bool pose_of_chassis_;
+  bool predict_;
+  double max_reprojection_px_;
+  std::vector<std::int64_t> pending_odometry_;
+  std::uint64_t inaccurate_ = 0;
+  bool size_warned_ = false;
+  Refusals refusals_;
+};
+
 Contract fusion() {
+  const marker::CubeFusionConfig d;
   return Contract("marker.fusion",
                   "cube of five tags fused over cameras by two Kalman levels (seed 004)")
-      .input("tags", "TagDetections", "from every tag detector")
-      .optional_input("odometry", "Odometry", "wheel odometry between marker fixes")
+      .input("tags", "TagDetections", "from every tag detector (camera poses from the frames)")
+      .optional_input("odometry", "Odometry", "wheel odometry (odom -> chassis) between fixes")
       .output("pose", "PoseWithCovariance", traffic::at_param_rate(480, "rate_hz"),
-              "robot pose in the world frame")
+              "the robot's pose in the world at each fix (pose_frame), with covariance")
       .output("transforms", "Transforms",
-              traffic::at_param_rate(traffic::kHeaderBytes + 3 * 180, "rate_hz"),
-              "world -> cube -> chassis -> robot camera")
-      .required_param("cube", ParamKind::kString, "", "cube model file: tag ids and poses")
-      .param("rate_hz", 30.0, "Hz", {1, 200}, "output rate")
-      .not_runnable(kNotBuilt);
+              traffic::at_param_rate(traffic::kHeaderBytes + 4 * 180, "rate_hz"),
+              "world -> cube (dynamic), cube -> chassis -> robot cameras (static)")
+      .required_param("cube", ParamKind::kString, "", "cube model file (configs/markers/)")
+      .param("rate_hz", 30.0, "Hz", {1, 200}, "level-2 steps and outputs")
+      .param("world_frame", std::string("world"), {}, "the fixed frame of the cameras' poses")
+      .param("pose_frame", std::string("chassis"), {"chassis", "cube"},
+             "the frame whose pose `pose` carries")
+      .param("predict", true,
+             "without odometry, also send world -> cube predicted to each tick's time (so that "
+             "a detection newer than the last fix interpolates instead of holding it)")
+      .param("max_reprojection_px", 2.0, "px", {0.1, 100}, "tags above: ignored")
+      .param("tag_position_noise", d.tag_position_noise, "m/sqrt(s)", {1e-4, 100},
+             "level 1: a tag's random walk")
+      .param("tag_rotation_noise", d.tag_rotation_noise, "rad/sqrt(s)", {1e-4, 100},
+             "level 1: a tag's random walk")
+      .param("acceleration_noise", d.acceleration_noise, "m/s^2/sqrt(Hz)", {1e-4, 100},
+             "level 2: the cube's white acceleration")
+      .param("angular_acceleration_noise", d.angular_acceleration_noise, "rad/s^2/sqrt(Hz)",
+             {1e-4, 100}, "level 2: the cube's white angular acceleration")
+      .param("min_position_sigma_m", d.min_position_sigma_m, "m", {1e-5, 1},
+             "added to every view: calibration and print errors")
+      .param("min_rotation_sigma_deg", d.min_rotation_sigma_deg, "deg", {1e-4, 30},
+             "added to every view")
+      .param("max_disagreement_m", d.max_disagreement_m, "m", {1e-3, 10},
+             "projected centres further apart disagree (the outlier is dropped)")
+      .param("max_disagreement_deg", d.max_disagreement_deg, "deg", {0.01, 180},
+             "projected centres turned further apart disagree")
+      .param("max_lag_s", d.max_lag_s, "s", {1e-3, 10}, "views later than this are dropped")
+      .param("reacquire_after_s", d.reacquire_after_s, "s", {0.01, 60},
+             "rejected for this long: start again from the views")
+      .param("lost_after_s", d.lost_after_s, "s", {0.05, 600}, "no fix this long: lost")
+      .param("odometry_gate_m", 0.15, "m", {1e-3, 10},
+             "a fix further from the odometry does "
+             "not re-anchor it")
+      .param("odometry_gate_deg", 5.0, "deg", {0.01, 180}, "likewise for the heading")
+      .implementation<FusionComponent>();
 }
 
 }  // namespace

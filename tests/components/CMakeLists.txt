@@ -68,3 +68,6 @@ ptg_test(components_marker_tag_detector_test SOURCES marker_tag_detector_test.cp
          DEPS ptg_marker_core ptg::dep::apriltag ptg::dep::opencv LABELS "components;sanitize")
 target_compile_definitions(components_marker_tag_detector_test
                            PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# marker.fusion's core: the cube model and its file, the two Kalman levels, outliers, odometry.
+ptg_test(components_marker_fusion_test SOURCES marker_fusion_test.cpp
+         DEPS ptg_marker_fusion ptg_marker_model LABELS "components;sanitize")
