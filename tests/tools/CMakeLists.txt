@@ -71,6 +71,11 @@ set_tests_properties(pteval_unknown_option PROPERTIES LABELS "tools"
 add_test(NAME pteval_flow_needs_zones COMMAND pteval flow run.mcap)
 set_tests_properties(pteval_flow_needs_zones PROPERTIES LABELS "tools"
                      PASS_REGULAR_EXPRESSION "--zones FILE is required")
+# pteval poses (issue 9): small recordings with known truth, estimates and tag detections.
+ptg_test(pteval_poses_test SOURCES pteval_poses_test.cpp
+         DEPS ptg_process ptg_record_core ptg_msgs ptg_eval_core ptg::dep::yaml LABELS "tools")
+target_compile_definitions(pteval_poses_test PRIVATE PTG_PTEVAL="$<TARGET_FILE:pteval>")
+add_dependencies(pteval_poses_test pteval)
 # pteval tof: the ToF propagator on the simulated lab (issue 8's evaluation), a few seconds each.
 set(PTG_TOF_LAB "${PROJECT_SOURCE_DIR}/configs/scenarios/tof_lab.yaml")
 add_test(NAME pteval_tof_goals COMMAND pteval tof ${PTG_TOF_LAB} --camera tof_0 --delays 1
