@@ -42,12 +42,12 @@ components:
     type: sim.rgb
     host: client1
     params: { scenario: configs/scenarios/demo.yaml, camera: marker_cam }
-    outputs: { image: marker_cam/image }
+    outputs: { image: marker_cam/image, camera_info: marker_cam/camera_info }
   tags:
     type: marker.tag_detector
     host: client1
     params: { tag_size_m: 0.24 }
-    inputs: { image: marker_cam/image }
+    inputs: { image: marker_cam/image, camera_info: marker_cam/camera_info }
     outputs: { tags: tags }
 
   # --- client2 ---------------------------------------------------------------------------

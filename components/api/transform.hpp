@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cstdint>
 #include <string>
 #include <variant>
 
@@ -12,6 +13,11 @@ namespace ptg::component {
 struct TransformError {
   std::string message;  // names the frames, and for a stamp the buffered window
 };
+
+// Asked as the stamp of a lookup: each dynamic edge's newest sample, whatever its stamp. Only for
+// showing what that costs (seed 004 figures 26-28: tracks drag while the robot turns); a
+// detection is otherwise always transformed at its own stamp.
+inline constexpr std::int64_t kLatestTransform = INT64_MAX;
 
 // target_T_source, or the error.
 using TransformResult = std::variant<Eigen::Isometry3d, TransformError>;

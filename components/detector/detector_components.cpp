@@ -105,6 +105,7 @@ class GroundBasedPeople final : public Component {
   explicit GroundBasedPeople(Setup& setup)
       : config_(config_from(setup.params())),
         ground_mode_(setup.params().text("ground")),
+        latest_pose_(setup.params().text("pose_at") == "latest"),
         frame_(setup.params().text("frame")),
         camera_(setup.params().text("camera").empty() ? setup.name()
                                                       : setup.params().text("camera")) {
@@ -181,7 +182,7 @@ class GroundBasedPeople final : public Component {
     }
     const std::string camera_frame(msgs::frame_id(cloud));
     const auto stamp = cloud.header().stamp_ns();
-    const auto found = ctx.transform(frame_, camera_frame, stamp);
+    const auto found = ctx.transform(frame_, camera_frame, latest_pose_ ? kLatestTransform : stamp);
     if (const auto* error = std::get_if<TransformError>(&found)) {
       refusals_.add(ctx, "cloud dropped, no pose for its camera '" + camera_frame + "' in '" +
                              frame_ + "': " + error->message);
@@ -237,6 +238,7 @@ class GroundBasedPeople final : public Component {
 
   detection::GroundBasedConfig config_;
   std::string ground_mode_;
+  bool latest_pose_;
   std::string frame_;
   std::string camera_;
   std::optional<detection::GroundPlane> ground_;
@@ -283,6 +285,9 @@ Contract ground_based() {
              "robot arm")
       .param("frame", std::string("world"), {}, "frame of the detections")
       .param("camera", std::string(), {}, "camera name in the detections; default: NAME")
+      .param("pose_at", std::string("stamp"), {"stamp", "latest"},
+             "the camera pose used: at the cloud's stamp (interpolated), or the latest one known "
+             "(only to show the drag of a moving camera, seed 004 figures 26-28)")
       .implementation<GroundBasedPeople>();
 }
 

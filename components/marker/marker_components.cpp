@@ -202,6 +202,8 @@ marker::CubeFusionConfig fusion_config_from(const Params& p) {
   c.min_rotation_sigma_deg = p.number("min_rotation_sigma_deg");
   c.max_disagreement_m = p.number("max_disagreement_m");
   c.max_disagreement_deg = p.number("max_disagreement_deg");
+  c.max_speed_mps = p.number("max_speed_mps");
+  c.max_turn_rate_deg_s = p.number("max_turn_rate_deg_s");
   c.max_lag_s = p.number("max_lag_s");
   c.reacquire_after_s = p.number("reacquire_after_s");
   c.lost_after_s = p.number("lost_after_s");
@@ -425,6 +427,10 @@ Contract fusion() {
              "projected centres further apart disagree (the outlier is dropped)")
       .param("max_disagreement_deg", d.max_disagreement_deg, "deg", {0.01, 180},
              "projected centres turned further apart disagree")
+      .param("max_speed_mps", d.max_speed_mps, "m/s", {0.01, 20},
+             "the robot's top speed: a centre implying more is a pose jump")
+      .param("max_turn_rate_deg_s", d.max_turn_rate_deg_s, "deg/s", {1, 2000},
+             "the robot's top turn rate: a centre implying more is a pose jump")
       .param("max_lag_s", d.max_lag_s, "s", {1e-3, 10}, "views later than this are dropped")
       .param("reacquire_after_s", d.reacquire_after_s, "s", {0.01, 60},
              "rejected for this long: start again from the views")

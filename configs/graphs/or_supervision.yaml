@@ -60,12 +60,12 @@ components:
     type: sim.rgb
     host: marker
     params: { camera: marker_camera, scenario: configs/scenarios/or.yaml }
-    outputs: { image: marker/image }
+    outputs: { image: marker/image, camera_info: marker/camera_info }
   tags:
     type: marker.tag_detector
     host: marker
-    params: { tag_size_m: 0.08, decimate: 2 }
-    inputs: { image: marker/image }
+    params: { tag_size_m: 0.24, decimate: 2 }
+    inputs: { image: marker/image, camera_info: marker/camera_info }
     outputs: { tags: tags }
   robot:
     type: marker.fusion

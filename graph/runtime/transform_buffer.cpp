@@ -62,6 +62,12 @@ TransformResult TransformBuffer::edge_at(const std::string& child, const Edge& e
   const auto& s = e.samples;
   const std::string window = "buffered " + e.parent + " -> " + child + " covers " +
                              seconds(s.front().stamp_ns) + " .. " + seconds(s.back().stamp_ns);
+  if (stamp_ns == component::kLatestTransform) {
+    Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+    out.linear() = s.back().rotation.toRotationMatrix();
+    out.translation() = s.back().translation;
+    return out;
+  }
   if (stamp_ns < s.front().stamp_ns) {
     return TransformError{"stamp " + seconds(stamp_ns) + " is older than the transforms kept (" +
                           window + ")"};

@@ -113,6 +113,8 @@ std::vector<std::string> CubeFusionConfig::problems() const {
   positive(max_disagreement_m, "max_disagreement_m", "m");
   positive(max_disagreement_deg, "max_disagreement_deg", "deg");
   positive(gate_chi2, "gate_chi2", "");
+  positive(max_speed_mps, "max_speed_mps", "m/s");
+  positive(max_turn_rate_deg_s, "max_turn_rate_deg_s", "deg/s");
   positive(max_lag_s, "max_lag_s", "s");
   positive(reacquire_after_s, "reacquire_after_s", "s");
   positive(tag_timeout_s, "tag_timeout_s", "s");
@@ -251,6 +253,14 @@ bool CubeFusion::update(CubeFilter& f, const Centre& c, const Matrix6d& extra_no
   f.velocity += dx.segment<3>(3);
   f.rotation = orthonormal(exp_rotation(dx.segment<3>(6)) * f.rotation);
   f.angular_velocity += dx.segment<3>(9);
+  // A gated update may still pull the velocities beyond what the robot can do (a fix after a
+  // gap): keep them physical, or the prediction runs away.
+  if (const double v = f.velocity.norm(); v > config_.max_speed_mps) {
+    f.velocity *= config_.max_speed_mps / v;
+  }
+  if (const double w = f.angular_velocity.norm(); w > config_.max_turn_rate_deg_s * kDeg) {
+    f.angular_velocity *= config_.max_turn_rate_deg_s * kDeg / w;
+  }
   const Matrix12d i_kh = Matrix12d::Identity() - gain * h;
   f.covariance = i_kh * f.covariance * i_kh.transpose() + gain * noise * gain.transpose();
   return true;
@@ -290,6 +300,14 @@ std::vector<CubeFusion::Centre> CubeFusion::consistent_subset(std::vector<Centre
       ++stats_.inconsistent_tags;
   }
   return kept;
+}
+
+bool CubeFusion::plausible(const Centre& c) const {
+  const double dt = std::abs(seconds(c.stamp_ns - cube_->stamp_ns));
+  const double moved = (c.position - cube_->position).norm();
+  const double turned = angle_between(c.rotation, cube_->rotation);
+  return moved <= config_.max_speed_mps * dt + config_.max_disagreement_m &&
+         turned <= (config_.max_turn_rate_deg_s * dt + config_.max_disagreement_deg) * kDeg;
 }
 
 void CubeFusion::restart_from(const std::vector<Centre>& centres) {
@@ -373,7 +391,7 @@ std::optional<CubeEstimate> CubeFusion::step() {
       extra.bottomRightCorner<3, 3>() = growth.block<3, 3>(6, 6);
     }
     for (const auto& c : centres) {
-      if (update(f, c, extra, true))
+      if (plausible(c) && update(f, c, extra, true))
         ++used;
       else
         ++stats_.pose_jumps;

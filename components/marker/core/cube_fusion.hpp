@@ -44,6 +44,11 @@ struct CubeFusionConfig {
   // Mahalanobis gate on a view (level 1) or a centre (level 2) against the prediction: chi-square
   // of 6 degrees of freedom, 22.46 = 99.9 %.
   double gate_chi2 = 22.46;
+  // What the robot can do: a centre that would have it move or turn faster since the last fix
+  // (plus max_disagreement_m / _deg for the views' noise) is a pose jump, and the filter's
+  // velocities never exceed these.
+  double max_speed_mps = 2.0;
+  double max_turn_rate_deg_s = 180;
   double max_lag_s = 0.2;          // a view older than its filter by more is dropped (late)
   double reacquire_after_s = 1.0;  // only rejections for this long: start again from the views
   double tag_timeout_s = 0.5;      // a tag unseen this long starts afresh at its next view
@@ -140,6 +145,7 @@ class CubeFusion {
   bool update(CubeFilter& f, const Centre& c, const Matrix6d& extra_noise, bool gated) const;
   void restart_from(const std::vector<Centre>& centres);
   std::vector<Centre> consistent_subset(std::vector<Centre> centres);
+  bool plausible(const Centre& c) const;  // against the last fix and the robot's limits
   CubeEstimate estimate_of(const CubeFilter& f) const;
 
   CubeModel model_;
