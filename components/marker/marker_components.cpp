@@ -375,7 +375,8 @@ class FusionComponent final : public Component {
     }
     pose.child_frame_id(pose_of_chassis_ ? model.chassis_frame : model.cube_frame);
     msgs::set_pose(pose.pose(), world_T_child);
-    Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(pose.covariance().data()) = cov;
+    Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(pose.covariance().data()) =
+        0.5 * (cov + cov.transpose());
     ctx.emit("pose", std::move(pose));
   }
 

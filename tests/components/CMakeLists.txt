@@ -71,3 +71,9 @@ target_compile_definitions(components_marker_tag_detector_test
 # marker.fusion's core: the cube model and its file, the two Kalman levels, outliers, odometry.
 ptg_test(components_marker_fusion_test SOURCES marker_fusion_test.cpp
          DEPS ptg_marker_fusion ptg_marker_model LABELS "components;sanitize")
+# marker.tag_detector and marker.fusion in the runtime: poses against the truth, bad input.
+ptg_test(components_marker_components_test SOURCES marker_components_test.cpp
+         DEPS ptg_runtime ptg_record_core ptg_eval_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         LABELS "components;runtime" TIMEOUT 300 FASTDDS)
+target_compile_definitions(components_marker_components_test
+                           PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -207,6 +207,7 @@ ViewOutcome CubeFusion::add(const TagView& view) {
   f.rotation = orthonormal(exp_rotation(dx.tail<3>()) * f.rotation);
   const Matrix6d i_k = Matrix6d::Identity() - gain;
   f.covariance = i_k * prior * i_k.transpose() + gain * noise * gain.transpose();
+  f.covariance = 0.5 * (f.covariance + f.covariance.transpose());
   if (dt > 0) f.stamp_ns = view.stamp_ns;
   f.fresh = true;
   if (std::find(f.cameras.begin(), f.cameras.end(), view.camera) == f.cameras.end()) {
@@ -234,6 +235,7 @@ void CubeFusion::predict_in_place(CubeFilter& f, double dt) const {
   white(0, config_.acceleration_noise);
   white(6, config_.angular_acceleration_noise);
   f.covariance = a * f.covariance * a.transpose() + q;
+  f.covariance = 0.5 * (f.covariance + f.covariance.transpose());
 }
 
 bool CubeFusion::update(CubeFilter& f, const Centre& c, const Matrix6d& extra_noise,
@@ -263,6 +265,7 @@ bool CubeFusion::update(CubeFilter& f, const Centre& c, const Matrix6d& extra_no
   }
   const Matrix12d i_kh = Matrix12d::Identity() - gain * h;
   f.covariance = i_kh * f.covariance * i_kh.transpose() + gain * noise * gain.transpose();
+  f.covariance = 0.5 * (f.covariance + f.covariance.transpose());  // rounding, not asymmetry
   return true;
 }
 
