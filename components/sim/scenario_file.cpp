@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "components/sim/core/motion.hpp"
+
 namespace ptg::sim {
 
 namespace {
@@ -58,6 +60,7 @@ class ScenarioReader {
     if (const auto crowd = root["crowd"]) read_crowd(crowd, s);
     if (const auto robot = root["robot"]) s.robot = read_robot(robot);
     if (const auto arm = root["arm"]) s.arm = read_arm(arm);
+    place_mounted_cameras(s);
     return s;
   }
 
@@ -257,6 +260,23 @@ class ScenarioReader {
     }
   }
 
+  // Cameras on the robot need one (read after the cameras); their pose at t = 0 is the robot's
+  // start times the mount, for what needs one pose (the top view).
+  void place_mounted_cameras(Scenario& s) {
+    for (const auto& [name, where] : mounted_) {
+      if (!s.robot) {
+        error(where, "cameras." + name + ".mount",
+              "camera '" + name + "' is mounted on the robot, but the scenario has no robot",
+              "add robot: { path: ... }, or mount the camera in the room (mount: world)");
+      }
+    }
+    if (mounted_.empty() || !s.robot || diags_.has_errors()) return;
+    const Motion motion(s);
+    for (auto& c : s.cameras) {
+      if (c.mount == Mount::kRobot) c.pose = motion.camera_pose(c, 0);
+    }
+  }
+
   void intrinsics_overrides(const YAML::Node& node, const std::string& key, Intrinsics& in,
                             const char* prefix) {
     const std::string p = prefix;
@@ -290,7 +310,18 @@ class ScenarioReader {
     keys(node, key,
          {"model",       "position",    "look_at", "up",     "fps",    "latency_s", "noise", "seed",
           "min_range_m", "max_range_m", "width",   "height", "fx",     "fy",        "cx",    "cy",
-          "rgb_width",   "rgb_height",  "rgb_fx",  "rgb_fy", "rgb_cx", "rgb_cy"});
+          "rgb_width",   "rgb_height",  "rgb_fx",  "rgb_fy", "rgb_cx", "rgb_cy",    "mount"});
+    if (const auto m = node["mount"]) {
+      if (m.IsScalar() && m.Scalar() == "robot") {
+        c.mount = Mount::kRobot;
+        mounted_.emplace_back(name, m);
+      } else if (!m.IsScalar() || m.Scalar() != "world") {
+        error(m, join(key, "mount"),
+              "expected world or robot, got '" + (m.IsScalar() ? m.Scalar() : "") + "'",
+              graph::suggestion(m.IsScalar() ? m.Scalar() : "", {"world", "robot"}));
+      }
+    }
+    const bool on_robot = c.mount == Mount::kRobot;
     if (const auto m = node["model"]) {
       if (const auto parsed = parse_model(m.Scalar())) {
         c.model = *parsed;
@@ -322,7 +353,14 @@ class ScenarioReader {
     }
     std::optional<Eigen::Vector3d> position, look_at;
     Eigen::Vector3d up(0, 0, 1);
-    if (node["position"]) {
+    if (node["position"] && on_robot) {
+      // In the base frame: on the robot or near it, above the floor.
+      position = vec3(node["position"], join(key, "position"),
+                      "[x, y, z] in metres in the robot's base frame, each -5..5", -5, 5);
+      if (position && position->z() < 0) {
+        error(node["position"], join(key, "position"), "the camera is below the floor");
+      }
+    } else if (node["position"]) {
       position = vec3(node["position"], join(key, "position"), "[x, y, z] in metres");
       if (position && (position->z() < 0 || position->z() > room_.z())) {
         error(node["position"], join(key, "position"),
@@ -346,6 +384,9 @@ class ScenarioReader {
       const Eigen::Vector3d forward = *look_at - *position;
       if (forward.norm() < 1e-6) {
         error(node["look_at"], join(key, "look_at"), "look_at equals position");
+      } else if (on_robot) {
+        c.base_T_camera = look_at_pose(*position, forward.normalized(), up);
+        c.pose = c.base_T_camera;  // until the robot's start is known (place_mounted_cameras)
       } else {
         c.pose = look_at_pose(*position, forward.normalized(), up);
       }
@@ -369,18 +410,20 @@ class ScenarioReader {
     return pose;
   }
 
-  PathSpec read_path(const YAML::Node& node, const std::string& key) {
+  // `robot`: the robot's path, which may turn at a rate and spin; people's may not.
+  PathSpec read_path(const YAML::Node& node, const std::string& key, bool robot = false) {
     PathSpec p;
-    const std::vector<std::string> kinds = {"waypoints", "random_walk", "doorway", "u_turn",
-                                            "stand"};
-    if (!is_map(node, key, "{ kind: waypoints|random_walk|doorway|u_turn|stand, ... }")) return p;
+    std::vector<std::string> kinds = {"waypoints", "random_walk", "doorway", "u_turn", "stand"};
+    if (robot) kinds.emplace_back("spin");
+    std::string kind_list;
+    for (const auto& k : kinds) kind_list += (kind_list.empty() ? "" : ", ") + k;
+    if (!is_map(node, key, "{ kind: " + kind_list + ", ... }")) return p;
     keys(node, key,
          {"kind", "points", "pause_s", "loop", "speed_mps", "region", "from", "to", "every_s",
-          "turn_at", "at"});
+          "turn_at", "at", "turn_rate_deg_s", "heading_deg"});
     const auto kind = node["kind"];
     if (!kind) {
-      error(node, join(key, "kind"),
-            "missing: expected one of waypoints, random_walk, doorway, u_turn, stand");
+      error(node, join(key, "kind"), "missing: expected one of " + kind_list);
       return p;
     }
     const auto& k = kind.Scalar();
@@ -394,9 +437,39 @@ class ScenarioReader {
       p.kind = PathSpec::Kind::kUTurn;
     } else if (k == "stand") {
       p.kind = PathSpec::Kind::kStand;
+    } else if (k == "spin" && robot) {
+      p.kind = PathSpec::Kind::kSpin;
+    } else if (k == "spin") {
+      error(kind, join(key, "kind"), "spin is the robot's path: people do not spin on the spot");
+      return p;
     } else {
       error(kind, join(key, "kind"), "unknown path kind '" + k + "'", graph::suggestion(k, kinds));
       return p;
+    }
+    const bool spin = p.kind == PathSpec::Kind::kSpin;
+    if (const auto rate = node["turn_rate_deg_s"]; rate && !robot) {
+      error(rate, join(key, "turn_rate_deg_s"),
+            "only the robot's path turns at a rate: people turn at once");
+    } else if (rate && spin) {
+      p.turn_rate_rad_s =
+          number(rate, join(key, "turn_rate_deg_s"), 0, -720, 720, "deg/s") * kPi / 180;
+      if (p.turn_rate_rad_s == 0) {
+        error(rate, join(key, "turn_rate_deg_s"), "a spin needs a rate other than 0",
+              "+ turns counter-clockwise seen from above, - clockwise");
+      }
+    } else if (rate) {
+      p.turn_rate_rad_s =
+          number(rate, join(key, "turn_rate_deg_s"), 0, 0, 720, "deg/s") * kPi / 180;
+    } else if (spin) {
+      error(node, join(key, "turn_rate_deg_s"),
+            "missing: a spin path needs turn_rate_deg_s (+ counter-clockwise, - clockwise)");
+    }
+    if (const auto heading = node["heading_deg"]; heading && !spin) {
+      error(heading, join(key, "heading_deg"),
+            "only a spin path has a starting heading (the others face their first segment)");
+    } else if (heading) {
+      p.heading_rad =
+          number(heading, join(key, "heading_deg"), 0, -360, 360, "degrees") * kPi / 180;
     }
     p.speed_mps = number(node["speed_mps"], join(key, "speed_mps"), p.speed_mps, 0.05, 5, "m/s");
     p.loop = boolean(node["loop"], join(key, "loop"), false);
@@ -465,7 +538,8 @@ class ScenarioReader {
         p.turn_at = number(node["turn_at"], join(key, "turn_at"), p.turn_at, 0.05, 1);
         break;
       }
-      case PathSpec::Kind::kStand: {
+      case PathSpec::Kind::kStand:
+      case PathSpec::Kind::kSpin: {
         if (!need("at")) break;
         if (auto xy = vec2(node["at"], join(key, "at"))) {
           check_inside(node["at"], join(key, "at"), {*xy});
@@ -599,7 +673,7 @@ class ScenarioReader {
     if (!is_map(node, "robot", "{ path, base_size, marker, odometry }")) return r;
     keys(node, "robot", {"path", "base_size", "material", "marker", "odometry"});
     if (node["path"]) {
-      r.path = read_path(node["path"], "robot.path");
+      r.path = read_path(node["path"], "robot.path", true);
     } else {
       error(node, "robot.path", "missing: expected path: { kind, ... }");
     }
@@ -636,8 +710,10 @@ class ScenarioReader {
                 " m)");
     }
     if (const auto o = node["odometry"]) {
-      if (is_map(o, "robot.odometry", "{ rate_hz, drift_per_m, yaw_drift_deg_per_m }")) {
-        keys(o, "robot.odometry", {"rate_hz", "drift_per_m", "yaw_drift_deg_per_m"});
+      if (is_map(o, "robot.odometry",
+                 "{ rate_hz, drift_per_m, yaw_drift_deg_per_m, yaw_drift_deg_per_rad }")) {
+        keys(o, "robot.odometry",
+             {"rate_hz", "drift_per_m", "yaw_drift_deg_per_m", "yaw_drift_deg_per_rad"});
         auto& od = r.odometry;
         od.enabled = true;
         od.rate_hz = number(o["rate_hz"], "robot.odometry.rate_hz", od.rate_hz, 1, 1000, "Hz");
@@ -646,6 +722,9 @@ class ScenarioReader {
         od.yaw_drift_deg_per_m =
             number(o["yaw_drift_deg_per_m"], "robot.odometry.yaw_drift_deg_per_m",
                    od.yaw_drift_deg_per_m, 0, 45);
+        od.yaw_drift_deg_per_rad =
+            number(o["yaw_drift_deg_per_rad"], "robot.odometry.yaw_drift_deg_per_rad",
+                   od.yaw_drift_deg_per_rad, 0, 45);
       }
     }
     return r;
@@ -701,6 +780,7 @@ class ScenarioReader {
   graph::Diagnostics& diags_;
   Eigen::Vector3d room_{8, 6, 3};
   std::uint64_t camera_count_ = 0;
+  std::vector<std::pair<std::string, YAML::Node>> mounted_;  // cameras on the robot, by name
 };
 
 }  // namespace

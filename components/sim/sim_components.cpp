@@ -518,6 +518,9 @@ class SimTruth final : public Component {
     set(odom.pose(), *pose);
     const auto robot = motion_.robot(t);
     set(odom.linear_velocity(), robot->velocity.norm(), 0, 0);
+    // The true turn rate: nonzero only while the robot turns on the spot (a turn rate or a
+    // spin); a heading that jumps at a corner has none.
+    set(odom.angular_velocity(), 0, 0, robot->yaw_rate_rad_s);
     ctx.emit("odometry", std::move(odom));
   }
 
@@ -612,9 +615,19 @@ class SimDetections final : public Component {
     out.header().stamp_ns(truth.header().stamp_ns());
     msgs::set_frame_id(out, "world");
     out.camera((camera_ ? camera_->name : ctx.name()).substr(0, msgs::kMaxNameLength));
+    // A camera on the robot sees from where the robot is in this truth message.
+    Eigen::Isometry3d world_T_camera = camera_ ? camera_->pose : Eigen::Isometry3d::Identity();
+    if (camera_ && camera_->mount == sim::Mount::kRobot && truth.has_robot()) {
+      const auto& rp = truth.robot_pose();
+      const Eigen::Quaterniond q(rp.orientation().w(), rp.orientation().x(), rp.orientation().y(),
+                                 rp.orientation().z());
+      world_T_camera =
+          Eigen::Translation3d(rp.position().x(), rp.position().y(), rp.position().z()) *
+          q.normalized() * camera_->base_T_camera;
+    }
     std::uint32_t index = 0;
     for (auto d : sim::simulate_detections(people, noise_, seed_, truth.header().seq())) {
-      if (camera_ && !sim::camera_sees(*camera_, d.centroid)) continue;
+      if (camera_ && !sim::camera_sees(*camera_, world_T_camera, d.centroid)) continue;
       d.centroid.head<2>() += bias_;
       ++(d.truth_id == 0 ? false_ : true_);
       msg::Detection det;

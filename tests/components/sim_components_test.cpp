@@ -8,12 +8,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <thread>
 
 #include "components/api/registry.hpp"
 #include "components/record/core/mcap.hpp"
 #include "components/sim/core/camera_sim.hpp"
 #include "components/sim/core/motion.hpp"
+#include "components/sim/core/truth.hpp"
 #include "components/sim/scenario_file.hpp"
 #include "graph/check.hpp"
 #include "graph/dds/participant.hpp"
@@ -21,6 +23,7 @@
 #include "idl/fastdds/perception.h"
 #include "idl/fastdds/sensors.h"
 #include "idl/fastdds/system.h"
+#include "idl/msgs/header.hpp"
 #include "idl/msgs/serialize.hpp"
 #include "tests/support/run_host.hpp"
 
@@ -233,6 +236,89 @@ TEST(SimComponents, CamerasSendExactlyTheCoresFramesOnTheRunsGrid) {
   EXPECT_GE(clouds, 2U);
   EXPECT_GE(infos, 2U);
   EXPECT_GE(images, 2U);
+  fs::remove_all(dir);
+}
+
+// marker_spin.yaml: the robot spins at 0.5 rad/s with its Kinect v1 mounted on the base. Its
+// depth images are the core's frames at their stamps (the pose of that instant), camera-seen
+// detections follow the camera round, and the odometry carries the turn rate.
+TEST(SimComponents, ACameraOnTheSpinningRobotSeesFromThePoseOfEachStamp) {
+  const auto dir = fs::temp_directory_path() / ("ptg_sim_mounted_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const auto scenario = fs::path(PTG_SOURCE_DIR) / "configs/scenarios/marker_spin.yaml";
+  const auto file = dir / "graph.yaml";
+  const auto recording = dir / "mounted.mcap";
+  std::ofstream(file)
+      << "graph: sim_mounted\ndds: { domain: " << 140 + getpid() % 40
+      << " }\nhosts: [h]\ncomponents:\n"
+      << "  eye: { type: sim.rgbd, host: h, params: { scenario: " << scenario.string()
+      << ", camera: robot_camera, publish_cloud: false }, outputs: { depth: "
+      << "eye/depth } }\n"
+      << "  truth: { type: sim.truth, host: h, params: { scenario: " << scenario.string()
+      << " }, outputs: { truth: truth, odometry: odom } }\n"
+      << "  dets: { type: sim.detections, host: h, params: { scenario: " << scenario.string()
+      << ", camera: robot_camera, noise_m: 0, miss_rate: 0,"
+      << " false_positives: 0 }, inputs: { truth: truth }, outputs: { detections:"
+      << " detections } }\n"
+      << "  rec: { type: sink.record, host: h, params: { file: " << recording.string()
+      << " }, inputs: { depth_image: eye/depth, ground_truth: truth, odometry: odom,"
+      << " detections: detections } }\n";
+  const auto checked = graph::check_graph_file(file, component::builtin_registry());
+  ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
+  // From 0.3 s into the scenario: the robot turns away from person 1, 2 m ahead at t = 0 (out of
+  // the Kinect's 31 deg half-angle after about 1.1 s).
+  const std::int64_t origin =
+      std::chrono::system_clock::now().time_since_epoch().count() - 300'000'000;
+  (void)testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(1800), origin);
+  const auto s = sim::load_scenario_or_throw(scenario);
+  sim::CameraSimulator eye(s, "robot_camera");
+  const auto& camera = eye.camera();
+  const sim::Motion motion(s);
+  const auto contents = record::McapReader().read_all(recording);
+  std::map<std::uint16_t, std::string> topic;
+  for (const auto& c : contents.channels) topic[c.id] = c.topic;
+  std::size_t depths = 0, odometry = 0, detections = 0, mismatched = 0, seen = 0, unseen = 0;
+  for (const auto& m : contents.messages) {
+    const auto& t = topic[m.channel_id];
+    if (t == "eye/depth") {
+      msg::DepthImage d;
+      msgs::deserialize(m.payload, d);
+      EXPECT_EQ(msgs::frame_id(d), "robot_camera_optical");
+      const auto expected = eye.depth(static_cast<double>(d.header().stamp_ns() - origin) / 1e9);
+      ASSERT_EQ(d.data().size(), expected.mm.size() * 2);
+      for (std::size_t i = 0; i < expected.mm.size(); i += 97) {
+        ASSERT_EQ(d.data()[2 * i] | (d.data()[2 * i + 1] << 8), expected.mm[i]) << "pixel " << i;
+      }
+      ++depths;
+    } else if (t == "odom") {
+      msg::Odometry o;
+      msgs::deserialize(m.payload, o);
+      EXPECT_EQ(std::string(o.child_frame_id().c_str()), "robot_base");
+      EXPECT_NEAR(o.angular_velocity().z(), 28.65 * std::numbers::pi / 180, 1e-9);
+      EXPECT_EQ(o.linear_velocity().x(), 0);
+      EXPECT_NEAR(std::hypot(o.pose().position().x(), o.pose().position().y()), 0, 1e-9);
+      ++odometry;
+    } else if (t == "detections") {
+      msg::Detections d;
+      msgs::deserialize(m.payload, d);
+      const double at = static_cast<double>(d.header().stamp_ns() - origin) / 1e9;
+      std::size_t expected = 0;
+      for (const auto& p : motion.people(at)) {
+        const Eigen::Vector3d centroid(p.xy.x(), p.xy.y(), p.height_m / 2);
+        expected += sim::camera_sees(camera, motion.camera_pose(camera, at), centroid) ? 1 : 0;
+      }
+      // The detections' heights are noisy (3 cm): one message at the edge of the view may differ.
+      mismatched += d.items().size() == expected ? 0 : 1;
+      (d.items().empty() ? unseen : seen) += 1;
+      ++detections;
+    }
+  }
+  EXPECT_GE(depths, 2U);
+  EXPECT_GT(odometry, 20U);
+  EXPECT_GT(detections, 20U);
+  EXPECT_LE(mismatched, 1U);
+  EXPECT_GT(seen, 3U) << "person 1 is in view at first";
+  EXPECT_GT(unseen, 3U) << "and out of view once the robot has turned";
   fs::remove_all(dir);
 }
 

@@ -10,6 +10,7 @@
 #include <memory>
 #include <numbers>
 #include <numeric>
+#include <tuple>
 
 #include "components/sim/core/camera_sim.hpp"
 #include "components/sim/core/preview.hpp"
@@ -418,6 +419,216 @@ TEST(SimMotion, OdometryDriftsWithDistanceFromTheStart) {
   EXPECT_LT(error, 4 * 0.05 * std::sqrt(9.0) * std::sqrt(2.0));  // 9 m travelled: 4 sigma
 }
 
+TEST(SimMotion, WithoutATurnRateTheHeadingStillJumpsAtCorners) {
+  // lab.yaml's robot, which has no turn rate: positions and headings as they always were, the
+  // heading turning at once at each corner, no yaw rate and no angle turned on the spot.
+  const Motion m(load_scenario_or_throw(fs::path(PTG_SOURCE_DIR) / "configs/scenarios/lab.yaml"));
+  const auto at = [&](double t) { return *m.robot(t); };
+  const auto yaw = [](const RobotState& r) {
+    return std::atan2(r.base.linear()(1, 0), r.base.linear()(0, 0));
+  };
+  // (2.5, 3.5) -> (6.5, 3.5) -> (6.5, 2.5) and back, 0.4 m/s, 2 s pauses at every point.
+  EXPECT_NEAR((at(1).base.translation() - Eigen::Vector3d(2.5, 3.5, 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR(yaw(at(1)), 0, 1e-12);  // standing at the start: facing the first leg
+  EXPECT_NEAR((at(7).base.translation() - Eigen::Vector3d(4.5, 3.5, 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((at(13).base.translation() - Eigen::Vector3d(6.5, 3.5, 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR(yaw(at(13.999)), 0, 1e-12);  // pausing: the heading it arrived with
+  EXPECT_NEAR(yaw(at(14.001)), -std::numbers::pi / 2, 1e-12);  // then at once the next leg's
+  EXPECT_NEAR(yaw(at(20)), std::atan2(1.0, -4.0), 1e-12);
+  for (double t = 0; t < 60; t += 0.37) {
+    EXPECT_EQ(at(t).yaw_rate_rad_s, 0) << t;
+    EXPECT_EQ(at(t).turned_rad, 0) << t;
+  }
+}
+
+TEST(SimMotion, WithATurnRateTheRobotStopsAndTurnsAtTheRate) {
+  PathSpec p;
+  p.kind = PathSpec::Kind::kWaypoints;
+  p.points = {{{0, 0}, 0}, {{3, 0}, 2.0}, {{3, 4}, 0}, {{0, 4}, 0}};
+  p.speed_mps = 1.5;
+  p.turn_rate_rad_s = 0.5;
+  const auto tr = Trajectory::from_path(p, 0, 60, 0);
+  const double pi = std::numbers::pi;
+  // 3 m at 1.5 m/s; then a left turn of pi/2 on the spot, which takes (pi/2) / 0.5 = pi s,
+  // then the 2 s pause (facing the next leg), 4 m, a second left turn, 3 m.
+  const double turn1 = 2, pause = turn1 + pi, leg2 = pause + 2, turn2 = leg2 + 4 / 1.5;
+  const double leg3 = turn2 + pi, end = leg3 + 2;
+  EXPECT_NEAR((tr.at(turn1).xy - Eigen::Vector2d(3, 0)).norm(), 0, 1e-9);
+  for (double f = 0; f <= 1.0; f += 0.125) {  // the heading moves linearly, the robot stands
+    const auto s = tr.at(turn1 + f * pi);
+    EXPECT_NEAR(s.heading_rad, f * pi / 2, 1e-9) << f;
+    EXPECT_NEAR((s.xy - Eigen::Vector2d(3, 0)).norm(), 0, 1e-9) << f;
+    EXPECT_NEAR(s.velocity.norm(), 0, 1e-12) << f;
+    if (f > 0 && f < 1) {
+      EXPECT_NEAR(s.yaw_rate_rad_s, 0.5, 1e-9) << f;
+      EXPECT_NEAR(s.turned_rad, f * pi / 2, 1e-9) << f;
+    }
+  }
+  EXPECT_NEAR(tr.at(pause + 1).heading_rad, pi / 2, 1e-9);  // pausing, turned
+  EXPECT_EQ(tr.at(pause + 1).yaw_rate_rad_s, 0);
+  EXPECT_NEAR((tr.at(pause + 1).xy - Eigen::Vector2d(3, 0)).norm(), 0, 1e-9);
+  EXPECT_NEAR((tr.at(turn2).xy - Eigen::Vector2d(3, 4)).norm(), 0, 1e-9);
+  EXPECT_NEAR(tr.at(turn2 + pi / 2).heading_rad, 3 * pi / 4, 1e-9);
+  EXPECT_NEAR((tr.at(end).xy - Eigen::Vector2d(0, 4)).norm(), 0, 1e-9);
+  EXPECT_NEAR(std::fabs(tr.at(end + 5).heading_rad), pi, 1e-9);  // no turn after the last leg
+  EXPECT_NEAR(tr.at(end + 5).turned_rad, pi, 1e-9);
+  // A right turn goes the other way; a reversal turns left by pi.
+  p.points = {{{0, 0}, 0}, {{3, 0}, 0}, {{3, -4}, 0}, {{3, 0}, 0}};
+  p.points[1].pause_s = 0;
+  const auto right = Trajectory::from_path(p, 0, 60, 0);
+  EXPECT_NEAR(right.at(2 + pi / 2).heading_rad, -pi / 4, 1e-9);
+  EXPECT_NEAR(right.at(2 + pi / 2).yaw_rate_rad_s, -0.5, 1e-9);
+  const double back = 2 + pi + 4 / 1.5;
+  EXPECT_NEAR(right.at(back + pi).heading_rad, -pi / 2 + pi / 2, 1e-9);  // half of the 2 pi s
+  EXPECT_NEAR(right.at(back + pi).yaw_rate_rad_s, 0.5, 1e-9);
+  // A loop turns back to its first heading at the end of each lap, so the heading never jumps.
+  p.points = {{{1, 1}, 1.0}, {{4, 1}, 0}, {{2.5, 3}, 0}};
+  p.loop = true;
+  const auto loop = Trajectory::from_path(p, 0, 60, 0);
+  double last = loop.at(0).heading_rad, fastest = 0;
+  for (double t = 0.01; t < 60; t += 0.01) {
+    const double h = loop.at(t).heading_rad;
+    fastest = std::max(fastest, std::fabs(std::remainder(h - last, 2 * pi)) / 0.01);
+    last = h;
+  }
+  EXPECT_LT(fastest, 0.5 + 1e-6) << "rad/s: the heading only ever moves at the turn rate";
+  const double lap = loop.keys().back().t;
+  EXPECT_NEAR((loop.at(1.3).xy - loop.at(1.3 + 2 * lap).xy).norm(), 0, 1e-9);
+  EXPECT_NEAR(std::remainder(loop.at(1.3).heading_rad - loop.at(1.3 + 2 * lap).heading_rad, 2 * pi),
+              0, 1e-9);
+  EXPECT_NEAR(loop.at(1.3 + 2 * lap).turned_rad, loop.at(1.3).turned_rad + 2 * 2 * pi,
+              1e-9);  // 2 pi a lap
+}
+
+TEST(SimMotion, ASpinTurnsOnTheSpotAtItsRateForever) {
+  const auto s = parse_ok(
+      "name: spin\nroom: { size: [8, 6, 3] }\ncameras:\n  c: { model: kinect1, position: [1, 1, "
+      "2], look_at: [2, 2, 1] }\nrobot:\n  path: { kind: spin, at: [4, 3], heading_deg: 30, "
+      "turn_rate_deg_s: -20 }\n  odometry: { drift_per_m: 0.05, yaw_drift_deg_per_rad: 1.0 }\n");
+  const Motion m(s);
+  const double deg = std::numbers::pi / 180;
+  for (const double t : {0.0, 1.0, 4.5, 17.99, 18.0, 59.0, 200.0}) {  // on past duration_s
+    const auto r = m.robot(t);
+    ASSERT_TRUE(r);
+    const double yaw = std::atan2(r->base.linear()(1, 0), r->base.linear()(0, 0));
+    EXPECT_NEAR(std::remainder(yaw - (30 - 20 * t) * deg, 2 * std::numbers::pi), 0, 1e-9) << t;
+    EXPECT_NEAR((r->base.translation() - Eigen::Vector3d(4, 3, 0)).norm(), 0, 1e-12) << t;
+    EXPECT_NEAR(r->yaw_rate_rad_s, -20 * deg, 1e-12) << t;
+    EXPECT_NEAR(r->turned_rad, 20 * t * deg, 1e-9) << t;
+    EXPECT_EQ(r->velocity.norm(), 0) << t;
+  }
+  // Odometry: no distance, so no position error; the heading drifts with the angle turned.
+  const auto odom = m.odometry(30);
+  ASSERT_TRUE(odom);
+  const auto truth = m.robot(0)->base.inverse() * m.robot(30)->base;
+  EXPECT_NEAR((odom->translation() - truth.translation()).norm(), 0, 1e-12);
+  const Eigen::Matrix3d err = truth.linear().transpose() * odom->linear();
+  const double yaw_error = std::fabs(std::atan2(err(1, 0), err(0, 0)));
+  EXPECT_GT(yaw_error, 0);
+  EXPECT_LT(yaw_error, 4 * 1.0 * deg * std::sqrt(10.47));  // 600 deg = 10.47 rad: 4 sigma
+  EXPECT_NEAR(m.odometry(0)->translation().norm(), 0, 1e-12);
+}
+
+// A robot spinning at 30 deg/s in the middle of an 8 x 8 m room, with a Kinect v1 riding on it
+// (eye, level, 1 m up) and two ToF cameras looking down at its front, one riding on it and one
+// fixed where the first is at t = 0; a person 2 m ahead of the robot at t = 0, another 2 m to
+// its left (where it faces after 3 s).
+const char* kSpinner = R"(
+name: spinner
+seed: 4
+room: { size: [8, 8, 3] }
+cameras:
+  eye: { model: kinect1, mount: robot, position: [0.3, 0, 1.0], look_at: [2.3, 0, 1.0], noise: 0 }
+  down: { model: tof_p100, mount: robot, position: [0.1, 0, 0.7], look_at: [0.8, 0, 0], noise: 0 }
+  down_fixed: { model: tof_p100, position: [4.1, 4, 0.7], look_at: [4.8, 4, 0], noise: 0 }
+people:
+  - { id: 1, path: { kind: stand, at: [6, 4] } }
+  - { id: 2, path: { kind: stand, at: [4, 6] } }
+robot:
+  path: { kind: spin, at: [4, 4], turn_rate_deg_s: 30 }
+)";
+
+TEST(SimCamera, ACameraOnTheRobotMovesWithItsBase) {
+  const auto s = parse_ok(kSpinner);
+  const auto& eye = *s.camera("eye");
+  EXPECT_EQ(eye.mount, Mount::kRobot);
+  EXPECT_NEAR((eye.base_T_camera.translation() - Eigen::Vector3d(0.3, 0, 1.0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((eye.base_T_camera.linear().col(2) - Eigen::Vector3d::UnitX()).norm(), 0, 1e-12);
+  const Motion m(s);
+  // The file's pose is that at t = 0: the robot's start times the mount.
+  EXPECT_TRUE(eye.pose.isApprox(m.robot(0)->base * eye.base_T_camera, 1e-12));
+  CameraSimulator sim(s, "eye");
+  EXPECT_TRUE(sim.on_robot());
+  for (const double t : {0.0, 1.234, 3.0, 7.7}) {
+    (void)sim.depth(t);
+    const Eigen::Isometry3d expected = m.robot(t)->base * eye.base_T_camera;
+    EXPECT_TRUE(sim.depth_view().pose().isApprox(expected, 1e-12)) << t;
+    EXPECT_TRUE(m.camera_pose(eye, t).isApprox(expected, 1e-12)) << t;
+    (void)sim.colour(t);
+    EXPECT_TRUE(sim.colour_view().pose().isApprox(expected, 1e-12)) << t;
+  }
+  // The optical axis after 3 s (90 deg): along world +y, from 0.3 m in front of the base.
+  EXPECT_NEAR((m.camera_pose(eye, 3).translation() - Eigen::Vector3d(4, 4.3, 1)).norm(), 0, 1e-9);
+  EXPECT_NEAR((m.camera_pose(eye, 3).linear().col(2) - Eigen::Vector3d::UnitY()).norm(), 0, 1e-9);
+  // The same instant renders the same bytes, whatever was rendered before.
+  CameraSimulator other(s, "eye");
+  (void)sim.depth(5.0);
+  EXPECT_EQ(sim.depth(1.234).mm, other.depth(1.234).mm);
+  EXPECT_EQ(sim.colour(0).size(), other.colour(0).size());
+  EXPECT_EQ(sim.colour(0), other.colour(0));
+}
+
+TEST(SimCamera, ACameraOnTheRobotSeesPeopleWhereItsPoseAtTProjectsThem) {
+  const auto s = parse_ok(kSpinner);
+  CameraSimulator sim(s, "eye");
+  const auto& in = sim.camera().depth;
+  // At t = 0 the robot faces person 1; after 3 s at 30 deg/s it faces person 2.
+  for (const auto& [t, seen, unseen] :
+       {std::tuple{0.0, 1U, 2U}, std::tuple{3.0, 2U, 1U}, std::tuple{12.0, 1U, 2U}}) {
+    const auto depth = sim.depth(t);
+    const auto& r = sim.last_depth_rendering();
+    const auto person = sim.motion().people(t)[seen - 1];
+    // The person's axis at the camera's height, projected with the pose at t, computed here.
+    const Eigen::Isometry3d pose = sim.motion().robot(t)->base * sim.camera().base_T_camera;
+    const Eigen::Vector3d c = pose.inverse() * Eigen::Vector3d(person.xy.x(), person.xy.y(), 1.0);
+    ASSERT_GT(c.z(), 0) << t;
+    const auto u = static_cast<int>(std::lround(in.fx * c.x() / c.z() + in.cx));
+    const auto v = static_cast<int>(std::lround(in.fy * c.y() / c.z() + in.cy));
+    ASSERT_TRUE(u >= 0 && v >= 0 && u < in.width && v < in.height) << t;
+    const auto i = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width) +
+                   static_cast<std::size_t>(u);
+    EXPECT_EQ(r.labels[i], seen) << "t = " << t;
+    // The axis is 1.7 m ahead; the body's surface (torso r 0.13 m, an arm) 0.1 to 0.3 m nearer.
+    EXPECT_GT(r.z[i], 1.35) << t;
+    EXPECT_LT(r.z[i], 1.65) << t;
+    EXPECT_NEAR(depth.mm[i] / 1000.0, r.z[i], 0.01) << t;
+    EXPECT_EQ(std::count(r.labels.begin(), r.labels.end(), unseen), 0) << t;
+  }
+}
+
+TEST(SimCamera, ACameraOnTheRobotDoesNotSeeTheRobot) {
+  const auto s = parse_ok(kSpinner);
+  CameraSimulator riding(s, "down"), fixed(s, "down_fixed");
+  const auto a = riding.tof(0), b = fixed.tof(0);  // one pose at t = 0
+  EXPECT_TRUE(riding.depth_view().pose().isApprox(fixed.depth_view().pose(), 1e-9));
+  const auto& in = riding.camera().depth;
+  const auto robot_pixels = [](const RenderedView& r) {
+    return std::count_if(r.labels.begin(), r.labels.end(),
+                         [](std::uint16_t l) { return l == label::kRobot || l == label::kMarker; });
+  };
+  // The fixed camera sees the base's top at the bottom of its image, under 0.4 m away...
+  EXPECT_GT(robot_pixels(fixed.last_depth_rendering()), 100);
+  // ...where the riding camera, leaving out the robot it is mounted on, sees the floor beyond.
+  EXPECT_EQ(robot_pixels(riding.last_depth_rendering()), 0);
+  const int bottom = in.height - 3;
+  for (int u = in.width / 4; u < 3 * in.width / 4; ++u) {
+    const auto i = static_cast<std::size_t>(bottom) * static_cast<std::size_t>(in.width) +
+                   static_cast<std::size_t>(u);
+    EXPECT_LT(b.depth[i], 0.4F) << u;
+    EXPECT_GT(a.depth[i], 0.5F) << u;
+  }
+}
+
 struct BadCase {
   const char* text;
   const char* expected;  // a substring of the formatted diagnostics
@@ -473,6 +684,19 @@ TEST(SimScenario, EveryMistakeIsReportedWithItsLineAndColumn) {
        "robot.path.points[1]: (20, 3) is outside the room"},
       {"people:\n  - { path: { kind: random_walk, region: [1, 1, 9, 5] } }\n",
        "people[0].path.region: (9, 5) is outside the room"},
+      {"people:\n  - { path: { kind: spin, at: [1, 1], turn_rate_deg_s: 10 } }\n",
+       "bad.yaml:6:21: error: people[0].path.kind: spin is the robot's path"},
+      {"people:\n  - { path: { kind: waypoints, points: [[1, 1], [2, 2]], turn_rate_deg_s: 10 } "
+       "}\n",
+       "bad.yaml:6:75: error: people[0].path.turn_rate_deg_s: only the robot's path turns"},
+      {"robot:\n  path: { kind: spin, at: [2, 2] }\n",
+       "robot.path.turn_rate_deg_s: missing: a spin path needs turn_rate_deg_s"},
+      {"robot:\n  path: { kind: spin, at: [2, 2], turn_rate_deg_s: 0 }\n",
+       "bad.yaml:6:52: error: robot.path.turn_rate_deg_s: a spin needs a rate other than 0"},
+      {"robot:\n  path: { kind: waypoints, points: [[1, 1], [2, 2]], turn_rate_deg_s: -5 }\n",
+       "robot.path.turn_rate_deg_s: -5 is out of range: expected 0..720 deg/s"},
+      {"robot:\n  path: { kind: waypoints, points: [[1, 1], [2, 2]], heading_deg: 90 }\n",
+       "robot.path.heading_deg: only a spin path has a starting heading"},
   };
   for (const auto& c : more) {
     const auto errors = parse_errors(room_and_camera + c.text);
@@ -488,6 +712,29 @@ TEST(SimScenario, EveryMistakeIsReportedWithItsLineAndColumn) {
     EXPECT_NE(errors.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in:\n"
                                                           << errors;
   }
+  // A camera on the robot needs a robot; mount is world or robot.
+  const std::string mounted =
+      "name: x\nroom: { size: [8, 6, 3] }\ncameras:\n  c: { model: kinect1, mount: robot, "
+      "position: [0.3, 0, 0.5], look_at: [2, 0, 0.5] }\n";
+  EXPECT_NE(parse_errors(mounted).find("bad.yaml:4:31: error: cameras.c.mount: camera 'c' is "
+                                       "mounted on the robot, but the scenario has no robot"),
+            std::string::npos)
+      << parse_errors(mounted);
+  (void)parse_ok(mounted + "robot:\n  path: { kind: stand, at: [2, 2] }\n");
+  const auto wrong_mount = parse_errors(
+      "name: x\nroom: { size: [8, 6, 3] }\ncameras:\n  c: { model: kinect1, mount: robbot, "
+      "position: [1, 1, 2], look_at: [2, 2, 1] }\n");
+  EXPECT_NE(wrong_mount.find("bad.yaml:4:31: error: cameras.c.mount: expected world or robot, got "
+                             "'robbot'"),
+            std::string::npos)
+      << wrong_mount;
+  EXPECT_NE(wrong_mount.find("did you mean 'robot'"), std::string::npos) << wrong_mount;
+  // In the base frame a camera may sit at negative x and y, but not below the floor.
+  EXPECT_NE(parse_errors("name: x\nroom: { size: [8, 6, 3] }\ncameras:\n  c: { model: kinect1, "
+                         "mount: robot, position: [-0.3, 0, -0.1], look_at: [2, 0, 0.5] }\nrobot:"
+                         "\n  path: { kind: stand, at: [2, 2] }\n")
+                .find("cameras.c.position: the camera is below the floor"),
+            std::string::npos);
   // Several mistakes: all of them, in one pass.
   const auto many = parse_errors(
       "name: x\nroom: { size: [8, 6, 3] }\ncameras:\n  c: { model: kinect1, position: [1, 1], "

@@ -43,10 +43,10 @@ SYNOPSIS
 
 DESCRIPTION
     A scenario (configs/scenarios/*.yaml) is a room with boxes, cameras (kinect1, kinect2,
-    tof_p100, pmd_s3, rgb_fullhd), people walking paths, and optionally a robot carrying the
-    AprilTag cube and a static arm. Everything is deterministic from the seeds: the same file
-    renders the same bytes. The sim.* components render the same scenes inside a graph;
-    configs/scenarios/README.md describes every key.
+    tof_p100, pmd_s3, rgb_fullhd) fixed in the room or riding on the robot, people walking
+    paths, and optionally a robot carrying the AprilTag cube and a static arm. Everything is
+    deterministic from the seeds: the same file renders the same bytes. The sim.* components
+    render the same scenes inside a graph; configs/scenarios/README.md describes every key.
 
 COMMANDS
     check SCENARIO
@@ -68,7 +68,9 @@ COMMANDS
 
     calibration SCENARIO [-o OUT.yaml]
         The cameras' poses as a calibration file for a graph's frames.calibration: one static
-        transform world -> NAME_optical per camera (optical frame: x right, y down, z forward).
+        transform world -> NAME_optical per camera (optical frame: x right, y down, z forward);
+        for a camera on the robot (mount: robot) robot_base -> NAME_optical, its mount on the
+        base, since the base itself is placed in the world at run time (marker fusion).
 
     report SCENARIO RECORDING.mcap -o DIR
         What a run recorded (sink.record) drawn over the scenario's map: each person's true
@@ -244,11 +246,15 @@ std::string calibration_yaml(const ptg::sim::Scenario& s) {
   o << "# Camera poses of scenario '" << s.name << "' (" << s.file.string()
     << "), written by ptsim calibration.\ntransforms:\n";
   for (const auto& c : s.cameras) {
-    const Eigen::Quaterniond q(c.pose.linear());
-    const auto& t = c.pose.translation();
-    o << "  - { parent: world, child: " << c.name << "_optical, translation: [" << t.x() << ", "
-      << t.y() << ", " << t.z() << "], rotation: [" << q.x() << ", " << q.y() << ", " << q.z()
-      << ", " << q.w() << "] }\n";
+    // A camera on the robot is fixed to its base, not to the room: the base itself is placed in
+    // the world at run time (marker fusion), so its transform's parent is robot_base.
+    const bool on_robot = c.mount == ptg::sim::Mount::kRobot;
+    const Eigen::Isometry3d& pose = on_robot ? c.base_T_camera : c.pose;
+    const Eigen::Quaterniond q(pose.linear());
+    const auto& t = pose.translation();
+    o << "  - { parent: " << (on_robot ? "robot_base" : "world") << ", child: " << c.name
+      << "_optical, translation: [" << t.x() << ", " << t.y() << ", " << t.z() << "], rotation: ["
+      << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w() << "] }\n";
   }
   return o.str();
 }

@@ -19,12 +19,25 @@ CameraSimulator::CameraSimulator(const Scenario& scenario, const std::string& ca
     : camera_(find_camera(scenario, camera_name)),
       motion_(scenario),
       noise_(scenario.seed * 1315423911ULL + camera_.seed * 2654435761ULL + 7) {
+  if (on_robot() && !scenario.robot) {
+    throw std::invalid_argument("camera '" + camera_.name +
+                                "' is mounted on the robot, but the scenario has no robot");
+  }
   if (camera_.depth.width > 0) {
     depth_view_.emplace(scenario, camera_.depth, camera_.pose, RenderOptions{false, true});
   }
   if (camera_.rgb.width > 0) {
     colour_view_.emplace(scenario, camera_.rgb, camera_.pose, RenderOptions{true, false});
   }
+}
+
+DynamicScene CameraSimulator::scene_for(View& view, double t) const {
+  auto scene = dynamic_scene(motion_, t);
+  if (on_robot() && scene.robot) {
+    view.move_to(scene.robot->base * camera_.base_T_camera);
+    scene.robot.reset();
+  }
+  return scene;
 }
 
 bool CameraSimulator::is_tof() const {
@@ -40,7 +53,7 @@ double CameraSimulator::frame_time(std::uint64_t frame) const {
 
 DepthMillimetres CameraSimulator::depth(double t) {
   if (!depth_view_) throw std::logic_error(camera_.name + " has no depth sensor");
-  depth_view_->render(dynamic_scene(motion_, t), depth_rendering_);
+  depth_view_->render(scene_for(*depth_view_, t), depth_rendering_);
   const auto f = frame_at(t);
   return camera_.model == CameraModel::kKinect2
              ? kinect2_depth(depth_rendering_, camera_, noise_, f)
@@ -49,13 +62,13 @@ DepthMillimetres CameraSimulator::depth(double t) {
 
 TofImage CameraSimulator::tof(double t) {
   if (!depth_view_) throw std::logic_error(camera_.name + " has no depth sensor");
-  depth_view_->render(dynamic_scene(motion_, t), depth_rendering_);
+  depth_view_->render(scene_for(*depth_view_, t), depth_rendering_);
   return tof_image(depth_rendering_, camera_, noise_, frame_at(t));
 }
 
 std::vector<std::uint8_t> CameraSimulator::colour(double t) {
   if (!colour_view_) throw std::logic_error(camera_.name + " has no colour sensor");
-  colour_view_->render(dynamic_scene(motion_, t), colour_rendering_);
+  colour_view_->render(scene_for(*colour_view_, t), colour_rendering_);
   return colour_image(colour_rendering_, camera_, noise_, frame_at(t));
 }
 

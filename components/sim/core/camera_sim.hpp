@@ -34,10 +34,17 @@ class CameraSimulator {
   std::vector<std::uint8_t> colour(double t);
   const RenderedView& last_depth_rendering() const { return depth_rendering_; }
   const RenderedView& last_colour_rendering() const { return colour_rendering_; }
+  // The views' poses are those of the last frame (a camera on the robot moves with it).
   const View& depth_view() const { return *depth_view_; }
   const View& colour_view() const { return *colour_view_; }
+  bool on_robot() const { return camera_.mount == Mount::kRobot; }
 
  private:
+  // The moving bodies at t; for a camera on the robot the view is moved to its pose at t first,
+  // and the robot it rides is left out (a real camera is mounted outside the body, and the
+  // simulated one would see its own base and mast).
+  DynamicScene scene_for(View& view, double t) const;
+
   Camera camera_;
   Motion motion_;
   std::optional<View> depth_view_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 namespace ptg::sim {
@@ -22,16 +23,68 @@ void stand(std::vector<TimedPoint>& keys, double seconds) {
   keys.push_back({last.t + seconds, last.xy, last.walked_m});
 }
 
+// The turn from one heading to another, the shorter way round; a reversal turns left (+pi), so
+// that the same path always turns the same way.
+double turn_angle(double from, double to) {
+  double d = std::remainder(to - from, 2 * kPi);
+  if (d < -kPi + 1e-9) d += 2 * kPi;
+  return d;
+}
+
+// The keys of a path whose walker stops at each corner and turns on the spot at `rate` to the
+// next moving segment's heading, then stands the pause it has there and drives on: every key
+// after a turn comes that much later. A looped path also turns back to its first heading at
+// the end of each lap, so that laps join without a jump. Headings are unwrapped (linear in t).
+std::vector<TimedPoint> with_turns(const std::vector<TimedPoint>& keys, bool periodic,
+                                   double rate) {
+  const auto direction = [&](std::size_t i) -> std::optional<double> {
+    const Eigen::Vector2d d = keys[i + 1].xy - keys[i].xy;
+    if (d.norm() <= 1e-9) return std::nullopt;
+    return std::atan2(d.y(), d.x());
+  };
+  std::optional<double> first;
+  for (std::size_t i = 0; i + 1 < keys.size() && !first; ++i) first = direction(i);
+  double heading = first.value_or(0), turned = 0, delay = 0;
+  std::vector<TimedPoint> out;
+  out.reserve(keys.size() * 2);
+  out.push_back(keys.front());
+  out.back().heading_rad = heading;
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    TimedPoint k = keys[i + 1];
+    k.t += delay;
+    k.heading_rad = heading;
+    k.turned_rad = turned;
+    out.push_back(k);
+    if (!direction(i)) continue;  // turns follow motion: standing keys only carry the delay
+    std::optional<double> next;
+    for (std::size_t j = i + 1; j + 1 < keys.size() && !next; ++j) next = direction(j);
+    if (!next && periodic) next = first;
+    if (!next) continue;
+    const double turn = turn_angle(heading, *next);
+    if (std::fabs(turn) < 1e-12) continue;
+    const double seconds = std::fabs(turn) / rate;
+    heading += turn;
+    turned += std::fabs(turn);
+    delay += seconds;
+    k.t += seconds;
+    k.heading_rad = heading;
+    k.turned_rad = turned;
+    out.push_back(k);
+  }
+  return out;
+}
+
 }  // namespace
 
-Trajectory::Trajectory(std::vector<TimedPoint> keys, bool periodic)
-    : keys_(std::move(keys)), periodic_(periodic && keys_.size() > 1) {}
+Trajectory::Trajectory(std::vector<TimedPoint> keys, bool periodic, Heading heading)
+    : keys_(std::move(keys)), periodic_(periodic && keys_.size() > 1), heading_(heading) {}
 
 Trajectory Trajectory::from_path(const PathSpec& path, double start_s, double duration_s,
                                  std::uint64_t seed) {
   std::vector<TimedPoint> keys;
   const double end = start_s + duration_s;
   const double v = path.speed_mps;
+  bool periodic = false;
   switch (path.kind) {
     case PathSpec::Kind::kStand:
       keys.push_back(
@@ -46,7 +99,7 @@ Trajectory Trajectory::from_path(const PathSpec& path, double start_s, double du
       }
       if (path.loop) {
         walk_to(keys, path.points[0].xy, v);
-        return Trajectory(std::move(keys), true);
+        periodic = true;
       }
       break;
     }
@@ -92,8 +145,21 @@ Trajectory Trajectory::from_path(const PathSpec& path, double start_s, double du
       walk_to(keys, a, v);
       break;
     }
+    case PathSpec::Kind::kSpin: {
+      // One turn is a lap: the spin goes on past duration_s, as looped paths do.
+      const Eigen::Vector2d at = path.points.empty() ? Eigen::Vector2d::Zero() : path.points[0].xy;
+      const double rate = path.turn_rate_rad_s;
+      keys.push_back({start_s, at, 0, path.heading_rad, 0});
+      if (rate == 0) return Trajectory(std::move(keys), false, Heading::kKeys);
+      keys.push_back({start_s + 2 * kPi / std::fabs(rate), at, 0,
+                      path.heading_rad + std::copysign(2 * kPi, rate), 2 * kPi});
+      return Trajectory(std::move(keys), true, Heading::kKeys);
+    }
   }
-  return Trajectory(std::move(keys), false);
+  if (path.turn_rate_rad_s > 0) {
+    return Trajectory(with_turns(keys, periodic, path.turn_rate_rad_s), periodic, Heading::kKeys);
+  }
+  return Trajectory(std::move(keys), periodic);
 }
 
 Trajectory::Sample Trajectory::at(double t) const {
@@ -123,15 +189,31 @@ Trajectory::Sample Trajectory::at(double t) const {
     }
     return 0.0;
   };
+  // With turns, the keys' headings: each lap adds what one lap turns (a multiple of 2 pi).
+  const bool keyed = heading_ == Heading::kKeys;
+  const double lap_heading = keys_.back().heading_rad - keys_.front().heading_rad;
+  const double lap_turned = keys_.back().turned_rad;
+  const auto keyed_at = [&](double heading, double turned) {
+    s.heading_rad = std::remainder(heading + static_cast<double>(laps) * lap_heading, 2 * kPi);
+    s.turned_rad = turned + static_cast<double>(laps) * lap_turned;
+  };
   if (after == keys_.begin()) {
     s.xy = keys_.front().xy;
-    s.heading_rad = heading_before(0);
+    if (keyed) {
+      keyed_at(keys_.front().heading_rad, keys_.front().turned_rad);
+    } else {
+      s.heading_rad = heading_before(0);
+    }
     return s;
   }
   if (after == keys_.end()) {
     s.xy = keys_.back().xy;
     s.walked_m = keys_.back().walked_m + static_cast<double>(laps) * lap_length;
-    s.heading_rad = heading_before(keys_.size() - 2);
+    if (keyed) {
+      keyed_at(keys_.back().heading_rad, keys_.back().turned_rad);
+    } else {
+      s.heading_rad = heading_before(keys_.size() - 2);
+    }
     return s;
   }
   const auto i = static_cast<std::size_t>(after - keys_.begin()) - 1;
@@ -142,7 +224,13 @@ Trajectory::Sample Trajectory::at(double t) const {
   s.xy = a.xy + (b.xy - a.xy) * f;
   s.walked_m = a.walked_m + (b.walked_m - a.walked_m) * f + static_cast<double>(laps) * lap_length;
   if (span > 0) s.velocity = (b.xy - a.xy) / span;
-  s.heading_rad = heading_before(i);
+  if (keyed) {
+    keyed_at(a.heading_rad + (b.heading_rad - a.heading_rad) * f,
+             a.turned_rad + (b.turned_rad - a.turned_rad) * f);
+    if (span > 0) s.yaw_rate_rad_s = (b.heading_rad - a.heading_rad) / span;
+  } else {
+    s.heading_rad = heading_before(i);
+  }
   return s;
 }
 
@@ -251,7 +339,15 @@ std::optional<RobotState> Motion::robot(double t) const {
   r.marker = Eigen::Translation3d(s.xy.x(), s.xy.y(), spec.marker.centre_height_m) * yaw;
   r.velocity = s.velocity;
   r.walked_m = s.walked_m;
+  r.yaw_rate_rad_s = s.yaw_rate_rad_s;
+  r.turned_rad = s.turned_rad;
   return r;
+}
+
+Eigen::Isometry3d Motion::camera_pose(const Camera& camera, double t) const {
+  if (camera.mount != Mount::kRobot) return camera.pose;
+  const auto r = robot(t);
+  return r ? Eigen::Isometry3d(r->base * camera.base_T_camera) : camera.pose;
 }
 
 std::optional<Eigen::Isometry3d> Motion::odometry(double t) const {
@@ -272,6 +368,16 @@ std::optional<Eigen::Isometry3d> Motion::odometry(double t) const {
     ex += pos_sigma * n(rng);
     ey += pos_sigma * n(rng);
     eyaw += yaw_sigma * n(rng);
+  }
+  // Turning on the spot: a heading random walk of its own over the angle turned, in 0.1 rad
+  // steps from another stream, so that the distance's draws stay what they were without turns.
+  if (now->turned_rad > 0 && od.yaw_drift_deg_per_rad > 0) {
+    constexpr double kTurnStep = 0.1;
+    const auto turn_steps = static_cast<std::size_t>(now->turned_rad / kTurnStep);
+    std::mt19937_64 turn_rng(scenario_.seed * 1000003 + 4343);
+    std::normal_distribution<double> turn_n(0, 1);  // n may hold a value drawn from rng
+    const double turn_sigma = od.yaw_drift_deg_per_rad * kPi / 180 * std::sqrt(kTurnStep);
+    for (std::size_t i = 0; i < turn_steps; ++i) eyaw += turn_sigma * turn_n(turn_rng);
   }
   const Eigen::Isometry3d drifted = Eigen::Translation3d(ex, ey, 0) * now->base *
                                     Eigen::AngleAxisd(eyaw, Eigen::Vector3d::UnitZ());

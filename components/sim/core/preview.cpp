@@ -130,7 +130,8 @@ std::string preview_svg(const Scenario& s, const std::vector<Trail>& trails) {
     o << "<circle cx=\"" << svg.x(at.x()) << "\" cy=\"" << svg.y(at.y())
       << "\" r=\"6\" fill=\"#224477\"/><text x=\"" << svg.x(at.x()) + 8 << "\" y=\""
       << svg.y(at.y()) - 8 << "\" fill=\"#224477\">" << c.name << " (" << model_name(c.model)
-      << ", " << c.pose.translation().z() << " m)</text>\n";
+      << ", " << c.pose.translation().z() << " m"
+      << (c.mount == Mount::kRobot ? ", on the robot: its view at t = 0" : "") << ")</text>\n";
   }
   const Motion motion(s);
   constexpr double kStep = 0.1;

@@ -421,21 +421,18 @@ DynamicScene dynamic_scene(const Motion& motion, double t) {
 
 View::View(const Scenario& scenario, const Intrinsics& intrinsics,
            const Eigen::Isometry3d& world_T_camera, RenderOptions options)
-    : intrinsics_(intrinsics), world_T_camera_(world_T_camera), options_(options) {
+    : intrinsics_(intrinsics),
+      world_T_camera_(world_T_camera),
+      options_(options),
+      scenario_(std::make_shared<const Scenario>(scenario)) {
   const auto n =
       static_cast<std::size_t>(intrinsics.width) * static_cast<std::size_t>(intrinsics.height);
-  rays_.resize(n);
   ray_z_.resize(n);
-  const Eigen::Matrix3f r = world_T_camera.linear().cast<float>();
   for (int v = 0; v < intrinsics.height; ++v) {
     for (int u = 0; u < intrinsics.width; ++u) {
       const Vec3 cam(static_cast<float>((u - intrinsics.cx) / intrinsics.fx),
                      static_cast<float>((v - intrinsics.cy) / intrinsics.fy), 1.0F);
-      const float norm = cam.norm();
-      const auto i = static_cast<std::size_t>(v) * static_cast<std::size_t>(intrinsics.width) +
-                     static_cast<std::size_t>(u);
-      rays_[i] = r * (cam / norm);
-      ray_z_[i] = 1.0F / norm;
+      ray_z_[at(u, v, intrinsics.width)] = 1.0F / cam.norm();
     }
   }
   blocks_x_ = (intrinsics.width + kBlock - 1) / kBlock;
@@ -457,7 +454,7 @@ View::View(const Scenario& scenario, const Intrinsics& intrinsics,
           widest = std::max(widest, std::acos(std::clamp(axis.dot(ray(u, v)), -1.0, 1.0)));
         }
       }
-      block_rays_.push_back((world_T_camera.linear() * axis).cast<float>());
+      block_axes_.push_back(axis);
       block_tan_.push_back(static_cast<float>(std::tan(widest) * 1.01 + 1e-4));
     }
   }
@@ -478,6 +475,53 @@ View::View(const Scenario& scenario, const Intrinsics& intrinsics,
       }
     }
     tag_fraction_ = scenario.robot->marker.tag_size_m / scenario.robot->marker.cube_size_m;
+  }
+  cast_static();
+}
+
+void View::move_to(const Eigen::Isometry3d& world_T_camera) {
+  // The first call always casts again, from the camera-frame rays: every frame of a moving view
+  // then comes from the same arithmetic, whichever pose it was made at first.
+  if (!camera_rays_.empty() && world_T_camera.matrix() == world_T_camera_.matrix()) return;
+  if (camera_rays_.empty()) {
+    camera_rays_.resize(rays_.size());
+    for (int v = 0; v < intrinsics_.height; ++v) {
+      for (int u = 0; u < intrinsics_.width; ++u) {
+        const Vec3 cam(static_cast<float>((u - intrinsics_.cx) / intrinsics_.fx),
+                       static_cast<float>((v - intrinsics_.cy) / intrinsics_.fy), 1.0F);
+        camera_rays_[at(u, v, intrinsics_.width)] = cam / cam.norm();
+      }
+    }
+  }
+  world_T_camera_ = world_T_camera;
+  cast_static();
+  // Renders into views made from the old cache must start again from the new one.
+  identity_ = std::make_shared<const int>(0);
+}
+
+void View::cast_static() {
+  const auto& intrinsics = intrinsics_;
+  const auto& world_T_camera = world_T_camera_;
+  const auto& scenario = *scenario_;
+  const auto options = options_;
+  const auto n =
+      static_cast<std::size_t>(intrinsics.width) * static_cast<std::size_t>(intrinsics.height);
+  rays_.resize(n);
+  const Eigen::Matrix3f r = world_T_camera.linear().cast<float>();
+  if (!camera_rays_.empty()) {
+    for (std::size_t i = 0; i < n; ++i) rays_[i] = r * camera_rays_[i];
+  } else {
+    for (int v = 0; v < intrinsics.height; ++v) {
+      for (int u = 0; u < intrinsics.width; ++u) {
+        const Vec3 cam(static_cast<float>((u - intrinsics.cx) / intrinsics.fx),
+                       static_cast<float>((v - intrinsics.cy) / intrinsics.fy), 1.0F);
+        rays_[at(u, v, intrinsics.width)] = r * (cam / cam.norm());
+      }
+    }
+  }
+  block_rays_.resize(block_axes_.size());
+  for (std::size_t b = 0; b < block_axes_.size(); ++b) {
+    block_rays_[b] = (world_T_camera.linear() * block_axes_[b]).cast<float>();
   }
 
   // The room from inside: the nearest wall, floor or ceiling each ray leaves through.
@@ -550,8 +594,6 @@ View::View(const Scenario& scenario, const Intrinsics& intrinsics,
       }
     }
   }
-  // Remember the scenario's moving bodies' materials through the scenario copy in render().
-  scenario_ = std::make_shared<const Scenario>(scenario);
 }
 
 void View::render(const DynamicScene& scene, RenderedView& out) const {

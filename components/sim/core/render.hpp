@@ -68,6 +68,10 @@ class View {
 
   // The static cache with the moving bodies cast over it.
   void render(const DynamicScene& scene, RenderedView& out) const;
+  // A camera that moves (on the robot): the static scene cast again from the new pose, once per
+  // pose; the next render then starts from the whole new cache. A pose equal to the current one
+  // costs nothing. Fixed cameras never call it, so their frames cost what they did.
+  void move_to(const Eigen::Isometry3d& world_T_camera);
 
   const Intrinsics& intrinsics() const { return intrinsics_; }
   const Eigen::Isometry3d& pose() const { return world_T_camera_; }
@@ -81,18 +85,25 @@ class View {
   Eigen::Isometry3d world_T_camera_;
   RenderOptions options_;
   std::vector<Eigen::Vector3f> rays_;  // unit, world frame, one per pixel
-  std::vector<float> ray_z_;           // the ray's optical-axis component (range -> z)
+  // The same in the camera frame, kept once the view has moved (a camera on the robot): each new
+  // pose then only rotates them.
+  std::vector<Eigen::Vector3f> camera_rays_;
+  std::vector<float> ray_z_;  // the ray's optical-axis component (range -> z)
   // 8x8 pixel blocks: the ray through each block's centre and the tangent of the cone around it
   // that holds every ray of the block, for rejecting a body part 64 pixels at a time.
   std::vector<Eigen::Vector3f> block_rays_;
+  std::vector<Eigen::Vector3d> block_axes_;  // the same rays in the camera frame
   std::vector<float> block_tan_;
   int blocks_x_ = 0;
   RenderedView background_;
   std::shared_ptr<const Scenario> scenario_;  // materials of the moving bodies
-  std::shared_ptr<const int> identity_ = std::make_shared<const int>(0);  // see rendered_by
+  // See rendered_by; replaced when the static cache is cast again from a new pose.
+  std::shared_ptr<const int> identity_ = std::make_shared<const int>(0);
   std::array<std::vector<std::uint8_t>, 5> tag_textures_;  // tag36h11 bit images, row major
   int tag_texture_width_ = 0;
   double tag_fraction_ = 0.8;  // tag_size / cube_size
+
+  void cast_static();  // rays_, block_rays_ and background_ from world_T_camera_
 };
 
 }  // namespace ptg::sim

@@ -66,13 +66,21 @@ struct ModelDefaults {
 };
 ModelDefaults model_defaults(CameraModel model);
 
+// Where a camera is fixed: to the room, or to the robot's base (it moves and turns with it).
+enum class Mount { kWorld, kRobot };
+
 struct Camera {
   std::string name;
   CameraModel model = CameraModel::kKinect1;
   Intrinsics depth;  // width 0: none
   Intrinsics rgb;    // width 0: none
-  // world_T_camera: the optical frame's pose in the world.
+  // world_T_camera: the optical frame's pose in the world. For a camera on the robot, its pose
+  // at t = 0 (for what needs one pose, such as the top view); Motion::camera_pose gives it at t.
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Mount mount = Mount::kWorld;
+  // On the robot: the optical frame in the base frame (x forward, y left, z up, origin on the
+  // floor under the base centre), fixed; the world pose at t is world_T_base(t) * base_T_camera.
+  Eigen::Isometry3d base_T_camera = Eigen::Isometry3d::Identity();
   double fps = 30;
   double latency_s = 0.03;   // from acquisition to the message: the stamp is the acquisition
   double noise = 1;          // scale of the model's noise; 0 renders ideal images
@@ -88,7 +96,7 @@ struct Waypoint {
 };
 
 struct PathSpec {
-  enum class Kind { kWaypoints, kRandomWalk, kDoorway, kUTurn, kStand };
+  enum class Kind { kWaypoints, kRandomWalk, kDoorway, kUTurn, kStand, kSpin };
   Kind kind = Kind::kStand;
   std::vector<Waypoint> points;  // waypoints; doorway and u_turn: from, to
   bool loop = false;             // waypoints: start over (the last point joins the first)
@@ -96,6 +104,11 @@ struct PathSpec {
   std::array<double, 4> region{0, 0, 0, 0};  // random_walk: x_min, y_min, x_max, y_max
   double every_s = 0;                        // doorway: a crossing starts this often (0: once)
   double turn_at = 0.6;                      // u_turn: fraction of from->to walked before turning
+  // The robot's only. Moving paths: > 0 stops at each corner and turns on the spot at this rate
+  // to the next segment's heading; 0: the heading jumps to each segment's direction. Spin: the
+  // constant rate, its sign the direction (+: counter-clockwise seen from above).
+  double turn_rate_rad_s = 0;
+  double heading_rad = 0;  // spin: the heading at t = 0
 };
 
 struct Person {
@@ -126,6 +139,9 @@ struct Odometry {
   // drift_per_m * sqrt(L) (1 sigma, on x and on y, world axes), the heading error likewise.
   double drift_per_m = 0.02;         // m
   double yaw_drift_deg_per_m = 0.5;  // degrees
+  // Turning on the spot (a turn rate or a spin) slips the wheels too: a heading random walk over
+  // the angle turned, this many degrees (1 sigma) after 1 rad. Instant turns count no angle.
+  double yaw_drift_deg_per_rad = 0.5;
 };
 
 struct Robot {

@@ -69,8 +69,13 @@ std::vector<Eigen::Vector3f> body_surface(const PersonState& person, double voxe
 }
 
 bool camera_sees(const Camera& camera, const Eigen::Vector3d& world) {
+  return camera_sees(camera, camera.pose, world);
+}
+
+bool camera_sees(const Camera& camera, const Eigen::Isometry3d& world_T_camera,
+                 const Eigen::Vector3d& world) {
   const Intrinsics& k = camera.depth.width > 0 ? camera.depth : camera.rgb;
-  const Eigen::Vector3d p = camera.pose.inverse() * world;
+  const Eigen::Vector3d p = world_T_camera.inverse() * world;
   const double range = p.norm();
   if (p.z() <= 0 || range < camera.min_range_m || range > camera.max_range_m) return false;
   const double u = k.fx * p.x() / p.z() + k.cx;

@@ -36,6 +36,10 @@ struct SimulatedDetection {
 // Whether `camera` sees a world point: in front of it, inside its depth image (its colour
 // image for a colour-only camera) and within its range. No occlusion.
 bool camera_sees(const Camera& camera, const Eigen::Vector3d& world);
+// The same from another pose of the camera (world_T_camera): a camera on the robot, at the
+// instant the robot stood where it does in the truth.
+bool camera_sees(const Camera& camera, const Eigen::Isometry3d& world_T_camera,
+                 const Eigen::Vector3d& world);
 
 // Deterministic from `seed` and `frame`.
 std::vector<SimulatedDetection> simulate_detections(const std::vector<PersonState>& people,
