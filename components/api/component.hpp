@@ -88,6 +88,11 @@ class Context {
   // frames.calibration files, dynamic ones from its frames.topics.
   virtual TransformResult transform(const std::string& target, const std::string& source,
                                     TimeNs stamp_ns) const = 0;
+  // The newest stamp at which transform(target, source, stamp) interpolates every dynamic edge
+  // (none held past its newest sample): a detection newer than this can wait for its pose.
+  // kLatestTransform when only static edges join them; nullopt when they are not connected.
+  virtual std::optional<TimeNs> newest_transform_ns(const std::string& target,
+                                                    const std::string& source) const = 0;
   // The floor of `frame` stored with the graph's calibration (ground_planes, written by
   // ptfloor): a, b, c, d of a x + b y + c z + d = 0 in that frame, (a, b, c) a unit normal towards
   // the camera; nullopt when no calibration file gives one.

@@ -1,6 +1,7 @@
 // The people detectors (issue 7), which run on the host of their camera and send only
 // Detections in the world frame. The algorithms are components/detector/core.
 #include <cstring>
+#include <deque>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -106,6 +107,8 @@ class GroundBasedPeople final : public Component {
       : config_(config_from(setup.params())),
         ground_mode_(setup.params().text("ground")),
         latest_pose_(setup.params().text("pose_at") == "latest"),
+        pose_wait_ns_(
+            static_cast<TimeNs>(std::llround(setup.params().number("pose_wait_s") * 1e9))),
         frame_(setup.params().text("frame")),
         camera_(setup.params().text("camera").empty() ? setup.name()
                                                       : setup.params().text("camera")) {
@@ -119,6 +122,8 @@ class GroundBasedPeople final : public Component {
     exclusions_ = parse_boxes(setup.params().text("exclude"));
     setup.on<msg::PointCloud>("cloud",
                               [this](const msg::PointCloud& c, Context& ctx) { on_cloud(c, ctx); });
+    // Detections waiting for their camera's pose (a camera on the robot) go out as it arrives.
+    setup.every(std::chrono::milliseconds(10), [this](TimeNs, Context& ctx) { flush(ctx); });
   }
 
   void stop(Context& ctx) override {
@@ -129,7 +134,9 @@ class GroundBasedPeople final : public Component {
                                  " clouds (size, calibration), " + std::to_string(s.rejected_size) +
                                  " clusters by size, " + std::to_string(s.rejected_height) +
                                  " by height, " + std::to_string(s.rejected_confidence) +
-                                 " by confidence");
+                                 " by confidence; " + std::to_string(waited_) +
+                                 " waited for their camera's pose, " + std::to_string(late_poses_) +
+                                 " past pose_wait_s");
   }
 
  private:
@@ -182,7 +189,12 @@ class GroundBasedPeople final : public Component {
     }
     const std::string camera_frame(msgs::frame_id(cloud));
     const auto stamp = cloud.header().stamp_ns();
-    const auto found = ctx.transform(frame_, camera_frame, latest_pose_ ? kLatestTransform : stamp);
+    // A moving camera's pose at this stamp may not be known yet: the people are found now, with
+    // the latest pose for the floor and the exclusions, and sent once the pose at the stamp is.
+    const auto newest = ctx.newest_transform_ns(frame_, camera_frame);
+    const bool wait = !latest_pose_ && newest && *newest < stamp;
+    const auto found =
+        ctx.transform(frame_, camera_frame, latest_pose_ || wait ? kLatestTransform : stamp);
     if (const auto* error = std::get_if<TransformError>(&found)) {
       refusals_.add(ctx, "cloud dropped, no pose for its camera '" + camera_frame + "' in '" +
                              frame_ + "': " + error->message);
@@ -231,14 +243,53 @@ class GroundBasedPeople final : public Component {
       classifier_->set_image(view.width, view.height, view.rgb);
       score = [this](const detection::PersonWindow& w) { return classifier_->evaluate(w); };
     }
-    const auto people = detector_->detect(view, intrinsics_, score);
+    auto people = detector_->detect(view, intrinsics_, score);
     people_ += people.size();
-    ctx.emit("detections", detections_message(stamp, frame_, camera_, people, world_T_camera));
+    waited_ += wait ? 1 : 0;
+    pending_.push_back({stamp, camera_frame, std::move(people)});
+    flush(ctx);
   }
+
+  // Sends the waiting detections, in order, whose camera pose at their stamp is known (or that
+  // waited pose_wait_s: then the pose the buffer holds, or a refusal).
+  void flush(Context& ctx) {
+    while (!pending_.empty()) {
+      const auto& p = pending_.front();
+      TimeNs at = latest_pose_ ? kLatestTransform : p.stamp;
+      if (!latest_pose_) {
+        const auto newest = ctx.newest_transform_ns(frame_, p.camera_frame);
+        if (!newest || *newest < p.stamp) {
+          if (ctx.now_ns() - p.stamp < pose_wait_ns_) return;
+          ++late_poses_;
+        }
+      }
+      const auto found = ctx.transform(frame_, p.camera_frame, at);
+      if (const auto* error = std::get_if<TransformError>(&found)) {
+        refusals_.add(ctx, "detections dropped, no pose for camera '" + p.camera_frame +
+                               "' at their stamp after " +
+                               std::to_string(static_cast<double>(pose_wait_ns_) / 1e9) +
+                               " s: " + error->message);
+      } else {
+        ctx.emit("detections", detections_message(p.stamp, frame_, camera_, p.people,
+                                                  std::get<Eigen::Isometry3d>(found)));
+      }
+      pending_.pop_front();
+    }
+  }
+
+  struct Pending {
+    TimeNs stamp;
+    std::string camera_frame;
+    std::vector<detection::PersonDetection> people;
+  };
 
   detection::GroundBasedConfig config_;
   std::string ground_mode_;
   bool latest_pose_;
+  TimeNs pose_wait_ns_;
+  std::deque<Pending> pending_;
+  std::uint64_t waited_ = 0;
+  std::uint64_t late_poses_ = 0;
   std::string frame_;
   std::string camera_;
   std::optional<detection::GroundPlane> ground_;
@@ -288,6 +339,9 @@ Contract ground_based() {
       .param("pose_at", std::string("stamp"), {"stamp", "latest"},
              "the camera pose used: at the cloud's stamp (interpolated), or the latest one known "
              "(only to show the drag of a moving camera, seed 004 figures 26-28)")
+      .param("pose_wait_s", 0.3, "s", {0, 10},
+             "a cloud newer than its camera's newest pose waits this long for the pose at its "
+             "stamp (a camera on the robot); then the newest pose is held or the cloud refused")
       .implementation<GroundBasedPeople>();
 }
 

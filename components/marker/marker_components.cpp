@@ -312,22 +312,21 @@ class FusionComponent final : public Component {
     }
   }
 
-  void odometry(const msg::Odometry& m, Context&) {
-    odometry_.add_odometry(m.header().stamp_ns(), msgs::to_isometry(m.pose()));
-    pending_odometry_.push_back(m.header().stamp_ns());
+  // Between fixes the odometry carries the pose, sent as each sample arrives: a detection of the
+  // robot's camera finds a transform at its stamp without waiting for the next fix.
+  void odometry(const msg::Odometry& m, Context& ctx) {
+    const auto stamp = m.header().stamp_ns();
+    odometry_.add_odometry(stamp, msgs::to_isometry(m.pose()));
+    if (stamp <= newest_sent_) return;
+    if (const auto base = odometry_.world_T_base(stamp)) {
+      send(stamp, *base * fusion_.model().cube_T_chassis.inverse(), ctx);
+    }
   }
 
   void tick(TimeNs at, Context& ctx) {
     const auto& model = fusion_.model();
-    const Eigen::Isometry3d chassis_T_cube = model.cube_T_chassis.inverse();
-    auto out = std::make_shared<msg::Transforms>();
-    auto world_to_cube = [&](std::int64_t stamp, const Eigen::Isometry3d& pose) {
-      out->items().push_back(msgs::transform_message(stamp, world_, model.cube_frame, pose, false));
-    };
-    std::int64_t newest = 0;
     if (const auto fix = fusion_.step()) {
-      newest = fix->stamp_ns;
-      world_to_cube(fix->stamp_ns, fix->world_T_cube);
+      send(fix->stamp_ns, fix->world_T_cube, ctx);
       emit_pose(*fix, ctx);
       if (odometry_.stats().odometry > 0) {
         odometry_.add_fix(fix->stamp_ns, fix->world_T_cube * model.cube_T_chassis);
@@ -336,30 +335,27 @@ class FusionComponent final : public Component {
     const auto odometry_ns = odometry_.newest_odometry_ns();
     const bool odometry_live =
         odometry_.anchored() && odometry_ns && at - *odometry_ns < 500'000'000;
-    if (odometry_live) {  // the odometry carries the pose between fixes, at its own stamps
-      for (const auto stamp : pending_odometry_) {
-        if (stamp <= newest) continue;
-        if (const auto base = odometry_.world_T_base(stamp))
-          world_to_cube(stamp, *base * chassis_T_cube);
-        newest = std::max(newest, stamp);
-      }
-    } else if (predict_ && at > newest) {
-      if (const auto p = fusion_.predict(at); p && p->stamp_ns > newest) {
-        world_to_cube(p->stamp_ns, p->world_T_cube);
-        newest = p->stamp_ns;
-      }
+    if (!odometry_live && predict_ && at > newest_sent_) {
+      if (const auto p = fusion_.predict(at)) send(p->stamp_ns, p->world_T_cube, ctx);
     }
-    pending_odometry_.clear();
-    if (out->items().empty()) return;
-    out->items().push_back(msgs::transform_message(newest, model.cube_frame, model.chassis_frame,
+  }
+
+  // world -> cube at `stamp`, with the cube's static children.
+  void send(std::int64_t stamp, const Eigen::Isometry3d& world_T_cube, Context& ctx) {
+    const auto& model = fusion_.model();
+    auto out = std::make_shared<msg::Transforms>();
+    out->items().push_back(
+        msgs::transform_message(stamp, world_, model.cube_frame, world_T_cube, false));
+    out->items().push_back(msgs::transform_message(stamp, model.cube_frame, model.chassis_frame,
                                                    model.cube_T_chassis, true));
     for (const auto& c : model.cameras) {
       out->items().push_back(
-          msgs::transform_message(newest, model.chassis_frame, c.frame, c.chassis_T_camera, true));
+          msgs::transform_message(stamp, model.chassis_frame, c.frame, c.chassis_T_camera, true));
     }
-    out->header().stamp_ns(newest);
+    out->header().stamp_ns(stamp);
     msgs::set_frame_id(*out, world_);
     ctx.emit("transforms", std::move(out));
+    newest_sent_ = std::max(newest_sent_, stamp);
   }
 
   void emit_pose(const marker::CubeEstimate& fix, Context& ctx) {
@@ -386,7 +382,7 @@ class FusionComponent final : public Component {
   bool pose_of_chassis_;
   bool predict_;
   double max_reprojection_px_;
-  std::vector<std::int64_t> pending_odometry_;
+  std::int64_t newest_sent_ = 0;
   std::uint64_t inaccurate_ = 0;
   bool size_warned_ = false;
   Refusals refusals_;
@@ -400,9 +396,14 @@ Contract fusion() {
       .optional_input("odometry", "Odometry", "wheel odometry (odom -> chassis) between fixes")
       .output("pose", "PoseWithCovariance", traffic::at_param_rate(480, "rate_hz"),
               "the robot's pose in the world at each fix (pose_frame), with covariance")
-      .output("transforms", "Transforms",
-              traffic::at_param_rate(traffic::kHeaderBytes + 4 * 180, "rate_hz"),
-              "world -> cube (dynamic), cube -> chassis -> robot cameras (static)")
+      .output(
+          "transforms", "Transforms",
+          [](const Params& p, const InputRates& rates) {
+            // One message per fix or prediction, and one per odometry sample between fixes.
+            return Traffic{traffic::kHeaderBytes + 4 * 180,
+                           p.number("rate_hz") + traffic::input_rate(rates, "odometry")};
+          },
+          "world -> cube (dynamic), cube -> chassis -> robot cameras (static)")
       .required_param("cube", ParamKind::kString, "", "cube model file (configs/markers/)")
       .param("rate_hz", 30.0, "Hz", {1, 200}, "level-2 steps and outputs")
       .param("world_frame", std::string("world"), {}, "the fixed frame of the cameras' poses")

@@ -20,6 +20,7 @@ replicate:
         outputs:
           cloud: kinect{i}/points   # with its colour, for the people detector's HOG
           rgb: kinect{i}/rgb         # for the tag detector
+          rgb_camera_info: kinect{i}/rgb_camera_info
       people{i}:
         type: detector.ground_based
         host: client1
@@ -32,6 +33,7 @@ replicate:
         host: client1
         inputs:
           image: kinect{i}/rgb
+          camera_info: kinect{i}/rgb_camera_info
         outputs:
           tags: tags
 

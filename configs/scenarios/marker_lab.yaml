@@ -16,12 +16,13 @@ cameras:
   marker_cam2: { model: rgb_fullhd, position: [6.7, 0.3, 1.7], look_at: [3.5, 3.0, 1.1], seed: 2 }
   marker_cam3: { model: rgb_fullhd, position: [6.7, 5.7, 2.2], look_at: [3.5, 3.0, 1.1], seed: 3 }
   # On the robot: in the base frame (x forward, y left, z up, origin on the floor under the base
-  # centre), just in front of the base, looking ahead and a little down.
+  # centre), on a bar in front of the mast at 1.05 m (seed 004: the Kinect One bar), looking
+  # straight ahead: a person of 1.8 m is whole from 2 m on.
   robot_camera:
     model: kinect1
     mount: robot
-    position: [0.30, 0.0, 0.45]
-    look_at: [3.30, 0.0, 0.30]
+    position: [0.30, 0.0, 1.05]
+    look_at: [3.30, 0.0, 1.05]
     seed: 4
 
 people:

@@ -17,8 +17,8 @@ cameras:
   robot_camera:
     model: kinect1
     mount: robot
-    position: [0.30, 0.0, 0.45]
-    look_at: [3.30, 0.0, 0.30]
+    position: [0.30, 0.0, 1.05]
+    look_at: [3.30, 0.0, 1.05]
     seed: 4
 
 people:

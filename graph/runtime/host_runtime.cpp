@@ -158,6 +158,10 @@ struct HostRuntime::Impl {
                                          component::TimeNs stamp_ns) const override {
       return runtime_.transforms.lookup(target, source, stamp_ns);
     }
+    std::optional<component::TimeNs> newest_transform_ns(const std::string& target,
+                                                         const std::string& source) const override {
+      return runtime_.transforms.newest_stamp(target, source);
+    }
     std::optional<std::array<double, 4>> stored_ground_plane(
         const std::string& frame) const override {
       for (const auto& g : runtime_.graph.ground_planes) {

@@ -160,3 +160,38 @@ std::uint64_t TransformBuffer::ignored_samples() const {
 }
 
 }  // namespace ptg::runtime
+
+namespace ptg::runtime {
+
+std::optional<std::int64_t> TransformBuffer::newest_stamp(const std::string& target,
+                                                          const std::string& source) const {
+  std::lock_guard lock(mutex_);
+  // Each frame's chain up to its root with the newest sample of every dynamic edge on it.
+  const auto chain_of = [&](const std::string& frame, std::map<std::string, std::int64_t>& newest) {
+    std::string current = frame;
+    for (std::size_t guard = 0; guard <= edges_.size(); ++guard) {
+      const auto it = edges_.find(current);
+      if (it == edges_.end()) return current;
+      const Edge& e = it->second;
+      newest[current] = e.is_static || e.samples.empty() ? component::kLatestTransform
+                                                         : e.samples.back().stamp_ns;
+      current = e.parent;
+    }
+    return std::string();  // a loop
+  };
+  std::map<std::string, std::int64_t> from_source, from_target;
+  const auto root_s = chain_of(source, from_source);
+  const auto root_t = chain_of(target, from_target);
+  if (root_s.empty() || root_s != root_t) return std::nullopt;
+  // Edges both chains share above their meeting point cancel out of the lookup.
+  std::int64_t out = component::kLatestTransform;
+  for (const auto& [child, stamp] : from_source) {
+    if (!from_target.contains(child)) out = std::min(out, stamp);
+  }
+  for (const auto& [child, stamp] : from_target) {
+    if (!from_source.contains(child)) out = std::min(out, stamp);
+  }
+  return out;
+}
+
+}  // namespace ptg::runtime

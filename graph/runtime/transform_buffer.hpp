@@ -11,6 +11,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -39,6 +40,12 @@ class TransformBuffer {
 
   TransformResult lookup(const std::string& target, const std::string& source,
                          std::int64_t stamp_ns) const;
+
+  // The newest stamp up to which a lookup between the two frames interpolates every dynamic
+  // edge without holding one (the oldest of their newest samples); kLatestTransform when every
+  // edge between them is static; nullopt when they are not connected (or unknown).
+  std::optional<std::int64_t> newest_stamp(const std::string& target,
+                                           const std::string& source) const;
 
   std::vector<std::string> frames() const;  // sorted
   std::uint64_t ignored_samples() const;

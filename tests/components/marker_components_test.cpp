@@ -45,11 +45,13 @@ std::string header(const std::string& name, bool calibrated) {
          "components:\n";
 }
 
+// At half speed: the FullHD camera and its detector keep up on a loaded 2-core machine.
 std::string run(const fs::path& file, int ms) {
   const auto checked = graph::check_graph_file(file, component::builtin_registry());
   EXPECT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
   if (checked.diagnostics.has_errors()) return {};
-  return testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(ms));
+  return testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(ms), std::nullopt, {},
+                               0.5);
 }
 
 template <class T>
@@ -113,12 +115,12 @@ std::optional<eval::Pose> cube_truth(const std::vector<msg::GroundTruth>& truth,
 }
 
 TEST_F(MarkerComponents, FusedCubePosesAgreeWithTheSimulatorsTruth) {
-  const auto log = run_live("live", source("configs/markers/cube.yaml"), true, 3500);
+  const auto log = run_live("live", source("configs/markers/cube.yaml"), true, 5000);
   const auto recording = dir_.file("live.mcap");
   const auto poses = messages<msg::PoseWithCovariance>(recording, "pose");
   const auto tags = messages<msg::TagDetections>(recording, "tags");
   const auto truth = messages<msg::GroundTruth>(recording, "gt");
-  ASSERT_GT(poses.size(), 30U) << log;
+  ASSERT_GT(poses.size(), 30U) << log;  // 2.5 s of scenario at 30 Hz: about 70
   ASSERT_FALSE(tags.empty());
   EXPECT_EQ(msgs::frame_id(tags.front()), "marker_cam_optical");
   EXPECT_EQ(tags.front().camera().to_string(), "marker_cam");

@@ -96,5 +96,26 @@ TEST(TransformBuffer, UnknownAndUnconnectedFramesAreErrors) {
   EXPECT_THROW(tf.set_static("robot", "kinect1", pose(0, 0, 0, 0)), std::invalid_argument);
 }
 
+// What a detection newer than the newest pose can wait for: the oldest of the newest samples of
+// the dynamic edges between the frames; static chains need no waiting; unconnected frames none.
+TEST(TransformBuffer, NewestStampIsTheOldestNewestSampleOnThePath) {
+  TransformBuffer tf;
+  tf.set_static("world", "marker_cam", pose(1, 0, 0, 0));
+  tf.set_static("cube", "robot_base", pose(0, 0, -1, 0));
+  tf.set_static("robot_base", "robot_camera", pose(0.3, 0, 0.4, 0));
+  for (int k = 0; k <= 4; ++k) tf.add("world", "cube", k * kSecond / 10, pose(0.1 * k, 0, 1, 0));
+  tf.add("world", "odom", 7 * kSecond / 10, pose(0, 0, 0, 0));
+  EXPECT_EQ(tf.newest_stamp("world", "robot_camera"), 400'000'000);
+  EXPECT_EQ(tf.newest_stamp("robot_camera", "world"), 400'000'000);
+  EXPECT_EQ(tf.newest_stamp("odom", "robot_camera"), 400'000'000);
+  EXPECT_EQ(tf.newest_stamp("world", "marker_cam"), component::kLatestTransform);
+  // Both below cube: the dynamic edge cancels out.
+  EXPECT_EQ(tf.newest_stamp("robot_base", "robot_camera"), component::kLatestTransform);
+  EXPECT_EQ(tf.newest_stamp("world", "nowhere"), std::nullopt);
+  // The latest pose, whatever the stamp asked.
+  EXPECT_NEAR(ok(tf.lookup("world", "cube", component::kLatestTransform)).translation().x(), 0.4,
+              1e-12);
+}
+
 }  // namespace
 }  // namespace ptg::runtime

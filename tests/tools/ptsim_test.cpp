@@ -103,7 +103,8 @@ TEST_F(Ptsim, PreviewAndCalibrationDescribeTheRig) {
 // The graphs' calibration files are ptsim's output for their scenarios: a camera moved in a
 // scenario without rewriting its calibration would place every detection wrongly.
 TEST_F(Ptsim, CommittedCalibrationsMatchTheirScenarios) {
-  for (const char* rig : {"demo", "or", "doorway", "tof_lab"}) {
+  for (const char* rig :
+       {"demo", "or", "doorway", "tof_lab", "marker_bench", "marker_lab", "marker_spin"}) {
     const auto written = dir_ / (std::string(rig) + ".yaml");
     const auto scenario = "configs/scenarios/" + std::string(rig) + ".yaml";
     ASSERT_EQ(ptsim({"calibration", scenario, "-o", written.string()}).status, 0) << rig;
