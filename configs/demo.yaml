@@ -119,4 +119,4 @@ components:
     # detections are scored against.
     inputs: { ground_truth: { topic: truth, depth: 2000 }, detections: { topic: detections, depth: 2000 },
               tracks: { topic: tracks, depth: 2000 }, pose_with_covariance: robot/pose,
-              odometry: odometry }
+              tag_detections: { topic: tags, depth: 2000 }, odometry: odometry }

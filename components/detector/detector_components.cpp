@@ -128,6 +128,7 @@ class GroundBasedPeople final : public Component {
 
   void stop(Context& ctx) override {
     if (!detector_) return;
+    flush(ctx, true);  // what still waits for its pose goes now, with the pose held, or is counted
     const auto& s = detector_->stats();
     ctx.log(LogLevel::kInfo, std::to_string(s.frames) + " clouds, " + std::to_string(people_) +
                                  " people; refused: " + std::to_string(refusals_.count()) +
@@ -252,14 +253,14 @@ class GroundBasedPeople final : public Component {
 
   // Sends the waiting detections, in order, whose camera pose at their stamp is known (or that
   // waited pose_wait_s: then the pose the buffer holds, or a refusal).
-  void flush(Context& ctx) {
+  void flush(Context& ctx, bool stopping = false) {
     while (!pending_.empty()) {
       const auto& p = pending_.front();
-      TimeNs at = latest_pose_ ? kLatestTransform : p.stamp;
+      const TimeNs at = latest_pose_ ? kLatestTransform : p.stamp;
       if (!latest_pose_) {
         const auto newest = ctx.newest_transform_ns(frame_, p.camera_frame);
         if (!newest || *newest < p.stamp) {
-          if (ctx.now_ns() - p.stamp < pose_wait_ns_) return;
+          if (!stopping && ctx.now_ns() - p.stamp < pose_wait_ns_) return;
           ++late_poses_;
         }
       }

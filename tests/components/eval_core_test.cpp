@@ -842,6 +842,9 @@ TEST(Detections, PairsOneToOneWithinTheThresholdWithoutIdentities) {
   EXPECT_EQ(at_half.fn, 0U);
   EXPECT_DOUBLE_EQ(at_half.precision, 3.0 / 5.0);
   EXPECT_DOUBLE_EQ(at_half.recall, 1.0);
+  // The pairs' errors: 0.1, 0.4 and 0.05 m (Hungarian keeps the nearer of the duplicates).
+  EXPECT_NEAR(at_half.mean_error_m, 0.55 / 3, 1e-12);
+  EXPECT_NEAR(at_half.rmse_m, std::sqrt((0.01 + 0.16 + 0.0025) / 3), 1e-12);
   const auto at_0_3 = score_detections(frames, 0.3);  // the 0.4 m one no longer counts
   EXPECT_EQ(at_0_3.tp, 2U);
   EXPECT_EQ(at_0_3.fp, 3U);
@@ -849,7 +852,9 @@ TEST(Detections, PairsOneToOneWithinTheThresholdWithoutIdentities) {
   EXPECT_NE(to_table(at_0_3).find("within 0.3 m"), std::string::npos);
   EXPECT_NE(to_json(at_0_3).find("\"metric\":\"detections\""), std::string::npos)
       << to_json(at_0_3);
+  EXPECT_NE(to_json(at_0_3).find("\"mean_error_m\":"), std::string::npos);
   EXPECT_TRUE(std::isnan(score_detections({}, 0.3).precision));
+  EXPECT_TRUE(std::isnan(score_detections({}, 0.3).mean_error_m));
   EXPECT_THROW(score_detections(frames, 0), std::invalid_argument);
 }
 

@@ -41,11 +41,13 @@ DESCRIPTION
     exchange IDL messages over DDS, and a YAML graph file places each component on a host.
 
     This build checks, plans, draws and runs graph files. Runnable components: the simulator
-    (sim.*: cameras, ground truth, detections from truth), recording and playback (sink.record,
-    source.replay), real data (source.pcd, source.images, source.openni2) and utilities (util.*).
-    The others are registered for their contracts: their graphs validate and plan, `run`
-    refuses them by name and `run --runnable-only` leaves them out (`ptgraph components` says
-    which).
+    (sim.*), recording and playback (sink.record, source.replay), real data (source.pcd,
+    source.images, source.openni2), the people detectors (detector.*, fusion.users), the ToF
+    propagator (tof.propagator), the robot's marker (marker.tag_detector, marker.fusion), the
+    tracker and the flow counter (tracker.people, counter.flow), live scores (eval.tracks) and
+    utilities (util.*). Components not built yet (safety.distance) are registered for their
+    contracts: their graphs validate and plan, `run` refuses them by name and `run
+    --runnable-only` leaves them out (`ptgraph components` says which).
 
 COMMANDS
     validate FILE

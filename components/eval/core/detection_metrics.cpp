@@ -14,6 +14,7 @@ DetectionScores score_detections(std::span<const Frame> frames, double threshold
   }
   DetectionScores s;
   s.threshold_m = threshold_m;
+  double sum = 0, sum_squares = 0;
   for (const Frame& f : frames) {
     ++s.frames;
     tracking::CostMatrix d(f.truth.size(), f.hypotheses.size(), 0.0);
@@ -23,7 +24,14 @@ DetectionScores score_detections(std::span<const Frame> frames, double threshold
       }
     }
     std::size_t matched = 0;
-    for (const int c : tracking::hungarian(d, threshold_m)) matched += c != tracking::kUnassigned;
+    const auto pairs = tracking::hungarian(d, threshold_m);
+    for (std::size_t r = 0; r < pairs.size(); ++r) {
+      if (pairs[r] == tracking::kUnassigned) continue;
+      ++matched;
+      const double e = d.at(r, static_cast<std::size_t>(pairs[r]));
+      sum += e;
+      sum_squares += e * e;
+    }
     s.tp += matched;
     s.fn += f.truth.size() - matched;
     s.fp += f.hypotheses.size() - matched;
@@ -34,6 +42,10 @@ DetectionScores score_detections(std::span<const Frame> frames, double threshold
   };
   s.precision = ratio(s.tp, s.tp + s.fp);
   s.recall = ratio(s.tp, s.tp + s.fn);
+  s.mean_error_m =
+      s.tp == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(s.tp);
+  s.rmse_m = s.tp == 0 ? std::numeric_limits<double>::quiet_NaN()
+                       : std::sqrt(sum_squares / static_cast<double>(s.tp));
   return s;
 }
 

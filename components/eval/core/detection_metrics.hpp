@@ -18,6 +18,10 @@ struct DetectionScores {
   std::size_t fn = 0;      // people left unpaired
   double precision = 0.0;  // TP / (TP + FP); NaN without detections
   double recall = 0.0;     // TP / (TP + FN); NaN without people
+  // Distance on the floor between each paired detection and its person: how well detections
+  // are placed (a moving camera's pose, a detector's bias), m; NaN without pairs.
+  double mean_error_m = 0.0;
+  double rmse_m = 0.0;
 };
 
 // Frame::hypotheses are the detections (their ids are ignored); Frame::truth the people.

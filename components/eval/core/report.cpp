@@ -235,6 +235,9 @@ std::string to_table(const DetectionScores& r) {
   g.row({"true positives", whole(r.tp), "", "detections paired with a person"});
   g.row({"false positives", whole(r.fp), "", "detections of nobody"});
   g.row({"false negatives", whole(r.fn), "", "people not detected"});
+  g.row(
+      {"mean error", metres(r.mean_error_m), "m", "floor distance of the pairs: lower is better"});
+  g.row({"RMSE", metres(r.rmse_m), "m", "root mean square of the same"});
   g.row({"frames", whole(r.frames)});
   return g.str("Detections, paired with people within " + shortest(r.threshold_m) + " m");
 }
@@ -244,6 +247,7 @@ std::string to_json(const DetectionScores& r) {
   w.begin_object().key("metric").string("detections").key("threshold_m").number(r.threshold_m);
   w.key("frames").count(r.frames).key("tp").count(r.tp).key("fp").count(r.fp);
   w.key("fn").count(r.fn).key("precision").number(r.precision).key("recall").number(r.recall);
+  w.key("mean_error_m").number(r.mean_error_m).key("rmse_m").number(r.rmse_m);
   return w.end_object().str();
 }
 
