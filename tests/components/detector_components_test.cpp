@@ -24,6 +24,7 @@
 #include "idl/msgs/header.hpp"
 #include "idl/msgs/serialize.hpp"
 #include "tests/support/files.hpp"
+#include "tests/support/rewrite_recording.hpp"
 #include "tests/support/run_host.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -126,34 +127,14 @@ TEST_F(DepthDetectors, TopViewHeadsFindThePeopleUnderTheCeilingCamera) {
 
 TEST_F(DepthDetectors, BrokenFramesAreRefusedOneByOneAndCounted) {
   // Every third depth frame in an encoding no detector reads, every third one cut short.
-  const auto contents = record::McapReader().read_all(recording());
   const auto broken = dir_.file("broken.mcap");
-  {
-    record::McapWriter out(broken);
-    std::map<std::uint16_t, std::uint16_t> schema_of, channel_of;
-    for (const auto& s : contents.schemas)
-      schema_of[s.id] = out.add_schema(s.name, s.encoding, s.data);
-    std::map<std::uint16_t, std::string> topic;
-    for (const auto& c : contents.channels) {
-      channel_of[c.id] = out.add_channel(schema_of[c.schema_id], c.topic, c.message_encoding);
-      topic[c.id] = c.topic;
-    }
-    int k = 0;
-    for (const auto& m : contents.messages) {
-      if (topic[m.channel_id] != "d") {
-        out.write(channel_of[m.channel_id], m.log_time_ns, m.publish_time_ns, m.payload);
-        continue;
-      }
-      msg::DepthImage d;
-      msgs::deserialize(m.payload, d);
-      if (k % 3 == 1) d.encoding("8UC1");
-      if (k % 3 == 2) d.data().resize(d.data().size() / 2);
-      ++k;
-      const auto bytes = msgs::serialize(d);
-      out.write(channel_of[m.channel_id], m.log_time_ns, m.publish_time_ns, bytes);
-    }
-    out.close();
-  }
+  testing::rewrite_recording(recording(), broken, "d", [](int k, const auto& payload) {
+    msg::DepthImage d;
+    msgs::deserialize(payload, d);
+    if (k % 3 == 1) d.encoding("8UC1");
+    if (k % 3 == 2) d.data().resize(d.data().size() / 2);
+    return msgs::serialize(d);
+  });
   const auto log = detect(broken, true, "broken");
   EXPECT_NE(log.find("depth frame refused: encoding '8UC1', expected 16UC1 or 32FC1"),
             std::string::npos)

@@ -24,6 +24,7 @@
 #include "idl/msgs/geometry.hpp"
 #include "idl/msgs/header.hpp"
 #include "idl/msgs/serialize.hpp"
+#include "tests/support/rewrite_recording.hpp"
 #include "tests/support/run_host.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -193,43 +194,23 @@ TEST_F(MarkerComponents, BrokenImagesAreRefusedByNameAndGoodOnesStillDetected) {
   testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(2000), std::nullopt, [&] {
     return fs::exists(dir_.file("camera.mcap")) && fs::file_size(dir_.file("camera.mcap")) > 70e6;
   });
-  const auto contents = record::McapReader().read_all(dir_.file("camera.mcap"));
   const auto broken = dir_.file("broken.mcap");
   int good = 0, bad = 0;
-  {
-    record::McapWriter out(broken);
-    std::map<std::uint16_t, std::uint16_t> schema_of, channel_of;
-    for (const auto& s : contents.schemas) {
-      schema_of[s.id] = out.add_schema(s.name, s.encoding, s.data);
-    }
-    std::map<std::uint16_t, std::string> topic;
-    for (const auto& c : contents.channels) {
-      channel_of[c.id] = out.add_channel(schema_of[c.schema_id], c.topic, c.message_encoding);
-      topic[c.id] = c.topic;
-    }
-    int k = 0;
-    for (const auto& m : contents.messages) {
-      if (topic[m.channel_id] != "img") {
-        out.write(channel_of[m.channel_id], m.log_time_ns, m.publish_time_ns, m.payload);
-        continue;
-      }
-      msg::Image image;
-      msgs::deserialize(m.payload, image);
-      if (k % 4 == 1) image.encoding("rgba8");
-      if (k % 4 == 2) image.data().resize(image.data().size() / 2);
-      if (k % 4 == 3) {  // a 960x540 image against 1920x1080 intrinsics
-        image.width(960);
-        image.height(540);
-        image.step(960 * 3);
-        image.data().resize(960 * 540 * 3);
-      }
-      good += k % 4 == 0 ? 1 : 0;
-      bad += k % 4 == 0 ? 0 : 1;
-      ++k;
-      out.write(channel_of[m.channel_id], m.log_time_ns, m.publish_time_ns, msgs::serialize(image));
-    }
-    out.close();
-  }
+  testing::rewrite_recording(dir_.file("camera.mcap"), broken, "img",
+                             [&](int k, const auto& payload) {
+                               msg::Image image;
+                               msgs::deserialize(payload, image);
+                               if (k % 4 == 1) image.encoding("rgba8");
+                               if (k % 4 == 2) image.data().resize(image.data().size() / 2);
+                               if (k % 4 == 3) {  // a 960x540 image against 1920x1080 intrinsics
+                                 image.width(960);
+                                 image.height(540);
+                                 image.step(960 * 3);
+                                 image.data().resize(960 * 540 * 3);
+                               }
+                               (k % 4 == 0 ? good : bad) += 1;
+                               return msgs::serialize(image);
+                             });
   ASSERT_GE(good, 3);
   const auto graph = dir_.file("replay.yaml");
   std::ofstream(graph) << header("replay", false)
