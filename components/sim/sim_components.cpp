@@ -407,8 +407,10 @@ class SimRgb final : public SimulatedCamera {
  private:
   void frame(std::int64_t stamp, double t, Context& ctx) override {
     const auto& in = sim_.camera().rgb;
-    ctx.emit("image", rgb_image(in, stamp, frame_, sim_.colour(t)));
+    // The intrinsics first, as sim.rgbd: a tag detector refuses an image it has none for, so the
+    // other order would lose the very first frame.
     ctx.emit("camera_info", camera_info(in, stamp, frame_));
+    ctx.emit("image", rgb_image(in, stamp, frame_, sim_.colour(t)));
   }
 };
 

@@ -18,7 +18,9 @@ ptg_executable(ptg_bench_tof SOURCES tof_bench.cpp
                DEPS ptg_tof_core ptg_sim_scenario ptg::dep::opencv)
 target_compile_definitions(ptg_bench_tof PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # marker.tag_detector's core with and without region-of-interest tracking against libapriltag on
-# the full frame, on simulated FullHD frames of the robot's cube 0.5-5 m away.
+# the full frame, on simulated FullHD frames of the robot's cube 0.5-5 m away; beside them the
+# people detector that shares a camera's host (issue 9: the tag detector must be the faster).
 ptg_executable(ptg_bench_tag SOURCES tag_bench.cpp
-               DEPS ptg_marker_core ptg_sim_scenario ptg::dep::apriltag)
+               DEPS ptg_marker_core ptg_detector_core ptg_detector_hog ptg_sim_scenario
+                    ptg::dep::apriltag)
 target_compile_definitions(ptg_bench_tag PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,17 +1,33 @@
 // marker.tag_detector's core (issue 9) against libapriltag, side by side in one run, on simulated
 // FullHD frames of the robot's cube 0.5 to 5 m from the camera (configs/scenarios/
-// marker_bench.yaml): six stretches of 10 consecutive 30 fps frames, at cube distances 0.5, 1.4,
-// 2.3, 3.2, 4.1 and 5.0 m, rendered and converted to gray before timing. Rows:
+// marker_bench.yaml, camera marker_cam): six stretches of 10 consecutive 30 fps frames, at cube
+// distances 0.5, 1.4, 2.3, 3.2, 4.1 and 5.0 m, rendered and converted to gray before timing. Rows:
 // - the reference: libapriltag on the full frame at apriltag_detector_create's defaults
 //   (quad_decimate 2, one thread, 2 corrected bits), no pose;
 // - ours, a full scan of every frame: libapriltag's settings plus IPPE poses and covariances, with
 //   quad_sigma 0 (libapriltag's) and 0.8 (ours: apriltag.h's advice for noisy images; the
 //   simulator's camera noise, like a real camera's, makes libapriltag segment a lot of noise);
 // - ours with region-of-interest tracking (seed 004 section 4.0.1), a full scan every 10 frames,
-//   with both sigmas. The last of these is our default configuration.
+//   with both sigmas. The last of these is our default configuration;
+// - the whole per-image cost of the marker.tag_detector component: the rgb8 frame it receives
+//   turned gray, then the default detector; and the conversion alone;
+// - the people detector that shares a camera's host (lab_mobile_robot.yaml: kinect{i}'s people
+//   and tags detectors on client1), detector.ground_based's core on 640x480 organized clouds of
+//   configs/scenarios/lab.yaml's kinect1 (a fixed Kinect v1, three people), as sim.rgbd makes
+//   them and the component runs it (floor z = 0 through the camera's pose, its defaults): six
+//   stretches of 10 frames from t = 5 s, without a classifier (as the graphs run it) and with
+//   PCL's HOG + SVM (seed 004's OpenPTrack; when ../shared/data/pcl has its file).
 // Each run plays the whole sequence in order (tracking needs it); times are per frame, the
 // sequence's median and 90th percentile divided by its length. The detection rate of each row is
-// printed beside it: the goal is >= 5x faster than the reference at the same rate.
+// printed beside it. Goals: >= 5x faster than the reference at the same rate, and (seed 004's
+// condition for a consistent camera registration) faster than the people detector on the same
+// host: the people / tag ratio printed last must be above 1.
+//
+// Three runs on the shared 2-core development machine (another engineer's jobs beside them):
+// libapriltag 52.4-68.0 ms, ours by default 2.33-3.52 ms (16-29x), the component's whole cost
+// 3.91-5.71 ms of which rgb8 -> gray 2.10-2.88 ms; the people detector 2.46-2.68 ms without HOG,
+// 3.59-4.01 ms with it: people / tag 0.46-0.69 and 0.65-1.02, the goal NOT met (the conversion
+// alone costs about what the people detector does).
 //
 //   build/release/tools/bench/ptg_bench_tag
 #include <apriltag/apriltag.h>
@@ -20,11 +36,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "components/detector/core/ground_based.hpp"
+#include "components/detector/hog_classifier.hpp"
 #include "components/marker/core/tag_detector.hpp"
 #include "components/sim/core/camera_sim.hpp"
 #include "components/sim/core/motion.hpp"
@@ -39,6 +58,7 @@ using ptg::marker::TagDetectorConfig;
 
 struct Sequence {
   int width = 0, height = 0;
+  std::vector<std::vector<std::uint8_t>> rgb;  // what marker.tag_detector receives
   std::vector<std::vector<std::uint8_t>> gray;
   std::vector<double> distance_m;  // camera to cube centre, per frame
 };
@@ -72,11 +92,79 @@ Sequence render(const ptg::sim::Scenario& scenario) {
       std::vector<std::uint8_t> gray(static_cast<std::size_t>(s.width) *
                                      static_cast<std::size_t>(s.height));
       ptg::marker::rgb_to_gray(rgb, s.width, s.height, gray);
+      s.rgb.push_back(rgb);
       s.gray.push_back(std::move(gray));
       s.distance_m.push_back((motion.robot(t)->marker.translation() - camera).norm());
     }
   }
   return s;
+}
+
+// What detector.ground_based receives from sim.rgbd on the same host: organized clouds of a
+// fixed Kinect v1 (lab.yaml's kinect1, with people walking), xyz in the optical frame, NaN where
+// there is no depth, the colour of each pixel for the HOG stage (a Kinect v1's colour and depth
+// share the intrinsics and the size in the simulator).
+struct Clouds {
+  int width = 0, height = 0;
+  std::vector<std::vector<float>> x, y, z;
+  std::vector<std::vector<std::uint8_t>> rgb;
+  std::vector<std::vector<Eigen::Vector2d>> truth;  // the people present, on the world's floor
+  Eigen::Isometry3d world_T_camera = Eigen::Isometry3d::Identity();
+
+  ptg::detection::CloudView view(std::size_t f) const {
+    return {width, height, x[f].data(), y[f].data(), z[f].data(), rgb[f].data()};
+  }
+  // The world's floor (z = 0) seen from the camera, as detector.ground_based takes it from the
+  // camera's pose.
+  ptg::detection::GroundPlane floor() const {
+    return {world_T_camera.linear().transpose() * Eigen::Vector3d::UnitZ(),
+            world_T_camera.translation().z()};
+  }
+};
+
+// Six stretches of 10 consecutive frames across the scenario, as many frames as the tag sequence.
+Clouds render_clouds(const ptg::sim::Scenario& scenario, const std::string& camera) {
+  ptg::sim::CameraSimulator sim(scenario, camera);
+  const auto& k = sim.camera().depth;
+  Clouds c;
+  c.width = k.width;
+  c.height = k.height;
+  c.world_T_camera = sim.camera().pose;
+  const std::size_t n = static_cast<std::size_t>(k.width) * static_cast<std::size_t>(k.height);
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  for (const double start : {5.0, 14.0, 23.0, 32.0, 41.0, 50.0}) {
+    for (int f = 0; f < 10; ++f) {
+      const double t = start + f / sim.camera().fps;
+      const auto depth = sim.depth(t);
+      auto colour = sim.colour(t);
+      if (colour.size() != 3 * n) colour.assign(3 * n, 0);
+      std::vector<float> x(n), y(n), z(n);
+      for (int v = 0; v < k.height; ++v) {
+        for (int u = 0; u < k.width; ++u) {
+          const auto i = static_cast<std::size_t>(v) * static_cast<std::size_t>(k.width) +
+                         static_cast<std::size_t>(u);
+          if (depth.mm[i] == 0) {
+            x[i] = y[i] = z[i] = kNaN;
+            continue;
+          }
+          const double zm = depth.mm[i] * 0.001;
+          x[i] = static_cast<float>((u - k.cx) / k.fx * zm);
+          y[i] = static_cast<float>((v - k.cy) / k.fy * zm);
+          z[i] = static_cast<float>(zm);
+        }
+      }
+      c.x.push_back(std::move(x));
+      c.y.push_back(std::move(y));
+      c.z.push_back(std::move(z));
+      c.rgb.push_back(std::move(colour));
+      std::vector<Eigen::Vector2d> present;
+      for (const auto& p : sim.motion().people(t)) {
+        if (p.present) present.push_back(p.xy);
+      }
+      c.truth.push_back(std::move(present));
+    }
+  }
+  return c;
 }
 
 // libapriltag exactly as apriltag_detector_create leaves it, tag36h11 added as apriltag.h does.
@@ -131,6 +219,12 @@ int main() {
   std::printf("%zu frames %dx%d, cube at", n, seq.width, seq.height);
   for (std::size_t k = 0; k < n; k += 10) std::printf(" %.2f", seq.distance_m[k]);
   std::printf(" m (first frame of each stretch)\n");
+  // The people detector's clouds too, before anything is timed.
+  const std::filesystem::path source(PTG_SOURCE_DIR);
+  const auto lab = ptg::sim::load_scenario_or_throw(source / "configs/scenarios/lab.yaml");
+  std::printf("rendering lab.yaml kinect1's clouds...\n");
+  const Clouds clouds = render_clouds(lab, "kinect1");
+  std::printf("%zu clouds %dx%d\n", clouds.x.size(), clouds.width, clouds.height);
 
   const auto& cam = scenario.cameras.front();
   CameraIntrinsics k;
@@ -195,12 +289,96 @@ int main() {
 
   std::vector<std::uint8_t> gray(static_cast<std::size_t>(seq.width) *
                                  static_cast<std::size_t>(seq.height));
-  std::vector<std::uint8_t> rgb(gray.size() * 3, 128);
-  rows.push_back(ptg::bench::measure("rgb8 -> gray (not in the rows above)", [&] {
-    ptg::marker::rgb_to_gray(rgb, seq.width, seq.height, gray);
+  // What marker.tag_detector costs per image: the rgb8 it receives turned gray, then our default
+  // detector (the component's own message handling is small beside either).
+  const std::size_t tag_row = rows.size();
+  {
+    TagDetector detector(defaults, k);
+    Rate rate;
+    for (const auto& rgb : seq.rgb) {
+      ptg::marker::rgb_to_gray(rgb, seq.width, seq.height, gray);
+      const auto m = detector.detect(gray, seq.width, seq.height).size();
+      rate.frames_with_tags += m > 0;
+      rate.tags += m;
+    }
+    rows.push_back(
+        per_frame(describe("rgb8 -> gray + ours default (the component)", rate, n), n, [&] {
+          detector.reset();
+          for (const auto& rgb : seq.rgb) {
+            ptg::marker::rgb_to_gray(rgb, seq.width, seq.height, gray);
+            ptg::bench::keep(detector.detect(gray, seq.width, seq.height));
+          }
+        }));
+  }
+  rows.push_back(ptg::bench::measure("rgb8 -> gray alone", [&] {
+    ptg::marker::rgb_to_gray(seq.rgb.front(), seq.width, seq.height, gray);
     ptg::bench::keep(gray);
   }));
-  ptg::bench::print_table("marker.tag_detector per 1920x1080 frame, cube 0.5-5 m (one thread)",
-                          rows);
+
+  // The people detector on the same host, as detector.ground_based runs it: the floor from the
+  // camera's pose, the component's defaults, the intrinsics fitted from the cloud; the graphs
+  // run it without a classifier, seed 004's OpenPTrack with PCL's HOG (when ../shared has it).
+  const auto svm = source / "../shared/data/pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
+  std::vector<std::pair<std::string, double>> people_rows;
+  const auto people = [&](const std::string& name, ptg::detection::HogClassifier* hog) {
+    ptg::detection::GroundBasedDetector detector(ptg::detection::GroundBasedConfig{},
+                                                 clouds.floor());
+    // The component fits them only for the classifier; without one the detector fits its own.
+    const auto intrinsics = hog != nullptr ? ptg::detection::intrinsics_from_cloud(clouds.view(0))
+                                           : ptg::detection::Intrinsics{};
+    const auto detect = [&](std::size_t f) {
+      const auto view = clouds.view(f);
+      ptg::detection::WindowClassifier score;
+      if (hog != nullptr) {
+        hog->set_image(view.width, view.height, view.rgb);
+        score = [hog](const ptg::detection::PersonWindow& w) { return hog->evaluate(w); };
+      }
+      return detector.detect(view, intrinsics, score);
+    };
+    const std::size_t frames = clouds.x.size();
+    Rate rate;
+    std::size_t near_truth = 0;
+    std::string per_stretch;
+    std::size_t stretch = 0;
+    for (std::size_t f = 0; f < frames; ++f) {
+      const auto found = detect(f);
+      rate.frames_with_tags += !found.empty();
+      rate.tags += found.size();
+      stretch += found.size();
+      for (const auto& p : found) {
+        const Eigen::Vector2d at = (clouds.world_T_camera * p.bottom).head<2>();
+        for (const auto& t : clouds.truth[f]) {
+          if ((t - at).norm() < 0.3) {
+            ++near_truth;
+            break;
+          }
+        }
+      }
+      if (f % 10 == 9) per_stretch += " " + std::to_string(std::exchange(stretch, 0));
+    }
+    std::printf("%-40s people per stretch:%s; %zu of %zu within 0.3 m of a person present\n",
+                name.c_str(), per_stretch.c_str(), near_truth, rate.tags);
+    rows.push_back(per_frame(describe(name, rate, frames), frames, [&] {
+      for (std::size_t f = 0; f < frames; ++f) ptg::bench::keep(detect(f));
+    }));
+    people_rows.emplace_back(name, rows.back().median_us);
+  };
+  people("people, lab kinect1, no HOG (the graphs)", nullptr);
+  if (std::filesystem::exists(svm)) {
+    ptg::detection::HogClassifier hog(svm);
+    people("people, lab kinect1, PCL's HOG (seed 004)", &hog);
+  } else {
+    std::printf("no %s: the row with the HOG stage is left out\n", svm.c_str());
+  }
+
+  ptg::bench::print_table(
+      "per frame, one thread: marker.tag_detector on 1920x1080 rgb of marker_bench.yaml's "
+      "marker_cam, cube 0.5-5 m; detector.ground_based on 640x480 clouds of lab.yaml's kinect1",
+      rows);
+  // Issue 9: the tag detector must be faster than the people detector it shares a host with.
+  std::printf("\npeople detector / tag detector (rgb8 -> gray + ours default), per frame:\n");
+  for (const auto& [name, us] : people_rows) {
+    std::printf("  %-52s %8.2f\n", name.c_str(), us / rows[tag_row].median_us);
+  }
   return 0;
 }
