@@ -128,24 +128,15 @@ class TagDetectorComponent final : public Component {
                              std::to_string(image.data().size()) + " bytes do not hold " +
                              std::to_string(w) + "x" + std::to_string(h) + " " + encoding);
     }
-    gray_.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-    for (int v = 0; v < h; ++v) {
-      const auto* src = image.data().data() + static_cast<std::size_t>(v) * image.step();
-      const std::span<std::uint8_t> dst(gray_.data() + static_cast<std::size_t>(v) * w,
-                                        static_cast<std::size_t>(w));
-      if (channels == 1) {
-        std::copy_n(src, w, dst.begin());
-      } else if (encoding == "rgb8") {
-        marker::rgb_to_gray({src, row}, w, 1, dst);
-      } else {  // bgr8: the same weights, channels swapped
-        for (int u = 0; u < w; ++u) {
-          const auto* p = src + 3 * u;
-          dst[static_cast<std::size_t>(u)] =
-              static_cast<std::uint8_t>((29 * p[0] + 150 * p[1] + 77 * p[2] + 128) >> 8);
-        }
-      }
-    }
-    const auto tags = detector_->detect(gray_, w, h);
+    // Only what is searched is turned gray: the regions around the last tags, most frames.
+    const auto tags = detector_->detect(marker::ImageView{
+        {image.data().data(), image.data().size()},
+        w,
+        h,
+        image.step(),
+        channels == 1
+            ? marker::PixelFormat::kGray8
+            : (encoding == "rgb8" ? marker::PixelFormat::kRgb8 : marker::PixelFormat::kBgr8)});
     auto out = std::make_shared<msg::TagDetections>();
     out->header().stamp_ns(image.header().stamp_ns());
     msgs::set_frame_id(*out, msgs::frame_id(image));
@@ -166,7 +157,6 @@ class TagDetectorComponent final : public Component {
   std::string camera_;
   marker::CameraIntrinsics intrinsics_;
   std::optional<marker::TagDetector> detector_;
-  std::vector<std::uint8_t> gray_;
   Refusals refusals_;
 };
 
@@ -182,7 +172,7 @@ Contract tag_detector() {
       .param("decimate", 2.0, "", {1, 8}, "quad decimation: 1, 1.5 or an integer")
       .param("threads", std::int64_t{1}, "", {1, 16}, "libapriltag worker threads")
       .param("sigma", 0.8, "px", {0, 5}, "Gaussian blur before segmentation (noisy images)")
-      .param("full_scan_every", std::int64_t{10}, "frames", {1, 1000},
+      .param("full_scan_every", std::int64_t{30}, "frames", {1, 1000},
              "full-frame search at least this often between region-of-interest searches")
       .param("max_hamming", std::int64_t{1}, "bits", {0, 2}, "corrected bits accepted")
       .param("min_decision_margin", 20.0, "", {0, 255}, "weaker decodes are rejected")

@@ -7,10 +7,11 @@
 // - ours, a full scan of every frame: libapriltag's settings plus IPPE poses and covariances, with
 //   quad_sigma 0 (libapriltag's) and 0.8 (ours: apriltag.h's advice for noisy images; the
 //   simulator's camera noise, like a real camera's, makes libapriltag segment a lot of noise);
-// - ours with region-of-interest tracking (seed 004 section 4.0.1), a full scan every 10 frames,
+// - ours with region-of-interest tracking (seed 004 section 4.0.1), a full scan every 30 frames,
 //   with both sigmas. The last of these is our default configuration;
-// - the whole per-image cost of the marker.tag_detector component: the rgb8 frame it receives
-//   turned gray, then the default detector; and the conversion alone;
+// - the whole per-image cost of the marker.tag_detector component: the default detector on the
+//   rgb8 frame it receives (only what it searches is turned gray); the same after turning the
+//   whole frame gray; and that conversion alone;
 // - the people detector that shares a camera's host (lab_mobile_robot.yaml: kinect{i}'s people
 //   and tags detectors on client1), detector.ground_based's core on 640x480 organized clouds of
 //   configs/scenarios/lab.yaml's kinect1 (a fixed Kinect v1, three people), as sim.rgbd makes
@@ -23,11 +24,10 @@
 // condition for a consistent camera registration) faster than the people detector on the same
 // host: the people / tag ratio printed last must be above 1.
 //
-// Three runs on the shared 2-core development machine (another engineer's jobs beside them):
-// libapriltag 52.4-68.0 ms, ours by default 2.33-3.52 ms (16-29x), the component's whole cost
-// 3.91-5.71 ms of which rgb8 -> gray 2.10-2.88 ms; the people detector 2.46-2.68 ms without HOG,
-// 3.59-4.01 ms with it: people / tag 0.46-0.69 and 0.65-1.02, the goal NOT met (the conversion
-// alone costs about what the people detector does).
+// Three runs on the 2-core development machine: libapriltag 51.5-53.3 ms, ours by default
+// 1.46-2.17 ms (24-35x), the component's whole cost on the rgb8 1.88-2.69 ms (the whole frame
+// turned gray first 3.29-4.38 ms); the people detector 2.18-2.66 ms without HOG, 3.15-4.01 ms
+// with it: people / tag 0.99-1.16 and 1.40-1.67.
 //
 //   build/release/tools/bench/ptg_bench_tag
 #include <apriltag/apriltag.h>
@@ -234,7 +234,7 @@ int main() {
   k.cy = cam.rgb.cy;
   k.width = seq.width;
   k.height = seq.height;
-  TagDetectorConfig defaults;  // ours: decimate 2, sigma 0.8, ROI with a full scan every 10
+  TagDetectorConfig defaults;  // ours: decimate 2, sigma 0.8, ROI with a full scan every 30
   defaults.tag_size_m = scenario.robot->marker.tag_size_m;
 
   // One pass for the detection rate (and the tags per distance stretch), then the timed runs.
@@ -284,14 +284,33 @@ int main() {
   };
   ours("ours, full every frame, sigma 0", 1, 0.0);
   ours("ours, full every frame, sigma 0.8", 1, 0.8);
-  ours("ours, ROI, full every 10, sigma 0", 10, 0.0);
-  ours("ours, ROI, full every 10, sigma 0.8", 10, 0.8);
+  ours("ours, ROI, full every 30, sigma 0", 30, 0.0);
+  ours("ours, ROI, full every 30, sigma 0.8", 30, 0.8);
 
   std::vector<std::uint8_t> gray(static_cast<std::size_t>(seq.width) *
                                  static_cast<std::size_t>(seq.height));
-  // What marker.tag_detector costs per image: the rgb8 it receives turned gray, then our default
-  // detector (the component's own message handling is small beside either).
+  // What marker.tag_detector costs per image: our default detector on the rgb8 it receives,
+  // which turns gray only what it searches (the whole frame every 10th, the regions of interest
+  // between); and, for comparison, the whole frame turned gray first.
+  const auto rgb_view = [&](const std::vector<std::uint8_t>& rgb) {
+    return ptg::marker::ImageView{rgb, seq.width, seq.height,
+                                  3 * static_cast<std::size_t>(seq.width),
+                                  ptg::marker::PixelFormat::kRgb8};
+  };
   const std::size_t tag_row = rows.size();
+  {
+    TagDetector detector(defaults, k);
+    Rate rate;
+    for (const auto& rgb : seq.rgb) {
+      const auto m = detector.detect(rgb_view(rgb)).size();
+      rate.frames_with_tags += m > 0;
+      rate.tags += m;
+    }
+    rows.push_back(per_frame(describe("ours default on the rgb8 (the component)", rate, n), n, [&] {
+      detector.reset();
+      for (const auto& rgb : seq.rgb) ptg::bench::keep(detector.detect(rgb_view(rgb)));
+    }));
+  }
   {
     TagDetector detector(defaults, k);
     Rate rate;
@@ -301,14 +320,13 @@ int main() {
       rate.frames_with_tags += m > 0;
       rate.tags += m;
     }
-    rows.push_back(
-        per_frame(describe("rgb8 -> gray + ours default (the component)", rate, n), n, [&] {
-          detector.reset();
-          for (const auto& rgb : seq.rgb) {
-            ptg::marker::rgb_to_gray(rgb, seq.width, seq.height, gray);
-            ptg::bench::keep(detector.detect(gray, seq.width, seq.height));
-          }
-        }));
+    rows.push_back(per_frame(describe("whole frame to gray, then ours default", rate, n), n, [&] {
+      detector.reset();
+      for (const auto& rgb : seq.rgb) {
+        ptg::marker::rgb_to_gray(rgb, seq.width, seq.height, gray);
+        ptg::bench::keep(detector.detect(gray, seq.width, seq.height));
+      }
+    }));
   }
   rows.push_back(ptg::bench::measure("rgb8 -> gray alone", [&] {
     ptg::marker::rgb_to_gray(seq.rgb.front(), seq.width, seq.height, gray);
@@ -376,7 +394,7 @@ int main() {
       "marker_cam, cube 0.5-5 m; detector.ground_based on 640x480 clouds of lab.yaml's kinect1",
       rows);
   // Issue 9: the tag detector must be faster than the people detector it shares a host with.
-  std::printf("\npeople detector / tag detector (rgb8 -> gray + ours default), per frame:\n");
+  std::printf("\npeople detector / tag detector (ours default on the rgb8), per frame:\n");
   for (const auto& [name, us] : people_rows) {
     std::printf("  %-52s %8.2f\n", name.c_str(), us / rows[tag_row].median_us);
   }

@@ -42,6 +42,15 @@ using DetectorPtr = std::unique_ptr<apriltag_detector_t, DetectorDeleter>;
 using FamilyPtr = std::unique_ptr<apriltag_family_t, FamilyDeleter>;
 using DetectionsPtr = std::unique_ptr<zarray_t, DetectionsDeleter>;
 
+// ITU-R BT.601 integer weights (77, 150, 29) / 256, rounded: one row of rgb (or bgr) pixels.
+void gray_row(const std::uint8_t* in, int n, bool bgr, std::uint8_t* out) {
+  const unsigned wr = bgr ? 29 : 77, wb = bgr ? 77 : 29;
+  for (int i = 0; i < n; ++i) {
+    const unsigned r = in[3 * i], g = in[3 * i + 1], b = in[3 * i + 2];
+    out[i] = static_cast<std::uint8_t>((wr * r + 150 * g + wb * b + 128) >> 8);
+  }
+}
+
 // libapriltag's decimation and its 4x4 threshold tiles see the same pixels in a crop as in the
 // full frame when the crop starts on a multiple of both: the ROI then finds the same corners.
 int crop_alignment(float decimate) {
@@ -129,21 +138,32 @@ struct TagDetector::Impl {
 
   std::vector<std::uint8_t> scratch;  // a crop's copy, when libapriltag would write into it
 
-  // libapriltag on the rectangle `r` of the caller's buffer, corners back in full-image pixels.
-  // No copy: image_u8_t's buf points at the crop's first pixel with the full image's stride.
-  std::vector<TagObservation> scan(const std::uint8_t* data, int width, const PixelRect& r) {
-    const std::uint8_t* first = data + static_cast<std::ptrdiff_t>(r.y0) * width + r.x0;
-    int stride = width;
+  // libapriltag on the rectangle `r` of the caller's image, corners back in full-image pixels.
+  // A gray image is read in place (image_u8_t's buf at the crop's first pixel, the image's
+  // stride); a colour one has just the crop turned gray.
+  std::vector<TagObservation> scan(const ImageView& view, const PixelRect& r) {
+    const std::uint8_t* first = nullptr;
+    int stride = 0;
     // apriltag_detector_detect blurs its quad image in place, and that image is the caller's
-    // own when it does not decimate (apriltag.c: quad_im = im_orig). Only then: a copy.
-    if (config.decimate == 1 && config.sigma > 0) {
+    // own when it does not decimate (apriltag.c: quad_im = im_orig): then a copy too.
+    if (view.format != PixelFormat::kGray8 || (config.decimate == 1 && config.sigma > 0)) {
       scratch.resize(static_cast<std::size_t>(r.width()) * static_cast<std::size_t>(r.height()));
       for (int y = 0; y < r.height(); ++y) {
-        std::copy_n(first + static_cast<std::ptrdiff_t>(y) * width, r.width(),
-                    scratch.begin() + static_cast<std::ptrdiff_t>(y) * r.width());
+        const std::uint8_t* row =
+            view.data.data() + (static_cast<std::size_t>(r.y0 + y)) * view.stride;
+        std::uint8_t* out = scratch.data() + static_cast<std::ptrdiff_t>(y) * r.width();
+        if (view.format == PixelFormat::kGray8) {
+          std::copy_n(row + r.x0, r.width(), out);
+        } else {
+          gray_row(row + 3 * static_cast<std::ptrdiff_t>(r.x0), r.width(),
+                   view.format == PixelFormat::kBgr8, out);
+        }
       }
       first = scratch.data();
       stride = r.width();
+    } else {
+      first = view.data.data() + static_cast<std::size_t>(r.y0) * view.stride + r.x0;
+      stride = static_cast<int>(view.stride);
     }
     // Otherwise libapriltag only reads it (it decimates into a new image first), but its C API
     // takes a non-const pointer.
@@ -233,6 +253,17 @@ struct TagDetector::Impl {
         0.5 * (cov + cov.transpose());
   }
 
+  // The decimation at which the smallest of the last tags is still about 160 px of quad image
+  // (an integer, as libapriltag's decimation needs; never below the configured one, at most 8).
+  float near_decimation() const {
+    double side = 1e9;
+    for (const auto& t : previous) {
+      side = std::min(side, (t.corners_px[0] - t.corners_px[2]).norm() / std::sqrt(2.0));
+    }
+    const double wanted = std::floor(side / 160);
+    return static_cast<float>(std::clamp(wanted, static_cast<double>(config.decimate), 8.0));
+  }
+
   // One rectangle per cluster of previous tags: each tag's box grown by the margin, boxes that
   // overlap merged, clamped to the image and aligned to libapriltag's grid.
   std::vector<PixelRect> regions(int width, int height) const {
@@ -308,12 +339,27 @@ TagDetector& TagDetector::operator=(TagDetector&&) noexcept = default;
 
 std::vector<TagObservation> TagDetector::detect(std::span<const std::uint8_t> gray, int width,
                                                 int height) {
-  auto& m = *impl_;
   if (width <= 0 || height <= 0 ||
       gray.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
     throw std::invalid_argument("tag detector: gray image of " + std::to_string(gray.size()) +
                                 " bytes for " + std::to_string(width) + "x" +
                                 std::to_string(height) + " (expected width * height)");
+  }
+  return detect(
+      ImageView{gray, width, height, static_cast<std::size_t>(width), PixelFormat::kGray8});
+}
+
+std::vector<TagObservation> TagDetector::detect(const ImageView& view) {
+  auto& m = *impl_;
+  const int width = view.width, height = view.height;
+  const std::size_t channels = view.format == PixelFormat::kGray8 ? 1 : 3;
+  if (width <= 0 || height <= 0 || view.stride < static_cast<std::size_t>(width) * channels ||
+      view.data.size() < view.stride * static_cast<std::size_t>(height - 1) +
+                             static_cast<std::size_t>(width) * channels) {
+    throw std::invalid_argument(
+        "tag detector: " + std::to_string(view.data.size()) + " bytes with a stride of " +
+        std::to_string(view.stride) + " do not hold " + std::to_string(width) + "x" +
+        std::to_string(height) + " pixels of " + std::to_string(channels) + " byte(s)");
   }
   if (m.intrinsics.width != 0 && (width != m.intrinsics.width || height != m.intrinsics.height)) {
     throw std::invalid_argument("tag detector: image " + std::to_string(width) + "x" +
@@ -331,6 +377,7 @@ std::vector<TagObservation> TagDetector::detect(std::span<const std::uint8_t> gr
   const bool periodic =
       m.frames_since_full + 1 >= static_cast<std::uint64_t>(m.config.full_scan_every);
   bool full = m.previous.empty() || periodic;
+  bool near = false;  // a full scan only because the last tags fill most of the frame
   if (!full) {
     m.last_rois = m.regions(width, height);
     std::int64_t area = 0;
@@ -339,13 +386,14 @@ std::vector<TagObservation> TagDetector::detect(std::span<const std::uint8_t> gr
     if (m.last_rois.empty() || area * 10 > static_cast<std::int64_t>(width) * height * 6) {
       m.last_rois.clear();
       full = true;
+      near = !m.previous.empty();
     }
   }
   if (!full) {
     ++m.stats.roi_scans;
     m.last_scan = Scan::kRoi;
     for (const auto& r : m.last_rois) {
-      auto tags = m.scan(gray.data(), width, r);
+      auto tags = m.scan(view, r);
       found.insert(found.end(), tags.begin(), tags.end());
     }
     if (found.size() < m.previous.size()) {
@@ -361,7 +409,13 @@ std::vector<TagObservation> TagDetector::detect(std::span<const std::uint8_t> gr
   if (full) {
     ++m.stats.full_scans;
     m.frames_since_full = 0;
-    found = m.scan(gray.data(), width, whole);
+    // Tags that fill most of the frame are found as well with a coarser quad decimation (the
+    // edges are refined on the full image): a tag a robot brings close costs little. The
+    // periodic scans keep the configured one, for the small tags far away.
+    const float saved = m.detector->quad_decimate;
+    if (near) m.detector->quad_decimate = m.near_decimation();
+    found = m.scan(view, whole);
+    m.detector->quad_decimate = saved;
   }
   for (auto& t : found) m.estimate_pose(t);
   m.previous = found;
@@ -397,10 +451,7 @@ void rgb_to_gray(std::span<const std::uint8_t> rgb, int width, int height,
                                 std::to_string(gray.size()) + " gray bytes for " +
                                 std::to_string(width) + "x" + std::to_string(height));
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    const unsigned r = rgb[3 * i], g = rgb[3 * i + 1], b = rgb[3 * i + 2];
-    gray[i] = static_cast<std::uint8_t>((77 * r + 150 * g + 29 * b + 128) >> 8);
-  }
+  gray_row(rgb.data(), static_cast<int>(n), false, gray.data());
 }
 
 }  // namespace ptg::marker

@@ -36,7 +36,10 @@ struct TagDetectorConfig {
   // scan 5x faster at the same detection rate (tools/bench/tag_bench.cpp); 0 is libapriltag's.
   double sigma = 0.8;
   bool refine_edges = true;  // snap the decimated quads' edges to the full-resolution gradient
-  int full_scan_every = 10;  // frames: a full-frame search at least this often (seed 004 4.0.1)
+  // Frames: a full-frame search at least this often (seed 004 4.0.1); 30 is a second at 30 fps:
+  // a new tag elsewhere in the image waits that long, the cube's next face shows up in the
+  // regions around the current one.
+  int full_scan_every = 30;
   // A region of interest is the previous tags' bounding box grown on each side by this fraction
   // of its larger side, and by at least min_roi_margin_px.
   double roi_margin = 0.5;
@@ -86,6 +89,15 @@ struct PixelRect {
   int height() const { return y1 - y0; }
 };
 
+// An 8-bit image as a camera sends it: gray, rgb or bgr, rows `stride` bytes apart.
+enum class PixelFormat { kGray8, kRgb8, kBgr8 };
+struct ImageView {
+  std::span<const std::uint8_t> data;
+  int width = 0, height = 0;
+  std::size_t stride = 0;  // bytes per row, >= width * channels
+  PixelFormat format = PixelFormat::kGray8;
+};
+
 // Not thread-safe (libapriltag's detector is not): one instance per camera stream. Owns no
 // threads itself; libapriltag's worker pool runs inside detect() when threads > 1.
 class TagDetector {
@@ -101,6 +113,10 @@ class TagDetector {
   // gray: width * height 8-bit pixels, row-major, stride = width. The tags of this frame, in
   // libapriltag's order. Throws std::invalid_argument on a size that does not match.
   std::vector<TagObservation> detect(std::span<const std::uint8_t> gray, int width, int height);
+  // The same on a colour image: only the pixels searched are turned gray (rgb_to_gray's
+  // weights), so a frame searched in its regions of interest costs their area, not the frame's.
+  // Throws std::invalid_argument when the view's sizes do not hold its image.
+  std::vector<TagObservation> detect(const ImageView& image);
 
   // Forgets the previous frame's tags: the next frame is a full scan (after a seek, a gap).
   void reset();
