@@ -435,6 +435,50 @@ TEST(TagDetectorBadInput, InvalidIntrinsicsThrowAtConstruction) {
   EXPECT_TRUE(fullhd().valid());
 }
 
+// The component hands over the camera's rgb8 (or bgr8) frame: only the searched pixels are turned
+// gray, and the tags are those of the gray frame, in full scans and in regions of interest.
+TEST(TagDetectorColour, RgbAndBgrFramesGiveTheTagsOfTheirGrayFrame) {
+  constexpr double kSize = 0.16;
+  TagDetectorConfig config;
+  config.tag_size_m = kSize;
+  TagDetector on_gray(config, fullhd()), on_rgb(config, fullhd()), on_bgr(config, fullhd());
+  for (int f = 0; f < 3; ++f) {
+    const cv::Mat gray =
+        render({{5, facing({-0.3 + 0.004 * f, 0.1, 2.0}, 15, 5)}}, kSize, fullhd());
+    std::vector<std::uint8_t> rgb(3 * static_cast<std::size_t>(kWidth) * kHeight);
+    std::vector<std::uint8_t> bgr(rgb.size());
+    const auto* g = gray.ptr<std::uint8_t>(0);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(kWidth) * kHeight; ++i) {
+      // A colour that rgb_to_gray turns into the gray value, told apart from its bgr twin.
+      rgb[3 * i] = g[i];
+      rgb[3 * i + 1] = g[i];
+      rgb[3 * i + 2] = g[i];
+      bgr[3 * i] = g[i];
+      bgr[3 * i + 1] = g[i];
+      bgr[3 * i + 2] = g[i];
+    }
+    const auto a = on_gray.detect(pixels(gray), kWidth, kHeight);
+    const auto b = on_rgb.detect(ImageView{rgb, kWidth, kHeight, 3 * kWidth, PixelFormat::kRgb8});
+    const auto c = on_bgr.detect(ImageView{bgr, kWidth, kHeight, 3 * kWidth, PixelFormat::kBgr8});
+    EXPECT_EQ(on_rgb.last_scan(), f == 0 ? Scan::kFull : Scan::kRoi);
+    ASSERT_EQ(a.size(), 1U);
+    ASSERT_EQ(b.size(), 1U);
+    ASSERT_EQ(c.size(), 1U);
+    for (std::size_t k = 0; k < 4; ++k) {
+      EXPECT_LT((a[0].corners_px[k] - b[0].corners_px[k]).norm(), 1e-9) << f;
+      EXPECT_LT((a[0].corners_px[k] - c[0].corners_px[k]).norm(), 1e-9) << f;
+    }
+  }
+  // A stride or a buffer that cannot hold the frame.
+  std::vector<std::uint8_t> small(3 * 100);
+  EXPECT_NE(message_of([&] {
+              on_rgb.detect(ImageView{small, kWidth, kHeight, 3 * kWidth, PixelFormat::kRgb8});
+            }).find("do not hold 1920x1080"),
+            std::string::npos);
+  EXPECT_THROW(on_rgb.detect(ImageView{small, 100, 1, 50, PixelFormat::kRgb8}),
+               std::invalid_argument);
+}
+
 TEST(TagDetectorGray, Bt601IntegerWeights) {
   const std::vector<std::uint8_t> rgb = {255, 255, 255, 0, 0, 0,   255, 0,  0,
                                          0,   255, 0,   0, 0, 255, 10,  20, 30};
