@@ -18,6 +18,7 @@
 #include "idl/fastdds/perception.h"
 #include "idl/fastdds/sensors.h"
 #include "idl/fastdds/system.h"
+#include "idl/msgs/geometry.hpp"
 
 namespace ptg::component {
 namespace {
@@ -63,12 +64,7 @@ void set(msg::Vector3& v, double x, double y, double z) {
   v.z(z);
 }
 void set(msg::Pose3D& p, const Eigen::Isometry3d& pose) {
-  set(p.position(), pose.translation().x(), pose.translation().y(), pose.translation().z());
-  const Eigen::Quaterniond q(pose.linear());
-  p.orientation().x(q.x());
-  p.orientation().y(q.y());
-  p.orientation().z(q.z());
-  p.orientation().w(q.w());
+  msgs::set_pose(p, pose);
 }
 
 // What every simulated camera shares: the scenario, its clock, and when frames are due.
@@ -444,7 +440,10 @@ class SimTruth final : public Component {
         delay_ns_(
             static_cast<std::int64_t>(std::llround(setup.params().number("delay_s") * kNsPerS))),
         voxel_m_(setup.params().number("voxel_m")),
-        clouds_read_(!setup.output_topic("human_clouds").empty()) {
+        clouds_read_(!setup.output_topic("human_clouds").empty()),
+        frames_read_(!setup.output_topic("robot_frames").empty()),
+        frames_delay_ns_(static_cast<std::int64_t>(
+            std::llround(setup.params().number("robot_frames_delay_s") * kNsPerS))) {
     setup.every(period_of(setup.params().number("rate_hz")),
                 [this](TimeNs at, Context& ctx) { tick(at, ctx); });
     const auto& robot = motion_.scenario().robot;
@@ -480,6 +479,7 @@ class SimTruth final : public Component {
       set(truth.robot_pose(), robot->base);
     }
     ctx.emit("truth", std::move(truth));
+    robot_frames(at, ctx);
     // The delayed clouds: what the scene looked like delay_s ago, stamped then. Surfaces cost
     // most of this component's time: only when someone reads them.
     const std::int64_t past = at - delay_ns_;
@@ -508,6 +508,22 @@ class SimTruth final : public Component {
     ctx.emit("human_clouds", std::move(clouds));
   }
 
+  // world -> robot_base from the truth, as a registration robot_frames_delay_s slow would give
+  // it: a camera on the robot without the marker pipeline (tests, what-ifs).
+  void robot_frames(TimeNs at, Context& ctx) {
+    if (!frames_read_) return;
+    const std::int64_t past = at - frames_delay_ns_;
+    const double tp = scenario_time(past);
+    const auto robot = tp < 0 ? std::nullopt : motion_.robot(tp);
+    if (!robot) return;
+    auto out = std::make_shared<msg::Transforms>();
+    out->header().stamp_ns(past);
+    msgs::set_frame_id(*out, "world");
+    out->items().push_back(
+        msgs::transform_message(past, "world", "robot_base", robot->base, false));
+    ctx.emit("robot_frames", std::move(out));
+  }
+
   void odometry(TimeNs at, Context& ctx) {
     const double t = scenario_time(at);
     if (t < 0) return;
@@ -531,6 +547,8 @@ class SimTruth final : public Component {
   std::int64_t delay_ns_;
   double voxel_m_;
   bool clouds_read_;
+  bool frames_read_;
+  std::int64_t frames_delay_ns_;
 };
 
 Contract sim_truth() {
@@ -560,7 +578,13 @@ Contract sim_truth() {
             return Traffic{kHeader + 400, has ? s.robot->odometry.rate_hz : 0.0};
           },
           "the robot's drifting wheel odometry (odom -> robot_base), when the scenario has it")
+      .output("robot_frames", "Transforms",
+              traffic::at_param_rate(traffic::kHeaderBytes + 180, "rate_hz"),
+              "world -> robot_base from the truth, robot_frames_delay_s late (for frames.topics: "
+              "a camera on the robot without marker fusion)")
       .param("rate_hz", 30.0, "Hz", {1, 200}, "output rate")
+      .param("robot_frames_delay_s", 0.0, "s", {0, 10},
+             "how late robot_frames comes (a slow registration)")
       .param("delay_s", 1.0, "s", {0, 10}, "delay of human_clouds")
       .param("voxel_m", 0.05, "m", {0.01, 0.5}, "point spacing of human_clouds")
       .param("max_people", std::int64_t{8}, "", {1, 16}, "people in the scenario, for sizing")

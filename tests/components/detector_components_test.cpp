@@ -10,9 +10,12 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <string>
 
 #include "components/api/registry.hpp"
@@ -216,6 +219,79 @@ TEST(GroundBasedDetector, TakesItsFloorFromTheCalibrationsGroundPlanes) {
   }
   ASSERT_GE(pairs, 5U) << log;
   EXPECT_NEAR(difference / static_cast<double>(pairs), 0.5, 0.05) << pairs << " pairs";
+}
+
+// A camera on a robot spinning at 0.5 rad/s among eight people standing 2.5 m around it, its pose
+// (world -> robot_base) known 0.3 s late: detections placed with the pose at their own stamp
+// wait for it and land on the people; with the latest pose they are dragged round by the 0.15 rad
+// the robot turned meanwhile (seed 004 figures 26-28).
+TEST(GroundBasedDetector, OnAMovingCameraWaitsForThePoseAtItsStamp) {
+  testing::TempDir dir("ptg_moving_camera_");
+  std::ofstream scenario(dir.file("ring.yaml"));
+  scenario << "name: ring\nseed: 3\nduration_s: 30\nroom: { size: [8.0, 8.0, 3.0] }\n"
+           << "cameras:\n  robot_camera: { model: kinect1, mount: robot, position: [0.30, 0.0, "
+              "1.05], look_at: [3.30, 0.0, 1.05], seed: 4 }\npeople:\n";
+  for (int k = 0; k < 8; ++k) {
+    const double a = k * std::numbers::pi / 4;
+    scenario << "  - { id: " << k + 1 << ", height_m: 1.75, path: { kind: stand, at: ["
+             << 4 + 2.5 * std::cos(a) << ", " << 4 + 2.5 * std::sin(a) << "] } }\n";
+  }
+  scenario << "robot:\n  path: { kind: spin, at: [4.0, 4.0], heading_deg: 0, turn_rate_deg_s: "
+              "28.65 }\n";
+  scenario.close();
+  // The camera on the base, as ptsim calibration writes it (configs/calibration/marker_spin.yaml).
+  std::ofstream(dir.file("rig.yaml"))
+      << "transforms:\n  - { parent: robot_base, child: robot_camera_optical, translation: [0.3, "
+         "0, 1.05], rotation: [0.5, -0.5, 0.5, -0.5] }\n";
+  const auto ring = dir.file("ring.yaml").string();
+  const auto graph = dir.file("moving.yaml");
+  std::ofstream(graph)
+      << "graph: moving\ndds: { domain: " << 160 + getpid() % 40 << " }\nhosts: [h]\n"
+      << "frames: { calibration: " << dir.file("rig.yaml").string() << ", topics: [tf] }\n"
+      << "components:\n"
+      << "  cam: { type: sim.rgbd, host: h, params: { scenario: " << ring
+      << ", camera: robot_camera, cloud_colour: false }, outputs: { cloud: points } }\n"
+      << "  truth: { type: sim.truth, host: h, params: { scenario: " << ring
+      << ", robot_frames_delay_s: 0.3 }, outputs: { truth: gt, robot_frames: tf } }\n"
+      << "  at_stamp: { type: detector.ground_based, host: h, params: { pose_at: stamp, "
+         "pose_wait_s: 0.6 }, inputs: { cloud: points }, outputs: { detections: d_stamp } }\n"
+      << "  latest: { type: detector.ground_based, host: h, params: { pose_at: latest }, "
+         "inputs: { cloud: points }, outputs: { detections: d_latest } }\n"
+      << "  rec: { type: sink.record, host: h, params: { file: " << dir.file("stamp.mcap").string()
+      << " }, inputs: { detections: { topic: d_stamp, depth: 500 } } }\n"
+      << "  rec_latest: { type: sink.record, host: h, params: { file: "
+      << dir.file("latest.mcap").string()
+      << " }, inputs: { detections: { topic: d_latest, depth: 500 } } }\n";
+  const auto checked = graph::check_graph_file(graph, component::builtin_registry());
+  ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
+  const auto log = testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(6000),
+                                         std::nullopt, {}, 0.5);
+  // Each detection's distance to the nearest of the (standing) people.
+  const auto mean_error = [](const std::vector<std::pair<double, double>>& found) {
+    double sum = 0;
+    for (const auto& [x, y] : found) {
+      double best = 1e9;
+      for (int k = 0; k < 8; ++k) {
+        const double a = k * std::numbers::pi / 4;
+        best = std::min(best, std::hypot(x - 4 - 2.5 * std::cos(a), y - 4 - 2.5 * std::sin(a)));
+      }
+      sum += best;
+    }
+    return sum / static_cast<double>(found.size());
+  };
+  const auto at_stamp = detections_in(dir.file("stamp.mcap"), "d_stamp");
+  const auto latest = detections_in(dir.file("latest.mcap"), "d_latest");
+  ASSERT_GT(at_stamp.size(), 20U) << log;
+  ASSERT_GT(latest.size(), 20U) << log;
+  const double e_stamp = mean_error(at_stamp), e_latest = mean_error(latest);
+  std::printf("moving camera, pose 0.3 s late: mean error %.3f m at the stamp, %.3f m latest\n",
+              e_stamp, e_latest);
+  EXPECT_LT(e_stamp, 0.2) << log;  // the single view's own bias: surfaces, people cut by the edges
+  EXPECT_GT(e_latest, e_stamp + 0.15) << log;
+  EXPECT_EQ(log.find(" 0 waited for their camera's pose"),
+            log.rfind(" 0 waited for their camera's pose"))
+      << "only the latest-pose detector never waits\n"
+      << log;
 }
 
 }  // namespace
