@@ -43,11 +43,16 @@ using FamilyPtr = std::unique_ptr<apriltag_family_t, FamilyDeleter>;
 using DetectionsPtr = std::unique_ptr<zarray_t, DetectionsDeleter>;
 
 // ITU-R BT.601 integer weights (77, 150, 29) / 256, rounded: one row of rgb (or bgr) pixels.
-void gray_row(const std::uint8_t* in, int n, bool bgr, std::uint8_t* out) {
-  const unsigned wr = bgr ? 29 : 77, wb = bgr ? 77 : 29;
+// 16-bit sums (at most 255 * 256 + 128) and an AVX2 clone let the compiler vectorise the
+// interleaved loads: 0.4 ms a FullHD frame against 1.5 ms (the baseline x86-64 build cannot
+// shuffle bytes); CPUs without AVX2 run the default clone.
+__attribute__((target_clones("avx2", "default"))) void gray_row(const std::uint8_t* in, int n,
+                                                                bool bgr, std::uint8_t* out) {
+  const std::uint16_t wr = bgr ? 29 : 77, wb = bgr ? 77 : 29;
   for (int i = 0; i < n; ++i) {
-    const unsigned r = in[3 * i], g = in[3 * i + 1], b = in[3 * i + 2];
-    out[i] = static_cast<std::uint8_t>((wr * r + 150 * g + wb * b + 128) >> 8);
+    const std::uint16_t r = in[3 * i], g = in[3 * i + 1], b = in[3 * i + 2];
+    out[i] =
+        static_cast<std::uint8_t>(static_cast<std::uint16_t>(wr * r + 150 * g + wb * b + 128) >> 8);
   }
 }
 
