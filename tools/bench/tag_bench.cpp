@@ -24,10 +24,10 @@
 // condition for a consistent camera registration) faster than the people detector on the same
 // host: the people / tag ratio printed last must be above 1.
 //
-// Three runs on the 2-core development machine: libapriltag 51.5-53.3 ms, ours by default
-// 1.46-2.17 ms (24-35x), the component's whole cost on the rgb8 1.88-2.69 ms (the whole frame
-// turned gray first 3.29-4.38 ms); the people detector 2.18-2.66 ms without HOG, 3.15-4.01 ms
-// with it: people / tag 0.99-1.16 and 1.40-1.67.
+// Three runs on the 2-core development machine: libapriltag 49.4-51.6 ms, ours by default
+// 1.43-1.48 ms (34-36x), the component's whole cost on the rgb8 1.49-1.55 ms (the whole frame
+// turned gray first 1.78-1.86 ms); the people detector 2.07-2.50 ms without HOG, 2.98-3.10 ms
+// with it: people / tag 1.37-1.67 and 1.99.
 //
 //   build/release/tools/bench/ptg_bench_tag
 #include <apriltag/apriltag.h>
