@@ -32,8 +32,11 @@ class Reader {
     for (const auto& kv : map) {
       const auto k = kv.first.Scalar();
       if (std::find(known.begin(), known.end(), k) == known.end()) {
-        diags_.error(at(file_, kv.first.Mark()), where.empty() ? k : where + "." + k,
-                     "unknown key '" + k + "'", graph::suggestion(k, known));
+        std::string key = where;
+        if (!key.empty()) key += '.';
+        key += k;
+        diags_.error(at(file_, kv.first.Mark()), key, "unknown key '" + k + "'",
+                     graph::suggestion(k, known));
       }
     }
   }

@@ -49,7 +49,7 @@ using DetectionsPtr = std::unique_ptr<zarray_t, DetectionsDeleter>;
 __attribute__((target_clones("avx2", "default"))) void gray_row(const std::uint8_t* in, int n,
                                                                 bool bgr, std::uint8_t* out) {
   const std::uint16_t wr = bgr ? 29 : 77, wb = bgr ? 77 : 29;
-  for (int i = 0; i < n; ++i) {
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
     const std::uint16_t r = in[3 * i], g = in[3 * i + 1], b = in[3 * i + 2];
     out[i] =
         static_cast<std::uint8_t>(static_cast<std::uint16_t>(wr * r + 150 * g + wb * b + 128) >> 8);
