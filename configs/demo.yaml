@@ -34,7 +34,8 @@ components:
   people_a:
     type: detector.ground_based
     host: client1
-    # The robot carries its marker cube 1.25 m high: people here are taller than 1.3 m.
+    # The robot carries its marker cube 1.10 m high (its top 1.25 m): people here are taller than
+    # 1.3 m.
     params: { min_height_m: 1.3, camera: kinect_a }
     inputs: { cloud: kinect_a/points }
     outputs: { detections: detections }
