@@ -204,17 +204,6 @@ marker::Matrix6d covariance_of(const std::array<double, 36>& c) {
   return Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(c.data());
 }
 
-// The pose covariance of a frame rigidly attached below the cube (the chassis): the cube's
-// rotation error moves it through the lever arm.
-marker::Matrix6d moved_covariance(const marker::CubeEstimate& e, const Eigen::Vector3d& lever) {
-  marker::Matrix6d j = marker::Matrix6d::Identity();
-  const Eigen::Vector3d l = e.world_T_cube.linear() * lever;
-  Eigen::Matrix3d skew;
-  skew << 0, -l.z(), l.y(), l.z(), 0, -l.x(), -l.y(), l.x(), 0;
-  j.topRightCorner<3, 3>() = -skew;
-  return j * e.covariance * j.transpose();
-}
-
 // marker.fusion: tags of every camera in; the robot's pose and the frames world -> cube ->
 // chassis -> robot cameras out, at rate_hz.
 class FusionComponent final : public Component {
@@ -357,7 +346,8 @@ class FusionComponent final : public Component {
     Eigen::Isometry3d world_T_child = fix.world_T_cube;
     if (pose_of_chassis_) {
       world_T_child = fix.world_T_cube * model.cube_T_chassis;
-      cov = moved_covariance(fix, model.cube_T_chassis.translation());
+      cov = marker::covariance_through_lever(
+          fix.covariance, fix.world_T_cube.linear() * model.cube_T_chassis.translation());
     }
     pose.child_frame_id(pose_of_chassis_ ? model.chassis_frame : model.cube_frame);
     msgs::set_pose(pose.pose(), world_T_child);

@@ -26,6 +26,7 @@
 #include "graph/runtime/transform_buffer.hpp"
 #include "graph/runtime/type_ops.hpp"
 #include "idl/fastdds/perception.h"
+#include "idl/msgs/geometry.hpp"
 #include "idl/msgs/header.hpp"
 
 namespace ptg::runtime {
@@ -475,11 +476,7 @@ struct HostRuntime::Impl {
   }
 
   void add_transform(const msg::Transform& t) {
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    const auto& q = t.rotation();
-    pose.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
-    pose.translation() =
-        Eigen::Vector3d(t.translation().x(), t.translation().y(), t.translation().z());
+    const Eigen::Isometry3d pose = msgs::to_isometry(t);
     const std::string parent(msgs::frame_id(t));
     const std::string child = t.child_frame_id().to_string();
     try {

@@ -97,21 +97,28 @@ TransformResult TransformBuffer::edge_at(const std::string& child, const Edge& e
   return out;
 }
 
+std::optional<std::vector<std::string>> TransformBuffer::chain_up(const std::string& frame) const {
+  std::vector<std::string> chain{frame};
+  for (std::size_t guard = 0; guard <= edges_.size(); ++guard) {
+    const auto it = edges_.find(chain.back());
+    if (it == edges_.end()) return chain;  // the last is a root
+    chain.push_back(it->second.parent);
+  }
+  return std::nullopt;
+}
+
 TransformResult TransformBuffer::to_root(const std::string& frame, std::int64_t stamp_ns,
                                          std::vector<std::string>& chain) const {
+  auto up = chain_up(frame);
+  if (!up) return TransformError{"frames above '" + frame + "' form a loop"};
+  chain = std::move(*up);
   Eigen::Isometry3d root_T_frame = Eigen::Isometry3d::Identity();
-  std::string current = frame;
-  chain = {frame};
-  for (std::size_t guard = 0; guard <= edges_.size(); ++guard) {
-    const auto it = edges_.find(current);
-    if (it == edges_.end()) return root_T_frame;  // `current` is a root
-    auto step = edge_at(current, it->second, stamp_ns);
+  for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
+    auto step = edge_at(chain[i], edges_.at(chain[i]), stamp_ns);
     if (auto* err = std::get_if<TransformError>(&step)) return *err;
     root_T_frame = std::get<Eigen::Isometry3d>(step) * root_T_frame;
-    current = it->second.parent;
-    chain.push_back(current);
   }
-  return TransformError{"frames above '" + frame + "' form a loop"};
+  return root_T_frame;
 }
 
 TransformResult TransformBuffer::lookup(const std::string& target, const std::string& source,
@@ -159,39 +166,25 @@ std::uint64_t TransformBuffer::ignored_samples() const {
   return ignored_;
 }
 
-}  // namespace ptg::runtime
-
-namespace ptg::runtime {
-
 std::optional<std::int64_t> TransformBuffer::newest_stamp(const std::string& target,
                                                           const std::string& source) const {
   std::lock_guard lock(mutex_);
-  // Each frame's chain up to its root with the newest sample of every dynamic edge on it.
-  const auto chain_of = [&](const std::string& frame, std::map<std::string, std::int64_t>& newest) {
-    std::string current = frame;
-    for (std::size_t guard = 0; guard <= edges_.size(); ++guard) {
-      const auto it = edges_.find(current);
-      if (it == edges_.end()) return current;
-      const Edge& e = it->second;
-      newest[current] = e.is_static || e.samples.empty() ? component::kLatestTransform
-                                                         : e.samples.back().stamp_ns;
-      current = e.parent;
+  const auto up_source = chain_up(source);
+  const auto up_target = chain_up(target);
+  if (!up_source || !up_target || up_source->back() != up_target->back()) return std::nullopt;
+  // The edges of the two chains above their meeting point cancel out of the lookup; below it,
+  // the oldest of the dynamic edges' newest samples bounds what interpolates.
+  const auto newest = [&](const std::vector<std::string>& mine,
+                          const std::vector<std::string>& other) {
+    std::int64_t out = component::kLatestTransform;
+    for (std::size_t i = 0; i + 1 < mine.size(); ++i) {
+      if (std::find(other.begin(), other.end(), mine[i]) != other.end()) break;
+      const Edge& e = edges_.at(mine[i]);
+      if (!e.is_static && !e.samples.empty()) out = std::min(out, e.samples.back().stamp_ns);
     }
-    return std::string();  // a loop
+    return out;
   };
-  std::map<std::string, std::int64_t> from_source, from_target;
-  const auto root_s = chain_of(source, from_source);
-  const auto root_t = chain_of(target, from_target);
-  if (root_s.empty() || root_s != root_t) return std::nullopt;
-  // Edges both chains share above their meeting point cancel out of the lookup.
-  std::int64_t out = component::kLatestTransform;
-  for (const auto& [child, stamp] : from_source) {
-    if (!from_target.contains(child)) out = std::min(out, stamp);
-  }
-  for (const auto& [child, stamp] : from_target) {
-    if (!from_source.contains(child)) out = std::min(out, stamp);
-  }
-  return out;
+  return std::min(newest(*up_source, *up_target), newest(*up_target, *up_source));
 }
 
 }  // namespace ptg::runtime

@@ -66,6 +66,8 @@ class TransformBuffer {
   Edge& edge_for(const std::string& parent, const std::string& child);
   // parent_T_child of `child`'s edge at the stamp, or an error naming the window.
   TransformResult edge_at(const std::string& child, const Edge& edge, std::int64_t stamp_ns) const;
+  // `frame`, its parent, ... up to its root; nullopt when the parents form a loop.
+  std::optional<std::vector<std::string>> chain_up(const std::string& frame) const;
   // root_T_frame, and the chain of frames from `frame` up to its root.
   TransformResult to_root(const std::string& frame, std::int64_t stamp_ns,
                           std::vector<std::string>& chain) const;

@@ -18,6 +18,16 @@ inline Eigen::Isometry3d to_isometry(const msg::Pose3D& pose) {
   return out;
 }
 
+// parent_T_child of a Transform, its quaternion normalised likewise.
+inline Eigen::Isometry3d to_isometry(const msg::Transform& t) {
+  const auto& q = t.rotation();
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
+  out.translation() =
+      Eigen::Vector3d(t.translation().x(), t.translation().y(), t.translation().z());
+  return out;
+}
+
 inline void set_pose(msg::Pose3D& out, const Eigen::Isometry3d& pose) {
   const Eigen::Quaterniond q(pose.linear());
   out.position().x(pose.translation().x());

@@ -46,10 +46,7 @@ std::string source(const std::string& relative) {
 }
 
 std::string run(const fs::path& file, int ms) {
-  const auto checked = graph::check_graph_file(file, component::builtin_registry());
-  EXPECT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-  if (checked.diagnostics.has_errors()) return {};
-  return testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(ms));
+  return testing::check_and_run(file, "h", std::chrono::milliseconds(ms));
 }
 
 std::string header(const std::string& name, bool calibrated) {

@@ -48,11 +48,7 @@ std::string header(const std::string& name, bool calibrated) {
 
 // At half speed: the FullHD camera and its detector keep up on a loaded 2-core machine.
 std::string run(const fs::path& file, int ms) {
-  const auto checked = graph::check_graph_file(file, component::builtin_registry());
-  EXPECT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-  if (checked.diagnostics.has_errors()) return {};
-  return testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(ms), std::nullopt, {},
-                               0.5);
+  return testing::check_and_run(file, "h", std::chrono::milliseconds(ms), 0.5);
 }
 
 template <class T>
@@ -190,10 +186,15 @@ TEST_F(MarkerComponents, BrokenImagesAreRefusedByNameAndGoodOnesStillDetected) {
                            "topic: ci, depth: 100 } } }\n";
   const auto checked = graph::check_graph_file(camera, component::builtin_registry());
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-  // About 12 frames (75 MB): the recorder writes as it goes.
-  testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(2000), std::nullopt, [&] {
-    return fs::exists(dir_.file("camera.mcap")) && fs::file_size(dir_.file("camera.mcap")) > 70e6;
-  });
+  // About 12 consecutive frames (75 MB; the recorder writes as it goes), on the half-speed clock
+  // so that a loaded machine drops none of them.
+  testing::run_host_for(
+      checked.graph, "h", std::chrono::milliseconds(4000), std::nullopt,
+      [&] {
+        return fs::exists(dir_.file("camera.mcap")) &&
+               fs::file_size(dir_.file("camera.mcap")) > 70e6;
+      },
+      0.5);
   const auto broken = dir_.file("broken.mcap");
   int good = 0, bad = 0;
   testing::rewrite_recording(dir_.file("camera.mcap"), broken, "img",

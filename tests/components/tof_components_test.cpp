@@ -59,10 +59,7 @@ class PropagatorInTheRuntime : public ::testing::Test {
         << "  rec_m: { type: sink.record, host: h, params: { file: "
         << dir_.file(name + "_m.mcap").string()
         << " }, inputs: { human_segmentation: { topic: m, depth: 2000 } } }\n";
-    const auto checked = graph::check_graph_file(file, component::builtin_registry());
-    EXPECT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-    if (checked.diagnostics.has_errors()) return {};
-    return testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(4000));
+    return testing::check_and_run(file, "h", std::chrono::milliseconds(4000));
   }
 
   std::map<std::int64_t, msg::HumanSegmentation> read(const std::string& file) const {

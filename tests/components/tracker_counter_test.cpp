@@ -49,10 +49,7 @@ class TrackerCounter : public ::testing::Test {
   std::string run(const std::string& text, std::chrono::milliseconds how_long) const {
     const auto file = dir_ / "graph.yaml";
     std::ofstream(file) << text;
-    const auto checked = graph::check_graph_file(file, component::builtin_registry());
-    EXPECT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-    if (checked.diagnostics.has_errors()) return {};
-    return testing::run_host_for(checked.graph, "h", how_long);
+    return testing::check_and_run(file, "h", how_long);
   }
 
   fs::path dir_;

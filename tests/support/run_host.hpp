@@ -1,8 +1,11 @@
 // Runs one host of a checked graph inside the test process, on loopback, and hands back its log.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -10,6 +13,8 @@
 #include <string>
 #include <thread>
 
+#include "components/api/registry.hpp"
+#include "graph/check.hpp"
 #include "graph/dds/participant.hpp"
 #include "graph/runtime/host_runtime.hpp"
 
@@ -43,6 +48,16 @@ inline std::string run_host_for(const graph::ResolvedGraph& graph, const std::st
   runtime.stop();
   const std::lock_guard lock(*mutex);
   return *log;
+}
+
+// Checks a graph file (every diagnostic reported as a test failure) and runs its host `host`;
+// "" when the file does not check.
+inline std::string check_and_run(const std::filesystem::path& file, const std::string& host,
+                                 std::chrono::milliseconds limit, double speed = 0) {
+  const auto checked = graph::check_graph_file(file, component::builtin_registry());
+  EXPECT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
+  if (checked.diagnostics.has_errors()) return {};
+  return run_host_for(checked.graph, host, limit, std::nullopt, {}, speed);
 }
 
 }  // namespace ptg::testing

@@ -31,12 +31,6 @@ bool usable_covariance(const Matrix6d& c) {
   return Eigen::LLT<Matrix6d>(c).info() == Eigen::Success;
 }
 
-bool rigid(const Eigen::Isometry3d& pose) {
-  const Eigen::Matrix3d& r = pose.linear();
-  return pose.matrix().allFinite() &&
-         (r.transpose() * r - Eigen::Matrix3d::Identity()).norm() < 1e-6 && r.determinant() > 0;
-}
-
 double angle_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return log_rotation(a * b.transpose()).norm();
 }
@@ -80,6 +74,12 @@ Eigen::Matrix3d left_jacobian(const Eigen::Vector3d& r) {
   if (a < 1e-6) return Eigen::Matrix3d::Identity() + 0.5 * k;
   return Eigen::Matrix3d::Identity() + (1 - std::cos(a)) / (a * a) * k +
          (a - std::sin(a)) / (a * a * a) * k * k;
+}
+
+Matrix6d covariance_through_lever(const Matrix6d& covariance, const Eigen::Vector3d& lever) {
+  Matrix6d j = Matrix6d::Identity();
+  j.topRightCorner<3, 3>() = -skew(lever);
+  return j * covariance * j.transpose();
 }
 
 Matrix6d world_covariance(const Eigen::Isometry3d& world_T_camera,
@@ -142,7 +142,7 @@ ViewOutcome CubeFusion::add(const TagView& view) {
     ++stats_.unknown_tags;
     return ViewOutcome::kUnknownTag;
   }
-  if (!rigid(view.world_T_tag) || !usable_covariance(view.covariance)) {
+  if (!is_rigid(view.world_T_tag) || !usable_covariance(view.covariance)) {
     ++stats_.malformed;
     return ViewOutcome::kMalformed;
   }
@@ -350,9 +350,7 @@ std::optional<CubeEstimate> CubeFusion::step() {
     c.rotation = orthonormal(f.rotation * tag_T_cube.linear());
     const Eigen::Vector3d lever = f.rotation * tag_T_cube.translation();
     c.position = f.position + lever;
-    Matrix6d j = Matrix6d::Identity();
-    j.topRightCorner<3, 3>() = -skew(lever);
-    c.covariance = j * f.covariance * j.transpose();
+    c.covariance = covariance_through_lever(f.covariance, lever);
     centres.push_back(c);
     for (const auto& cam : f.cameras) {
       if (std::find(cameras.begin(), cameras.end(), cam) == cameras.end()) cameras.push_back(cam);

@@ -165,6 +165,9 @@ Eigen::Vector3d log_rotation(const Eigen::Matrix3d& rotation);
 // J with exp(r + d) ~ exp(J d) exp(r): turns a rotation vector's covariance (a tag detector's
 // rvec) into one of a rotation applied on the left.
 Eigen::Matrix3d left_jacobian(const Eigen::Vector3d& r);
+// The covariance of a point rigidly `lever` (world axes) away from a pose with `covariance`: the
+// pose's rotation error moves it (a tag's projected cube centre, the chassis under the cube).
+Matrix6d covariance_through_lever(const Matrix6d& covariance, const Eigen::Vector3d& lever);
 // A camera-frame tag pose and its (translation, rvec) covariance into the world frame (left
 // perturbation, world axes).
 Matrix6d world_covariance(const Eigen::Isometry3d& world_T_camera,

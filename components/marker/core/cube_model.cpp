@@ -22,11 +22,11 @@ bool is_rotation(const Eigen::Matrix3d& r) {
          std::abs(r.determinant() - 1) < 1e-6;
 }
 
+}  // namespace
+
 bool is_rigid(const Eigen::Isometry3d& pose) {
   return is_rotation(pose.linear()) && pose.translation().allFinite();
 }
-
-}  // namespace
 
 std::optional<Face> face_from_name(std::string_view name) {
   if (name == "front") return Face::kFront;

@@ -56,6 +56,10 @@ std::optional<Eigen::Isometry3d> optical_look_at(
     const Eigen::Vector3d& position, const Eigen::Vector3d& target,
     const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
 
+// A rotation (orthonormal, determinant 1, within 1e-6) and a finite translation: what a pose
+// read from a file or a message must be before it is used.
+bool is_rigid(const Eigen::Isometry3d& pose);
+
 // R = Rz(yaw) Ry(pitch) Rx(roll), angles in degrees (the usual robotics roll-pitch-yaw).
 Eigen::Matrix3d rotation_from_rpy_deg(double roll, double pitch, double yaw);
 

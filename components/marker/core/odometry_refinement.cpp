@@ -1,5 +1,7 @@
 #include "components/marker/core/odometry_refinement.hpp"
 
+#include "components/marker/core/cube_model.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -9,12 +11,6 @@ namespace ptg::marker {
 namespace {
 
 constexpr double kNsPerS = 1e9;
-
-bool rigid(const Eigen::Isometry3d& pose) {
-  const Eigen::Matrix3d& r = pose.linear();
-  return pose.matrix().allFinite() &&
-         (r.transpose() * r - Eigen::Matrix3d::Identity()).norm() < 1e-6 && r.determinant() > 0;
-}
 
 std::int64_t ns_of(double s) {
   return static_cast<std::int64_t>(std::llround(s * kNsPerS));
@@ -44,7 +40,7 @@ OdometryRefinement::OdometryRefinement(OdometryRefinementConfig config) : config
 }
 
 void OdometryRefinement::add_odometry(std::int64_t stamp_ns, const Eigen::Isometry3d& odom_T_base) {
-  if (!rigid(odom_T_base)) {
+  if (!is_rigid(odom_T_base)) {
     ++stats_.malformed;
     return;
   }
@@ -87,7 +83,7 @@ std::optional<Eigen::Isometry3d> OdometryRefinement::odometry_at(std::int64_t st
 
 OdometryRefinement::Fix OdometryRefinement::add_fix(std::int64_t stamp_ns,
                                                     const Eigen::Isometry3d& world_T_base) {
-  if (!rigid(world_T_base)) {
+  if (!is_rigid(world_T_base)) {
     ++stats_.malformed;
     return Fix::kMalformed;
   }
