@@ -146,6 +146,11 @@ struct HostRuntime::Impl {
     std::uint64_t ticks_skipped_before = 0;  // by instances replaced on restart; timers_mutex
     std::atomic<std::int64_t> cpu_ns{0};
     std::atomic<bool> told_slow_inline{false};
+    // Time this component's callbacks spent running other components' inline handlers (an
+    // emit hands a message to an idle inline reader on the same thread); it is theirs, not
+    // this component's. Touched only by this component's callbacks, which never overlap.
+    std::int64_t handed_on_cpu_ns = 0;
+    std::int64_t handed_on_wall_ns = 0;
     std::mutex error_mutex;
     std::string last_error;
     std::optional<SteadyClock::time_point> restart_due;  // timer thread only
@@ -199,7 +204,7 @@ struct HostRuntime::Impl {
                                    std::string(port) + "' carries " + out.ops->name + ", not " +
                                    std::string(type_name));
       }
-      runtime_.publish(out, message);
+      runtime_.publish(slot_, out, message);
     }
 
    private:
@@ -503,7 +508,8 @@ struct HostRuntime::Impl {
     auto* raw = in.get();
     in->queue = InputPort<Delivery>::create(
         slot->strand, depth, [this, slot, raw](const Delivery& d) { dispatch(*slot, *raw, d); }, {},
-        binding.drop_newest ? DropPolicy::kNewest : DropPolicy::kOldest);
+        binding.drop_newest ? DropPolicy::kNewest : DropPolicy::kOldest,
+        slot->def->contract->runs_inline());
     in->queue->pause();  // until the component has started
     bus.subscribe(topic.name, ops.type, [this, raw](const SharedAny& m) {
       raw->stats.messages.fetch_add(1, std::memory_order_relaxed);
@@ -524,10 +530,17 @@ struct HostRuntime::Impl {
 
   // --- running ------------------------------------------------------------------------------
 
-  void publish(OutputBinding& out, const SharedAny& message) {
+  void publish(Slot& from, OutputBinding& out, const SharedAny& message) {
     out.stats.messages.fetch_add(1, std::memory_order_relaxed);
     out.stats.bytes.fetch_add(out.ops->serialized_size(message.get()), std::memory_order_relaxed);
-    if (out.local_readers) bus.publish(out.topic, out.ops->type, message);
+    if (out.local_readers) {
+      const std::int64_t cpu0 = thread_cpu_ns();
+      const auto wall0 = SteadyClock::now();
+      bus.publish(out.topic, out.ops->type, message);
+      from.handed_on_cpu_ns += thread_cpu_ns() - cpu0;
+      from.handed_on_wall_ns +=
+          std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now() - wall0).count();
+    }
     if (out.dds && !out.dds->write(message)) {
       if (out.write_failures.fetch_add(1) == 0) {
         log("topic '" + out.topic + "': DDS refused a sample (further refusals are counted)");
@@ -540,6 +553,8 @@ struct HostRuntime::Impl {
   void guarded(Slot& slot, F&& f) {
     const std::int64_t cpu0 = thread_cpu_ns();
     const auto wall0 = SteadyClock::now();
+    const std::int64_t handed_on_cpu0 = slot.handed_on_cpu_ns;
+    const std::int64_t handed_on_wall0 = slot.handed_on_wall_ns;
     try {
       f();
     } catch (const std::exception& e) {
@@ -547,16 +562,17 @@ struct HostRuntime::Impl {
     } catch (...) {
       fail(slot, "unknown exception");
     }
-    slot.cpu_ns.fetch_add(thread_cpu_ns() - cpu0, std::memory_order_relaxed);
+    const std::int64_t own_cpu = thread_cpu_ns() - cpu0 - (slot.handed_on_cpu_ns - handed_on_cpu0);
+    slot.cpu_ns.fetch_add(own_cpu, std::memory_order_relaxed);
     // A component that promised short callbacks may be running on a DDS or the timer thread:
     // one that takes long holds up every other topic or timer of the host. Say so, once.
-    if (slot.def->contract->runs_inline() && SteadyClock::now() - wall0 > kInlineBudget &&
+    const auto own_wall = SteadyClock::now() - wall0 -
+                          std::chrono::nanoseconds(slot.handed_on_wall_ns - handed_on_wall0);
+    if (slot.def->contract->runs_inline() && own_wall > kInlineBudget &&
         !slot.told_slow_inline.exchange(true)) {
       log("component " + slot.def->name + " (" + slot.def->type +
           ") declares inline callbacks but one took " +
-          std::to_string(
-              std::chrono::duration_cast<std::chrono::milliseconds>(SteadyClock::now() - wall0)
-                  .count()) +
+          std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(own_wall).count()) +
           " ms; it may delay other components of this host (said once)");
     }
   }

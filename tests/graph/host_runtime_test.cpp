@@ -44,6 +44,8 @@ struct Observations {
   std::atomic<int> overlaps{0};
   std::atomic<int> stops{0};
   std::atomic<int> constructed{0};
+  std::vector<std::thread::id> tick_threads;     // of test.thread_source
+  std::vector<std::thread::id> handler_threads;  // of test.thread_reader
 };
 void enter(Observations& o) {
   if (o.in_callback.fetch_add(1) != 0) o.overlaps.fetch_add(1);
@@ -108,6 +110,35 @@ class WrongType final : public Component {
   }
 };
 
+// Records the thread of each tick, then emits a probe from it.
+class ThreadSource final : public Component {
+ public:
+  ThreadSource(Setup& setup, Observations& o) {
+    setup.every(std::chrono::milliseconds(2),
+                [&o, index = std::uint64_t{0}](component::TimeNs at, Context& ctx) mutable {
+                  {
+                    const std::lock_guard lock(o.mutex);
+                    o.tick_threads.push_back(std::this_thread::get_id());
+                  }
+                  msg::Probe p;
+                  p.index(index++);
+                  p.header().stamp_ns(at);
+                  ctx.emit("probes", std::move(p));
+                });
+  }
+};
+
+// Records the thread each probe is handled on.
+class ThreadReader final : public Component {
+ public:
+  ThreadReader(Setup& setup, Observations& o) {
+    setup.on<msg::Probe>("in", [&o](const msg::Probe&, Context&) {
+      const std::lock_guard lock(o.mutex);
+      o.handler_threads.push_back(std::this_thread::get_id());
+    });
+  }
+};
+
 // Emits rig -> camera with x = its stamp in seconds, so that an interpolated lookup is checkable.
 class TfSource final : public Component {
  public:
@@ -162,6 +193,24 @@ component::Registry test_registry(Observations& o) {
             .implementation([&o](Setup& s) -> std::unique_ptr<Component> {
               return std::make_unique<Recorder>(s, o);
             }));
+  for (const bool run_inline : {false, true}) {
+    auto source = Contract(run_inline ? "test.inline_thread_source" : "test.thread_source",
+                           "ticks every 2 ms, records the tick's thread, emits a probe")
+                      .output("probes", "Probe", traffic::fixed(200, 500), "");
+    auto reader = Contract(run_inline ? "test.inline_thread_reader" : "test.thread_reader",
+                           "records the thread of each probe it handles")
+                      .input("in", "Probe", "");
+    if (run_inline) {
+      source.inline_handlers();
+      reader.inline_handlers();
+    }
+    r.add(source.implementation([&o](Setup& s) -> std::unique_ptr<Component> {
+      return std::make_unique<ThreadSource>(s, o);
+    }));
+    r.add(reader.implementation([&o](Setup& s) -> std::unique_ptr<Component> {
+      return std::make_unique<ThreadReader>(s, o);
+    }));
+  }
   r.add(Contract("test.thrower", "forwards probes, throws on one")
             .input("in", "Probe", "")
             .output("out", "Probe", traffic::per_input_message(200, "in"), "")
@@ -296,6 +345,37 @@ TEST_F(HostRuntimeTest, NeverRunsTwoCallbacksOfOneComponentAtOnce) {
 
 TEST_F(HostRuntimeTest, InlineCallbacksStillNeverOverlap) {
   EXPECT_EQ(overlaps_with("test.inline_recorder"), 0);
+}
+
+// An inline source ticks on the timer thread. An inline reader of its topic is handed each probe
+// on that same thread, with no hand-over to the pool; a pool reader never is.
+TEST_F(HostRuntimeTest, InlineInputHandlersRunOnTheDeliveringThread) {
+  const auto on_tick_thread = [this](const std::string& reader) {
+    {
+      const std::lock_guard lock(obs_.mutex);
+      obs_.tick_threads.clear();
+      obs_.handler_threads.clear();
+    }
+    const auto c = load("[h]", R"(
+  source: { type: test.inline_thread_source, host: h, outputs: { probes: p } }
+  reader: { type: )" + reader + R"(, host: h, inputs: { in: { topic: p, depth: 100 } } }
+)");
+    EXPECT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+    HostRuntime host(c.graph, options("h"));
+    host.start();
+    EXPECT_TRUE(eventually([this] {
+      const std::lock_guard lock(obs_.mutex);
+      return obs_.handler_threads.size() >= 50;
+    }));
+    host.stop();
+    const std::lock_guard lock(obs_.mutex);
+    const std::set<std::thread::id> tick(obs_.tick_threads.begin(), obs_.tick_threads.end());
+    EXPECT_EQ(tick.size(), 1U) << "one timer thread";
+    return std::count_if(obs_.handler_threads.begin(), obs_.handler_threads.end(),
+                         [&](std::thread::id t) { return tick.contains(t); });
+  };
+  EXPECT_GE(on_tick_thread("test.inline_thread_reader"), 50);
+  EXPECT_EQ(on_tick_thread("test.thread_reader"), 0);
 }
 
 TEST_F(HostRuntimeTest, AnInlineComponentThatTakesLongIsNamed) {

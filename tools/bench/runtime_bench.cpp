@@ -1,12 +1,13 @@
 // ptg_bench_runtime: what the runtime costs, against bare Fast DDS in the same run.
 //
-//   ptg_bench_runtime [--seconds S] [--rounds N]
+//   ptg_bench_runtime [--seconds S] [--rounds N]   (defaults 3 s, 9 rounds)
 //
 // 1. Small messages, two processes on this host: round trip of a Probe (no payload) sent at
 //    500 Hz and echoed back, through ptgraph (a pinger component on host a, util.relay on host
 //    b, one HostRuntime per process) and through a bare Fast DDS writer/reader pair with the
 //    same QoS (reliable, keep last 10) and transports (shared memory + UDP on loopback); N
-//    rounds (default 3) alternate the cases, and the median ratio is printed.
+//    rounds (default 9 of 3 s) alternate the cases. Printed: each round's ratio to the bare
+//    pair, their median and range, and p50/p99 of all rounds' samples pooled.
 // 2. 1920x1080 rgb8 frames (6,220,800 B): between components in one process (the runtime's
 //    in-process delivery), and between two processes of one host through Fast DDS: a plain
 //    write (data sharing, Fast DDS's default for a bounded type on one host), a loaned sample
@@ -88,13 +89,15 @@ int run_bare_echo(std::uint32_t domain, const std::string& in, const std::string
   return 0;
 }
 
-Quantiles bare_round_trip(std::uint32_t domain, const std::string& self, double seconds) {
+// Round-trip times in microseconds, one per probe that came back while measuring.
+using Samples = std::vector<double>;
+
+Samples bare_round_trip(std::uint32_t domain, const std::string& self, double seconds) {
   ptg::graph::ChildProcess echo(
       {.executable = self,
        .args = {"--echo", std::to_string(domain), "bench/ping", "bench/pong"},
        .output = std::nullopt});
-  return quantiles(
-      reference::probe_round_trips_us(domain, "bench/ping", "bench/pong", 2000, seconds));
+  return reference::probe_round_trips_us(domain, "bench/ping", "bench/pong", 2000, seconds);
 }
 
 // --- through ptgraph --------------------------------------------------------------------------
@@ -162,8 +165,8 @@ int run_host(const std::string& graph_file, const std::string& host) {
 
 // `bare_echo`: the echo is a bare Fast DDS process instead of util.relay in a HostRuntime, to
 // tell the pinger's share of the cost from the relay's.
-Quantiles ptgraph_round_trip(std::uint32_t domain, const std::string& self, double seconds,
-                             bool bare_echo) {
+Samples ptgraph_round_trip(std::uint32_t domain, const std::string& self, double seconds,
+                           bool bare_echo) {
   const auto file = write_graph(
       "graph: bench_ping\ndds: { domain: " + std::to_string(domain) +
           " }\nhosts: [a, b]\ncomponents:\n"
@@ -196,12 +199,12 @@ Quantiles ptgraph_round_trip(std::uint32_t domain, const std::string& self, doub
   }
   std::filesystem::remove(file);
   const std::lock_guard lock(results.mutex);
-  return quantiles(results.rtt_us);
+  return results.rtt_us;
 }
 
 // graph/dds alone, no HostRuntime: a plain thread writes through dds::Participant, a
 // dds::Reader times the echo (to tell the DDS layer's share from the runtime's).
-Quantiles graph_dds_round_trip(std::uint32_t domain, const std::string& self, double seconds) {
+Samples graph_dds_round_trip(std::uint32_t domain, const std::string& self, double seconds) {
   ptg::graph::ChildProcess echo({.executable = self,
                                  .args = {"--echo", std::to_string(domain), "dds/ping", "dds/pong"},
                                  .output = std::nullopt});
@@ -235,7 +238,7 @@ Quantiles graph_dds_round_trip(std::uint32_t domain, const std::string& self, do
   }
   measuring.store(false);
   const std::lock_guard lock(mutex);
-  return quantiles(rtt_us);
+  return rtt_us;
 }
 
 // --- FullHD frames ----------------------------------------------------------------------------
@@ -464,8 +467,8 @@ int main(int argc, char** argv) {
     return run_frame_sink(static_cast<std::uint32_t>(std::stoul(args[1])), args[2],
                           std::stod(args[3]));
   }
-  double seconds = 5;
-  int rounds = 3;
+  double seconds = 3;
+  int rounds = 9;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--seconds" && i + 1 < args.size()) {
       seconds = std::stod(args[++i]);
@@ -483,41 +486,44 @@ int main(int argc, char** argv) {
   std::printf("ptg_bench_runtime: %u cores, %.0f s per case\n", std::thread::hardware_concurrency(),
               seconds);
   std::printf("\n1. Probe round trip between two processes of this host, 500 Hz\n");
-  // Rounds alternate the cases so that the machine's drift (other processes, frequency)
-  // touches each alike; the ratio of each round is printed, and their median.
+  // Rounds alternate the cases so that the machine's drift (other processes, frequency, a
+  // virtual machine's neighbours) touches each alike. Each round's ratio is printed; the summary
+  // gives their median and range, and the quantiles of every sample of all rounds pooled.
   std::printf("  %-5s %-44s %8s %10s %10s %8s\n", "round", "case", "samples", "p50 us", "p99 us",
               "x ref");
-  std::vector<double> ratios;
-  std::vector<double> half_ratios;
+  constexpr std::array<const char*, 4> kCases = {
+      "bare Fast DDS writer/reader (reference)", "ptgraph: source -> relay -> timer",
+      "ptgraph source, timer -> bare Fast DDS echo", "graph/dds writer/reader -> bare echo"};
+  std::array<Samples, kCases.size()> pooled;
+  std::array<std::vector<double>, kCases.size()> ratios;
   for (int round = 0; round < rounds; ++round) {
     const auto d = domain + 10 * static_cast<std::uint32_t>(round);
-    const auto bare = bare_round_trip(d, self, seconds);
-    const auto ours = ptgraph_round_trip(d + 1, self, seconds, false);
-    const auto half = ptgraph_round_trip(d + 5, self, seconds, true);
-    const auto layer = graph_dds_round_trip(d + 7, self, seconds);
-    const auto ratio = [&](const Quantiles& q) {
-      return bare.p50_us > 0 ? q.p50_us / bare.p50_us : 0;
-    };
-    std::printf("  %-5d %-44s %8zu %10.1f %10.1f %8.2f\n", round + 1,
-                "bare Fast DDS writer/reader (reference)", bare.count, bare.p50_us, bare.p99_us,
-                1.0);
-    std::printf("  %-5s %-44s %8zu %10.1f %10.1f %8.2f\n", "", "ptgraph: source -> relay -> timer",
-                ours.count, ours.p50_us, ours.p99_us, ratio(ours));
-    std::printf("  %-5s %-44s %8zu %10.1f %10.1f %8.2f\n", "",
-                "ptgraph source, timer -> bare Fast DDS echo", half.count, half.p50_us, half.p99_us,
-                ratio(half));
-    std::printf("  %-5s %-44s %8zu %10.1f %10.1f %8.2f\n", "",
-                "graph/dds writer/reader -> bare echo", layer.count, layer.p50_us, layer.p99_us,
-                ratio(layer));
-    ratios.push_back(ratio(ours));
-    half_ratios.push_back(ratio(half));
+    const std::array<Samples, kCases.size()> samples = {
+        bare_round_trip(d, self, seconds), ptgraph_round_trip(d + 1, self, seconds, false),
+        ptgraph_round_trip(d + 5, self, seconds, true), graph_dds_round_trip(d + 7, self, seconds)};
+    const auto bare = quantiles(samples[0]);
+    for (std::size_t c = 0; c < kCases.size(); ++c) {
+      const auto q = quantiles(samples[c]);
+      const double ratio = bare.p50_us > 0 ? q.p50_us / bare.p50_us : 0;
+      ratios[c].push_back(ratio);
+      pooled[c].insert(pooled[c].end(), samples[c].begin(), samples[c].end());
+      std::printf("  %-5s %-44s %8zu %10.1f %10.1f %8.2f\n",
+                  c == 0 ? std::to_string(round + 1).c_str() : "", kCases[c], q.count, q.p50_us,
+                  q.p99_us, ratio);
+    }
   }
-  const auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-  };
-  std::printf("  median over %d rounds: ptgraph %.2fx the bare pair, host a alone %.2fx\n", rounds,
-              median(ratios), median(half_ratios));
+  std::printf("\n  %-44s %9s %9s %9s %9s %9s %12s\n", "all rounds", "p50 us", "p99 us", "x p50",
+              "x p99", "median x", "range x");
+  const auto reference_q = quantiles(pooled[0]);
+  for (std::size_t c = 0; c < kCases.size(); ++c) {
+    const auto q = quantiles(pooled[c]);
+    auto r = ratios[c];
+    std::sort(r.begin(), r.end());
+    std::printf("  %-44s %9.1f %9.1f %9.2f %9.2f %9.2f %5.2f-%-5.2f\n", kCases[c], q.p50_us,
+                q.p99_us, reference_q.p50_us > 0 ? q.p50_us / reference_q.p50_us : 0,
+                reference_q.p99_us > 0 ? q.p99_us / reference_q.p99_us : 0, r[r.size() / 2],
+                r.front(), r.back());
+  }
 
   std::printf("\n2. 1920x1080 rgb8 frames (6,220,800 B)\n");
   std::printf("  %-44s %9s %9s %10s %10s %10s\n", "case", "written/s", "frames/s", "write us",
