@@ -33,6 +33,8 @@ tof::PropagatorConfig config_from(const Params& p) {
   c.max_ground_truth_hz = p.number("max_ground_truth_hz");
   c.refine_interval_s = p.number("refine_interval_s");
   c.target_radius_m = p.number("target_radius_m");
+  c.entry_prediction_s = p.number("entry_prediction_s");
+  c.entry_margin_m = p.number("entry_margin_m");
   if (const auto problems = c.problems(); !problems.empty()) {
     throw std::invalid_argument("params: " + problems.front());
   }
@@ -55,8 +57,9 @@ class ToFPropagator final : public Component {
             std::to_string(s.frames) + " frames, " + std::to_string(s.ground_truth_applied) +
                 " of " + std::to_string(s.ground_truths) + " ground truths applied (" +
                 std::to_string(s.ground_truth_thinned) + " thinned to max_ground_truth_hz, " +
-                std::to_string(s.propagated_frames) + " forward propagations); refused: " +
-                std::to_string(frame_refusals_.count()) + " frames, " +
+                std::to_string(s.propagated_frames) + " forward propagations, " +
+                std::to_string(s.entries_predicted) + " frames seeded by a predicted person); " +
+                "refused: " + std::to_string(frame_refusals_.count()) + " frames, " +
                 std::to_string(s.ground_truth_too_old) + " ground truths older than the buffer, " +
                 std::to_string(s.ground_truth_future) + " from the future, " +
                 std::to_string(s.ground_truth_unmatched + truth_refusals_.count()) +
@@ -239,6 +242,12 @@ Contract propagator() {
              "as seed 000")
       .param("target_radius_m", d.target_radius_m, "m", {0.05, 3},
              "a target's regions farther from its main one are outliers")
+      .param("entry_prediction_s", d.entry_prediction_s, "s", {0, 10},
+             "a person no pixel carries is predicted on at constant velocity for this long after "
+             "the ground truth, and seeded from the foreground inside the predicted box; 0: "
+             "never, as seed 000")
+      .param("entry_margin_m", d.entry_margin_m, "m", {0, 2},
+             "the predicted box grows by this, plus a quarter of the distance predicted")
       .param("background_history", d.background.history, "updates", {2, 100000},
              "the background model's memory, in ground truths")
       .param("world_frame", std::string("world"), {},

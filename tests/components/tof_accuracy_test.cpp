@@ -1,7 +1,8 @@
 // The ToF propagator (seed 000) on the simulator: the offline replay (components/tof/sim_replay),
 // scored per pixel against the person labels of each frame. Issue 8's goal at 1 s delay on the
-// evaluation scene; 5 s late with and without the refinement inside the propagation; two people
-// keep their ids; a ToF camera opposite the Kinect with only the Kinect's view as ground truth.
+// evaluation scene, beside the Kinect and on the narrow pmd_s3 with two people; 5 s late with and
+// without the refinement inside the propagation; two people keep their ids; ToF cameras opposite
+// and 135 degrees from the Kinect with only the Kinect's view as ground truth.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,17 +33,21 @@ eval::PixelCounts tracked(const ReplayResult& r) {
   return c;
 }
 
+// Issue 8's goal on subset 2 (frames after the first ground truth applied).
+void expect_goal(const ReplayResult& r) {
+  EXPECT_GE(r.after_first_truth.precision(), 0.95);
+  EXPECT_GE(r.after_first_truth.recall(), 0.95);
+}
+
 TEST(ToFPropagatorOnTheSimulator, MeetsTheGoalAtOneSecondBesideTheKinect) {
   ReplayOptions o;
   o.camera = "tof_0";
   o.delay_s = 1;
   const auto r = replay(scenario("tof_lab.yaml"), o);
   ASSERT_GT(r.frames.size(), 2000U);  // 60 s at 40 fps
-  const auto& after = r.after_first_truth;
-  EXPECT_GE(after.precision(), 0.95);
-  EXPECT_GE(after.recall(), 0.95);
+  expect_goal(r);
   // Before the first ground truth arrives nothing can be found: subset 1 pays for that second.
-  EXPECT_LT(r.all.recall(), after.recall());
+  EXPECT_LT(r.all.recall(), r.after_first_truth.recall());
   EXPECT_GT(r.stats.ground_truth_applied, 250U);  // 5 a second (max_ground_truth_hz) over 59 s
   EXPECT_GT(r.stats.ground_truth_thinned, 1000U);
   EXPECT_EQ(r.stats.ground_truth_too_old + r.stats.ground_truth_future, 0U);
@@ -59,8 +64,7 @@ TEST(ToFPropagatorOnTheSimulator, FiveSecondsLateStaysOnThePerson) {
   const auto refined = replay(scenario("tof_lab.yaml"), o);
   o.propagator.refine_interval_s = 0;
   const auto splatted = replay(scenario("tof_lab.yaml"), o);
-  EXPECT_GE(refined.after_first_truth.precision(), 0.95);
-  EXPECT_GE(refined.after_first_truth.recall(), 0.95);
+  expect_goal(refined);
   EXPECT_GT(refined.after_first_truth.recall(), splatted.after_first_truth.recall());
   EXPECT_GT(refined.stats.propagated_refinements, 1000U);
   EXPECT_EQ(splatted.stats.propagated_refinements, 0U);
@@ -86,11 +90,27 @@ TEST(ToFPropagatorOnTheSimulator, TwoPeopleKeepTheirIds) {
                             right += most != under.end() && most->first == s.regions[k].target_id;
                           }
                         });
-  EXPECT_GE(r.after_first_truth.precision(), 0.95);
-  EXPECT_GE(r.after_first_truth.recall(), 0.95);
+  expect_goal(r);
   ASSERT_GT(regions, 1000U);
   EXPECT_GE(static_cast<double>(right) / static_cast<double>(regions), 0.98)
       << right << " of " << regions << " regions carry the id of the person under them";
+}
+
+// The pmd_s3's 40 x 30 degree view loses both walking people at every lap. A person walking back
+// in is found as they enter from the ground truth's last sighting, moved on (entry_prediction_s),
+// not only a second later when the ground truth of the entry arrives (0.936 without, when this
+// was written).
+TEST(ToFPropagatorOnTheSimulator, TwoPeopleWalkingInAndOutOfANarrowView) {
+  ReplayOptions o;
+  o.camera = "pmd_0";
+  o.delay_s = 1;
+  const auto predicted = replay(scenario("tof_lab_pair.yaml"), o);
+  o.propagator.entry_prediction_s = 0;
+  const auto seed = replay(scenario("tof_lab_pair.yaml"), o);
+  expect_goal(predicted);
+  EXPECT_GT(predicted.after_first_truth.recall(), seed.after_first_truth.recall() + 0.01);
+  EXPECT_GT(predicted.stats.entries_predicted, 0U);
+  EXPECT_EQ(seed.stats.entries_predicted, 0U);
 }
 
 // Opposite the Kinect, with only what the Kinect sees as ground truth (its front, the ToF's
@@ -105,6 +125,20 @@ TEST(ToFPropagatorOnTheSimulator, OppositeTheKinectWithTheKinectsView) {
   const auto t = tracked(r);
   EXPECT_GE(t.precision(), 0.9);
   EXPECT_GE(t.recall(), 0.85);
+}
+
+// 135 degrees from the Kinect, with only what the Kinect sees as ground truth: where the person
+// stops, the correspondences cover their legs, and the refinement must reach the rest across a
+// band where the camera never had a return (a no-return pixel measured now is foreground) and
+// must keep the background from learning the parts the ground truth leaves out (the key frame's
+// own map is masked too). Without either: subset 2 recall 0.886 when this was written.
+TEST(ToFPropagatorOnTheSimulator, ThreeQuartersAroundFromTheKinectWithTheKinectsView) {
+  ReplayOptions o;
+  o.camera = "tof_135";
+  o.truth_camera = "kinect";
+  o.delay_s = 1;
+  const auto r = replay(scenario("tof_lab.yaml"), o);
+  expect_goal(r);
 }
 
 }  // namespace

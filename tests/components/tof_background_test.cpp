@@ -86,6 +86,12 @@ class Noise {
   std::mt19937 rng_;
 };
 
+// Nothing measured anywhere (the camera saw no return).
+std::vector<float> spoil_all(std::vector<float> d) {
+  std::fill(d.begin(), d.end(), std::numeric_limits<float>::quiet_NaN());
+  return d;
+}
+
 std::vector<std::uint8_t> foreground(const DepthBackgroundModel& m, const std::vector<float>& d) {
   std::vector<std::uint8_t> out(kN, 7);  // neither 0 nor 1: every pixel must be written
   m.foreground(d, out);
@@ -371,10 +377,14 @@ TEST(TofBackground, InvalidPixelsAreNeverForegroundNorLearned) {
   const auto fg = foreground(m, spoil(wall()));
   EXPECT_EQ(count(fg, holes).inside, 0U);
   EXPECT_EQ(total(fg), 0U);
-  // A measurement where none was ever learned: unknown is foreground.
-  const auto filled = count(foreground(m, wall()), holes);
+  // A measurement where every update measured nothing (no return): nearer than the
+  // background, so foreground proper, not merely unknown.
+  const auto measured = foreground(m, wall());
+  const auto filled = count(measured, holes);
   EXPECT_EQ(filled.inside, holes.size());
   EXPECT_EQ(filled.outside, 4U);
+  EXPECT_EQ(measured[index(5, 5)], DepthBackgroundModel::kForeground);
+  EXPECT_EQ(measured[index(103, 7)], DepthBackgroundModel::kForeground);
 }
 
 TEST(TofBackground, NeverUpdatedPixelsAreForeground) {
@@ -392,10 +402,19 @@ TEST(TofBackground, NeverUpdatedPixelsAreForeground) {
   const auto mask = mask_of(kPerson);
   for (int t = 0; t < 20; ++t) m.update(wall(), mask);
   EXPECT_EQ(m.updates(kPerson.x0, kPerson.y0), 0U);
-  const auto fg = count(foreground(m, wall()), kPerson);
+  const auto measured = foreground(m, wall());
+  const auto fg = count(measured, kPerson);
   EXPECT_EQ(fg.inside, kPerson.size());
   EXPECT_EQ(fg.outside, 0U);
   EXPECT_EQ(m.stats().excluded_samples, 20U * kPerson.size());
+  // Masked, never measured empty: the background there is not known (it may be floor).
+  EXPECT_EQ(measured[index(kPerson.x0, kPerson.y0)], DepthBackgroundModel::kUnknown);
+  // Seen empty once, unmasked: foreground; a reset forgets that too.
+  DepthBackgroundModel empty(kW, kH);
+  empty.update(spoil_all(wall()));
+  EXPECT_EQ(foreground(empty, wall())[index(0, 0)], DepthBackgroundModel::kForeground);
+  empty.reset();
+  EXPECT_EQ(foreground(empty, wall())[index(0, 0)], DepthBackgroundModel::kUnknown);
 }
 
 TEST(TofBackground, CloserOnlyIgnoresDepthsBehindTheBackground) {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "components/tof/core/propagator.hpp"
 
@@ -101,6 +102,55 @@ TEST(ToFPropagator, FollowsTheGroundTruthForwardAndLabelsTheTarget) {
   EXPECT_NEAR(s->regions[0].centroid.z(), 2.0, 0.01);
   EXPECT_EQ(s->points.size(), inside + outside);
   EXPECT_EQ(p.stats().propagated_frames, 7U);  // frames 3..9
+}
+
+// The person starts 40 px left of the view and walks in at 1 px a frame (1.3 m/s at 2 m). Both
+// ground truths saw them outside the view; the second arrives 16 frames late. Predicted on from
+// the two, they are found as they walk in; as seed 000 (entry_prediction_s 0) they are not, until
+// a ground truth sees them inside.
+std::size_t pixels_found_walking_in(double entry_prediction_s, std::size_t* outside = nullptr,
+                                    std::uint32_t* target = nullptr) {
+  PropagatorConfig config;
+  config.entry_prediction_s = entry_prediction_s;
+  Propagator p(config);
+  SyntheticCamera camera;
+  camera.person_x = -40;
+  std::vector<std::vector<GroundTruthPerson>> truth_of;
+  std::optional<Segmentation> last;
+  for (int k = 0; k <= 45; ++k) {
+    last = p.on_frame(camera.frame(k * kPeriodNs));
+    truth_of.push_back(camera.truth());
+    if (k == 16) {
+      EXPECT_EQ(p.on_ground_truth(0, truth_of[0]), GroundTruthResult::kApplied);
+    }
+    if (k == 30) {
+      EXPECT_EQ(p.on_ground_truth(14 * kPeriodNs, truth_of[14]), GroundTruthResult::kApplied);
+    }
+    ++camera.person_x;
+  }
+  --camera.person_x;  // where the person was in the last frame: fully in view at x = 5..24
+  std::size_t inside = 0;
+  std::size_t elsewhere = 0;
+  for (int v = 0; v < SyntheticCamera::kH; ++v) {
+    for (int u = 0; u < SyntheticCamera::kW; ++u) {
+      if (last->mask[static_cast<std::size_t>(v * SyntheticCamera::kW + u)] == 0) continue;
+      const bool person = u >= camera.person_x && u < camera.person_x + 20 && v >= 10 && v < 40;
+      ++(person ? inside : elsewhere);
+    }
+  }
+  if (outside != nullptr) *outside = elsewhere;
+  if (target != nullptr && !last->regions.empty()) *target = last->regions[0].target_id;
+  EXPECT_EQ(p.stats().entries_predicted > 0, entry_prediction_s > 0);
+  return inside;
+}
+
+TEST(ToFPropagator, APersonWalkingIntoTheViewIsFoundFromTheirLastSighting) {
+  std::size_t outside = 0;
+  std::uint32_t target = 0;
+  EXPECT_GE(pixels_found_walking_in(1.5, &outside, &target), 570U);  // of 600
+  EXPECT_LE(outside, 10U);
+  EXPECT_EQ(target, 7U);
+  EXPECT_EQ(pixels_found_walking_in(0), 0U);
 }
 
 TEST(ToFPropagator, RefusesFramesOfTheWrongSizeOrOrderAndSkipsBadPixels) {

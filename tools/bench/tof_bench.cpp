@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <numeric>
+#include <optional>
 #include <vector>
 
 #include "components/sim/core/camera_sim.hpp"
@@ -44,8 +45,9 @@ struct Recorded {
   double fps = 0;
   std::vector<std::vector<float>> depth, x, y;
   std::vector<std::vector<std::uint16_t>> amplitude;
-  std::vector<std::vector<GroundTruthPerson>> truth;  // at each frame's time
-  double latency_s = 0;                               // the camera's own
+  std::vector<std::vector<GroundTruthPerson>> truth;                 // at each frame's time
+  double latency_s = 0;                                              // the camera's own
+  Eigen::Isometry3f world_T_camera = Eigen::Isometry3f::Identity();  // the ground truth is world
 };
 
 Recorded record(const ptg::sim::Scenario& scenario, const std::string& camera, double fps,
@@ -56,6 +58,7 @@ Recorded record(const ptg::sim::Scenario& scenario, const std::string& camera, d
   Recorded r;
   r.fps = fps;
   r.latency_s = sim.camera().latency_s;
+  r.world_T_camera = sim.camera().pose.cast<float>();
   for (std::size_t k = 0; k < frames; ++k) {
     const double t = start_s + static_cast<double>(k) / fps;
     auto image = sim.tof(t);
@@ -83,12 +86,22 @@ Recorded record(const ptg::sim::Scenario& scenario, const std::string& camera, d
 
 ToFInput input(const Recorded& r, std::size_t k, std::int64_t stamp_ns) {
   const auto i = k % r.depth.size();
-  return ptg::tof::organized_frame(stamp_ns, r.width, r.height, r.depth[i], r.amplitude[i], r.x[i],
-                                   r.y[i]);
+  auto in = ptg::tof::organized_frame(stamp_ns, r.width, r.height, r.depth[i], r.amplitude[i],
+                                      r.x[i], r.y[i]);
+  in.world_T_camera = r.world_T_camera;
+  return in;
 }
 
 std::int64_t period_ns(const Recorded& r) {
   return std::llround(1e9 / r.fps);
+}
+
+// A benchmark of tracking that tracks nothing measures an empty map: stop there.
+void require_tracking(const std::optional<ptg::tof::Segmentation>& s, const char* what) {
+  if (s && !s->regions.empty()) return;
+  std::fprintf(stderr, "ptg_bench_tof: %s: the ground truth marked nobody in the ToF frame\n",
+               what);
+  std::exit(1);
 }
 
 // on_frame while tracking: a ground truth applied first, then frame after frame in order.
@@ -99,6 +112,9 @@ ptg::bench::Measurement frame_time(const std::string& name, const Recorded& r, F
   std::int64_t k = 0;
   for (; k < 4; ++k) p.on_frame(input(r, static_cast<std::size_t>(k), k * period_ns(r)));
   p.on_ground_truth(3 * period_ns(r), r.truth[3]);
+  require_tracking(p.on_frame(input(r, static_cast<std::size_t>(k), k * period_ns(r))),
+                   name.c_str());
+  ++k;
   return ptg::bench::measure(name, [&] {
     const auto s = p.on_frame(input(r, static_cast<std::size_t>(k), k * period_ns(r)));
     ptg::bench::keep(s);
@@ -137,13 +153,20 @@ int main() {
   std::printf(
       "\nGround-truth processing against the delay, 160x120 at 160 fps (paper: 45 ms + "
       "1.7 ms per second of delay at 64x48, 6 fps)\n");
-  std::printf("  %-10s %14s %14s %14s\n", "delay s", "frames", "median ms", "p90 ms");
-  std::vector<double> delays{1, 2, 5, 10}, medians;
-  for (const double delay : delays) {
+  std::printf("  %-10s %10s %12s %10s %26s\n", "delay s", "frames", "median ms", "p90 ms",
+              "median ms, seed 000 only");
+  // Beside the propagator as configured, the same without this project's additions that cost
+  // time per ground truth (entry prediction, refinement inside the propagation), as the
+  // reference.
+  const auto ground_truth_ms = [&](double delay, bool as_seed) {
     PropagatorConfig config;
     config.max_ground_truth_hz = 0;
     config.max_delay_s = 12;
     config.max_frames = 2000;
+    if (as_seed) {
+      config.entry_prediction_s = 0;
+      config.refine_interval_s = 0;
+    }
     Propagator p(config);
     const auto frames = static_cast<std::size_t>(delay * p100.fps) + 1;
     for (std::size_t k = 0; k < frames; ++k) {
@@ -154,9 +177,18 @@ int main() {
       if (result != ptg::tof::GroundTruthResult::kApplied) std::abort();
       ptg::bench::keep(result);
     });
+    require_tracking(
+        p.on_frame(input(p100, frames, static_cast<std::int64_t>(frames) * period_ns(p100))),
+        "ground truth");
+    return std::pair{m, frames};
+  };
+  std::vector<double> delays{1, 2, 5, 10}, medians;
+  for (const double delay : delays) {
+    const auto [m, frames] = ground_truth_ms(delay, false);
+    const auto [seed, unused] = ground_truth_ms(delay, true);
     medians.push_back(m.median_us / 1000);
-    std::printf("  %-10.0f %14zu %14.2f %14.2f\n", delay, frames, m.median_us / 1000,
-                m.p90_us / 1000);
+    std::printf("  %-10.0f %10zu %12.2f %10.2f %26.2f\n", delay, frames, m.median_us / 1000,
+                m.p90_us / 1000, seed.median_us / 1000);
   }
   // Least squares: ms = a + b * delay.
   const double n = static_cast<double>(delays.size());

@@ -91,6 +91,7 @@ DepthBackgroundModel::DepthBackgroundModel(int width, int height, const Backgrou
   var_.assign(n * k_, 0.0f);
   count_.assign(n, 0);
   updates_.assign(n, 0);
+  seen_empty_.assign(n, 0);
 }
 
 void DepthBackgroundModel::reset() {
@@ -99,6 +100,7 @@ void DepthBackgroundModel::reset() {
   std::fill(var_.begin(), var_.end(), 0.0f);
   std::fill(count_.begin(), count_.end(), std::uint8_t{0});
   std::fill(updates_.begin(), updates_.end(), 0U);
+  std::fill(seen_empty_.begin(), seen_empty_.end(), std::uint8_t{0});
   stats_ = {};
 }
 
@@ -146,6 +148,7 @@ void DepthBackgroundModel::update(std::span<const float> depth,
         learn(p, depth[p]);
       } else {
         ++invalid;
+        seen_empty_[p] = 1;
       }
     }
   } else {
@@ -156,6 +159,7 @@ void DepthBackgroundModel::update(std::span<const float> depth,
         learn(p, depth[p]);
       } else {
         ++invalid;
+        seen_empty_[p] = 1;
       }
     }
   }
@@ -264,7 +268,7 @@ void DepthBackgroundModel::foreground(std::span<const float> depth,
     if (!valid(depth[p])) {
       out[p] = kBackground;
     } else if (count_[p] == 0) {
-      out[p] = kUnknown;
+      out[p] = seen_empty_[p] != 0 ? kForeground : kUnknown;
     } else {
       out[p] = is_foreground(p, depth[p]) ? kForeground : kBackground;
     }

@@ -83,7 +83,10 @@ class DepthBackgroundModel {
   // Detection only: out[i] = kForeground, kBackground, or kUnknown for a pixel without a component
   // yet (never learned): nonzero is foreground, so a pixel excluded from the start still keeps
   // its person, and kUnknown lets a caller tell "nearer than the background" from "no background
-  // known". No measurement -> kBackground. Throws std::invalid_argument on a size mismatch.
+  // known". A pixel never learned whose unmasked updates measured nothing there (no return:
+  // beyond the range, a dark or glancing surface) is kForeground when it measures something:
+  // whatever is there now is nearer than the background. No measurement -> kBackground. Throws
+  // std::invalid_argument on a size mismatch.
   static constexpr std::uint8_t kBackground = 0;
   static constexpr std::uint8_t kForeground = 1;
   static constexpr std::uint8_t kUnknown = 2;
@@ -130,6 +133,7 @@ class DepthBackgroundModel {
   std::vector<float> var_;
   std::vector<std::uint8_t> count_;
   std::vector<std::uint32_t> updates_;
+  std::vector<std::uint8_t> seen_empty_;  // an unmasked update had no measurement there
   Stats stats_;
 };
 

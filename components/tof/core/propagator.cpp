@@ -43,6 +43,8 @@ std::vector<std::string> PropagatorConfig::problems() const {
   if (!(flood_step_m >= 0)) out.emplace_back("flood_step_m: expected >= 0 m");
   if (!(target_radius_m > 0)) out.emplace_back("target_radius_m: expected > 0 m");
   if (!(max_ground_truth_hz >= 0)) out.emplace_back("max_ground_truth_hz: expected >= 0 Hz");
+  if (!(entry_prediction_s >= 0)) out.emplace_back("entry_prediction_s: expected >= 0 s");
+  if (!(entry_margin_m >= 0)) out.emplace_back("entry_margin_m: expected >= 0 m");
   for (auto& p : background.problems()) out.push_back("background." + p);
   return out;
 }
@@ -151,6 +153,7 @@ std::optional<Segmentation> Propagator::on_frame(const ToFInput& frame) {
         2, static_cast<std::size_t>(
                std::lround(static_cast<double>(config_.min_target_pixels) * scale)));
     targets_.clear();
+    sightings_.clear();
     previous_regions_.clear();
     tracking_ = false;
     key_stamp_ns_.reset();
@@ -291,6 +294,7 @@ std::vector<Propagator::TrackedRegion> Propagator::refine(
   const int h = height_;
   foreground_.resize(n);
   background_->foreground(depth_m, foreground_);
+  seed_predicted_targets(frame, depth_m);
 
   // Seed 000 section 3.5.1: binarise, connected regions (8-connected).
   const auto threshold =
@@ -507,6 +511,62 @@ std::vector<Propagator::TrackedRegion> Propagator::refine(
   return out;
 }
 
+Eigen::Vector3f Propagator::velocity_of(std::uint32_t id, std::int64_t stamp_ns) const {
+  // From the sighting 0.3 to 1 s before: ground truth 0.2 s apart moves by a few centimetres,
+  // and a swinging arm moves the centroid as much.
+  const auto it = sightings_.find(id);
+  if (it == sightings_.end() || it->second.empty()) return Eigen::Vector3f::Zero();
+  const auto& newest = it->second.back();
+  for (const auto& s : it->second) {
+    const double dt = static_cast<double>(stamp_ns - s.stamp_ns) / kNsPerS;
+    if (dt > 1.0 || dt < 0.3) continue;
+    Eigen::Vector3f v =
+        (newest.centroid - s.centroid) /
+        static_cast<float>(static_cast<double>(newest.stamp_ns - s.stamp_ns) / kNsPerS);
+    constexpr float kTopSpeed = 2.5F;  // m/s: a brisk walk, not a run
+    if (v.norm() > kTopSpeed) v *= kTopSpeed / v.norm();
+    return v;
+  }
+  return Eigen::Vector3f::Zero();
+}
+
+void Propagator::seed_predicted_targets(Frame& frame, std::span<const float> depth_m) {
+  if (config_.entry_prediction_s <= 0 || targets_.empty()) return;
+  const auto n = frame.probability.size();
+  const auto threshold =
+      static_cast<std::uint8_t>(std::ceil(config_.probability_threshold * 255.0 - 1e-9));
+  std::vector<std::uint8_t> carried(targets_.size() + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (frame.probability[i] >= threshold && frame.label[i] < carried.size()) {
+      carried[frame.label[i]] = 1;
+    }
+  }
+  bool seeded = false;
+  for (std::size_t k = 0; k < targets_.size(); ++k) {
+    const auto label = static_cast<std::uint8_t>(k + 1);
+    const auto& t = targets_[k];
+    if (carried[label] != 0) continue;
+    const double dt = static_cast<double>(frame.stamp_ns - t.stamp_ns) / kNsPerS;
+    if (dt < 0 || dt > config_.entry_prediction_s) continue;
+    const Eigen::Vector3f shift = t.velocity * static_cast<float>(dt);
+    const auto margin = static_cast<float>(config_.entry_margin_m) + 0.25F * shift.norm();
+    Eigen::AlignedBox3f box(t.box.min() + shift, t.box.max() + shift);
+    box.min().array() -= margin;
+    box.max().array() += margin;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (foreground_[i] != DepthBackgroundModel::kForeground || !std::isfinite(depth_m[i]) ||
+          frame.probability[i] >= threshold) {
+        continue;
+      }
+      if (!box.contains(frame.world_T_camera * point_of(frame, i))) continue;
+      frame.probability[i] = 255;
+      frame.label[i] = label;
+      seeded = true;
+    }
+  }
+  if (seeded) ++stats_.entries_predicted;
+}
+
 Segmentation Propagator::answer(const Frame& frame, const std::vector<TrackedRegion>& regions,
                                 std::vector<std::uint8_t> probability) const {
   Segmentation s;
@@ -588,6 +648,13 @@ GroundTruthResult Propagator::on_ground_truth(std::int64_t stamp_ns,
   ++stats_.ground_truth_applied;
   Frame& f = *key;
   const auto n = f.probability.size();
+  // What this frame's map held before: people the ground truth covers only in part (one
+  // camera's view of them) were found whole by the refinement, and the background must not
+  // learn the rest of them.
+  const auto threshold =
+      static_cast<std::uint8_t>(std::ceil(config_.probability_threshold * 255.0 - 1e-9));
+  std::vector<std::uint8_t> found_before(n, 0);
+  for (std::size_t i = 0; i < n; ++i) found_before[i] = f.probability[i] >= threshold ? 1 : 0;
   f.label.assign(n, 0);  // the probability follows the labels below
 
   // The ground truth in this frame's camera, downsampled, each point with its person.
@@ -632,12 +699,42 @@ GroundTruthResult Propagator::on_ground_truth(std::int64_t stamp_ns,
   }
   // The targets: people this camera sees (section 3.4, "the current total number of tracked
   // targets is determined based on the ground truth frame").
+  // A person with fewer correspondences marks no pixel of the key frame; with
+  // entry_prediction_s they stay targets, predicted on until they are in view.
   targets_.clear();
   std::vector<std::uint8_t> relabel(persons + 1, 0);
-  for (std::size_t k = 1; k <= persons; ++k) {
-    if (matched[k] < min_target_pixels_ || targets_.size() >= 254) continue;
-    targets_.push_back({people[k - 1].id});
-    relabel[k] = static_cast<std::uint8_t>(targets_.size());
+  for (const bool in_view : {true, false}) {
+    for (std::size_t k = 1; k <= persons; ++k) {
+      if ((matched[k] >= min_target_pixels_) != in_view || targets_.size() >= 254) continue;
+      if (!in_view && (config_.entry_prediction_s <= 0 || people[k - 1].points.empty())) continue;
+      Target t;
+      t.id = people[k - 1].id;
+      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+      std::size_t count = 0;
+      for (const auto& p : people[k - 1].points) {
+        if (!p.allFinite()) continue;
+        t.box.extend(p);
+        sum += p;
+        ++count;
+      }
+      if (count == 0) continue;
+      t.stamp_ns = stamp_ns;
+      auto& seen = sightings_[t.id];
+      if (seen.empty() || seen.back().stamp_ns < stamp_ns) {
+        seen.push_back({stamp_ns, sum / static_cast<float>(count)});
+      }
+      t.velocity = velocity_of(t.id, stamp_ns);
+      targets_.push_back(t);
+      if (in_view) relabel[k] = static_cast<std::uint8_t>(targets_.size());
+    }
+  }
+  for (auto it = sightings_.begin(); it != sightings_.end();) {
+    auto& seen = it->second;
+    while (!seen.empty() &&
+           seen.front().stamp_ns < stamp_ns - 2 * static_cast<std::int64_t>(kNsPerS)) {
+      seen.pop_front();
+    }
+    it = seen.empty() ? sightings_.erase(it) : std::next(it);
   }
   for (std::size_t i = 0; i < n; ++i) {
     f.label[i] = relabel[f.label[i]];
@@ -645,7 +742,8 @@ GroundTruthResult Propagator::on_ground_truth(std::int64_t stamp_ns,
   }
 
   // Seed 000 section 3.2: the background learns this frame's depth, the humans masked (grown a
-  // little: their edges mix person and background).
+  // little: their edges mix person and background): those of the ground truth and those the
+  // map had found in this frame.
   {
     std::vector<std::uint8_t> exclude(n, 0);
     const int grow = static_cast<int>(config_.exclusion_dilation_px);
@@ -653,7 +751,7 @@ GroundTruthResult Propagator::on_ground_truth(std::int64_t stamp_ns,
       for (int x = 0; x < width_; ++x) {
         const auto i = static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
                        static_cast<std::size_t>(x);
-        if (f.label[i] == 0) continue;
+        if (f.label[i] == 0 && found_before[i] == 0) continue;
         for (int yy = std::max(0, y - grow); yy <= std::min(height_ - 1, y + grow); ++yy) {
           for (int xx = std::max(0, x - grow); xx <= std::min(width_ - 1, x + grow); ++xx) {
             exclude[static_cast<std::size_t>(yy) * static_cast<std::size_t>(width_) +

@@ -23,6 +23,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -66,6 +67,16 @@ struct PropagatorConfig {
   // Fewer cost nothing in accuracy (tof_lab, tof_0, 1 s: recall 0.979 with all 30 a second, 0.982
   // with 5): the frames between keep their own refinement.
   double max_ground_truth_hz = 5;
+  // Not in seed 000: a person of the ground truth whom no pixel of a frame carries (outside the
+  // view at the ground truth's stamp, or lost since) is predicted on at constant velocity for
+  // this long after that stamp, and foreground pixels inside the predicted box seed a region of
+  // that person. Someone walking into the view is then found as they enter, not a delay later
+  // when the ground truth of the entry arrives (tof_lab_pair, pmd_0, 1 s, subset 2 recall:
+  // 0.936 without; figures in the README). 0: off, as seed 000.
+  double entry_prediction_s = 1.5;
+  // The predicted box (the ground truth's bounding box, moved) grows by this, plus a quarter of
+  // the distance predicted: a walking person does not keep a straight line.
+  double entry_margin_m = 0.1;
   BackgroundConfig background;
 
   std::vector<std::string> problems() const;
@@ -154,6 +165,7 @@ struct PropagatorStats {
   std::uint64_t propagated_frames = 0;       // forward propagations through the buffer
   std::uint64_t propagated_refinements = 0;  // of those, refined (refine_interval_s)
   std::uint64_t regions_rejected = 0;        // outliers (3.5.2) and too-small regions
+  std::uint64_t entries_predicted = 0;       // refinements seeded by a predicted person
   double last_ground_truth_skew_s = 0;       // how far in the future the last refused one was
 };
 
@@ -189,6 +201,15 @@ class Propagator {
   };
   struct Target {
     std::uint32_t id = 0;
+    // Where the ground truth last put the person (entry_prediction_s): its box and velocity at
+    // the key frame's stamp, world frame.
+    Eigen::AlignedBox3f box;
+    Eigen::Vector3f velocity = Eigen::Vector3f::Zero();
+    std::int64_t stamp_ns = 0;
+  };
+  struct Sighting {
+    std::int64_t stamp_ns = 0;
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  // world
   };
   struct TrackedRegion {
     std::uint8_t label = 0;
@@ -208,6 +229,10 @@ class Propagator {
   std::span<const float> metres_of(const Frame& f);
   std::vector<TrackedRegion> refine(Frame& frame, std::span<const float> depth_m,
                                     const std::vector<TrackedRegion>& previous);
+  // entry_prediction_s: marks foreground pixels inside the predicted box of every target that
+  // no pixel of `frame` carries. Needs foreground_ of this frame.
+  void seed_predicted_targets(Frame& frame, std::span<const float> depth_m);
+  Eigen::Vector3f velocity_of(std::uint32_t id, std::int64_t stamp_ns) const;
   Segmentation answer(const Frame& frame, const std::vector<TrackedRegion>& regions,
                       std::vector<std::uint8_t> probability) const;
 
@@ -227,6 +252,7 @@ class Propagator {
   std::optional<AmplitudeFlow> flow_method_;
   std::optional<DepthBackgroundModel> background_;
   std::vector<Target> targets_;
+  std::map<std::uint32_t, std::deque<Sighting>> sightings_;  // per person id, the last 2 s
   std::vector<TrackedRegion> previous_regions_;
   std::optional<std::int64_t> key_stamp_ns_;
   std::optional<std::int64_t> last_applied_ns_;
