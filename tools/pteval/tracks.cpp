@@ -1,0 +1,396 @@
+// pteval tracks, flow, detections, masks, em and sweep: what was said against what was true,
+// read from recordings.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <vector>
+
+#include "components/counter/zones_file.hpp"
+#include "components/eval/convert.hpp"
+#include "components/eval/core/detection_metrics.hpp"
+#include "components/eval/core/json_writer.hpp"
+#include "components/eval/core/mask_metrics.hpp"
+#include "components/eval/core/plots.hpp"
+#include "components/eval/core/report.hpp"
+#include "components/sim/core/truth.hpp"
+#include "components/sim/scenario_file.hpp"
+#include "components/tracker/core/em.hpp"
+#include "tools/pteval/common.hpp"
+
+namespace ptg::pteval {
+
+namespace {
+
+struct TrackStreams {
+  std::vector<ptg::eval::Sample> truth;
+  std::vector<ptg::eval::Sample> tracks;
+};
+
+TrackStreams read_tracks(Recording& rec, const Args& a) {
+  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
+  const auto tracks_topic = rec.topic_for("Tracks", a.text("tracks"));
+  const auto states = ptg::eval::parse_track_states(a.text("states", "confirmed"));
+  TrackStreams s;
+  rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
+    if (topic == truth_topic) {
+      s.truth.push_back(ptg::eval::truth_sample(decode<ptg::msg::GroundTruth>(payload)));
+    } else if (topic == tracks_topic) {
+      s.tracks.push_back(ptg::eval::track_sample(decode<ptg::msg::Tracks>(payload), states));
+    }
+  });
+  return s;
+}
+
+std::vector<ptg::eval::Frame> frames_of(TrackStreams s) {
+  return ptg::eval::align(std::move(s.truth), std::move(s.tracks), ptg::eval::kTruthGapNs);
+}
+
+std::string seconds_text(const std::vector<ptg::eval::Frame>& frames) {
+  if (frames.empty()) return "0 s";
+  std::ostringstream o;
+  o.precision(1);
+  o << std::fixed << static_cast<double>(frames.back().stamp_ns - frames.front().stamp_ns) / 1e9
+    << " s";
+  return o.str();
+}
+
+}  // namespace
+
+int tracks_command(const Args& a) {
+  if (a.positional.size() != 1) return usage("tracks: expected one RECORDING.mcap");
+  Recording rec{a.positional[0]};
+  const auto frames = frames_of(read_tracks(rec, a));
+  if (frames.empty()) {
+    std::cerr << "pteval: " << rec.file << ": no tracks message has truth within "
+              << ptg::eval::kTruthGapNs / 1'000'000 << " ms\n";
+    return kInvalid;
+  }
+  auto thresholds = a.numbers("threshold");
+  if (thresholds.empty()) thresholds = {1.0, 0.5};
+  std::cout << rec.file << ": " << frames.size() << " frames of tracks against the truth over "
+            << seconds_text(frames) << " (" << a.text("states", "confirmed") << " tracks)\n";
+  std::vector<ptg::eval::TrackingScores> scores;
+  for (const double t : thresholds) {
+    scores.push_back(ptg::eval::score_tracking(frames, t));
+    std::cout << "\n" << ptg::eval::to_table(scores.back());
+  }
+  if (rec.malformed > 0) std::cout << "\n" << rec.malformed << " messages did not decode\n";
+  if (const auto f = a.get("json"); f && !write_file(*f, ptg::eval::to_json(scores) + "\n")) {
+    return kInvalid;
+  }
+  const auto& first_mot = scores.front().clear_mot;
+  const auto& first_idf1 = scores.front().idf1;
+  if (const auto f = a.get("svg")) {
+    ptg::eval::TrackPlotOptions options;
+    options.title = "Tracks (solid) against truth (dashed): " + rec.file;
+    for (const auto& m : first_idf1.matches) {
+      options.hypothesis_to_truth[m.hypothesis_id] = m.truth_id;
+    }
+    if (!write_file(*f, ptg::eval::plot_tracks(frames, options))) return kInvalid;
+  }
+  const double min_mota = a.number("min-mota", -1e300);
+  const double min_idf1 = a.number("min-idf1", -1e300);
+  if (!(first_mot.mota >= min_mota) || !(first_idf1.idf1 >= min_idf1)) {
+    std::cerr << "pteval: below the goal at " << thresholds[0] << " m: MOTA " << first_mot.mota
+              << " (min " << min_mota << "), IDF1 " << first_idf1.idf1 << " (min " << min_idf1
+              << ")\n";
+    return kBelowGoal;
+  }
+  return kOk;
+}
+
+int flow_command(const Args& a) {
+  if (a.positional.size() != 1) return usage("flow: expected one RECORDING.mcap");
+  if (!a.get("zones")) return usage("flow: --zones FILE is required (the counter's zones)");
+  const auto zones = ptg::counting::load_zones_or_throw(a.text("zones"));
+  Recording rec{a.positional[0]};
+  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
+  const auto events_topic = rec.topic_for("FlowEvent", a.text("events"));
+  std::map<std::uint32_t, std::vector<ptg::counting::TrajectoryPoint>> paths;
+  std::vector<ptg::eval::FlowEvent> counted;
+  rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
+    if (topic == truth_topic) {
+      const auto g = decode<ptg::msg::GroundTruth>(payload);
+      for (const auto& p : g.people()) {
+        paths[p.id()].push_back({g.header().stamp_ns(), p.position().x(), p.position().y()});
+      }
+    } else if (topic == events_topic) {
+      counted.push_back(ptg::eval::flow_event(decode<ptg::msg::FlowEvent>(payload)));
+    }
+  });
+  std::vector<ptg::eval::FlowEvent> truth;
+  for (auto& [id, path] : paths) {
+    std::stable_sort(path.begin(), path.end(),
+                     [](const auto& x, const auto& y) { return x.stamp_ns < y.stamp_ns; });
+    for (const auto& e : ptg::counting::zone_crossings(zones, id, path)) {
+      truth.push_back(ptg::eval::flow_event(e));
+    }
+  }
+  const auto tolerance = static_cast<std::int64_t>(a.number("tolerance-s", 2.0) * 1e9);
+  const auto m = ptg::eval::score_flow(truth, counted, tolerance);
+  std::cout << rec.file << ": " << counted.size() << " counted events against " << truth.size()
+            << " real crossings of " << paths.size() << " people (zones " << a.text("zones")
+            << ")\n\n"
+            << ptg::eval::to_table(m);
+  if (const auto f = a.get("json"); f && !write_file(*f, ptg::eval::to_json(m) + "\n")) {
+    return kInvalid;
+  }
+  const double goal = a.number("min-accuracy", -1e300);
+  if (!(m.both.accuracy >= goal)) {
+    std::cerr << "pteval: flow accuracy " << m.both.accuracy << " is below " << goal << "\n";
+    return kBelowGoal;
+  }
+  return kOk;
+}
+
+namespace {
+
+// Recall (TP, FN) from the people seen, precision (FP) from everyone: equal without --scenario.
+ptg::eval::DetectionScores merged(ptg::eval::DetectionScores seen,
+                                  const ptg::eval::DetectionScores& everyone) {
+  seen.fp = everyone.fp;
+  seen.precision = everyone.precision;
+  return seen;
+}
+
+}  // namespace
+
+int detections_command(const Args& a) {
+  if (a.positional.size() != 1) return usage("detections: expected one RECORDING.mcap");
+  Recording rec{a.positional[0]};
+  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
+  const auto detections_topic = rec.topic_for("Detections", a.text("detections"));
+  std::vector<ptg::eval::Sample> truth;
+  std::map<std::uint32_t, double> height_of;  // person id -> height, m
+  std::map<std::string, std::vector<ptg::eval::Sample>> per_camera;
+  rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
+    if (topic == truth_topic) {
+      const auto g = decode<ptg::msg::GroundTruth>(payload);
+      for (const auto& p : g.people()) height_of[p.id()] = p.height_m();
+      truth.push_back(ptg::eval::truth_sample(g));
+    } else if (topic == detections_topic) {
+      const auto d = decode<ptg::msg::Detections>(payload);
+      ptg::eval::Sample s{d.header().stamp_ns(), {}};
+      for (const auto& det : d.items()) {
+        s.objects.push_back({det.index(), det.centroid().x(), det.centroid().y()});
+      }
+      per_camera[d.camera().to_string()].push_back(std::move(s));
+    }
+  });
+  const double threshold = a.number("threshold", 0.3);
+  std::optional<ptg::sim::Scenario> scenario;
+  if (const auto file = a.get("scenario")) scenario = ptg::sim::load_scenario_or_throw(*file);
+  const double max_range = a.number("max-range", 6.0);
+  const std::string seen_at = a.text("seen-at", "middle");
+  if (seen_at != "middle" && seen_at != "head") {
+    return usage("detections: --seen-at expects middle or head, got '" + seen_at + "'");
+  }
+  std::vector<ptg::eval::Frame> all, all_everyone;
+  std::string json = "[";
+  std::cout << rec.file << ": " << per_camera.size() << " cameras\n";
+  for (auto& [camera, samples] : per_camera) {
+    const ptg::sim::Camera* cam = scenario ? scenario->camera(camera) : nullptr;
+    if (scenario && cam == nullptr) {
+      std::cerr << "pteval: camera '" << camera
+                << "' is not in the scenario: all its truth counts\n";
+    }
+    std::vector<ptg::eval::Sample> seen = truth;
+    if (cam != nullptr) {
+      const Eigen::Vector2d at = cam->pose.translation().head<2>();
+      const auto near = [&](const ptg::eval::Object& o) {
+        return (Eigen::Vector2d(o.x, o.y) - at).norm() <= max_range;
+      };
+      for (auto& s : seen) {
+        std::erase_if(s.objects, [&](const ptg::eval::Object& o) {
+          const double h = height_of.count(o.id) != 0 ? height_of.at(o.id) : 1.75;
+          const double z = seen_at == "head" ? h - 0.1 : h / 2;
+          return !near(o) || !ptg::sim::camera_sees(*cam, Eigen::Vector3d(o.x, o.y, z));
+        });
+      }
+      for (auto& s : samples) std::erase_if(s.objects, [&](const auto& o) { return !near(o); });
+    }
+    // Recall against the people the camera sees; precision against everyone, so that a person
+    // at the edge of the view, found though counted unseen, is not a false detection.
+    const auto frames = ptg::eval::align(seen, samples, ptg::eval::kTruthGapNs);
+    const auto everyone = ptg::eval::align(truth, std::move(samples), ptg::eval::kTruthGapNs);
+    const auto scores = merged(ptg::eval::score_detections(frames, threshold),
+                               ptg::eval::score_detections(everyone, threshold));
+    std::cout << "\n" << camera << ": " << ptg::eval::to_table(scores);
+    json += (json.size() > 1 ? "," : "") + ptg::eval::to_json(scores);
+    all.insert(all.end(), frames.begin(), frames.end());
+    all_everyone.insert(all_everyone.end(), everyone.begin(), everyone.end());
+  }
+  const auto total = merged(ptg::eval::score_detections(all, threshold),
+                            ptg::eval::score_detections(all_everyone, threshold));
+  std::cout << "\nall cameras: " << ptg::eval::to_table(total);
+  json += (json.size() > 1 ? "," : "") + ptg::eval::to_json(total) + "]\n";
+  if (const auto f = a.get("json"); f && !write_file(*f, json)) return kInvalid;
+  return kOk;
+}
+
+namespace {
+
+ptg::eval::MaskView view_of(const ptg::msg::HumanSegmentation& s) {
+  return {s.width(), s.height(),
+          std::span(reinterpret_cast<const std::uint8_t*>(s.mask().data()), s.mask().size())};
+}
+
+}  // namespace
+
+int masks_command(const Args& a) {
+  if (a.positional.size() != 1) return usage("masks: expected one RECORDING.mcap");
+  if (!a.get("truth") || !a.get("estimate")) return usage("masks: --truth and --estimate needed");
+  // sink.record takes one topic per type: the truth masks may come from a second recording.
+  Recording rec{a.positional[0]};
+  Recording truth_rec{a.text("truth-file", a.positional[0])};
+  const auto truth_topic = truth_rec.topic_for("HumanSegmentation", a.text("truth"));
+  const auto estimate_topic = rec.topic_for("HumanSegmentation", a.text("estimate"));
+  std::map<std::int64_t, ptg::msg::HumanSegmentation> truth, estimate;
+  const auto collect = [](const std::string& wanted, auto& into) {
+    return [&wanted, &into](const std::string& topic, std::span<const std::byte> payload) {
+      if (topic != wanted) return;
+      auto s = decode<ptg::msg::HumanSegmentation>(payload);
+      into[s.header().stamp_ns()] = std::move(s);
+    };
+  };
+  rec.each(collect(estimate_topic, estimate));
+  truth_rec.each(collect(truth_topic, truth));
+  ptg::eval::MaskScorer scorer;
+  std::size_t unpaired = 0;
+  for (const auto& [stamp, e] : estimate) {
+    const auto t = truth.find(stamp);
+    if (t == truth.end()) {
+      ++unpaired;
+      continue;
+    }
+    scorer.add(stamp, view_of(e), view_of(t->second));
+  }
+  std::cout << rec.file << ": " << scorer.metrics().per_frame.size() << " masks paired by stamp, "
+            << unpaired << " without truth\n\n"
+            << ptg::eval::to_table(scorer.metrics());
+  if (const auto f = a.get("json");
+      f && !write_file(*f, ptg::eval::to_json(scorer.metrics()) + "\n")) {
+    return kInvalid;
+  }
+  return kOk;
+}
+
+int em_command(const Args& a) {
+  if (a.positional.size() != 1) return usage("em: expected one RECORDING.mcap");
+  Recording rec{a.positional[0]};
+  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
+  const auto detections_topic = rec.topic_for("Detections", a.text("detections"));
+  const double radius = a.number("radius", 0.5);
+  std::vector<ptg::eval::Sample> truth;
+  std::vector<ptg::msg::Detections> detections;
+  rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
+    if (topic == truth_topic) {
+      truth.push_back(ptg::eval::truth_sample(decode<ptg::msg::GroundTruth>(payload)));
+    } else if (topic == detections_topic) {
+      detections.push_back(decode<ptg::msg::Detections>(payload));
+    }
+  });
+  // Each detection joins the one person within `radius` (the truth at its stamp); ambiguous
+  // ones, near two people, are left out. One sample per person and stamp: the first camera's.
+  std::vector<ptg::eval::Sample> measured;
+  for (const auto& d : detections) {
+    ptg::eval::Sample s{d.header().stamp_ns(), {}};
+    for (const auto& det : d.items())
+      s.objects.push_back({0, det.centroid().x(), det.centroid().y()});
+    measured.push_back(std::move(s));
+  }
+  const auto frames = ptg::eval::align(truth, measured, ptg::eval::kTruthGapNs);
+  std::map<std::uint32_t, std::map<std::int64_t, Eigen::Vector2d>> by_person;
+  for (const auto& f : frames) {
+    for (const auto& m : f.hypotheses) {
+      std::vector<std::uint32_t> near;
+      for (const auto& t : f.truth) {
+        if (std::hypot(t.x - m.x, t.y - m.y) <= radius) near.push_back(t.id);
+      }
+      if (near.size() == 1) by_person[near[0]].emplace(f.stamp_ns, Eigen::Vector2d(m.x, m.y));
+    }
+  }
+  std::vector<ptg::tracking::Trajectory> trajectories;
+  for (const auto& [id, samples] : by_person) {
+    // A gap of a second or more is another appearance of the person: another trajectory.
+    ptg::tracking::Trajectory t;
+    std::int64_t previous = 0;
+    for (const auto& [stamp, p] : samples) {
+      if (!t.stamps_ns.empty() && stamp - previous > 1'000'000'000) {
+        trajectories.push_back(std::move(t));
+        t = {};
+      }
+      t.stamps_ns.push_back(stamp);
+      t.positions.push_back(p);
+      previous = stamp;
+    }
+    if (!t.stamps_ns.empty()) trajectories.push_back(std::move(t));
+  }
+  ptg::tracking::EmOptions options;
+  options.max_iterations = static_cast<int>(a.number("iterations", 100));
+  // On a terminal one line rewritten in place; in a log, every tenth iteration.
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  options.on_iteration = [terminal](int i, double ll) {
+    if (terminal) {
+      std::cerr << "\rpteval em: iteration " << i << ", log-likelihood " << ll << "   "
+                << std::flush;
+    } else if (i % 10 == 0) {
+      std::cerr << "pteval em: iteration " << i << ", log-likelihood " << ll << "\n";
+    }
+  };
+  std::cout << rec.file << ": " << trajectories.size() << " trajectories of " << by_person.size()
+            << " people from " << detections.size() << " detection messages\n";
+  const auto r = ptg::tracking::estimate_noise(trajectories, options);
+  if (terminal) std::cerr << "\n";
+  const auto& R = r.model.measurement_cov;
+  std::cout << "EM: " << r.iterations << " iterations, "
+            << (r.converged ? "converged" : "not converged") << ", " << r.samples << " samples, "
+            << r.skipped_trajectories << " trajectories too short\n"
+            << "q = " << r.model.accel_density << " m^2/s^3, R = [[" << R(0, 0) << ", " << R(0, 1)
+            << "], [" << R(1, 0) << ", " << R(1, 1) << "]] m^2 (sigma " << std::sqrt(R(0, 0))
+            << " m, " << std::sqrt(R(1, 1)) << " m)\n\n"
+            << "tracker.people params:\n  params: { accel_density: " << r.model.accel_density
+            << ", r_xx: " << R(0, 0) << ", r_yy: " << R(1, 1) << ", r_xy: " << R(0, 1) << " }\n";
+  return r.samples > 0 ? kOk : kInvalid;
+}
+
+int sweep_command(const Args& a) {
+  if (a.positional.size() < 2) return usage("sweep: expected PARAM and VALUE=RECORDING...");
+  if (!a.get("o")) return usage("sweep: -o OUT.svg is required");
+  const std::string& param = a.positional[0];
+  const double threshold = a.number("threshold", 1.0);
+  std::vector<ptg::eval::Series> series{{"MOTA", {}}, {"IDF1", {}}, {"HOTA", {}}};
+  std::cout << param << "  MOTA  IDF1  HOTA  (at " << threshold << " m)\n";
+  for (std::size_t i = 1; i < a.positional.size(); ++i) {
+    const auto& pair = a.positional[i];
+    const auto eq = pair.find('=');
+    if (eq == std::string::npos) return usage("sweep: '" + pair + "': expected VALUE=RECORDING");
+    const double x = parse_number(pair.substr(0, eq), "sweep value");
+    Recording rec{pair.substr(eq + 1)};
+    const auto r = ptg::eval::score_tracking(frames_of(read_tracks(rec, a)), threshold);
+    series[0].points.push_back({x, r.clear_mot.mota});
+    series[1].points.push_back({x, r.idf1.idf1});
+    series[2].points.push_back({x, r.hota.hota});
+    std::cout << x << "  " << r.clear_mot.mota << "  " << r.idf1.idf1 << "  " << r.hota.hota
+              << "\n";
+  }
+  ptg::eval::SeriesPlotOptions options;
+  options.title = "Tracking accuracy against " + param;
+  options.x_label = param;
+  options.y_label = "score at " + std::to_string(threshold).substr(0, 4) + " m";
+  return write_file(a.text("o"), ptg::eval::plot_series(series, options)) ? kOk : kInvalid;
+}
+
+}  // namespace ptg::pteval
