@@ -1,6 +1,7 @@
 // tracker.people (seeds 003, 004), on the master: every detector's Detections in, Tracks out at
 // a fixed rate whatever the number of cameras. The algorithm is components/tracker/core.
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "components/api/component.hpp"
@@ -128,6 +129,13 @@ class PeopleTracker final : public Component {
       << " in an unknown frame, " << n.invalid_detections << " NaN detections, " << n.flood_dropped
       << " beyond the per-message cap; " << n.overflow_messages << " fused early (window full), "
       << n.clock_backwards << " clock steps back";
+    // A camera whose detections wait for their pose (detector.ground_based on a moving camera,
+    // pose_wait_s) arrives later than the default window: say what would keep them.
+    if (n.late_messages > 0) {
+      s << "; the late ones arrived up to " << std::fixed << std::setprecision(2) << n.latest_late_s
+        << " s after their stamp, reorder_window_s is " << tracker_.config().reorder_window_s
+        << " s: a window above " << n.latest_late_s << " s would fuse them";
+    }
     ctx.log(refused == 0 ? LogLevel::kInfo : LogLevel::kWarning, s.str());
   }
 

@@ -278,6 +278,10 @@ TEST(Tracker, FusesInStampOrderWithinTheWindowAndCountsLateMessages) {
   EXPECT_TRUE(a.tracks[0].position.isApprox(b.tracks[0].position, 1e-12));
   EXPECT_FALSE(shuffled.add(batch(10 * kFrame, "b", 0, {{1, 1}}), 30 * kFrame));
   EXPECT_EQ(shuffled.counters().late_messages, 1U);
+  // How late it was on arrival, for the hint to widen the window: the oldest such.
+  EXPECT_NEAR(shuffled.counters().latest_late_s, 20 * kFrame * 1e-9, 1e-9);
+  EXPECT_FALSE(shuffled.add(batch(20 * kFrame, "b", 1, {{1, 1}}), 30 * kFrame));
+  EXPECT_NEAR(shuffled.counters().latest_late_s, 20 * kFrame * 1e-9, 1e-9);
 }
 
 TEST(Tracker, RefusesBadInputAndCountsIt) {

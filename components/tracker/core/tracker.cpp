@@ -73,6 +73,8 @@ MultiTargetTracker::MultiTargetTracker(TrackerConfig config) : config_(std::move
 bool MultiTargetTracker::add(DetectionBatch batch, std::int64_t now_ns) {
   if (fused_until_ns_ && batch.stamp_ns < *fused_until_ns_) {
     ++counters_.late_messages;
+    counters_.latest_late_s =
+        std::max(counters_.latest_late_s, static_cast<double>(now_ns - batch.stamp_ns) * 1e-9);
     return false;
   }
   if (batch.stamp_ns > now_ns + nanoseconds(config_.max_future_s)) {

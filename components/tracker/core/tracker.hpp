@@ -91,6 +91,7 @@ struct TrackerCounters {
   std::uint64_t messages = 0;            // accepted into the reorder window
   std::uint64_t detections = 0;          // used by a fusion step
   std::uint64_t late_messages = 0;       // older than what was already fused
+  double latest_late_s = 0;              // of those, the oldest on arrival: now minus its stamp, s
   std::uint64_t future_messages = 0;     // further than max_future_s ahead of the clock
   std::uint64_t duplicate_messages = 0;  // a sequence number seen twice from one source
   std::uint64_t overflow_messages = 0;   // reorder window full: the oldest was fused early
