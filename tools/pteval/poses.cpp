@@ -103,16 +103,9 @@ std::vector<ptg::eval::CameraTags> tags_at(const std::vector<TagMessage>& messag
   return out;
 }
 
-// A camera on the robot (`mount: robot`) has no fixed position to measure a distance from. The
-// scenario's Camera gains its `mount` while this is written: the check compiles to "fixed" for
-// a Camera without one, so pteval builds against either.
-template <class Camera>
-bool rides_on_robot(const Camera& camera) {
-  if constexpr (requires { camera.mount == decltype(camera.mount)::kRobot; }) {
-    return camera.mount == decltype(camera.mount)::kRobot;
-  } else {
-    return false;
-  }
+// A camera on the robot (`mount: robot`) has no fixed position to measure a distance from.
+bool rides_on_robot(const ptg::sim::Camera& camera) {
+  return camera.mount == ptg::sim::Mount::kRobot;
 }
 
 std::string_view view_key(ptg::eval::TagView v) {
