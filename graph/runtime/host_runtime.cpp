@@ -81,6 +81,8 @@ struct OutputBinding {
   std::string topic;
   const TypeOps* ops = nullptr;
   bool local_readers = false;
+  // A reader here runs inline: a publish may run its handler on the emitter's thread.
+  bool inline_readers = false;
   std::unique_ptr<ErasedWriter> dds;
   std::atomic<std::uint64_t> write_failures{0};
   PortStats stats;
@@ -421,6 +423,9 @@ struct HostRuntime::Impl {
         out->topic = name;
         out->ops = ops;
         out->local_readers = !readers_here.empty() || frames_topic;
+        out->inline_readers = std::any_of(
+            readers_here.begin(), readers_here.end(),
+            [&](const auto* r) { return graph.components[r->component].contract->runs_inline(); });
         const bool write_remote =
             !reader_hosts_elsewhere.empty() || topic.external || !writer_hosts_elsewhere.empty();
         if (write_remote) {
@@ -533,13 +538,17 @@ struct HostRuntime::Impl {
   void publish(Slot& from, OutputBinding& out, const SharedAny& message) {
     out.stats.messages.fetch_add(1, std::memory_order_relaxed);
     out.stats.bytes.fetch_add(out.ops->serialized_size(message.get()), std::memory_order_relaxed);
-    if (out.local_readers) {
+    if (out.inline_readers) {
+      // Their time is theirs: taken out of the emitter's (guarded). Two clock reads, so only
+      // where an inline reader may run here.
       const std::int64_t cpu0 = thread_cpu_ns();
       const auto wall0 = SteadyClock::now();
       bus.publish(out.topic, out.ops->type, message);
       from.handed_on_cpu_ns += thread_cpu_ns() - cpu0;
       from.handed_on_wall_ns +=
           std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now() - wall0).count();
+    } else if (out.local_readers) {
+      bus.publish(out.topic, out.ops->type, message);
     }
     if (out.dds && !out.dds->write(message)) {
       if (out.write_failures.fetch_add(1) == 0) {

@@ -8,24 +8,26 @@
 
 namespace ptg::msgs {
 
-// The quaternion is normalised: a message's rounding never makes a non-rigid transform.
-inline Eigen::Isometry3d to_isometry(const msg::Pose3D& pose) {
-  const auto& q = pose.orientation();
+namespace detail {
+// The IDL's point and quaternion (Pose3D's position/orientation, Transform's
+// translation/rotation) as an isometry. The quaternion is normalised: a message's rounding never
+// makes a non-rigid transform.
+template <class Point, class Quaternion>
+Eigen::Isometry3d isometry_of(const Point& p, const Quaternion& q) {
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   out.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
-  out.translation() =
-      Eigen::Vector3d(pose.position().x(), pose.position().y(), pose.position().z());
+  out.translation() = Eigen::Vector3d(p.x(), p.y(), p.z());
   return out;
 }
+}  // namespace detail
 
-// parent_T_child of a Transform, its quaternion normalised likewise.
+inline Eigen::Isometry3d to_isometry(const msg::Pose3D& pose) {
+  return detail::isometry_of(pose.position(), pose.orientation());
+}
+
+// parent_T_child of a Transform.
 inline Eigen::Isometry3d to_isometry(const msg::Transform& t) {
-  const auto& q = t.rotation();
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
-  out.translation() =
-      Eigen::Vector3d(t.translation().x(), t.translation().y(), t.translation().z());
-  return out;
+  return detail::isometry_of(t.translation(), t.rotation());
 }
 
 inline void set_pose(msg::Pose3D& out, const Eigen::Isometry3d& pose) {

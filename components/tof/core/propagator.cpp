@@ -54,6 +54,7 @@ Propagator::Propagator(const PropagatorConfig& config) : config_(config) {
     throw std::invalid_argument("tof propagator: " + p.front());
   }
   flow_method_.emplace(config_.flow);
+  found_at_ = static_cast<std::uint8_t>(std::ceil(config_.probability_threshold * 255.0 - 1e-9));
 }
 
 std::size_t Propagator::buffer_bytes() const {
@@ -297,8 +298,7 @@ std::vector<Propagator::TrackedRegion> Propagator::refine(
   seed_predicted_targets(frame, depth_m);
 
   // Seed 000 section 3.5.1: binarise, connected regions (8-connected).
-  const auto threshold =
-      static_cast<std::uint8_t>(std::ceil(config_.probability_threshold * 255.0 - 1e-9));
+  const std::uint8_t threshold = found_at_;
   region_of_.assign(n, -1);
   struct Region {
     std::vector<std::uint32_t> pixels;
@@ -531,21 +531,11 @@ Eigen::Vector3f Propagator::velocity_of(std::uint32_t id, std::int64_t stamp_ns)
 }
 
 void Propagator::seed_predicted_targets(Frame& frame, std::span<const float> depth_m) {
-  if (config_.entry_prediction_s <= 0 || targets_.empty()) return;
-  const auto n = frame.probability.size();
-  const auto threshold =
-      static_cast<std::uint8_t>(std::ceil(config_.probability_threshold * 255.0 - 1e-9));
-  std::vector<std::uint8_t> carried(targets_.size() + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (frame.probability[i] >= threshold && frame.label[i] < carried.size()) {
-      carried[frame.label[i]] = 1;
-    }
-  }
-  bool seeded = false;
+  if (config_.entry_prediction_s <= 0) return;
+  // The predicted boxes of the targets within entry_prediction_s of their sighting, by label.
+  std::vector<std::pair<std::uint8_t, Eigen::AlignedBox3f>> boxes;
   for (std::size_t k = 0; k < targets_.size(); ++k) {
-    const auto label = static_cast<std::uint8_t>(k + 1);
     const auto& t = targets_[k];
-    if (carried[label] != 0) continue;
     const double dt = static_cast<double>(frame.stamp_ns - t.stamp_ns) / kNsPerS;
     if (dt < 0 || dt > config_.entry_prediction_s) continue;
     const Eigen::Vector3f shift = t.velocity * static_cast<float>(dt);
@@ -553,15 +543,33 @@ void Propagator::seed_predicted_targets(Frame& frame, std::span<const float> dep
     Eigen::AlignedBox3f box(t.box.min() + shift, t.box.max() + shift);
     box.min().array() -= margin;
     box.max().array() += margin;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (foreground_[i] != DepthBackgroundModel::kForeground || !std::isfinite(depth_m[i]) ||
-          frame.probability[i] >= threshold) {
-        continue;
-      }
-      if (!box.contains(frame.world_T_camera * point_of(frame, i))) continue;
+    boxes.emplace_back(static_cast<std::uint8_t>(k + 1), box);
+  }
+  if (boxes.empty()) return;
+  // Only targets that no pixel of the frame carries.
+  const auto n = frame.probability.size();
+  std::vector<std::uint8_t> carried(targets_.size() + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (frame.probability[i] >= found_at_ && frame.label[i] < carried.size()) {
+      carried[frame.label[i]] = 1;
+    }
+  }
+  std::erase_if(boxes, [&](const auto& b) { return carried[b.first] != 0; });
+  if (boxes.empty()) return;
+  bool seeded = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (foreground_[i] != DepthBackgroundModel::kForeground || !std::isfinite(depth_m[i]) ||
+        frame.probability[i] >= found_at_) {
+      continue;
+    }
+    const Eigen::Vector3f p = frame.world_T_camera * point_of(frame, i);
+    // The first target (by label) whose box holds the point gets it.
+    for (const auto& [label, box] : boxes) {
+      if (!box.contains(p)) continue;
       frame.probability[i] = 255;
       frame.label[i] = label;
       seeded = true;
+      break;
     }
   }
   if (seeded) ++stats_.entries_predicted;
@@ -651,10 +659,8 @@ GroundTruthResult Propagator::on_ground_truth(std::int64_t stamp_ns,
   // What this frame's map held before: people the ground truth covers only in part (one
   // camera's view of them) were found whole by the refinement, and the background must not
   // learn the rest of them.
-  const auto threshold =
-      static_cast<std::uint8_t>(std::ceil(config_.probability_threshold * 255.0 - 1e-9));
   std::vector<std::uint8_t> found_before(n, 0);
-  for (std::size_t i = 0; i < n; ++i) found_before[i] = f.probability[i] >= threshold ? 1 : 0;
+  for (std::size_t i = 0; i < n; ++i) found_before[i] = f.probability[i] >= found_at_ ? 1 : 0;
   f.label.assign(n, 0);  // the probability follows the labels below
 
   // The ground truth in this frame's camera, downsampled, each point with its person.

@@ -237,6 +237,8 @@ class Propagator {
                       std::vector<std::uint8_t> probability) const;
 
   PropagatorConfig config_;
+  // probability_threshold in the map's units (x 255, rounded up): a pixel at or above is found.
+  std::uint8_t found_at_ = 0;
   PropagatorStats stats_;
   int width_ = 0;
   int height_ = 0;
