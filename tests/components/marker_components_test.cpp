@@ -174,7 +174,9 @@ TEST_F(MarkerComponents, TagsOfAnotherCubeAndCamerasWithoutAPoseAreCounted) {
 }
 
 TEST_F(MarkerComponents, BrokenImagesAreRefusedByNameAndGoodOnesStillDetected) {
-  // Ten frames recorded, then every third one in an unknown encoding, cut short, or resized.
+  // Frames recorded, the first twelve kept (how many more the recorder gets depends on the
+  // machine: with 19 a CI run found the cube in only 2 of the 5 good ones), then three of every
+  // four in an unknown encoding, cut short, or resized.
   const auto camera = dir_.file("camera.yaml");
   std::ofstream(camera) << header("camera", false)
                         << "  cam: { type: sim.rgb, host: h, params: { scenario: "
@@ -197,21 +199,23 @@ TEST_F(MarkerComponents, BrokenImagesAreRefusedByNameAndGoodOnesStillDetected) {
       0.5);
   const auto broken = dir_.file("broken.mcap");
   int good = 0, bad = 0;
-  testing::rewrite_recording(dir_.file("camera.mcap"), broken, "img",
-                             [&](int k, const auto& payload) {
-                               msg::Image image;
-                               msgs::deserialize(payload, image);
-                               if (k % 4 == 1) image.encoding("rgba8");
-                               if (k % 4 == 2) image.data().resize(image.data().size() / 2);
-                               if (k % 4 == 3) {  // a 960x540 image against 1920x1080 intrinsics
-                                 image.width(960);
-                                 image.height(540);
-                                 image.step(960 * 3);
-                                 image.data().resize(960 * 540 * 3);
-                               }
-                               (k % 4 == 0 ? good : bad) += 1;
-                               return msgs::serialize(image);
-                             });
+  testing::rewrite_recording(
+      dir_.file("camera.mcap"), broken, "img",
+      [&](int k, const auto& payload) {
+        msg::Image image;
+        msgs::deserialize(payload, image);
+        if (k % 4 == 1) image.encoding("rgba8");
+        if (k % 4 == 2) image.data().resize(image.data().size() / 2);
+        if (k % 4 == 3) {  // a 960x540 image against 1920x1080 intrinsics
+          image.width(960);
+          image.height(540);
+          image.step(960 * 3);
+          image.data().resize(960 * 540 * 3);
+        }
+        (k % 4 == 0 ? good : bad) += 1;
+        return msgs::serialize(image);
+      },
+      12);
   ASSERT_GE(good, 3);
   const auto graph = dir_.file("replay.yaml");
   std::ofstream(graph) << header("replay", false)

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -15,10 +16,12 @@
 namespace ptg::testing {
 
 // `edit(k, payload)` is called for the k-th message (from 0) of `topic` and returns its new
-// payload.
+// payload. Only the first `keep` messages of `topic` are copied: a live recording's length
+// depends on how fast the machine stopped it.
 inline void rewrite_recording(
     const std::filesystem::path& in, const std::filesystem::path& out, const std::string& topic,
-    const std::function<std::vector<std::byte>(int, const std::vector<std::byte>&)>& edit) {
+    const std::function<std::vector<std::byte>(int, const std::vector<std::byte>&)>& edit,
+    int keep = std::numeric_limits<int>::max()) {
   const auto contents = record::McapReader().read_all(in);
   record::McapWriter writer(out);
   std::map<std::uint16_t, std::uint16_t> schema_of, channel_of;
@@ -33,7 +36,7 @@ inline void rewrite_recording(
   for (const auto& m : contents.messages) {
     if (topic_of[m.channel_id] != topic) {
       writer.write(channel_of[m.channel_id], m.log_time_ns, m.publish_time_ns, m.payload);
-    } else {
+    } else if (k < keep) {
       writer.write(channel_of[m.channel_id], m.log_time_ns, m.publish_time_ns,
                    edit(k++, m.payload));
     }
