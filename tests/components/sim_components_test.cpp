@@ -265,11 +265,12 @@ TEST(SimComponents, ACameraOnTheSpinningRobotSeesFromThePoseOfEachStamp) {
       << " detections: detections } }\n";
   const auto checked = graph::check_graph_file(file, component::builtin_registry());
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-  // From 0.3 s into the scenario: the robot turns away from person 1, 2 m ahead at t = 0 (out of
-  // the Kinect's 31 deg half-angle after about 1.1 s).
-  const std::int64_t origin =
-      std::chrono::system_clock::now().time_since_epoch().count() - 300'000'000;
-  (void)testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(1800), origin);
+  // The robot turns away from person 1, 2 m ahead at t = 0 (out of the Kinect's 31 deg
+  // half-angle after about 1.1 s). At half speed, from the run's start: a host that takes up to
+  // 1.5 s of wall time to start (the sanitizers, a loaded CI machine took 0.8 s) still sends
+  // detections while person 1 is in view, and 3.4 s of wall time reach 1.7 s of scenario time.
+  const std::int64_t origin = runtime::wall_now_ns();
+  (void)testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(3400), origin, {}, 0.5);
   const auto s = sim::load_scenario_or_throw(scenario);
   sim::CameraSimulator eye(s, "robot_camera");
   const auto& camera = eye.camera();

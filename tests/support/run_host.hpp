@@ -23,7 +23,8 @@ namespace ptg::testing {
 // Until `limit` has passed or `done` holds (polled every 50 ms). `origin`: the run's origin on
 // the wall clock, for tests that compute scenario times from stamps.
 // `speed`: a simulated clock that runs this fast (below 1: a loaded machine keeps up with
-// cameras that would drop frames in real time); 0: the wall clock.
+// cameras that would drop frames in real time), from `origin` when given, else from now; 0: the
+// wall clock.
 inline std::string run_host_for(const graph::ResolvedGraph& graph, const std::string& host,
                                 std::chrono::milliseconds limit,
                                 std::optional<std::int64_t> origin = std::nullopt,
@@ -31,7 +32,9 @@ inline std::string run_host_for(const graph::ResolvedGraph& graph, const std::st
   runtime::HostOptions o;
   o.host = host;
   if (origin) o.clock = runtime::GraphClock::wall(*origin);
-  if (speed > 0) o.clock = runtime::GraphClock::simulated(speed, runtime::wall_now_ns());
+  if (speed > 0) {
+    o.clock = runtime::GraphClock::simulated(speed, origin.value_or(runtime::wall_now_ns()));
+  }
   o.participant = dds::loopback_config(0, "test/" + host);
   auto log = std::make_shared<std::string>();
   auto mutex = std::make_shared<std::mutex>();
