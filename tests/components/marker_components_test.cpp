@@ -192,7 +192,7 @@ TEST_F(MarkerComponents, BrokenImagesAreRefusedByNameAndGoodOnesStillDetected) {
   // so that a loaded machine drops none of them.
   testing::run_host_for(
       checked.graph, "h", std::chrono::milliseconds(4000), std::nullopt,
-      [&] {
+      [&](const std::string&) {
         return fs::exists(dir_.file("camera.mcap")) &&
                fs::file_size(dir_.file("camera.mcap")) > 70e6;
       },

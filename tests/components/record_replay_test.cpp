@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -46,9 +47,8 @@ class RecordReplay : public ::testing::Test {
     return checked;
   }
 
-  template <class Done>
-  std::string run(const graph::CheckedGraph& g, Done done,
-                  std::chrono::milliseconds limit = std::chrono::milliseconds(15000)) {
+  std::string run(const graph::CheckedGraph& g, std::chrono::milliseconds limit,
+                  const std::function<bool(const std::string& log)>& done = {}) {
     return testing::run_host_for(g.graph, "h", limit, std::nullopt, done);
   }
 
@@ -61,8 +61,12 @@ class RecordReplay : public ::testing::Test {
              "  rec: { type: sink.record, host: h, params: { file: " +
              file.string() + ", chunk_kib: " + std::to_string(chunk_kib) +
              " }, inputs: { probe: { topic: probes/raw, depth: 2000 } } }\n");
-    const auto log = run(
-        g, [&] { return false; }, std::chrono::milliseconds(count * 1000 / 400 + 1500));
+    // Until the source has sent them all (at 400 Hz nominally, slower under the sanitizers on
+    // a loaded machine); stopping drains the recorder's queue.
+    const auto sent_all = "sent all " + std::to_string(count) + " probes";
+    const auto log = run(g, std::chrono::milliseconds(15000), [&](const std::string& so_far) {
+      return so_far.find(sent_all) != std::string::npos;
+    });
     EXPECT_NE(log.find("recorded " + std::to_string(count) + " messages on 1 topics"),
               std::string::npos)
         << log;
@@ -78,8 +82,7 @@ class RecordReplay : public ::testing::Test {
              report.string() +
              // Deep: the player sends a burst per tick, and the count must be exact.
              " }, inputs: { probes: { topic: probes/raw, depth: 2000 } } }\n");
-    const auto log = run(
-        g, [] { return false; }, std::chrono::milliseconds(2500));
+    const auto log = run(g, std::chrono::milliseconds(2500));
     std::ifstream in(report);
     std::stringstream text;
     text << in.rdbuf();
@@ -186,8 +189,7 @@ TEST_F(RecordReplay, AnExistingRecordingIsNeverOverwritten) {
       "}\n"
       "  rec: { type: sink.record, host: h, params: { file: " +
       file.string() + " }, inputs: { probe: p } }\n");
-  const auto log = run(
-      g, [] { return false; }, std::chrono::milliseconds(500));
+  const auto log = run(g, std::chrono::milliseconds(500));
   EXPECT_NE(log.find("exists: refusing to overwrite it (set overwrite: true)"), std::string::npos)
       << log;
   EXPECT_EQ(fs::file_size(file), size);

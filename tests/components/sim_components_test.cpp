@@ -157,7 +157,7 @@ TEST(SimComponents, CamerasSendExactlyTheCoresFramesOnTheRunsGrid) {
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
   const std::int64_t origin =
       std::chrono::system_clock::now().time_since_epoch().count() - 3'000'000'000;
-  (void)testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(2500), origin);
+  (void)testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(5000), origin);
   const auto s = sim::load_scenario_or_throw(scenario);
   sim::CameraSimulator kinect(s, "kinect_a"), hd(s, "marker_cam");
   const auto& kc = kinect.camera();
@@ -230,8 +230,9 @@ TEST(SimComponents, CamerasSendExactlyTheCoresFramesOnTheRunsGrid) {
       ++images;
     }
   }
-  // At least two of each in 2.5 s: a Kinect frame under the sanitizers on a loaded 2-core
-  // machine takes several hundred ms to render, so more cannot be promised.
+  // At least two of each in 5 s: a Kinect frame under the sanitizers on a loaded 2-core
+  // machine takes several hundred ms to render, and the recorder's shallow queues drop the
+  // oldest, so more cannot be promised.
   EXPECT_GE(depths.size(), 2U);
   EXPECT_GE(clouds, 2U);
   EXPECT_GE(infos, 2U);

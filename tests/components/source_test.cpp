@@ -150,7 +150,9 @@ TEST_F(Source, PcdSourcePlaysAGrabberRecordingAtItsOwnPace) {
       << " }, inputs: { point_cloud: cam/points } }\n";
   const auto checked = graph::check_graph_file(file, component::builtin_registry());
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-  (void)ptg::testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(1500));
+  // The names space the three clouds 0.52 s apart; each read and recording of a 1.8 MB PCD
+  // takes a while under the sanitizers. loop: false, so a longer run adds none.
+  (void)ptg::testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(4000));
   const auto contents = record::McapReader().read_all(recording);
   ASSERT_EQ(contents.messages.size(), 3U);
   std::vector<std::int64_t> stamps;

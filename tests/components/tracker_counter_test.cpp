@@ -46,10 +46,12 @@ class TrackerCounter : public ::testing::Test {
     return g;
   }
 
-  std::string run(const std::string& text, std::chrono::milliseconds how_long) const {
+  // `speed`: as testing::run_host_for (0: the wall clock).
+  std::string run(const std::string& text, std::chrono::milliseconds how_long,
+                  double speed = 0) const {
     const auto file = dir_ / "graph.yaml";
     std::ofstream(file) << text;
-    return testing::check_and_run(file, "h", how_long);
+    return testing::check_and_run(file, "h", how_long, speed);
   }
 
   fs::path dir_;
@@ -64,7 +66,7 @@ TEST_F(TrackerCounter, TracksComeAtTheTrackersRateWhateverTheNumberOfCameras) {
                          "  scores: { type: eval.tracks, host: h, params: { "
                          "log_every_s: 1 }, inputs: { truth: truth, tracks: "
                          "tracks } }\n"),
-          std::chrono::milliseconds(3000));
+          std::chrono::milliseconds(6000), 0.5);
   const auto contents = record::McapReader().read_all(recording);
   std::map<std::uint16_t, std::string> topic;
   for (const auto& c : contents.channels) topic[c.id] = c.topic;
@@ -73,7 +75,8 @@ TEST_F(TrackerCounter, TracksComeAtTheTrackersRateWhateverTheNumberOfCameras) {
     tracks += topic[m.channel_id] == "tracks" ? 1 : 0;
     detections += topic[m.channel_id] == "detections" ? 1 : 0;
   }
-  // 3 s: about 30 tracks messages for about 270 detection messages.
+  // 3 s of graph time (6 s of wall time at half speed, so that a loaded machine under the
+  // sanitizers keeps up): about 30 tracks messages for about 270 detection messages.
   EXPECT_GE(tracks, 20U) << log;
   EXPECT_LE(tracks, 32U) << log;
   EXPECT_GE(detections, 6 * tracks) << log;

@@ -20,15 +20,15 @@
 
 namespace ptg::testing {
 
-// Until `limit` has passed or `done` holds (polled every 50 ms). `origin`: the run's origin on
-// the wall clock, for tests that compute scenario times from stamps.
-// `speed`: a simulated clock that runs this fast (below 1: a loaded machine keeps up with
-// cameras that would drop frames in real time), from `origin` when given, else from now; 0: the
-// wall clock.
+// Until `limit` has passed or `done` holds of the log so far (polled every 50 ms). `origin`: the
+// run's origin on the wall clock, for tests that compute scenario times from stamps. `speed`: a
+// simulated clock that runs this fast (below 1: a loaded machine keeps up with cameras that would
+// drop frames in real time), from `origin` when given, else from now; 0: the wall clock.
 inline std::string run_host_for(const graph::ResolvedGraph& graph, const std::string& host,
                                 std::chrono::milliseconds limit,
                                 std::optional<std::int64_t> origin = std::nullopt,
-                                const std::function<bool()>& done = {}, double speed = 0) {
+                                const std::function<bool(const std::string& log)>& done = {},
+                                double speed = 0) {
   runtime::HostOptions o;
   o.host = host;
   if (origin) o.clock = runtime::GraphClock::wall(*origin);
@@ -45,7 +45,11 @@ inline std::string run_host_for(const graph::ResolvedGraph& graph, const std::st
   runtime::HostRuntime runtime(graph, o);
   runtime.start();
   const auto until = std::chrono::steady_clock::now() + limit;
-  while (!(done && done()) && std::chrono::steady_clock::now() < until) {
+  const auto finished = [&] {
+    const std::lock_guard lock(*mutex);
+    return done && done(*log);
+  };
+  while (!finished() && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   runtime.stop();
