@@ -1,7 +1,7 @@
-# A lab with a mobile robot (seed 004): two fixed Kinect v1, a third Kinect where the robot's
-# own camera would be, people walking about, the robot carrying the AprilTag cube.
-# The simulator's cameras are fixed: `robot_camera` stands at the robot's start, looking ahead
-# (a camera riding on the robot is not simulated yet).
+# A lab with a mobile robot (seed 004): two fixed Kinect v1 in opposite corners, people walking
+# about, the robot carrying the AprilTag cube and its own Kinect v1 (`robot_camera`, mounted on
+# the base's front). `ptsim calibration` gives the fixed Kinects in the world and robot_camera on
+# robot_base; configs/graphs/lab_mobile_robot.yaml places the base by marker fusion.
 name: lab
 seed: 5
 duration_s: 60
@@ -15,7 +15,9 @@ room:
 cameras:
   kinect1: { model: kinect1, position: [0.3, 0.3, 2.7], look_at: [4.5, 3.5, 0.9], seed: 1 }
   kinect2: { model: kinect1, position: [8.7, 6.7, 2.7], look_at: [4.5, 3.5, 0.9], seed: 2 }
-  robot_camera: { model: kinect1, position: [2.0, 3.5, 1.0], look_at: [6.0, 3.5, 1.0], seed: 9 }
+  # In the base frame (x forward, y left, z up, origin on the floor under the base centre), at
+  # 1.05 m on the bar in front of the mast (seed 004), looking straight ahead.
+  robot_camera: { model: kinect1, mount: robot, position: [0.30, 0.0, 1.05], look_at: [3.30, 0.0, 1.05], seed: 9 }
 
 people:
   - { id: 1, height_m: 1.78, path: { kind: waypoints, points: [[1.5, 1.5], [7.5, 1.5], [7.5, 5.5], [1.5, 5.5]], loop: true, speed_mps: 1.0 } }

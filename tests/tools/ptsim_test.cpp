@@ -104,7 +104,7 @@ TEST_F(Ptsim, PreviewAndCalibrationDescribeTheRig) {
 // scenario without rewriting its calibration would place every detection wrongly.
 TEST_F(Ptsim, CommittedCalibrationsMatchTheirScenarios) {
   for (const char* rig :
-       {"demo", "or", "doorway", "tof_lab", "marker_bench", "marker_lab", "marker_spin"}) {
+       {"demo", "or", "doorway", "tof_lab", "marker_bench", "marker_lab", "marker_spin", "lab"}) {
     const auto written = dir_ / (std::string(rig) + ".yaml");
     const auto scenario = "configs/scenarios/" + std::string(rig) + ".yaml";
     ASSERT_EQ(ptsim({"calibration", scenario, "-o", written.string()}).status, 0) << rig;
