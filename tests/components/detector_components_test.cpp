@@ -45,8 +45,10 @@ std::string source(const std::string& relative) {
   return (fs::path(PTG_SOURCE_DIR) / relative).string();
 }
 
-std::string run(const fs::path& file, int ms) {
-  return testing::check_and_run(file, "h", std::chrono::milliseconds(ms));
+// `graph_ms` of graph time on a half-speed clock: a loaded machine keeps up with the cameras
+// (the ceiling camera's people pass in a 2 s window; the floor test pairs two detectors' frames).
+std::string run(const fs::path& file, int graph_ms) {
+  return testing::check_and_run(file, "h", std::chrono::milliseconds(2 * graph_ms), 0.5);
 }
 
 std::string header(const std::string& name, bool calibrated) {
