@@ -73,11 +73,12 @@ class TagDetectorComponent final : public Component {
 
   void stop(Context& ctx) override {
     const auto s = detector_ ? detector_->stats() : marker::TagDetectorStats{};
-    ctx.log(LogLevel::kInfo, std::to_string(s.frames) + " images, " + std::to_string(s.tags) +
-                                 " tags; " + std::to_string(s.full_scans) + " full scans, " +
-                                 std::to_string(s.roi_scans) + " region searches (" +
-                                 std::to_string(s.roi_misses) + " fell back); refused " +
-                                 std::to_string(refusals_.count()) + " images");
+    ctx.log(LogLevel::kInfo,
+            std::to_string(s.frames) + " images, " + std::to_string(s.tags) + " tags (" +
+                std::to_string(s.ambiguous) + " with an ambiguous pose); " +
+                std::to_string(s.full_scans) + " full scans, " + std::to_string(s.roi_scans) +
+                " region searches (" + std::to_string(s.roi_misses) + " fell back); refused " +
+                std::to_string(refusals_.count()) + " images");
   }
 
  private:

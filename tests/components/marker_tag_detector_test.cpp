@@ -240,6 +240,46 @@ double angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle() * 180 / M_PI;
 }
 
+// IPPE's two poses of a square: a tag about 25 pixels wide seen face on (as a Kinect v1's colour
+// image sees the demo cube's tags at 5 m) fits both nearly equally well, and the better fit is
+// not always the nearer to the truth (here 20.6 degrees off at yaw 8, the other 7.5). A large
+// tag seen at an angle fits one pose only.
+TEST(TagDetectorPose, ASmallTagSeenFaceOnHasTwoPosesThatFitAlike) {
+  constexpr double kSize = 0.24;
+  TagDetectorConfig config;
+  config.tag_size_m = kSize;
+  struct Case {
+    double distance_m, yaw_deg;
+    bool ambiguous;
+  };
+  for (const auto [d, yaw, ambiguous] :
+       {Case{13, 0, true}, Case{13, 8, true}, Case{2, 40, false}}) {
+    const Eigen::Isometry3d truth = facing({0.3, -0.2, d}, yaw, 4);
+    TagDetector detector(config, fullhd());
+    const auto found =
+        detector.detect(pixels(render({{3, truth}}, kSize, fullhd())), kWidth, kHeight);
+    ASSERT_EQ(found.size(), 1U) << d << " m, yaw " << yaw;
+    const auto& o = found.front();
+    const double apart = angle_deg(o.camera_T_tag.linear(), o.other_camera_T_tag.linear());
+    const double error = angle_deg(o.camera_T_tag.linear(), truth.linear());
+    const double other_error = angle_deg(o.other_camera_T_tag.linear(), truth.linear());
+    std::printf(
+        "%.0f m, yaw %.0f deg: the other pose %.1f deg away, weight %.3g; errors %.1f and "
+        "%.1f deg\n",
+        d, yaw, apart, o.other_pose_weight, error, other_error);
+    EXPECT_EQ(detector.stats().ambiguous, ambiguous ? 1U : 0U);
+    if (ambiguous) {
+      EXPECT_GT(o.other_pose_weight, 0.1) << d << " m, yaw " << yaw;
+      EXPECT_GT(apart, 5) << "two distinct poses";
+      EXPECT_LT(std::min(error, other_error), apart) << "the truth lies near one of them";
+    } else {
+      EXPECT_LT(o.other_pose_weight, 1e-6) << d << " m, yaw " << yaw;
+      EXPECT_LT(error, 1);
+      EXPECT_GT(other_error, 30) << "the other pose is far from the truth";
+    }
+  }
+}
+
 TEST(TagDetectorPose, RenderedTagPoseWithin5MmAnd1DegreeFrom1To3M) {
   constexpr double kSize = 0.24;  // the demo cube's tags
   TagDetectorConfig config;

@@ -17,6 +17,18 @@
 namespace ptg::marker {
 namespace {
 
+// OpenCV's rotation vector and translation as camera_T_tag.
+Eigen::Isometry3d isometry_of(const cv::Mat& rvec, const cv::Mat& tvec) {
+  cv::Matx33d rotation;
+  cv::Rodrigues(rvec, rotation);
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) out.linear()(i, k) = rotation(i, k);
+    out.translation()(i) = tvec.at<double>(i);
+  }
+  return out;
+}
+
 bool finite(double v) {
   return std::isfinite(v);
 }
@@ -209,29 +221,31 @@ struct TagDetector::Impl {
                                             {t.corners_px[2].x(), t.corners_px[2].y()},
                                             {t.corners_px[1].x(), t.corners_px[1].y()},
                                             {t.corners_px[0].x(), t.corners_px[0].y()}};
-    cv::Mat rvec, tvec;
-    cv::solvePnP(object_points, image, camera_matrix, distortion, rvec, tvec, false,
-                 cv::SOLVEPNP_IPPE_SQUARE);
+    // IPPE gives both poses that fit a square's homography. A small or frontal tag fits both
+    // almost equally well (the pose ambiguity of planar targets): the better fit is then not
+    // always the true one.
+    std::vector<cv::Mat> rvecs, tvecs;
+    cv::solvePnPGeneric(object_points, image, camera_matrix, distortion, rvecs, tvecs, false,
+                        cv::SOLVEPNP_IPPE_SQUARE);
     // IPPE is exact on the homography, not the reprojection minimiser; a few Levenberg-Marquardt
     // steps make the residuals (and so the covariance below) those of the maximum likelihood.
-    cv::solvePnPRefineLM(object_points, image, camera_matrix, distortion, rvec, tvec);
-    std::vector<cv::Point2d> projected;
-    cv::Mat jacobian;  // 8 x (3 rvec, 3 tvec, 2 focal, 2 centre, distortion) (calib3d.hpp)
-    cv::projectPoints(object_points, rvec, tvec, camera_matrix, distortion, projected, jacobian);
-    double squared = 0;
-    for (std::size_t k = 0; k < 4; ++k) {
-      const cv::Point2d e = projected[k] - image[k];
-      squared += e.dot(e);
+    std::vector<double> squared(rvecs.size(), 0);  // sum over the 8 coordinates
+    std::vector<cv::Mat> jacobians(rvecs.size());  // 8 x (3 rvec, 3 tvec, 2 focal, 2 centre, ...)
+    for (std::size_t k = 0; k < rvecs.size(); ++k) {
+      cv::solvePnPRefineLM(object_points, image, camera_matrix, distortion, rvecs[k], tvecs[k]);
+      std::vector<cv::Point2d> projected;
+      cv::projectPoints(object_points, rvecs[k], tvecs[k], camera_matrix, distortion, projected,
+                        jacobians[k]);
+      for (std::size_t c = 0; c < 4; ++c) {
+        const cv::Point2d e = projected[c] - image[c];
+        squared[k] += e.dot(e);
+      }
     }
-    t.reprojection_error_px = std::sqrt(squared / 4);
-
-    cv::Matx33d rotation;
-    cv::Rodrigues(rvec, rotation);
-    t.camera_T_tag.setIdentity();
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) t.camera_T_tag.linear()(i, j) = rotation(i, j);
-      t.camera_T_tag.translation()(i) = tvec.at<double>(i);
-    }
+    const std::size_t best =
+        rvecs.size() > 1 && squared[1] < squared[0] ? std::size_t{1} : std::size_t{0};
+    const cv::Mat& jacobian = jacobians[best];
+    t.reprojection_error_px = std::sqrt(squared[best] / 4);
+    t.camera_T_tag = isometry_of(rvecs[best], tvecs[best]);
 
     // Gauss-Newton covariance of the pose from the corners' pixel noise, ordered (t, r).
     Eigen::Matrix<double, 8, 6> j;
@@ -252,6 +266,18 @@ struct TagDetector::Impl {
       // A degenerate view (the tag edge-on): the pose says nothing; a huge but finite variance
       // lets a Kalman filter ignore it without NaNs.
       cov = Eigen::Matrix<double, 6, 6>::Identity() * 1e6;
+    }
+    t.other_camera_T_tag = t.camera_T_tag;
+    t.other_pose_weight = 0;
+    if (rvecs.size() > 1) {
+      // The two poses' likelihoods under Gaussian corner noise of `sigma` per coordinate. Not
+      // folded into the covariance: on lab_mobile_robot, where every tag is ambiguous, adding
+      // the other pose's second moment let more flipped views into the fusion (components/marker
+      // README, "Ambiguous poses").
+      const std::size_t other = 1 - best;
+      t.other_camera_T_tag = isometry_of(rvecs[other], tvecs[other]);
+      const double log_ratio = (squared[other] - squared[best]) / (2 * sigma * sigma);
+      t.other_pose_weight = 1 / (1 + std::exp(std::min(log_ratio, 700.0)));
     }
     // Symmetric to the last bit, row-major.
     Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(t.covariance.data()) =
@@ -425,6 +451,9 @@ std::vector<TagObservation> TagDetector::detect(const ImageView& view) {
   for (auto& t : found) m.estimate_pose(t);
   m.previous = found;
   m.stats.tags += found.size();
+  m.stats.ambiguous += static_cast<std::uint64_t>(
+      std::count_if(found.begin(), found.end(),
+                    [](const TagObservation& t) { return t.other_pose_weight > 0.01; }));
   return found;
 }
 

@@ -67,6 +67,12 @@ struct TagObservation {
   // of the 4 corners' projections (cv::projectPoints) and s = max(0.5 px, reprojection RMS).
   std::array<double, 36> covariance{};
   double reprojection_error_px = 0;  // RMS over the 4 corners
+  // The other pose that fits a square's four corners (IPPE's second solution; the same pose
+  // when there is none), and its likelihood against this one's under the covariance's corner
+  // noise: w = L_other / (L_this + L_other), 0 (unambiguous) .. 0.5 (either). A small tag seen
+  // face on is ambiguous, and the better fit may be the wrong one.
+  Eigen::Isometry3d other_camera_T_tag = Eigen::Isometry3d::Identity();
+  double other_pose_weight = 0;
 };
 
 struct TagDetectorStats {
@@ -76,7 +82,8 @@ struct TagDetectorStats {
   std::uint64_t roi_misses = 0;  // ROI found fewer tags than the frame before: full scan too
   std::uint64_t rejected_margin = 0;
   std::uint64_t rejected_hamming = 0;
-  std::uint64_t tags = 0;  // observations returned
+  std::uint64_t tags = 0;       // observations returned
+  std::uint64_t ambiguous = 0;  // of those, other_pose_weight above 0.01
 };
 
 // How the last frame was searched.
