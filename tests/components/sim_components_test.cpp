@@ -52,8 +52,7 @@ TEST(SimComponents, PublishTheScenarioAtTheirStampsWithConsistentTruth) {
   const auto checked = graph::check_graph_file(file, component::builtin_registry());
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
   // The run starts 2 s into the scenario's past: every stamp is counted from this origin.
-  const std::int64_t origin =
-      std::chrono::system_clock::now().time_since_epoch().count() - 2'000'000'000;
+  const std::int64_t origin = runtime::wall_now_ns() - 2'000'000'000;
   (void)testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(1500), origin);
   const auto contents = record::McapReader().read_all(recording);
   std::map<std::uint16_t, std::string> topic;
@@ -155,8 +154,7 @@ TEST(SimComponents, CamerasSendExactlyTheCoresFramesOnTheRunsGrid) {
                       << " camera_info: k/info, image: hd/image } }\n";
   const auto checked = graph::check_graph_file(file, component::builtin_registry());
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-  const std::int64_t origin =
-      std::chrono::system_clock::now().time_since_epoch().count() - 3'000'000'000;
+  const std::int64_t origin = runtime::wall_now_ns() - 3'000'000'000;
   (void)testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(5000), origin);
   const auto s = sim::load_scenario_or_throw(scenario);
   sim::CameraSimulator kinect(s, "kinect_a"), hd(s, "marker_cam");

@@ -451,9 +451,9 @@ std::vector<TagObservation> TagDetector::detect(const ImageView& view) {
   for (auto& t : found) m.estimate_pose(t);
   m.previous = found;
   m.stats.tags += found.size();
-  m.stats.ambiguous += static_cast<std::uint64_t>(
-      std::count_if(found.begin(), found.end(),
-                    [](const TagObservation& t) { return t.other_pose_weight > 0.01; }));
+  m.stats.ambiguous += static_cast<std::uint64_t>(std::count_if(
+      found.begin(), found.end(),
+      [](const TagObservation& t) { return t.other_pose_weight > kAmbiguousPoseWeight; }));
   return found;
 }
 

@@ -75,6 +75,9 @@ struct TagObservation {
   double other_pose_weight = 0;
 };
 
+// An observation whose other pose weighs more than this is counted ambiguous.
+constexpr double kAmbiguousPoseWeight = 0.01;
+
 struct TagDetectorStats {
   std::uint64_t frames = 0;
   std::uint64_t full_scans = 0;  // whole-frame searches, fallbacks included
@@ -83,7 +86,7 @@ struct TagDetectorStats {
   std::uint64_t rejected_margin = 0;
   std::uint64_t rejected_hamming = 0;
   std::uint64_t tags = 0;       // observations returned
-  std::uint64_t ambiguous = 0;  // of those, other_pose_weight above 0.01
+  std::uint64_t ambiguous = 0;  // of those, other_pose_weight above kAmbiguousPoseWeight
 };
 
 // How the last frame was searched.
