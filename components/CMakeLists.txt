@@ -12,7 +12,7 @@ ptg_library(ptg_source_io SOURCES source/readers.cpp source/openni2_camera.cpp
   DEPS ptg_msgs ptg_source_core
   PRIVATE_DEPS ptg_msgs_pcl ptg_msgs_cv ptg::dep::pcl ptg::dep::opencv ptg::dep::openni2)
 
-# The simulator: scenarios, motion, ray casting, device models (issue 5). Plain C++.
+# The simulator: scenarios, motion, ray casting, device models. Plain C++.
 ptg_library(ptg_sim_core
   SOURCES sim/core/scenario.cpp sim/core/motion.cpp sim/core/render.cpp sim/core/sensors.cpp
           sim/core/camera_sim.cpp sim/core/preview.cpp sim/core/truth.cpp
@@ -22,14 +22,14 @@ ptg_library(ptg_sim_core
 ptg_library(ptg_sim_scenario SOURCES sim/scenario_file.cpp
   DEPS ptg_sim_core ptg_diagnostics PRIVATE_DEPS ptg::dep::yaml)
 
-# The people tracker (issue 6): assignment, constant-velocity Kalman filter, multi-camera fusion
+# The people tracker: assignment, constant-velocity Kalman filter, multi-camera fusion
 # in stamp order, EM estimation of its noise. Plain C++.
 ptg_library(ptg_tracker_core
   SOURCES tracker/core/assignment.cpp tracker/core/kalman.cpp tracker/core/tracker.cpp
           tracker/core/em.cpp
   DEPS ptg::dep::eigen)
 
-# The people-flow counter (issue 6, seed 003 section 2.4.4): zones, trajectories, the event log
+# The people-flow counter (seed 003 section 2.4.4): zones, trajectories, the event log
 # that keeps totals across restarts. Plain C++.
 ptg_library(ptg_counter_core
   SOURCES counter/core/zones.cpp counter/core/flow_counter.cpp counter/core/event_log.cpp
@@ -38,7 +38,7 @@ ptg_library(ptg_counter_core
 ptg_library(ptg_counter_zones SOURCES counter/zones_file.cpp
   DEPS ptg_counter_core ptg_diagnostics PRIVATE_DEPS ptg::dep::yaml)
 
-# pteval's metrics (issue 6): CLEAR MOT, IDF1, HOTA, flow counts, masks, poses, tables, JSON,
+# pteval's metrics: CLEAR MOT, IDF1, HOTA, flow counts, masks, poses, tables, JSON,
 # SVG plots. Plain C++; pairs objects with the tracker's own assignment.
 ptg_library(ptg_eval_core
   SOURCES eval/core/align.cpp eval/core/clear_mot.cpp eval/core/detection_metrics.cpp eval/core/idf1.cpp eval/core/hota.cpp
@@ -54,7 +54,7 @@ ptg_library(ptg_eval_msgs SOURCES eval/convert.cpp DEPS ptg_eval_core ptg_counte
 ptg_library(ptg_geometry_core SOURCES util/core/voxel_grid.cpp util/core/kd_tree.cpp
   DEPS ptg::dep::eigen)
 
-# The people detectors (issue 7): ground-based (seed 004), ground planes by RANSAC, top-view
+# The people detectors: ground-based (seed 004), ground planes by RANSAC, top-view
 # heads (seed 003), per-user segmentation (seed 001). Plain C++.
 ptg_library(ptg_detector_core
   SOURCES detector/core/ground_based.cpp detector/core/ground_plane.cpp
@@ -91,11 +91,11 @@ ptg_library(ptg_tof_core SOURCES tof/core/propagator.cpp
 ptg_library(ptg_tof_replay SOURCES tof/sim_replay.cpp
   DEPS ptg_tof_core ptg_sim_core ptg_eval_core ptg_geometry_core)
 
-# marker.tag_detector's core (issue 9, seed 004): AprilTag 36h11 through libapriltag, poses by
+# marker.tag_detector's core (seed 004): AprilTag 36h11 through libapriltag, poses by
 # OpenCV's IPPE_SQUARE, region-of-interest tracking. Plain header; both libraries inside the .cpp.
 ptg_library(ptg_marker_core SOURCES marker/core/tag_detector.cpp
   DEPS ptg::dep::eigen PRIVATE_DEPS ptg::dep::apriltag ptg::dep::opencv)
-# marker.fusion's core (issue 9, seed 004): the cube model, the two Kalman levels, odometry
+# marker.fusion's core (seed 004): the cube model, the two Kalman levels, odometry
 # refinement. Plain C++ and Eigen.
 ptg_library(ptg_marker_fusion SOURCES marker/core/cube_model.cpp marker/core/cube_fusion.cpp
                                       marker/core/odometry_refinement.cpp

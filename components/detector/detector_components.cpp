@@ -1,4 +1,4 @@
-// The people detectors (issue 7), which run on the host of their camera and send only
+// The people detectors, which run on the host of their camera and send only
 // Detections in the world frame. The algorithms are components/detector/core.
 #include <cstring>
 #include <deque>

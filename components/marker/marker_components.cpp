@@ -1,5 +1,5 @@
 // marker.tag_detector (next to each FullHD camera) and marker.fusion (on the master): the robot's
-// AprilTag cube located in the world (issue 9, seed 004). The algorithms are components/marker/
+// AprilTag cube located in the world (seed 004). The algorithms are components/marker/
 // core; these adapters check messages, look up camera poses at each image's stamp and convert.
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// The simulator's components (issue 5): cameras that render a scenario, its ground truth, and
+// The simulator's components: cameras that render a scenario, its ground truth, and
 // truth turned into detections. The algorithms live in components/sim/core; this file turns
 // their frames into messages. Scenario time is graph time since the run's origin, so cameras on
 // different hosts of one run render the same instants.

@@ -1,4 +1,4 @@
-# The flow counter's accuracy scene (issue 6): the doorway_flow scenario's ~200 crossings seen by
+# The flow counter's accuracy scene: the doorway_flow scenario's ~200 crossings seen by
 # the ceiling camera (its detections simulated from the ground truth: 10% missed, false ones,
 # 5 cm noise), tracked by tracker.people, counted by counter.flow, recorded with the truth:
 #

@@ -1,4 +1,4 @@
-# detector.topview_heads' accuracy scene (issue 7, seed 003): the doorway's ceiling Kinect v1, its
+# detector.topview_heads' accuracy scene (seed 003): the doorway's ceiling Kinect v1, its
 # heads recorded with the truth for pteval (the command behind the detector README's figure):
 #
 #   ptgraph run configs/graphs/doorway_heads.yaml --local --clock sim --duration 60

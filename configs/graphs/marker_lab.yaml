@@ -1,4 +1,4 @@
-# The robot localised by its AprilTag cube (issue 9, seed 004) in the simulated lab of
+# The robot localised by its AprilTag cube (seed 004) in the simulated lab of
 # configs/scenarios/marker_lab.yaml: three FullHD marker cameras on three client hosts, each with
 # its tag detector next to it (the images never leave the host); the master fuses the tags of
 # every camera into the robot's pose and the frames world -> cube -> robot_base, carried between
@@ -59,7 +59,7 @@ components:
     outputs:
       pose: { topic: robot/pose, external: true }
       transforms: { topic: tf, external: true }
-  cube_pose:   # the cube's own pose too, for pteval poses --frame cube (the issue's accuracy goal)
+  cube_pose:   # the cube's own pose too, for pteval poses --frame cube (the 1 cm / 1 deg goal)
     type: marker.fusion
     host: master
     params: { cube: configs/markers/cube.yaml, pose_frame: cube }

@@ -1,4 +1,4 @@
-# Seed 004's drag, measured (issue 9): the robot spins on the spot at 0.5 rad/s
+# Seed 004's drag, measured: the robot spins on the spot at 0.5 rad/s
 # (configs/scenarios/marker_spin.yaml) while its own Kinect sweeps past two people standing 2 and
 # 3 m away. Three FullHD marker cameras register the robot through its cube, without odometry
 # (the seed's setting). The robot camera's people are detected once and placed twice, side by

@@ -1,4 +1,4 @@
-# The OR scene tracked end to end with the real people detectors (issue 7): each of the four
+# The OR scene tracked end to end with the real people detectors: each of the four
 # corner Kinect v2 clouds (512x424, xyz only: the detectors run without the HOG stage) into its
 # detector.ground_based, the detections into tracker.people, recorded with the truth for pteval:
 #

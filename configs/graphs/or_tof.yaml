@@ -1,4 +1,4 @@
-# The ToF propagator (issue 8, seed 000) on the OR rig with the real ground-truth path: the four
+# The ToF propagator (seed 000) on the OR rig with the real ground-truth path: the four
 # corner Kinects' per-user clouds (detector.users), fused on the master (fusion.users), sent to
 # the ToF hosts over the table as their late ground truth. Each propagator's segmentation is
 # recorded with sim.tof's truth masks for pteval (one recorder per topic of a type):

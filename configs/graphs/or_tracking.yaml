@@ -1,4 +1,4 @@
-# The tracker's accuracy scene (issue 6): the OR scenario's five staff members seen by its four
+# The tracker's accuracy scene: the OR scenario's five staff members seen by its four
 # corner Kinects, each camera's detections simulated from the ground truth (10% missed, about
 # 5% false, 5 cm noise, a 5 cm calibration error per camera), fused by tracker.people, recorded
 # with the truth for pteval:

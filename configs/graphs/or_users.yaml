@@ -1,4 +1,4 @@
-# The per-user pipeline (issue 7, seed 001) on one of the OR's corner Kinect v2: its depth into
+# The per-user pipeline (seed 001) on one of the OR's corner Kinect v2: its depth into
 # detector.users, the user clouds into fusion.users, recorded with the truth for pteval:
 #
 #   ptgraph run configs/graphs/or_users.yaml --local --clock sim --speed 0.2 --duration 60

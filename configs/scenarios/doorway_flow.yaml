@@ -1,4 +1,4 @@
-# The flow counter's accuracy scene (issue 6, seed 003): about 200 crossings of a double door in
+# The flow counter's accuracy scene (seed 003): about 200 crossings of a double door in
 # 520 s under the ceiling camera: two people going back and forth on their own (in the door's
 # outer lanes, x = 2.05 and 3.95), a pair walking side by side in the middle (x = 3.0 and 0.45 m
 # beside it), and eight U-turns at the door that must not count. People meeting in the door pass

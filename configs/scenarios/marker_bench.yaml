@@ -1,4 +1,4 @@
-# The tag detector's benchmark (tools/bench/tag_bench.cpp, issue 9): one FullHD marker camera at
+# The tag detector's benchmark (tools/bench/tag_bench.cpp): one FullHD marker camera at
 # the cube's height and the robot driving straight away from it and back, so that the cube's
 # centre is 0.5 to 5.1 m from the camera. Nothing else moves.
 name: marker_bench

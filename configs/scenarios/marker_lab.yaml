@@ -1,4 +1,4 @@
-# Marker fusion (issue 9): three FullHD marker cameras in three corners of a 7 x 6 m lab see the
+# Marker fusion: three FullHD marker cameras in three corners of a 7 x 6 m lab see the
 # robot's AprilTag cube while the robot drives a loop through the middle of the room, stopping
 # at each corner to turn on the spot at 0.5 rad/s. Its own Kinect v1 (`robot_camera`, mounted
 # on the base's front) sees the two people at times. `ptsim calibration` gives the marker

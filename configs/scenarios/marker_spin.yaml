@@ -1,4 +1,4 @@
-# Marker fusion while the robot turns on the spot (issue 9): the robot spins at 0.5 rad/s in
+# Marker fusion while the robot turns on the spot: the robot spins at 0.5 rad/s in
 # the middle of a 7 x 6 m lab for the whole run, its Kinect v1 (`robot_camera`, on the base's
 # front) sweeping past two people standing 2 m and 3 m away; three FullHD marker cameras in the
 # corners see the cube's faces go round. What "tracks drag while the robot turns" (seed 004) is

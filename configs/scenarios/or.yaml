@@ -1,6 +1,6 @@
 # An operating room (seeds 000, 001): four Kinect v2 in the corners, six ToF cameras in the
 # ceiling over the table, a FullHD camera on the robot's marker cube, a static robot arm at the
-# table, five staff members moving around the patient (the tracker's accuracy scene, issue 6).
+# table, five staff members moving around the patient (the tracker's accuracy scene).
 name: or
 seed: 3
 duration_s: 120

@@ -1,4 +1,4 @@
-# The ToF propagator's evaluation scene (issue 8, seed 000 section 4): a Kinect v2 (the delayed
+# The ToF propagator's evaluation scene (seed 000 section 4): a Kinect v2 (the delayed
 # ground truth) and ToF cameras around a 2 m x 2 m area where two people walk and stop, 0.6 m apart or more.
 # tof_0 and pmd_0 sit 31 cm beside the Kinect with the same view (the paper's set A); tof_45 ..
 # tof_180 look at the area from 45 to 180 degrees around it (its set B, table 2).

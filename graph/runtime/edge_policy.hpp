@@ -1,4 +1,4 @@
-// How the runtime binds an edge (DESIGN section 4, issue 4): its DDS topic name and its QoS.
+// How the runtime binds an edge (DESIGN section 4): its DDS topic name and its QoS.
 #pragma once
 
 #include <string>

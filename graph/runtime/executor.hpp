@@ -1,4 +1,4 @@
-// Execution for the runtime (issue 4): a thread pool sized to the cores, strands that run one
+// Execution for the runtime: a thread pool sized to the cores, strands that run one
 // component's callbacks one at a time and in order, and input ports whose bounded queues drop
 // the oldest message when the component is slower than its input, counting every drop. A slow
 // component never blocks a fast one: it only loses its own oldest inputs.

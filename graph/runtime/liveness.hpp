@@ -1,4 +1,4 @@
-// Which hosts are alive, from their heartbeats (issue 4: the master reports a host as lost
+// Which hosts are alive, from their heartbeats (the master reports a host as lost
 // within 2 s, and its return). Fed with (host, pid, local receive time); polled with the local
 // time, it returns what changed since the last poll. A new pid on a known host is a restart
 // (after a loss or not); the same pid after a loss is a return (a network that came back).

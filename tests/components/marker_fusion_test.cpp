@@ -1,4 +1,4 @@
-// marker.fusion's core (issue 9): the cube model and its file, the two Kalman levels on views
+// marker.fusion's core: the cube model and its file, the two Kalman levels on views
 // drawn from a known moving cube, outlier rejection, bad input, and odometry refinement.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// marker.tag_detector's core (issue 9): AprilTag's own photos against their ground-truth corners,
+// marker.tag_detector's core: AprilTag's own photos against their ground-truth corners,
 // poses of tags rendered from libapriltag's bitmaps at known poses, region-of-interest tracking
 // against a full scan of every frame, and bad input.
 #include <gtest/gtest.h>
@@ -86,8 +86,8 @@ double corner_error(const TagObservation& o, const TruthTag& t) {
 TEST(TagDetectorRealData, AprilTagPhotosYieldTheListedTagsWithin2Px) {
   const fs::path folder = testing::shared_data() / "apriltag";
   if (!fs::is_directory(folder)) GTEST_SKIP() << folder << " is absent (../shared/data)";
-  // The listed tags not matched within 2 px, by their first listed corner: one at most per image
-  // (issue 9), each with its reason.
+  // The listed tags not matched within 2 px, by their first listed corner: one at most per image,
+  // each with its reason.
   struct Miss {
     double x, y;
   };

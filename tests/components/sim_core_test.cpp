@@ -420,8 +420,8 @@ TEST(SimMotion, OdometryDriftsWithDistanceFromTheStart) {
 }
 
 TEST(SimMotion, WithoutATurnRateTheHeadingStillJumpsAtCorners) {
-  // lab.yaml's robot, which has no turn rate: positions and headings as they always were, the
-  // heading turning at once at each corner, no yaw rate and no angle turned on the spot.
+  // lab.yaml's robot, which has no turn rate: positions along its path, the heading turning at
+  // once at each corner, no yaw rate and no angle turned on the spot.
   const Motion m(load_scenario_or_throw(fs::path(PTG_SOURCE_DIR) / "configs/scenarios/lab.yaml"));
   const auto at = [&](double t) { return *m.robot(t); };
   const auto yaw = [](const RobotState& r) {

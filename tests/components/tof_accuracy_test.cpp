@@ -1,5 +1,5 @@
 // The ToF propagator (seed 000) on the simulator: the offline replay (components/tof/sim_replay),
-// scored per pixel against the person labels of each frame. Issue 8's goal at 1 s delay on the
+// scored per pixel against the person labels of each frame. The goal at 1 s delay on the
 // evaluation scene, beside the Kinect and on the narrow pmd_s3 with two people; 5 s late with and
 // without the refinement inside the propagation; two people keep their ids; ToF cameras opposite
 // and 135 degrees from the Kinect with only the Kinect's view as ground truth.
@@ -33,7 +33,7 @@ eval::PixelCounts tracked(const ReplayResult& r) {
   return c;
 }
 
-// Issue 8's goal on subset 2 (frames after the first ground truth applied).
+// The goal on subset 2 (frames after the first ground truth applied): precision and recall 0.95.
 void expect_goal(const ReplayResult& r) {
   EXPECT_GE(r.after_first_truth.precision(), 0.95);
   EXPECT_GE(r.after_first_truth.recall(), 0.95);
@@ -55,7 +55,7 @@ TEST(ToFPropagatorOnTheSimulator, MeetsTheGoalAtOneSecondBesideTheKinect) {
 
 // 5 s late: 200 frames between the ground truth and the newest frame. Refined every 0.1 s on the
 // way (refine_interval_s), the map stays on the person; splatted only, as seed 000 does, it
-// drifts off (subset 2 recall 0.913 against 0.987 on the whole scene when this was written).
+// drifts off (subset 2 recall 0.913 against 0.987 on the whole scene).
 TEST(ToFPropagatorOnTheSimulator, FiveSecondsLateStaysOnThePerson) {
   ReplayOptions o;
   o.camera = "tof_0";
@@ -98,8 +98,8 @@ TEST(ToFPropagatorOnTheSimulator, TwoPeopleKeepTheirIds) {
 
 // The pmd_s3's 40 x 30 degree view loses both walking people at every lap. A person walking back
 // in is found as they enter from the ground truth's last sighting, moved on (entry_prediction_s),
-// not only a second later when the ground truth of the entry arrives (0.936 without, when this
-// was written).
+// not only a second later when the ground truth of the entry arrives (subset 2 recall 0.936
+// without entry prediction).
 TEST(ToFPropagatorOnTheSimulator, TwoPeopleWalkingInAndOutOfANarrowView) {
   ReplayOptions o;
   o.camera = "pmd_0";
@@ -131,7 +131,7 @@ TEST(ToFPropagatorOnTheSimulator, OppositeTheKinectWithTheKinectsView) {
 // stops, the correspondences cover their legs, and the refinement must reach the rest across a
 // band where the camera never had a return (a no-return pixel measured now is foreground) and
 // must keep the background from learning the parts the ground truth leaves out (the key frame's
-// own map is masked too). Without either: subset 2 recall 0.886 when this was written.
+// own map is masked too). Without either: subset 2 recall 0.886.
 TEST(ToFPropagatorOnTheSimulator, ThreeQuartersAroundFromTheKinectWithTheKinectsView) {
   ReplayOptions o;
   o.camera = "tof_135";

@@ -1,5 +1,5 @@
 // The ToF propagator (seed 000) on synthetic frames: it follows a ground truth forward and labels
-// the target; every bad input of issue 8 (sizes, order, NaN depth, saturated amplitude, ground
+// the target; every bad input (sizes, order, NaN depth, saturated amplitude, ground
 // truth too old, from the future, empty); thinning; the ring buffer's bounds and its memory at
 // 10 s of 160 fps. The accuracy on the simulator is tof_accuracy_test.cpp.
 #include <gtest/gtest.h>
@@ -245,7 +245,7 @@ TEST(ToFPropagator, ThinsGroundTruthToItsRate) {
   EXPECT_EQ(p.stats().ground_truth_thinned, 35U);
 }
 
-// Issue 8: 10 s at 160 fps of 160x120 under 256 MB. The buffer drops what is older than
+// The goal: 10 s at 160 fps of 160x120 under 256 MB. The buffer drops what is older than
 // max_delay_s and never holds more than max_frames.
 TEST(ToFPropagator, TenSecondsAt160FpsStayUnder256MB) {
   PropagatorConfig config;

@@ -53,7 +53,7 @@ TEST_F(Golden, EveryExampleGraphIsValid) {
   }
 }
 
-// The error classes the issue lists, each covered by at least one golden file.
+// The error classes of graph validation, each covered by at least one golden file.
 TEST_F(Golden, EveryErrorClassHasAGoldenFile) {
   for (const char* name : {"unknown_top_level_key",
                            "unknown_component_type",

@@ -50,7 +50,7 @@ ptg_test(ptfloor_cli_test SOURCES ptfloor_test.cpp DEPS ptg_process ptg_graph pt
 target_compile_definitions(ptfloor_cli_test PRIVATE PTG_PTFLOOR="$<TARGET_FILE:ptfloor>"
                            PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ptfloor_cli_test ptfloor)
-# Issue 6's accuracy goals, scored by pteval on the simulated scenes, and the flow counter killed
+# The tracker's and the flow counter's accuracy goals, scored by pteval on the simulated scenes, and the flow counter killed
 # mid-run. Alone on the machine: a loaded machine delays messages on the simulated clock.
 ptg_test(accuracy_test SOURCES accuracy_test.cpp DEPS ptg_process ptg_record_core ptg_msgs
          LABELS "tools;accuracy" TIMEOUT 400 FASTDDS)
@@ -71,12 +71,12 @@ set_tests_properties(pteval_unknown_option PROPERTIES LABELS "tools"
 add_test(NAME pteval_flow_needs_zones COMMAND pteval flow run.mcap)
 set_tests_properties(pteval_flow_needs_zones PROPERTIES LABELS "tools"
                      PASS_REGULAR_EXPRESSION "--zones FILE is required")
-# pteval poses (issue 9): small recordings with known truth, estimates and tag detections.
+# pteval poses: small recordings with known truth, estimates and tag detections.
 ptg_test(pteval_poses_test SOURCES pteval_poses_test.cpp
          DEPS ptg_process ptg_record_core ptg_msgs ptg_eval_core ptg::dep::yaml LABELS "tools")
 target_compile_definitions(pteval_poses_test PRIVATE PTG_PTEVAL="$<TARGET_FILE:pteval>")
 add_dependencies(pteval_poses_test pteval)
-# pteval tof: the ToF propagator on the simulated lab (issue 8's evaluation), a few seconds each.
+# pteval tof: the ToF propagator on the simulated lab (seed 000's evaluation), a few seconds each.
 set(PTG_TOF_LAB "${PROJECT_SOURCE_DIR}/configs/scenarios/tof_lab.yaml")
 add_test(NAME pteval_tof_goals COMMAND pteval tof ${PTG_TOF_LAB} --camera tof_0 --delays 1
                                        --duration 8 --min-precision 0.9 --min-recall 0.8)

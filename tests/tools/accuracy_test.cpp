@@ -1,5 +1,5 @@
-// The tracker and the flow counter end to end, as a user runs them: the accuracy scenes of
-// issue 6 through `ptgraph run` on the simulated clock, scored by `pteval` against their goals;
+// The tracker and the flow counter end to end, as a user runs them: their accuracy scenes
+// through `ptgraph run` on the simulated clock, scored by `pteval` against their goals;
 // and the flow counter killed mid-run, then restarted, without losing a counted event.
 #include <gtest/gtest.h>
 
@@ -54,7 +54,7 @@ class Accuracy : public ::testing::Test {
 };
 
 TEST_F(Accuracy, OperatingRoomTrackedWithTheRealDetectors) {
-  // Issue 7: the four corner Kinect v2 clouds through detector.ground_based instead of
+  // The four corner Kinect v2 clouds through the real detector.ground_based instead of
   // sim.detections, into the tracker; MOTA at least 0.9 within 1 m.
   const auto run = ptgraph({"run", graph_copy("or_detectors").string(), "--local", "--clock", "sim",
                             "--speed", "0.5", "--duration", "32", "--no-table"});

@@ -1,4 +1,4 @@
-// `pteval poses` as a user runs it (issue 9): recordings written here with a known robot path,
+// `pteval poses` as a user runs it: recordings written here with a known robot path,
 // pose estimates with known errors and tag detections by known cameras, so that every figure
 // pteval prints is known beforehand; and the core functions it is built on.
 #include <gtest/gtest.h>
@@ -134,7 +134,7 @@ TEST(PoseDistanceBin, OneMetreBinsAndTheRestFromFive) {
 constexpr std::int64_t kStart = 1'700'000'000'000'000'000;  // ns: any epoch time
 constexpr std::int64_t kTruthPeriod = 33'333'333;           // sim.truth's 30 Hz
 constexpr double kSpeed = 0.5;                              // m/s along x
-constexpr double kYawRate = 0.5;                            // rad/s: issue 9's rotations
+constexpr double kYawRate = 0.5;                            // rad/s: the marker scenes' turns
 constexpr double kCubeHeight = 1.1;                         // the scenario's centre_height_m
 
 double seconds(std::int64_t stamp) {

@@ -19,7 +19,7 @@ ptg_executable(ptg_bench_tof SOURCES tof_bench.cpp
 target_compile_definitions(ptg_bench_tof PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # marker.tag_detector's core with and without region-of-interest tracking against libapriltag on
 # the full frame, on simulated FullHD frames of the robot's cube 0.5-5 m away; beside them the
-# people detector that shares a camera's host (issue 9: the tag detector must be the faster).
+# people detector that shares a camera's host (the goal: the tag detector is the faster).
 ptg_executable(ptg_bench_tag SOURCES tag_bench.cpp
                DEPS ptg_marker_core ptg_detector_core ptg_detector_hog ptg_sim_scenario
                     ptg::dep::apriltag)

@@ -3,7 +3,7 @@
 // (real Kinect v1, five people) and simulated Kinect v1 clouds of the demo scenario. Both run the
 // same HOG + SVM classifier (PCL's PersonClassifier) on every person cluster. Prints the time per
 // cloud of each, the ratio, and whether the detections are the same (each of ours within 0.1 m of
-// one of PCL's on the floor and as many). Goal (issue 7): at least 3x faster.
+// one of PCL's on the floor and as many). Goal: at least 3x faster.
 //
 //   build/release/tools/bench/ptg_bench_ground_based [PCD_FILE]
 //

@@ -14,7 +14,7 @@
 //    (the frame copied into the writer's shared pool, no serialisation), the shared-memory
 //    transport with data sharing off, and graph/dds as the runtime uses it.
 //    Frames/s at full speed for S seconds, and latency from the frame's stamp to its reader.
-// The third case of issue 4, FullHD across a veth link, is tools/bench/veth_bench.sh (root).
+// 3. FullHD across a veth link, between network namespaces: tools/bench/veth_bench.sh (root).
 //
 // Internal modes (the benchmark starts itself as the second process):
 //   --echo DOMAIN PING PONG  bare Fast DDS echo of topic PING to topic PONG

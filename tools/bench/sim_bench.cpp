@@ -3,7 +3,7 @@
 //   ptg_bench_sim [--scenario FILE] [--frames N] [--camera NAME]
 //
 // The scenario (default configs/scenarios/demo.yaml) gets two more people walking about, so
-// that five people are in the room (issue 5's case). For each camera: milliseconds per frame
+// that five people are in the room. For each camera: milliseconds per frame
 // (median over N frames at distinct instants, default 60) of each sensor's frame (depth with
 // its noise model; rgb with blur and noise; ToF depth and amplitude), and the same frame from a
 // reference renderer that casts the whole scene for every frame (no cached static room, no

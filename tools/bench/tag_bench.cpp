@@ -1,4 +1,4 @@
-// marker.tag_detector's core (issue 9) against libapriltag, side by side in one run, on simulated
+// marker.tag_detector's core against libapriltag, side by side in one run, on simulated
 // FullHD frames of the robot's cube 0.5 to 5 m from the camera (configs/scenarios/
 // marker_bench.yaml, camera marker_cam): six stretches of 10 consecutive 30 fps frames, at cube
 // distances 0.5, 1.4, 2.3, 3.2, 4.1 and 5.0 m, rendered and converted to gray before timing. Rows:
@@ -393,7 +393,7 @@ int main() {
       "per frame, one thread: marker.tag_detector on 1920x1080 rgb of marker_bench.yaml's "
       "marker_cam, cube 0.5-5 m; detector.ground_based on 640x480 clouds of lab.yaml's kinect1",
       rows);
-  // Issue 9: the tag detector must be faster than the people detector it shares a host with.
+  // The goal: the tag detector is faster than the people detector it shares a host with.
   std::printf("\npeople detector / tag detector (ours default on the rgb8), per frame:\n");
   for (const auto& [name, us] : people_rows) {
     std::printf("  %-52s %8.2f\n", name.c_str(), us / rows[tag_row].median_us);

@@ -1,7 +1,7 @@
 // tracker.people's core under load: 50 people walking in a 20 x 20 m hall seen by 8 cameras at
 // 30 Hz (each camera sees the people in its half of the hall, about 25), 10 s of messages per
 // run. Prints the time per detection message, for the global (Hungarian) association and for
-// seed 003's greedy method as the reference, side by side. Goal (issue 6): under 0.2 ms.
+// seed 003's greedy method as the reference, side by side. Goal: under 0.2 ms.
 //
 //   build/release/tools/bench/ptg_bench_tracker
 #include <cmath>

@@ -106,7 +106,7 @@ COMMANDS
         estimate, each camera's TagDetections (told apart by their camera field) nearest to
         its stamp within --stamp-tolerance-s (default 0.005). With --scenario only the cube's
         tag ids (robot.marker.tag_ids) count. Rows: all poses; "face in 2+ cameras" (one tag
-        id, a face of the cube, detected by two or more cameras at that stamp: issue 9's
+        id, a face of the cube, detected by two or more cameras at that stamp: the goals'
         condition); "no face in 2 cameras" (tags seen, by one camera or each camera its own
         face); "no tag" (no camera saw a tag: the pose was predicted or came from odometry).
         Without a tags topic there is the first row only. Per row: poses; position RMSE in m

@@ -1,4 +1,4 @@
-// pteval poses: estimated poses against the truth at their own stamps (issue 9).
+// pteval poses: estimated poses against the truth at their own stamps.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -27,7 +27,7 @@ namespace ptg::pteval {
 
 namespace {
 
-// ---- pteval poses: estimated poses against the truth at their own stamps (issue 9) ----
+// ---- pteval poses: estimated poses against the truth at their own stamps ----
 
 enum class PoseFrame { kBase, kCube };
 
@@ -464,7 +464,7 @@ int poses_command(const Args& a) {
               << " has no robot)\n";
   }
 
-  // The goals hold on the poses issue 9 sets them for: while a face is seen by two cameras (all
+  // The goals hold on the poses they are set for: while a face is seen by two cameras (all
   // poses when no tags were recorded). No pose meets no goal.
   const PoseRow& goal_row = rows[with_tags ? 1 : 0];
   bool met = true;

@@ -1,4 +1,4 @@
-// pteval tof: the ToF propagator replayed on a simulated scenario at each delay (issue 8).
+// pteval tof: the ToF propagator replayed on a simulated scenario at each delay.
 #include <algorithm>
 #include <charconv>
 #include <cmath>

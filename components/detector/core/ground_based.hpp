@@ -11,7 +11,7 @@
 // instead of as a transform of the whole cloud first. PCL's app measures a cluster's height at
 // its lowest camera y, which only holds for a camera that is not tilted.
 //
-// Speed (the goal: 3x PCL's app with the same detections): one pass over the cloud
+// Speed (goal: 3x PCL's app with the same detections): one pass over the cloud
 // fuses ground removal, the ground refit sums and voxelisation into an open-addressing hash of
 // voxel keys with a cache of the previous pixel's voxel (neighbouring pixels mostly share one);
 // clustering joins each voxel with its 26 neighbours in that hash by union-find instead of a

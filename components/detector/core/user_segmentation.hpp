@@ -32,7 +32,7 @@ struct UserConfig {
   // farther depth has been seen `stable_frames` times in a row within the noise; a single flying
   // pixel or a noise spike never moves it. Revealed background is farther than the old estimate,
   // so a person who walks away leaves no ghost (a running-mean model would leave one until it
-  // forgets). A Gaussian per pixel updated only off the foreground was the alternative; it
+  // forgets). A Gaussian per pixel updated only off the foreground is the alternative; it
   // learns a person standing in the first frames as background and then keeps a ghost at that
   // place, which is worse for a safety chain than the opposite failure of this model (a person
   // standing still from the first frame stays background until they move).

@@ -1,6 +1,6 @@
 // How well a detector finds people, frame by frame, without identities: its detections paired
 // one to one with the true people within a distance on the floor (tracking::hungarian), then
-// precision and recall. Plain C++; the measure of issue 7's detectors.
+// precision and recall. Plain C++; the measure of the people detectors.
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// The core of marker.fusion (issue 9, seed 004 sections 2.3-2.4): the robot's cube located from
+// The core of marker.fusion (seed 004 sections 2.3-2.4): the robot's cube located from
 // the tags every camera sees, by two Kalman levels.
 //
 // Level 1, per tag: each camera's view of a tag, put in the world frame through that camera's

@@ -1,4 +1,4 @@
-// Odometry refinement (issue 9, seed 004 section 3 and figure 29): wheel odometry carries the
+// Odometry refinement (seed 004 section 3 and figure 29): wheel odometry carries the
 // robot's pose between marker fixes and is re-anchored at each fix that agrees with it, so its
 // drift is bounded by what accumulates between two consistent fixes.
 //

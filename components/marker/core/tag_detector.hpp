@@ -1,4 +1,4 @@
-// The core of marker.tag_detector (issue 9, seed 004): AprilTag 36h11 detection on 8-bit images
+// The core of marker.tag_detector (seed 004): AprilTag 36h11 detection on 8-bit images
 // through libapriltag, each tag's pose in the camera frame from OpenCV's IPPE_SQUARE with its
 // covariance, and region-of-interest tracking (seed 004 section 4.0.1): search around the
 // previous frame's tags first, the whole frame only when that finds less or at regular intervals.

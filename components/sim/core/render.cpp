@@ -654,8 +654,8 @@ void View::render(const DynamicScene& scene, RenderedView& out) const {
     const Rect group_rect = bounds(cam_T_world * groups[g].first, groups[g].second, in);
     const std::size_t last = group_end[g];
     if (group_rect.u1 < group_rect.u0 || group_rect.v1 < group_rect.v0) continue;
-    // One dirty rectangle per body, not per part: the parts' rectangles overlap, and each pixel
-    // of the overlaps was restored once per part.
+    // One dirty rectangle per body, not per part: the parts' rectangles overlap, and per-part
+    // rectangles would restore each pixel of the overlaps once per part.
     Rect drawn{in.width, in.height, -1, -1};
     Hit h;  // one for the body's rays: zeroing a fresh one per ray showed in the profile
     for (std::size_t k = first; k < last; ++k) {
