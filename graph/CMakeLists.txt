@@ -19,10 +19,20 @@ ptg_library(ptg_graph
   DEPS ptg_component_api ptg_diagnostics
   PRIVATE_DEPS ptg_msgs ptg::dep::yaml)
 
-# Runtime execution: thread pool, strands, drop-oldest input ports and the host runtime that runs a graph's components (issue 4).
-ptg_library(ptg_runtime SOURCES runtime/executor.cpp runtime/transform_buffer.cpp
-                              runtime/edge_policy.cpp runtime/clock_offset.cpp
-                              runtime/latency.cpp runtime/status_table.cpp runtime/liveness.cpp
-                              runtime/clock.cpp runtime/type_ops.cpp runtime/status_monitor.cpp
-                              runtime/host_runtime.cpp
-            DEPS ptg_graph ptg_dds ptg_component_api ptg_msgs ptg::dep::threads ptg::dep::eigen)
+# What a component sees of what runs it (Setup, Context, port checks, transforms, the clock),
+# shared by the host runtime and the harness. No DDS, no threads.
+ptg_library(ptg_runtime_core SOURCES runtime/component_slot.cpp runtime/transform_buffer.cpp
+                                   runtime/clock.cpp
+            DEPS ptg_graph ptg_component_api ptg_msgs ptg::dep::eigen)
+
+# The host runtime: thread pool, strands, drop-oldest input ports, DDS bindings, timers, health.
+ptg_library(ptg_runtime SOURCES runtime/executor.cpp runtime/edge_policy.cpp
+                              runtime/clock_offset.cpp runtime/latency.cpp
+                              runtime/status_table.cpp runtime/liveness.cpp runtime/type_ops.cpp
+                              runtime/status_monitor.cpp runtime/host_runtime.cpp
+            DEPS ptg_runtime_core ptg_graph ptg_dds ptg_component_api ptg_msgs ptg::dep::threads
+                 ptg::dep::eigen)
+
+# The deterministic harness of component tests: a graph's components on one thread, a manual
+# clock, topics in memory. No DDS.
+ptg_library(ptg_harness SOURCES harness/graph_harness.cpp DEPS ptg_runtime_core)

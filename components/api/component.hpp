@@ -27,6 +27,7 @@
 #include <typeindex>
 
 #include "components/api/contract.hpp"
+#include "components/api/param_table.hpp"
 #include "components/api/transform.hpp"
 #include "idl/msgs/header.hpp"
 #include "idl/msgs/traits.hpp"
@@ -53,9 +54,31 @@ class PortError : public std::logic_error {
 
 // The short catalog name of a message type ("Detections"), as contracts name port types.
 template <msgs::TopicMessage T>
-std::string_view port_type_name() {
+constexpr std::string_view port_type_name() {
   return msgs::short_type_name(msgs::type_name<T>());
 }
+
+// Typed port handles, declared once per port and used by the contract, by Setup::on and by
+// Context::emit: the name is written in one place and the type is the handle's, so a port used
+// with another type does not compile.
+//
+//   constexpr In<msg::Detections> kDetections{"detections"};
+//   constexpr Out<msg::Tracks> kTracks{"tracks"};
+//   Contract(...).input(kDetections, "doc").output(kTracks, traffic, "doc")
+//   setup.on(kDetections, [this](const msg::Detections& d, Context& ctx) { ... });
+//   ctx.emit(kTracks, std::move(tracks));
+template <msgs::TopicMessage T>
+struct In {
+  using Message = T;
+  std::string_view name;
+  operator PortName() const { return {std::string(name), std::string(port_type_name<T>())}; }
+};
+template <msgs::TopicMessage T>
+struct Out {
+  using Message = T;
+  std::string_view name;
+  operator PortName() const { return {std::string(name), std::string(port_type_name<T>())}; }
+};
 
 // What a running component may do. Handed to every callback; valid only during it.
 class Context {
@@ -67,6 +90,18 @@ class Context {
   template <msgs::TopicMessage T>
   void emit(std::string_view port, T message) {
     emit(port, std::make_shared<T>(std::move(message)));
+  }
+  template <msgs::TopicMessage T>
+  void emit(const Out<T>& port, T message) {
+    emit(port.name, std::make_shared<T>(std::move(message)));
+  }
+  template <msgs::TopicMessage T>
+  void emit(const Out<T>& port, std::shared_ptr<T> message) {
+    emit(port.name, std::move(message));
+  }
+  template <msgs::TopicMessage T>
+  void emit_shared(const Out<T>& port, Shared<T> message) {
+    emit_shared(port.name, std::move(message));
   }
   // For large messages built in place (a FullHD image is 6 MB): no copy on the way out.
   template <msgs::TopicMessage T>
@@ -147,6 +182,11 @@ class Setup {
                   h(*static_cast<const T*>(m.get()), ctx);
                 });
     }
+  }
+
+  template <msgs::TopicMessage T, class Handler>
+  void on(const In<T>& input, Handler handler) {
+    on<T>(input.name, std::move(handler));
   }
 
   // Calls `tick` every `period` of graph time (faster in wall time under a simulated clock).

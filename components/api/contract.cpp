@@ -108,6 +108,14 @@ Contract& Contract::output(std::string name, std::string message_type, TrafficMo
   return *this;
 }
 
+Contract& Contract::params(const std::vector<ParamSpec>& specs) {
+  for (const auto& spec : specs) {
+    check_new_name(spec.name, "param");
+    params_.push_back(spec);
+  }
+  return *this;
+}
+
 Contract& Contract::number_param(std::string name, ParamKind kind, ParamValue default_value,
                                  std::string unit, Range range, std::string doc) {
   check_new_name(name, "param");

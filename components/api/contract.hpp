@@ -81,6 +81,12 @@ struct Range {
   double max;
 };
 
+// A port's name and message type, as a typed port handle gives them (component.hpp: In, Out).
+struct PortName {
+  std::string name;
+  std::string message_type;
+};
+
 class Contract {
  public:
   Contract(std::string type, std::string doc);
@@ -89,6 +95,15 @@ class Contract {
   Contract& optional_input(std::string name, std::string message_type, std::string doc);
   Contract& output(std::string name, std::string message_type, TrafficModel traffic,
                    std::string doc);
+  Contract& input(const PortName& port, std::string doc) {
+    return input(port.name, port.message_type, std::move(doc));
+  }
+  Contract& optional_input(const PortName& port, std::string doc) {
+    return optional_input(port.name, port.message_type, std::move(doc));
+  }
+  Contract& output(const PortName& port, TrafficModel traffic, std::string doc) {
+    return output(port.name, port.message_type, std::move(traffic), std::move(doc));
+  }
 
   Contract& param(std::string name, double default_value, std::string unit, Range range,
                   std::string doc);
@@ -98,6 +113,11 @@ class Contract {
   Contract& param(std::string name, std::string default_value, std::vector<std::string> choices,
                   std::string doc);
   Contract& required_param(std::string name, ParamKind kind, std::string unit, std::string doc);
+  // Params declared elsewhere (a ParamTable bound to a config struct: param_table.hpp).
+  Contract& params(const std::vector<ParamSpec>& specs);
+  template <class Table>
+  requires requires(const Table& t) { t.specs(); }
+  Contract& params(const Table& table) { return params(table.specs()); }
 
   // The class that runs it: constructible from Setup&, derived from Component.
   Contract& implementation(Factory factory);

@@ -14,28 +14,47 @@
 namespace ptg::component {
 namespace {
 
-counting::FlowCounterParams params_from(const Params& p) {
-  counting::FlowCounterParams c;
-  c.absent_s = p.number("absent_s");
-  return c;
+// The component's params: the core's, and the files and rate the adapter uses.
+struct FlowParams {
+  counting::FlowCounterParams core;
+  std::string zones;
+  std::string event_log;
+  double rate_hz = 1.0;
+};
+
+const ParamTable<FlowParams>& flow_params() {
+  static const auto table =
+      ParamTable<FlowParams>()
+          .required("zones", &FlowParams::zones, "",
+                    "zones file: polygons A (exterior) and B (interior) on the floor")
+          .text("event_log", &FlowParams::event_log, {},
+                "append-only event log, replayed at start; empty: NAME.flow.log in the working "
+                "directory")
+          .param(
+              "absent_s", [](FlowParams & p) -> auto& { return p.core.absent_s; }, "s", {0.01, 60},
+              "a track unseen this long is complete")
+          .param("rate_hz", &FlowParams::rate_hz, "Hz", {0.1, 100}, "rate of FlowCount");
+  return table;
 }
 
-std::filesystem::path log_path(const Setup& setup) {
-  const auto& given = setup.params().text("event_log");
-  return given.empty() ? std::filesystem::path(setup.name() + ".flow.log")
-                       : std::filesystem::path(given);
+constexpr In<msg::Tracks> kTracks{"tracks"};
+constexpr Out<msg::FlowEvent> kEvents{"events"};
+constexpr Out<msg::FlowCount> kCount{"count"};
+
+std::filesystem::path log_path(const Setup& setup, const FlowParams& p) {
+  return p.event_log.empty() ? std::filesystem::path(setup.name() + ".flow.log")
+                             : std::filesystem::path(p.event_log);
 }
 
 class FlowCounter final : public Component {
  public:
-  explicit FlowCounter(Setup& setup)
-      : opened_(counting::EventLog::open(log_path(setup))),
-        counter_(counting::load_zones_or_throw(setup.params().text("zones")),
-                 params_from(setup.params()), counting::totals_of(opened_.events)) {
-    setup.on<msg::Tracks>("tracks",
-                          [this](const msg::Tracks& t, Context& ctx) { on_tracks(t, ctx); });
-    setup.every(period_of(setup.params().number("rate_hz")),
-                [this](TimeNs at, Context& ctx) { emit_count(at, ctx); });
+  explicit FlowCounter(Setup& setup) : FlowCounter(setup, flow_params().from(setup.params())) {}
+  FlowCounter(Setup& setup, const FlowParams& p)
+      : opened_(counting::EventLog::open(log_path(setup, p))),
+        counter_(counting::load_zones_or_throw(p.zones), p.core,
+                 counting::totals_of(opened_.events)) {
+    setup.on(kTracks, [this](const msg::Tracks& t, Context& ctx) { on_tracks(t, ctx); });
+    setup.every(period_of(p.rate_hz), [this](TimeNs at, Context& ctx) { emit_count(at, ctx); });
   }
 
   void start(Context& ctx) override {
@@ -94,7 +113,7 @@ class FlowCounter final : public Component {
                                                             : msg::FlowDirection::FLOW_B_TO_A);
       m.entered_ns(e.entered_ns);
       m.exited_ns(e.exited_ns);
-      ctx.emit("events", std::move(m));
+      ctx.emit(kEvents, std::move(m));
     }
   }
 
@@ -105,7 +124,7 @@ class FlowCounter final : public Component {
     c.a_to_b(counter_.totals().a_to_b);
     c.b_to_a(counter_.totals().b_to_a);
     c.net(counter_.totals().net());
-    ctx.emit("count", std::move(c));
+    ctx.emit(kCount, std::move(c));
   }
 
   counting::OpenedEventLog opened_;  // before counter_, which starts from its events
@@ -115,18 +134,12 @@ class FlowCounter final : public Component {
 
 Contract flow() {
   return Contract("counter.flow", "entrances and exits between floor zones A and B (seed 003)")
-      .input("tracks", "Tracks", "from tracker.people")
-      .output("events", "FlowEvent", traffic::fixed(160, 1),
+      .input(kTracks, "from tracker.people")
+      .output(kEvents, traffic::fixed(160, 1),
               "one per complete trajectory that starts in one zone and ends in the other")
-      .output("count", "FlowCount", traffic::at_param_rate(160, "rate_hz"),
+      .output(kCount, traffic::at_param_rate(160, "rate_hz"),
               "running totals, restored from the event log at start")
-      .required_param("zones", ParamKind::kString, "",
-                      "zones file: polygons A (exterior) and B (interior) on the floor")
-      .param("event_log", std::string(), {},
-             "append-only event log, replayed at start; empty: NAME.flow.log in the working "
-             "directory")
-      .param("absent_s", 0.5, "s", {0.01, 60}, "a track unseen this long is complete")
-      .param("rate_hz", 1.0, "Hz", {0.1, 100}, "rate of FlowCount")
+      .params(flow_params())
       .implementation<FlowCounter>();
 }
 

@@ -14,25 +14,79 @@ namespace {
 
 constexpr TimeNs kReportEveryNs = 5'000'000'000;
 
-tracking::TrackerConfig config_from(const Params& p) {
-  tracking::TrackerConfig c;
-  c.noise.accel_density = p.number("accel_density");
-  c.noise.measurement_cov << p.number("r_xx"), p.number("r_xy"), p.number("r_xy"), p.number("r_yy");
-  c.association = p.text("association") == "greedy" ? tracking::Association::kGreedy
-                                                    : tracking::Association::kHungarian;
-  c.gate_chi2 = p.number("gate_chi2");
-  c.gate_m = p.number("gate_m");
-  c.v_max_mps = p.number("v_max");
-  c.min_new_confidence = p.number("min_confidence");
-  c.confirm_hits = static_cast<int>(p.integer("confirm_hits"));
-  c.confirm_gap_s = p.number("confirm_gap_s");
-  c.lost_after_s = p.number("lost_after_s");
-  c.delete_after_s = p.number("delete_after_s");
-  c.duplicate_radius_m = p.number("duplicate_radius_m");
-  c.reorder_window_s = p.number("reorder_window_s");
-  c.max_tracks = static_cast<std::size_t>(p.integer("max_tracks"));
-  return c;
+// The component's params: the core's config, and what the adapter itself uses.
+struct PeopleTrackerParams {
+  tracking::TrackerConfig core;
+  double rate_hz = 30.0;
+  std::string frame = "world";
+};
+
+const ParamTable<PeopleTrackerParams>& tracker_params() {
+  using P = PeopleTrackerParams;
+  static const auto table =
+      ParamTable<P>()
+          .param("rate_hz", &P::rate_hz, "Hz", {1, 200}, "output rate")
+          .text("frame", &P::frame, {}, "frame the tracks are in (z up, floor z = 0)")
+          .choice(
+              "association", [](P & p) -> auto& { return p.core.association; },
+              {{"hungarian", tracking::Association::kHungarian},
+               {"greedy", tracking::Association::kGreedy}},
+              "global assignment, or seed 003's greedy method")
+          .param(
+              "gate_chi2", [](P & p) -> auto& { return p.core.gate_chi2; }, "", {0.1, 100},
+              "Mahalanobis gate (chi-square, 2 dof: 9.21 = 99%)")
+          .param(
+              "gate_m", [](P & p) -> auto& { return p.core.gate_m; }, "m", {0.1, 5},
+              "distance gate, plus v_max x time unseen")
+          .param(
+              "v_max", [](P & p) -> auto& { return p.core.v_max_mps; }, "m/s", {0, 10},
+              "fastest a person walks (seed 003 eq. 2.12)")
+          .param(
+              "accel_density", [](P & p) -> auto& { return p.core.noise.accel_density; }, "m^2/s^3",
+              {1e-4, 100}, "process noise q (white acceleration); `pteval em` estimates it")
+          .param(
+              "r_xx", [](P & p) -> auto& { return p.core.noise.measurement_cov(0, 0); }, "m^2",
+              {1e-6, 10}, "measurement noise variance along x")
+          .param(
+              "r_yy", [](P & p) -> auto& { return p.core.noise.measurement_cov(1, 1); }, "m^2",
+              {1e-6, 10}, "measurement noise variance along y")
+          .param(
+              "r_xy", [](P & p) -> auto& { return p.core.noise.measurement_cov(0, 1); }, "m^2",
+              {-10, 10}, "measurement noise covariance x-y")
+          .param(
+              "min_confidence", [](P & p) -> auto& { return p.core.min_new_confidence; }, "",
+              {-1e9, 1e9}, "detections below never start a track")
+          .param(
+              "confirm_hits", [](P & p) -> auto& { return p.core.confirm_hits; }, "", {1, 100},
+              "detections before a track is confirmed")
+          .param(
+              "confirm_gap_s", [](P & p) -> auto& { return p.core.confirm_gap_s; }, "s", {0.01, 10},
+              "detections in a row are at most this far apart (above a detector's frame "
+              "period)")
+          .param(
+              "lost_after_s", [](P & p) -> auto& { return p.core.lost_after_s; }, "s", {0.01, 60},
+              "no confirm_hits detections in a row for this long: lost")
+          .param(
+              "delete_after_s", [](P & p) -> auto& { return p.core.delete_after_s; }, "s",
+              {0.01, 600}, "no confirm_hits detections in a row for this long: deleted")
+          .param(
+              "duplicate_radius_m", [](P & p) -> auto& { return p.core.duplicate_radius_m; }, "m",
+              {0, 2},
+              "no second track this close to one (camera borders); closer for 0.5 s: merged")
+          .param(
+              "reorder_window_s", [](P & p) -> auto& { return p.core.reorder_window_s; }, "s",
+              {0, 5}, "how late a camera's message may arrive and still be fused in stamp order")
+          .param(
+              "max_tracks", [](P & p) -> auto& { return p.core.max_tracks; }, "", {1, 1024},
+              "tracks kept at most")
+          .then([](P& p) {
+            p.core.noise.measurement_cov(1, 0) = p.core.noise.measurement_cov(0, 1);
+          });
+  return table;
 }
+
+constexpr In<msg::Detections> kDetections{"detections"};
+constexpr Out<msg::Tracks> kTracks{"tracks"};
 
 msg::TrackState to_msg(tracking::TrackState s) {
   switch (s) {
@@ -49,10 +103,10 @@ msg::TrackState to_msg(tracking::TrackState s) {
 class PeopleTracker final : public Component {
  public:
   explicit PeopleTracker(Setup& setup)
-      : tracker_(config_from(setup.params())), frame_(setup.params().text("frame")) {
-    setup.on<msg::Detections>("detections",
-                              [this](const msg::Detections& d, Context& ctx) { on_input(d, ctx); });
-    setup.every(period_of(setup.params().number("rate_hz")),
+      : PeopleTracker(setup, tracker_params().from(setup.params())) {}
+  PeopleTracker(Setup& setup, const PeopleTrackerParams& p) : tracker_(p.core), frame_(p.frame) {
+    setup.on(kDetections, [this](const msg::Detections& d, Context& ctx) { on_input(d, ctx); });
+    setup.every(period_of(p.rate_hz),
                 [this](TimeNs at, Context& ctx) { emit(tracker_.advance(at), ctx); });
   }
   void stop(Context& ctx) override {
@@ -108,7 +162,7 @@ class PeopleTracker final : public Component {
       m.since_update_s(t.since_update_s);
       tracks.items().push_back(m);
     }
-    ctx.emit("tracks", std::move(tracks));
+    ctx.emit(kTracks, std::move(tracks));
   }
 
   // What was refused, at most every 5 s while it grows, and once at the end.
@@ -154,46 +208,18 @@ class PeopleTracker final : public Component {
 };
 
 Contract people() {
-  const tracking::TrackerConfig d;
   return Contract("tracker.people", "multi-camera constant-velocity Kalman tracker on the floor")
-      .input("detections", "Detections", "from every detector; any frame the transforms know")
+      .input(kDetections, "from every detector; any frame the transforms know")
       .output(
-          "tracks", "Tracks",
-          [](const Params& p, const InputRates&) {
-            return Traffic{
-                traffic::kHeaderBytes + 88.0 * static_cast<double>(p.integer("max_tracks")),
-                p.number("rate_hz")};
+          kTracks,
+          [](const Params& params, const InputRates&) {
+            const auto p = tracker_params().from(params);
+            return Traffic{traffic::kHeaderBytes + 88.0 * static_cast<double>(p.core.max_tracks),
+                           p.rate_hz};
           },
           "every track (tentative, confirmed, lost) at a fixed rate, stamped with the time it "
           "describes: the tick minus reorder_window_s")
-      .param("rate_hz", 30.0, "Hz", {1, 200}, "output rate")
-      .param("frame", std::string("world"), {}, "frame the tracks are in (z up, floor z = 0)")
-      .param("association", std::string("hungarian"), {"hungarian", "greedy"},
-             "global assignment, or seed 003's greedy method")
-      .param("gate_chi2", d.gate_chi2, "", {0.1, 100},
-             "Mahalanobis gate (chi-square, 2 dof: 9.21 = 99%)")
-      .param("gate_m", d.gate_m, "m", {0.1, 5}, "distance gate, plus v_max x time unseen")
-      .param("v_max", d.v_max_mps, "m/s", {0, 10}, "fastest a person walks (seed 003 eq. 2.12)")
-      .param("accel_density", d.noise.accel_density, "m^2/s^3", {1e-4, 100},
-             "process noise q (white acceleration); `pteval em` estimates it")
-      .param("r_xx", 0.01, "m^2", {1e-6, 10}, "measurement noise variance along x")
-      .param("r_yy", 0.01, "m^2", {1e-6, 10}, "measurement noise variance along y")
-      .param("r_xy", 0.0, "m^2", {-10, 10}, "measurement noise covariance x-y")
-      .param("min_confidence", d.min_new_confidence, "", {-1e9, 1e9},
-             "detections below never start a track")
-      .param("confirm_hits", std::int64_t{d.confirm_hits}, "", {1, 100},
-             "detections before a track is confirmed")
-      .param("confirm_gap_s", d.confirm_gap_s, "s", {0.01, 10},
-             "detections in a row are at most this far apart (above a detector's frame period)")
-      .param("lost_after_s", d.lost_after_s, "s", {0.01, 60},
-             "no confirm_hits detections in a row for this long: lost")
-      .param("delete_after_s", d.delete_after_s, "s", {0.01, 600},
-             "no confirm_hits detections in a row for this long: deleted")
-      .param("duplicate_radius_m", d.duplicate_radius_m, "m", {0, 2},
-             "no second track this close to one (camera borders); closer for 0.5 s: merged")
-      .param("reorder_window_s", d.reorder_window_s, "s", {0, 5},
-             "how late a camera's message may arrive and still be fused in stamp order")
-      .param("max_tracks", std::int64_t{64}, "", {1, 1024}, "tracks kept at most")
+      .params(tracker_params())
       .implementation<PeopleTracker>();
 }
 

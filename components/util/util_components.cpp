@@ -17,13 +17,32 @@ namespace {
 
 constexpr double kProbeBytes = traffic::kHeaderBytes + 20;  // index, sent_ns, payload length
 
+struct ProbeSourceParams {
+  double rate_hz = 10.0;
+  std::int64_t count = 0;
+  std::int64_t payload_bytes = 0;
+};
+
+const ParamTable<ProbeSourceParams>& probe_source_params() {
+  using P = ProbeSourceParams;
+  static const auto table =
+      ParamTable<P>()
+          .param("rate_hz", &P::rate_hz, "Hz", {0.01, 100000}, "messages per second")
+          .param("count", &P::count, "", {0, 1e12}, "messages to send, then stay quiet; 0: no end")
+          .param("payload_bytes", &P::payload_bytes, "B", {0, 1048576},
+                 "payload size of each message");
+  return table;
+}
+
+constexpr Out<msg::Probe> kProbes{"probes"};
+
 class ProbeSource final : public Component {
  public:
   explicit ProbeSource(Setup& setup)
-      : count_(setup.params().integer("count")),
-        payload_(static_cast<std::size_t>(setup.params().integer("payload_bytes"))) {
-    setup.every(period_of(setup.params().number("rate_hz")),
-                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+      : ProbeSource(setup, probe_source_params().from(setup.params())) {}
+  ProbeSource(Setup& setup, const ProbeSourceParams& p)
+      : count_(p.count), payload_(static_cast<std::size_t>(p.payload_bytes)) {
+    setup.every(period_of(p.rate_hz), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
   }
 
  private:
@@ -39,7 +58,7 @@ class ProbeSource final : public Component {
     p.index(next_++);
     p.sent_ns(ctx.now_ns());
     p.payload().resize(payload_, 0xA5);
-    ctx.emit("probes", std::move(p));
+    ctx.emit(kProbes, std::move(p));
   }
 
   std::int64_t count_;
@@ -52,41 +71,55 @@ Contract probe_source() {
   return Contract("util.probe_source",
                   "numbered Probe messages at a fixed rate (tests, benchmarks)")
       .output(
-          "probes", "Probe",
-          [](const Params& p, const InputRates&) {
-            return Traffic{kProbeBytes + p.number("payload_bytes"), p.number("rate_hz")};
+          kProbes,
+          [](const Params& params, const InputRates&) {
+            const auto p = probe_source_params().from(params);
+            return Traffic{kProbeBytes + static_cast<double>(p.payload_bytes), p.rate_hz};
           },
           "index 0, 1, 2, ...; stamp: the tick's graph time; sent_ns: the clock at emit")
-      .param("rate_hz", 10.0, "Hz", {0.01, 100000}, "messages per second")
-      .param("count", std::int64_t{0}, "", {0, 1e12},
-             "messages to send, then stay quiet; 0: no end")
-      .param("payload_bytes", std::int64_t{0}, "B", {0, 1048576}, "payload size of each message")
+      .params(probe_source_params())
       .inline_handlers()
       .implementation<ProbeSource>();
 }
 PTG_REGISTER_COMPONENT(probe_source)
 
+constexpr In<msg::Probe> kRelayIn{"in"};
+constexpr Out<msg::Probe> kRelayOut{"out"};
+
 class Relay final : public Component {
  public:
   explicit Relay(Setup& setup) {
-    setup.on<msg::Probe>(
-        "in", [](const Shared<msg::Probe>& p, Context& ctx) { ctx.emit_shared("out", p); });
+    setup.on(kRelayIn,
+             [](const Shared<msg::Probe>& p, Context& ctx) { ctx.emit_shared(kRelayOut, p); });
   }
 };
 
 Contract relay() {
   return Contract("util.relay", "forwards each Probe unchanged, without a copy")
-      .input("in", "Probe", "any Probe stream")
-      .output("out", "Probe", traffic::per_input_message(kProbeBytes, "in"), "the same messages")
+      .input(kRelayIn, "any Probe stream")
+      .output(kRelayOut, traffic::per_input_message(kProbeBytes, std::string(kRelayIn.name)),
+              "the same messages")
       .inline_handlers()
       .implementation<Relay>();
 }
 PTG_REGISTER_COMPONENT(relay)
 
+struct ProbeSinkParams {
+  std::string report;
+};
+
+const ParamTable<ProbeSinkParams>& probe_sink_params() {
+  static const auto table = ParamTable<ProbeSinkParams>().text(
+      "report", &ProbeSinkParams::report, {}, "file written on stop (YAML); empty: log only");
+  return table;
+}
+
+constexpr In<msg::Probe> kSinkProbes{"probes"};
+
 class ProbeSink final : public Component {
  public:
-  explicit ProbeSink(Setup& setup) : report_file_(setup.params().text("report")) {
-    setup.on<msg::Probe>("probes", [this](const msg::Probe& p, Context& ctx) {
+  explicit ProbeSink(Setup& setup) : report_file_(probe_sink_params().from(setup.params()).report) {
+    setup.on(kSinkProbes, [this](const msg::Probe& p, Context& ctx) {
       check_.add(std::string(msgs::source(p)), p.index(), ctx.now_ns() - p.header().stamp_ns());
     });
   }
@@ -112,8 +145,8 @@ class ProbeSink final : public Component {
 Contract probe_sink() {
   return Contract("util.probe_sink",
                   "checks Probe streams: count, gaps, order, duplicates, latency per source")
-      .input("probes", "Probe", "from util.probe_source, possibly relayed")
-      .param("report", std::string(), {}, "file written on stop (YAML); empty: log only")
+      .input(kSinkProbes, "from util.probe_source, possibly relayed")
+      .params(probe_sink_params())
       .inline_handlers()
       .implementation<ProbeSink>();
 }

@@ -18,6 +18,7 @@
 
 #include "components/api/component.hpp"
 #include "graph/runtime/clock_offset.hpp"
+#include "graph/runtime/component_slot.hpp"
 #include "graph/runtime/edge_policy.hpp"
 #include "graph/runtime/executor.hpp"
 #include "graph/runtime/latency.hpp"
@@ -127,7 +128,6 @@ msg::ComponentState to_msg(State s) {
 struct HostRuntime::Impl {
   static constexpr std::chrono::milliseconds kInlineBudget{5};
   class ComponentContext;
-  class ComponentSetup;
 
   struct Slot {
     const graph::ResolvedComponent* def = nullptr;
@@ -137,7 +137,6 @@ struct HostRuntime::Impl {
     std::unique_ptr<ComponentContext> context;
     std::map<std::string, std::unique_ptr<OutputBinding>, std::less<>> outputs;
     std::vector<std::unique_ptr<InputBinding>> inputs;
-    std::map<std::string, std::uint64_t, std::less<>> sequence;
 
     std::mutex timers_mutex;
     std::vector<Timer> timers;
@@ -158,112 +157,23 @@ struct HostRuntime::Impl {
     std::optional<SteadyClock::time_point> restart_due;  // timer thread only
   };
 
-  class ComponentContext final : public component::Context {
+  class ComponentContext final : public SlotContext {
    public:
-    ComponentContext(Impl& runtime, Slot& slot) : runtime_(runtime), slot_(slot) {}
+    ComponentContext(Impl& runtime, Slot& slot)
+        : SlotContext(runtime.graph, *slot.def, runtime.transforms,
+                      [&runtime](const std::string& line) { runtime.log(line); }),
+          runtime_(runtime),
+          slot_(slot) {}
     component::TimeNs now_ns() const override { return runtime_.options.clock.now_ns(); }
-    component::TransformResult transform(const std::string& target, const std::string& source,
-                                         component::TimeNs stamp_ns) const override {
-      return runtime_.transforms.lookup(target, source, stamp_ns);
-    }
-    std::optional<component::TimeNs> newest_transform_ns(const std::string& target,
-                                                         const std::string& source) const override {
-      return runtime_.transforms.newest_stamp(target, source);
-    }
-    std::optional<std::array<double, 4>> stored_ground_plane(
-        const std::string& frame) const override {
-      for (const auto& g : runtime_.graph.ground_planes) {
-        if (g.frame == frame) return g.plane;
-      }
-      return std::nullopt;
-    }
-    void log(component::LogLevel level, std::string_view text) override {
-      const char* tag = level == component::LogLevel::kError     ? "error: "
-                        : level == component::LogLevel::kWarning ? "warning: "
-                                                                 : "";
-      runtime_.log(slot_.def->name + ": " + tag + std::string(text));
-    }
-    const std::string& name() const override { return slot_.def->name; }
 
    protected:
-    std::uint64_t next_sequence(std::string_view port) override {
-      auto it = slot_.sequence.find(port);
-      if (it == slot_.sequence.end()) it = slot_.sequence.emplace(std::string(port), 0).first;
-      return it->second++;
-    }
-    void emit_erased(std::string_view port, std::type_index type, std::string_view type_name,
-                     SharedAny message) override {
+    void publish(std::string_view port, const SharedAny& message) override {
       const auto it = slot_.outputs.find(port);
-      if (it == slot_.outputs.end()) {
-        const auto* spec = slot_.def->contract->find_output(std::string(port));
-        if (spec != nullptr) return;  // declared but not bound in this graph: nobody reads it
-        throw component::PortError("component " + slot_.def->name + " (" + slot_.def->type +
-                                   ") has no output port '" + std::string(port) + "'");
-      }
-      auto& out = *it->second;
-      if (out.ops->type != type) {
-        throw component::PortError("component " + slot_.def->name + ": output '" +
-                                   std::string(port) + "' carries " + out.ops->name + ", not " +
-                                   std::string(type_name));
-      }
-      runtime_.publish(slot_, out, message);
+      if (it == slot_.outputs.end()) return;  // not bound in this graph: nobody reads it
+      runtime_.publish(slot_, *it->second, message);
     }
 
    private:
-    Impl& runtime_;
-    Slot& slot_;
-  };
-
-  class ComponentSetup final : public component::Setup {
-   public:
-    ComponentSetup(Impl& runtime, Slot& slot) : runtime_(runtime), slot_(slot) {}
-    const component::Params& params() const override { return slot_.def->params; }
-    const std::string& name() const override { return slot_.def->name; }
-    component::TimeNs run_origin_ns() const override { return runtime_.run_origin_ns; }
-    std::string input_topic(std::string_view port) const override { return topic_of(port, true); }
-    std::string output_topic(std::string_view port) const override { return topic_of(port, false); }
-    void every(std::chrono::nanoseconds period, TickHandler tick) override {
-      if (period.count() <= 0) {
-        throw component::PortError("component " + slot_.def->name + ": timer period must be > 0");
-      }
-      Timer t;
-      t.wall_period =
-          std::max(runtime_.options.clock.wall_duration(period), std::chrono::nanoseconds(1000));
-      t.graph_period_ns = period.count();
-      t.tick = std::move(tick);
-      timers.push_back(std::move(t));
-    }
-
-    std::map<std::string, ErasedHandler, std::less<>> handlers;
-    std::vector<Timer> timers;
-
-   protected:
-    void add_input(std::string_view input, std::type_index /*type*/, std::string_view type_name,
-                   ErasedHandler handler) override {
-      const auto* spec = slot_.def->contract->find_input(std::string(input));
-      if (spec == nullptr) {
-        throw component::PortError("component " + slot_.def->name + " (" + slot_.def->type +
-                                   ") has no input port '" + std::string(input) + "'");
-      }
-      if (spec->message_type != type_name) {
-        throw component::PortError("component " + slot_.def->name + ": input '" +
-                                   std::string(input) + "' carries " + spec->message_type +
-                                   ", the handler takes " + std::string(type_name));
-      }
-      handlers[std::string(input)] = std::move(handler);
-    }
-
-   private:
-    std::string topic_of(std::string_view port, bool input) const {
-      const auto index = static_cast<std::size_t>(slot_.def - runtime_.graph.components.data());
-      for (const auto& [name, topic] : runtime_.graph.topics) {
-        for (const auto& e : input ? topic.readers : topic.writers) {
-          if (e.component == index && e.port == port) return name;
-        }
-      }
-      return {};
-    }
-
     Impl& runtime_;
     Slot& slot_;
   };
@@ -445,26 +355,17 @@ struct HostRuntime::Impl {
   }
 
   void bind_transforms() {
-    for (const auto& t : graph.static_transforms) {
-      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-      pose.linear() = Eigen::Quaterniond(t.rotation[3], t.rotation[0], t.rotation[1], t.rotation[2])
-                          .normalized()
-                          .toRotationMatrix();
-      pose.translation() = Eigen::Vector3d(t.translation[0], t.translation[1], t.translation[2]);
-      transforms.set_static(t.parent, t.child, pose);
-    }
+    set_static_transforms(transforms, graph);
     for (const auto& name : graph.transform_topics) {
       const auto& topic = graph.topics.at(name);
       const TypeOps* ops = find_type_ops(topic.type);
       if (ops == nullptr) continue;
-      const bool is_list = topic.type == "Transforms";
-      bus.subscribe(name, ops->type, [this, is_list](const SharedAny& m) {
-        if (is_list) {
-          for (const auto& t : static_cast<const msg::Transforms*>(m.get())->items())
-            add_transform(t);
-        } else {
-          add_transform(*static_cast<const msg::Transform*>(m.get()));
-        }
+      bus.subscribe(name, ops->type, [this, type = topic.type](const SharedAny& m) {
+        add_transforms(transforms, type, m, [this](const std::string& refusal) {
+          if (transform_errors.fetch_add(1) == 0) {
+            log(refusal + " (further refusals are counted)");
+          }
+        });
       });
       const bool written_elsewhere =
           std::any_of(topic.writers.begin(), topic.writers.end(), [&](const graph::Endpoint& w) {
@@ -481,24 +382,6 @@ struct HostRuntime::Impl {
             [this, name, type = ops->type](const SharedAny& m, const dds::SampleMeta&) {
               bus.publish(name, type, m);
             }));
-      }
-    }
-  }
-
-  void add_transform(const msg::Transform& t) {
-    const Eigen::Isometry3d pose = msgs::to_isometry(t);
-    const std::string parent(msgs::frame_id(t));
-    const std::string child = t.child_frame_id().to_string();
-    try {
-      if (t.is_static()) {
-        transforms.set_static(parent, child, pose);
-      } else {
-        transforms.add(parent, child, t.header().stamp_ns(), pose);
-      }
-    } catch (const std::exception& e) {
-      if (transform_errors.fetch_add(1) == 0) {
-        log("transform " + parent + " -> " + child + " refused: " + e.what() +
-            " (further refusals are counted)");
       }
     }
   }
@@ -604,8 +487,7 @@ struct HostRuntime::Impl {
       slot.last_error = what.substr(0, 255);
     }
     const bool restart = slot.def->restart == "on-failure" && !stopping.load();
-    log("component " + slot.def->name + " (" + slot.def->type + ") failed: " + what +
-        (restart ? "" : "; it stays stopped (restart: " + slot.def->restart + ")"));
+    log(failure_text(*slot.def, what, restart));
     if (restart) {
       const std::lock_guard lock(timer_mutex);
       restart_requests.push_back(&slot);
@@ -622,16 +504,14 @@ struct HostRuntime::Impl {
       for (const auto& t : slot.timers) slot.ticks_skipped_before += t.skipped;
       slot.timers.clear();
     }
-    ComponentSetup setup(*this, slot);
+    std::vector<std::string> connected;
+    for (const auto& in : slot.inputs) connected.push_back(in->port);
+    std::vector<TimerRequest> requested;
     try {
-      slot.instance = slot.def->contract->factory()(setup);
-      for (const auto& in : slot.inputs) {
-        if (!setup.handlers.contains(in->port)) {
-          throw component::PortError("component " + slot.def->name + " (" + slot.def->type +
-                                     ") does not handle its connected input '" + in->port + "'");
-        }
-      }
-      slot.handlers = std::move(setup.handlers);
+      auto built = build_component(graph, *slot.def, run_origin_ns, connected);
+      slot.instance = std::move(built.instance);
+      slot.handlers = std::move(built.handlers);
+      requested = std::move(built.timers);
       slot.state.store(State::kRunning);
       slot.instance->start(*slot.context);
     } catch (const std::exception& e) {
@@ -642,19 +522,16 @@ struct HostRuntime::Impl {
     const auto now = SteadyClock::now();
     const std::int64_t graph_now = options.clock.now_ns();
     const std::lock_guard lock(slot.timers_mutex);
-    slot.timers = std::move(setup.timers);
-    for (auto& t : slot.timers) {
-      // On the run's grid: the first multiple of the period after the origin that is still
-      // ahead. Timers of one period tick at the same graph instants on every host of the run, so
-      // simulated cameras of equal rates take their frames together, as if triggered.
-      const std::int64_t since = graph_now - run_origin_ns;
-      const std::int64_t periods =
-          (since >= 0 ? since / t.graph_period_ns
-                      : -((-since + t.graph_period_ns - 1) / t.graph_period_ns)) +
-          1;
-      t.next_graph_ns = run_origin_ns + periods * t.graph_period_ns;
+    for (auto& r : requested) {
+      Timer t;
+      t.wall_period = std::max(options.clock.wall_duration(std::chrono::nanoseconds(r.period_ns)),
+                               std::chrono::nanoseconds(1000));
+      t.graph_period_ns = r.period_ns;
+      t.tick = std::move(r.tick);
+      t.next_graph_ns = first_tick_after(graph_now, run_origin_ns, t.graph_period_ns);
       t.next =
           now + options.clock.wall_duration(std::chrono::nanoseconds(t.next_graph_ns - graph_now));
+      slot.timers.push_back(std::move(t));
     }
   }
 

@@ -28,7 +28,7 @@
 #include "idl/msgs/serialize.hpp"
 #include "tests/support/files.hpp"
 #include "tests/support/rewrite_recording.hpp"
-#include "tests/support/run_host.hpp"
+#include "tests/support/simulate.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace ptg {
@@ -45,10 +45,9 @@ std::string source(const std::string& relative) {
   return (fs::path(PTG_SOURCE_DIR) / relative).string();
 }
 
-// `graph_ms` of graph time on a half-speed clock: a loaded machine keeps up with the cameras
-// (the ceiling camera's people pass in a 2 s window; the floor test pairs two detectors' frames).
+// `graph_ms` of graph time on the harness's manual clock.
 std::string run(const fs::path& file, int graph_ms) {
-  return testing::check_and_run(file, "h", std::chrono::milliseconds(2 * graph_ms), 0.5);
+  return testing::check_and_simulate(file, std::chrono::milliseconds(graph_ms));
 }
 
 std::string header(const std::string& name, bool calibrated) {
@@ -263,8 +262,7 @@ TEST(GroundBasedDetector, OnAMovingCameraWaitsForThePoseAtItsStamp) {
       << " }, inputs: { detections: { topic: d_latest, depth: 500 } } }\n";
   const auto checked = graph::check_graph_file(graph, component::builtin_registry());
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-  const auto log = testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(6000),
-                                         std::nullopt, {}, 0.5);
+  const auto log = testing::simulate(checked.graph, std::chrono::milliseconds(3000));
   // Each detection's distance to the nearest of the (standing) people.
   const auto mean_error = [](const std::vector<std::pair<double, double>>& found) {
     double sum = 0;

@@ -1,4 +1,4 @@
-// marker.tag_detector and marker.fusion inside the runtime (issue 9): the simulated FullHD camera
+// marker.tag_detector and marker.fusion on the deterministic harness: the simulated FullHD camera
 // of marker_bench sees the cube's front face 0.5 to 2 m away; the fused cube poses agree with the
 // simulator's truth. Broken images (an unknown encoding, cut data, another size), tags of another
 // cube, a camera without a pose and a detector without camera_info are refused by name and
@@ -25,7 +25,7 @@
 #include "idl/msgs/header.hpp"
 #include "idl/msgs/serialize.hpp"
 #include "tests/support/rewrite_recording.hpp"
-#include "tests/support/run_host.hpp"
+#include "tests/support/simulate.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace ptg {
@@ -46,9 +46,9 @@ std::string header(const std::string& name, bool calibrated) {
          "components:\n";
 }
 
-// At half speed: the FullHD camera and its detector keep up on a loaded 2-core machine.
+// `ms` of graph time on the harness's manual clock.
 std::string run(const fs::path& file, int ms) {
-  return testing::check_and_run(file, "h", std::chrono::milliseconds(ms), 0.5);
+  return testing::check_and_simulate(file, std::chrono::milliseconds(ms));
 }
 
 template <class T>
@@ -188,15 +188,10 @@ TEST_F(MarkerComponents, BrokenImagesAreRefusedByNameAndGoodOnesStillDetected) {
                            "topic: ci, depth: 100 } } }\n";
   const auto checked = graph::check_graph_file(camera, component::builtin_registry());
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-  // About 12 consecutive frames (75 MB; the recorder writes as it goes), on the half-speed clock
-  // so that a loaded machine drops none of them.
-  testing::run_host_for(
-      checked.graph, "h", std::chrono::milliseconds(4000), std::nullopt,
-      [&](const std::string&) {
-        return fs::exists(dir_.file("camera.mcap")) &&
-               fs::file_size(dir_.file("camera.mcap")) > 70e6;
-      },
-      0.5);
+  // 12 consecutive frames (75 MB; the recorder writes as it goes).
+  (void)testing::simulate(
+      checked.graph, std::chrono::seconds(4), {}, {},
+      [](const harness::GraphHarness& h) { return h.emitted("cam", "image") >= 12; });
   const auto broken = dir_.file("broken.mcap");
   int good = 0, bad = 0;
   testing::rewrite_recording(

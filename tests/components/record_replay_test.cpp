@@ -1,6 +1,6 @@
-// sink.record and source.replay inside the runtime: what is recorded is what was sent (read
-// back with our reader and, where Node.js is installed, decoded by Foxglove's own MCAP, IDL and
-// CDR libraries); what is played arrives complete, in order, restamped to the playback; a cut
+// sink.record and source.replay on the deterministic harness: what is recorded is what was sent
+// (read back with our reader and, where Node.js is installed, decoded by Foxglove's own MCAP, IDL
+// and CDR libraries); what is played arrives complete, in order, restamped to the playback; a cut
 // recording plays up to its last complete chunk; an existing recording is never overwritten.
 #include <gtest/gtest.h>
 
@@ -13,16 +13,13 @@
 #include <functional>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "components/api/registry.hpp"
 #include "components/record/core/mcap.hpp"
 #include "graph/check.hpp"
-#include "graph/dds/participant.hpp"
-#include "graph/runtime/host_runtime.hpp"
 #include "idl/fastdds/system.h"
 #include "idl/msgs/serialize.hpp"
-#include "tests/support/run_host.hpp"
+#include "tests/support/simulate.hpp"
 
 namespace ptg {
 namespace {
@@ -47,9 +44,12 @@ class RecordReplay : public ::testing::Test {
     return checked;
   }
 
+  // `limit` of graph time, or until `done` holds of the log.
   std::string run(const graph::CheckedGraph& g, std::chrono::milliseconds limit,
                   const std::function<bool(const std::string& log)>& done = {}) {
-    return testing::run_host_for(g.graph, "h", limit, std::nullopt, done);
+    if (!done) return testing::simulate(g.graph, limit);
+    return testing::simulate(g.graph, limit, {}, {},
+                             [&](const harness::GraphHarness& h) { return done(h.log()); });
   }
 
   fs::path record_probes(int count, int chunk_kib = 1024) {
@@ -61,8 +61,7 @@ class RecordReplay : public ::testing::Test {
              "  rec: { type: sink.record, host: h, params: { file: " +
              file.string() + ", chunk_kib: " + std::to_string(chunk_kib) +
              " }, inputs: { probe: { topic: probes/raw, depth: 2000 } } }\n");
-    // Until the source has sent them all (at 400 Hz nominally, slower under the sanitizers on
-    // a loaded machine); stopping drains the recorder's queue.
+    // Until the source has sent them all (at 400 Hz).
     const auto sent_all = "sent all " + std::to_string(count) + " probes";
     const auto log = run(g, std::chrono::milliseconds(15000), [&](const std::string& so_far) {
       return so_far.find(sent_all) != std::string::npos;

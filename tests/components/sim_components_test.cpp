@@ -1,4 +1,4 @@
-// The simulator's components inside the runtime: what they publish is the scenario at the
+// The simulator's components on the deterministic harness: what they publish is the scenario at the
 // instant their stamps say, counted from the run's origin, with truth that agrees with the
 // images (checked on a recording of one run).
 #include <gtest/gtest.h>
@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <thread>
 
 #include "components/api/registry.hpp"
 #include "components/record/core/mcap.hpp"
@@ -18,14 +17,12 @@
 #include "components/sim/core/truth.hpp"
 #include "components/sim/scenario_file.hpp"
 #include "graph/check.hpp"
-#include "graph/dds/participant.hpp"
-#include "graph/runtime/host_runtime.hpp"
 #include "idl/fastdds/perception.h"
 #include "idl/fastdds/sensors.h"
 #include "idl/fastdds/system.h"
 #include "idl/msgs/header.hpp"
 #include "idl/msgs/serialize.hpp"
-#include "tests/support/run_host.hpp"
+#include "tests/support/simulate.hpp"
 
 namespace ptg {
 namespace {
@@ -51,9 +48,11 @@ TEST(SimComponents, PublishTheScenarioAtTheirStampsWithConsistentTruth) {
       << " ground_truth: truth, human_clouds: humans, detections: detections } }\n";
   const auto checked = graph::check_graph_file(file, component::builtin_registry());
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-  // The run starts 2 s into the scenario's past: every stamp is counted from this origin.
-  const std::int64_t origin = runtime::wall_now_ns() - 2'000'000'000;
-  (void)testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(1500), origin);
+  // The host starts 2 s into the scenario: every stamp is counted from the run's origin.
+  harness::Options options;
+  const std::int64_t origin = options.origin_ns;
+  options.start_ns = origin + 2'000'000'000;
+  (void)testing::simulate(checked.graph, std::chrono::milliseconds(1500), options);
   const auto contents = record::McapReader().read_all(recording);
   std::map<std::uint16_t, std::string> topic;
   for (const auto& c : contents.channels) topic[c.id] = c.topic;
@@ -116,10 +115,12 @@ TEST(SimComponents, PublishTheScenarioAtTheirStampsWithConsistentTruth) {
       ++detections;
     }
   }
-  EXPECT_GT(truths, 20U);
+  // 1.5 s of graph time at the components' rates (sim.truth 30 Hz, its delayed clouds 10 Hz,
+  // the ToF camera's rate for its masks).
+  EXPECT_EQ(truths, 45U);
+  EXPECT_EQ(detections, truths);
   EXPECT_GT(masks, 20U);
   EXPECT_GT(clouds, 10U);
-  EXPECT_GT(detections, 20U);
   fs::remove_all(dir);
 }
 
@@ -154,8 +155,10 @@ TEST(SimComponents, CamerasSendExactlyTheCoresFramesOnTheRunsGrid) {
                       << " camera_info: k/info, image: hd/image } }\n";
   const auto checked = graph::check_graph_file(file, component::builtin_registry());
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-  const std::int64_t origin = runtime::wall_now_ns() - 3'000'000'000;
-  (void)testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(5000), origin);
+  harness::Options options;
+  const std::int64_t origin = options.origin_ns;
+  options.start_ns = origin + 3'000'000'000;
+  (void)testing::simulate(checked.graph, std::chrono::milliseconds(500), options);
   const auto s = sim::load_scenario_or_throw(scenario);
   sim::CameraSimulator kinect(s, "kinect_a"), hd(s, "marker_cam");
   const auto& kc = kinect.camera();
@@ -192,8 +195,7 @@ TEST(SimComponents, CamerasSendExactlyTheCoresFramesOnTheRunsGrid) {
       msg::PointCloud c;
       msgs::deserialize(m.payload, c);
       const auto depth = depths.find(c.header().stamp_ns());
-      // The recorder's queues drop the oldest when it falls behind: compare where both came.
-      if (depth == depths.end()) continue;
+      ASSERT_NE(depth, depths.end()) << "every cloud has the depth image of its frame";
       for (std::size_t i = 0; i < c.points().z().size(); i += 13) {
         const int mm = depth->second.data()[2 * i] | (depth->second.data()[2 * i + 1] << 8);
         if (mm == 0) {
@@ -228,13 +230,16 @@ TEST(SimComponents, CamerasSendExactlyTheCoresFramesOnTheRunsGrid) {
       ++images;
     }
   }
-  // At least two of each in 5 s: a Kinect frame under the sanitizers on a loaded 2-core
-  // machine takes several hundred ms to render, and the recorder's shallow queues drop the
-  // oldest, so more cannot be promised.
-  EXPECT_GE(depths.size(), 2U);
-  EXPECT_GE(clouds, 2U);
-  EXPECT_GE(infos, 2U);
-  EXPECT_GE(images, 2U);
+  // Every frame of the 0.5 s run: each tick of the camera's period on the run's grid.
+  const auto frames_in = [&](const sim::Camera& c) {
+    const auto period = static_cast<std::int64_t>(std::llround(1e9 / c.fps));
+    const std::int64_t start = *options.start_ns - origin;
+    return static_cast<std::size_t>((start + 500'000'000) / period - start / period);
+  };
+  EXPECT_EQ(depths.size(), frames_in(kc));
+  EXPECT_EQ(clouds, depths.size());
+  EXPECT_EQ(infos, depths.size());
+  EXPECT_EQ(images, frames_in(hd.camera()));
   fs::remove_all(dir);
 }
 
@@ -265,11 +270,10 @@ TEST(SimComponents, ACameraOnTheSpinningRobotSeesFromThePoseOfEachStamp) {
   const auto checked = graph::check_graph_file(file, component::builtin_registry());
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
   // The robot turns away from person 1, 2 m ahead at t = 0 (out of the Kinect's 31 deg
-  // half-angle after about 1.1 s). At half speed, from the run's start: a host that takes up to
-  // 1.5 s of wall time to start (the sanitizers, a loaded CI machine took 0.8 s) still sends
-  // detections while person 1 is in view, and 3.4 s of wall time reach 1.7 s of scenario time.
-  const std::int64_t origin = runtime::wall_now_ns();
-  (void)testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(3400), origin, {}, 0.5);
+  // half-angle after about 1.1 s): 1.7 s of scenario time from the run's start see both.
+  const harness::Options options;
+  const std::int64_t origin = options.origin_ns;
+  (void)testing::simulate(checked.graph, std::chrono::milliseconds(1700), options);
   const auto s = sim::load_scenario_or_throw(scenario);
   sim::CameraSimulator eye(s, "robot_camera");
   const auto& camera = eye.camera();

@@ -18,11 +18,9 @@
 #include "components/source/core/file_sequence.hpp"
 #include "components/source/readers.hpp"
 #include "graph/check.hpp"
-#include "graph/dds/participant.hpp"
-#include "graph/runtime/host_runtime.hpp"
 #include "idl/msgs/serialize.hpp"
 #include "tests/support/files.hpp"
-#include "tests/support/run_host.hpp"
+#include "tests/support/simulate.hpp"
 
 namespace ptg::source {
 namespace {
@@ -150,9 +148,8 @@ TEST_F(Source, PcdSourcePlaysAGrabberRecordingAtItsOwnPace) {
       << " }, inputs: { point_cloud: cam/points } }\n";
   const auto checked = graph::check_graph_file(file, component::builtin_registry());
   ASSERT_FALSE(checked.diagnostics.has_errors()) << checked.diagnostics.format();
-  // The names space the three clouds 0.52 s apart; each read and recording of a 1.8 MB PCD
-  // takes a while under the sanitizers. loop: false, so a longer run adds none.
-  (void)ptg::testing::run_host_for(checked.graph, "h", std::chrono::milliseconds(4000));
+  // The names space the three clouds 0.52 s apart; loop: false, so a longer run adds none.
+  (void)ptg::testing::simulate(checked.graph, std::chrono::milliseconds(1500));
   const auto contents = record::McapReader().read_all(recording);
   ASSERT_EQ(contents.messages.size(), 3U);
   std::vector<std::int64_t> stamps;

@@ -20,7 +20,7 @@
 #include "idl/fastdds/perception.h"
 #include "idl/msgs/header.hpp"
 #include "idl/msgs/serialize.hpp"
-#include "tests/support/run_host.hpp"
+#include "tests/support/simulate.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace ptg {
@@ -59,7 +59,7 @@ class PropagatorInTheRuntime : public ::testing::Test {
         << "  rec_m: { type: sink.record, host: h, params: { file: "
         << dir_.file(name + "_m.mcap").string()
         << " }, inputs: { human_segmentation: { topic: m, depth: 2000 } } }\n";
-    return testing::check_and_run(file, "h", std::chrono::milliseconds(4000));
+    return testing::check_and_simulate(file, std::chrono::milliseconds(4000));
   }
 
   std::map<std::int64_t, msg::HumanSegmentation> read(const std::string& file) const {

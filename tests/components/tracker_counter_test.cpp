@@ -1,6 +1,6 @@
-// tracker.people, counter.flow and eval.tracks inside the runtime: tracks at the tracker's own
-// rate whatever the number of cameras, detections in a frame nobody knows refused and counted,
-// a counter that refuses a bad zones file by line, and the live scores in the log.
+// tracker.people, counter.flow and eval.tracks on the deterministic harness: tracks at the
+// tracker's own rate whatever the number of cameras, detections in a frame nobody knows refused
+// and counted, a counter that refuses a bad zones file by line, and the live scores in the log.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -13,7 +13,7 @@
 #include "components/record/core/mcap.hpp"
 #include "graph/check.hpp"
 #include "tests/support/files.hpp"
-#include "tests/support/run_host.hpp"
+#include "tests/support/simulate.hpp"
 
 namespace ptg {
 namespace {
@@ -46,12 +46,11 @@ class TrackerCounter : public ::testing::Test {
     return g;
   }
 
-  // `speed`: as testing::run_host_for (0: the wall clock).
-  std::string run(const std::string& text, std::chrono::milliseconds how_long,
-                  double speed = 0) const {
+  // `graph_time` of the graph on the harness's manual clock.
+  std::string run(const std::string& text, std::chrono::milliseconds graph_time) const {
     const auto file = dir_ / "graph.yaml";
     std::ofstream(file) << text;
-    return testing::check_and_run(file, "h", how_long, speed);
+    return testing::check_and_simulate(file, graph_time);
   }
 
   fs::path dir_;
@@ -66,7 +65,7 @@ TEST_F(TrackerCounter, TracksComeAtTheTrackersRateWhateverTheNumberOfCameras) {
                          "  scores: { type: eval.tracks, host: h, params: { "
                          "log_every_s: 1 }, inputs: { truth: truth, tracks: "
                          "tracks } }\n"),
-          std::chrono::milliseconds(6000), 0.5);
+          std::chrono::milliseconds(3000));
   const auto contents = record::McapReader().read_all(recording);
   std::map<std::uint16_t, std::string> topic;
   for (const auto& c : contents.channels) topic[c.id] = c.topic;
@@ -75,11 +74,10 @@ TEST_F(TrackerCounter, TracksComeAtTheTrackersRateWhateverTheNumberOfCameras) {
     tracks += topic[m.channel_id] == "tracks" ? 1 : 0;
     detections += topic[m.channel_id] == "detections" ? 1 : 0;
   }
-  // 3 s of graph time (6 s of wall time at half speed, so that a loaded machine under the
-  // sanitizers keeps up): about 30 tracks messages for about 270 detection messages.
-  EXPECT_GE(tracks, 20U) << log;
-  EXPECT_LE(tracks, 32U) << log;
-  EXPECT_GE(detections, 6 * tracks) << log;
+  // 3 s of graph time: a tracks message every 0.1 s and the rest at stop, for three cameras'
+  // detections at 30 Hz each.
+  EXPECT_EQ(tracks, 31U) << log;
+  EXPECT_EQ(detections, 3U * 90U) << log;
   EXPECT_NE(log.find("scores: "), std::string::npos) << log;
   EXPECT_NE(log.find("MOTA "), std::string::npos) << log;
 }

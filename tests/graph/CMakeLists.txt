@@ -27,3 +27,6 @@ ptg_test(runtime_host_test SOURCES host_runtime_test.cpp
          LABELS "runtime;sanitize" TIMEOUT 300 FASTDDS)
 ptg_test(graph_calibration_test SOURCES calibration_test.cpp DEPS ptg_graph LABELS "graph;sanitize")
 ptg_test(graph_inventory_test SOURCES inventory_test.cpp DEPS ptg_graph LABELS "graph;sanitize")
+# The deterministic harness of component tests (graph/harness): no DDS, a manual clock.
+ptg_test(graph_harness_test SOURCES harness_test.cpp
+         DEPS ptg_harness "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>" LABELS "graph;sanitize")
