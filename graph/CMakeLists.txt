@@ -30,6 +30,8 @@ ptg_library(ptg_runtime SOURCES runtime/executor.cpp runtime/edge_policy.cpp
                               runtime/clock_offset.cpp runtime/latency.cpp
                               runtime/status_table.cpp runtime/liveness.cpp runtime/type_ops.cpp
                               runtime/status_monitor.cpp runtime/host_runtime.cpp
+                              runtime/runtime_binding.cpp runtime/runtime_scheduling.cpp
+                              runtime/runtime_health.cpp
             DEPS ptg_runtime_core ptg_graph ptg_dds ptg_component_api ptg_msgs ptg::dep::threads
                  ptg::dep::eigen)
 

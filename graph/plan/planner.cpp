@@ -183,6 +183,48 @@ Plan make_plan(const ResolvedGraph& g, Diagnostics& diags, const SourceLocation&
   return plan;
 }
 
+std::vector<TopicBinding> host_bindings(const ResolvedGraph& g, const Plan& plan,
+                                        const std::string& host) {
+  std::vector<TopicBinding> bindings;
+  for (const auto& tp : plan.topics) {
+    const auto it = g.topics.find(tp.topic);
+    if (it == g.topics.end()) continue;
+    const Topic& topic = it->second;
+    TopicBinding b;
+    b.topic = tp.topic;
+    b.type = tp.type;
+    for (const auto& w : topic.writers) {
+      if (g.components[w.component].host == host) b.writers.push_back(w);
+    }
+    for (const auto& r : topic.readers) {
+      if (g.components[r.component].host == host) b.readers.push_back(r);
+    }
+    b.feeds_transforms = std::find(g.transform_topics.begin(), g.transform_topics.end(),
+                                   tp.topic) != g.transform_topics.end();
+    if (b.writers.empty() && b.readers.empty() && !b.feeds_transforms) continue;
+    for (const auto& h : tp.writer_hosts) {
+      if (h != host) b.other_writer_hosts.push_back(h);
+    }
+    for (const auto& h : tp.reader_hosts) {
+      if (h != host) b.other_reader_hosts.push_back(h);
+    }
+    const bool forbidden = g.forbidden_types.contains(tp.type);
+    if (!b.readers.empty() && (!b.other_writer_hosts.empty() || tp.external)) {
+      b.dds_reader =
+          forbidden && b.other_writer_hosts.empty() ? DdsReach::kThisHost : DdsReach::kLan;
+    } else if (b.feeds_transforms && !b.other_writer_hosts.empty()) {
+      b.dds_reader = DdsReach::kLan;
+    }
+    if (!b.writers.empty() &&
+        (!b.other_reader_hosts.empty() || tp.external || !b.other_writer_hosts.empty())) {
+      b.dds_writer =
+          forbidden && b.other_reader_hosts.empty() ? DdsReach::kThisHost : DdsReach::kLan;
+    }
+    bindings.push_back(std::move(b));
+  }
+  return bindings;
+}
+
 std::string plan_table(const Plan& plan) {
   std::string out;
   out += "hosts\n";

@@ -55,6 +55,29 @@ struct Plan {
 Plan make_plan(const ResolvedGraph& graph, Diagnostics& diagnostics,
                const SourceLocation& budget_where = {});
 
+// Where a host's DDS endpoint of a topic reaches: nowhere (in process only), the LAN, or only
+// programs outside the graph on the same host (a forbidden type never leaves its host).
+enum class DdsReach { kNone, kLan, kThisHost };
+
+// What one host creates for a topic (`ptgraph run --host`), read off the plan: in-process
+// delivery to its readers, a DDS reader for writers elsewhere, a DDS writer for readers
+// elsewhere.
+struct TopicBinding {
+  std::string topic;
+  std::string type;
+  std::vector<Endpoint> writers;  // this host's
+  std::vector<Endpoint> readers;  // this host's
+  bool feeds_transforms = false;  // a frames.topics topic: the host's transform buffer reads it
+  DdsReach dds_reader = DdsReach::kNone;
+  DdsReach dds_writer = DdsReach::kNone;
+  std::vector<std::string> other_writer_hosts;
+  std::vector<std::string> other_reader_hosts;  // frames.topics: every other host with components
+};
+
+// Every topic `host` writes, reads or follows for its transforms, in topic order.
+std::vector<TopicBinding> host_bindings(const ResolvedGraph& graph, const Plan& plan,
+                                        const std::string& host);
+
 // The plan as an aligned text table (`ptgraph plan`) and as JSON (`ptgraph plan --json`).
 std::string plan_table(const Plan& plan);
 std::string plan_json(const Plan& plan);

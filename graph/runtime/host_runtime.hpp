@@ -17,6 +17,7 @@
 
 #include "graph/dds/participant.hpp"
 #include "graph/model/resolved_graph.hpp"
+#include "graph/plan/planner.hpp"
 #include "graph/runtime/clock.hpp"
 #include "graph/runtime/status_table.hpp"
 
@@ -50,6 +51,9 @@ class HostRuntime {
   // Builds and binds everything; throws RuntimeError naming the component, port or topic that
   // cannot run (an unknown host, a contract-only type, a forbidden type that would cross hosts).
   HostRuntime(const graph::ResolvedGraph& graph, HostOptions options);
+  // With the graph's plan (graph::check_graph_file gives it): each topic is bound as the plan's
+  // host_bindings say. The constructor above plans the graph itself.
+  HostRuntime(const graph::ResolvedGraph& graph, graph::Plan plan, HostOptions options);
   ~HostRuntime();  // stops
   HostRuntime(const HostRuntime&) = delete;
   HostRuntime& operator=(const HostRuntime&) = delete;

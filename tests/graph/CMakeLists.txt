@@ -30,3 +30,6 @@ ptg_test(graph_inventory_test SOURCES inventory_test.cpp DEPS ptg_graph LABELS "
 # The deterministic harness of component tests (graph/harness): no DDS, a manual clock.
 ptg_test(graph_harness_test SOURCES harness_test.cpp
          DEPS ptg_harness "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>" LABELS "graph;sanitize")
+ptg_test(graph_host_bindings_test SOURCES host_bindings_test.cpp
+         DEPS ptg_graph "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>" LABELS "graph;sanitize")
+target_compile_definitions(graph_host_bindings_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
