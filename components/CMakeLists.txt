@@ -3,7 +3,8 @@ ptg_library(ptg_component_api SOURCES api/contract.cpp api/registry.cpp api/comp
   DEPS ptg_msgs ptg::dep::eigen)
 ptg_library(ptg_util_core SOURCES util/core/probe_check.cpp util/core/test_pattern.cpp)
 # MCAP files (recorder and player): writer, reader, CRC-32. Plain C++.
-ptg_library(ptg_record_core SOURCES record/core/mcap.cpp record/core/crc32.cpp)
+ptg_library(ptg_record_core SOURCES record/core/mcap_codec.cpp record/core/mcap_writer.cpp
+  record/core/mcap_scanner.cpp record/core/mcap_reader.cpp record/core/crc32.cpp)
 
 # Real data as streams. The core (file sequences and their times) is plain C++; the readers of
 # PCD and image files (PCL and OpenCV inside) and the OpenNI2 camera make messages.
