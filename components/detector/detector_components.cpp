@@ -82,46 +82,115 @@ msg::Detections detections_message(TimeNs stamp, const std::string& frame,
   return out;
 }
 
-detection::GroundBasedConfig config_from(const Params& p) {
-  detection::GroundBasedConfig c;
-  c.voxel_m = p.number("voxel_m");
-  c.sampling_factor = static_cast<int>(p.integer("sampling_factor"));
-  c.min_height_m = p.number("min_height_m");
-  c.max_height_m = p.number("max_height_m");
-  c.min_width_m = p.number("min_width_m");
-  c.max_width_m = p.number("max_width_m");
-  c.heads_min_distance_m = p.number("heads_min_distance_m");
-  c.refit_ground = p.flag("refit_ground");
-  c.min_confidence = p.number("min_confidence");
+// Where detector.ground_based takes its floor from.
+enum class GroundMode { kCalibration, kPlane, kAuto };
+// Which camera pose its detections are transformed with.
+enum class PoseAt { kStamp, kLatest };
+
+// detector.ground_based's params: the core's config, and what the adapter itself uses.
+struct GroundBasedParams {
+  detection::GroundBasedConfig core;
+  GroundMode ground = GroundMode::kCalibration;
+  std::string ground_plane;
+  std::string classifier;
+  std::string exclude;
+  std::string frame = "world";
+  std::string camera;
+  PoseAt pose_at = PoseAt::kStamp;
+  double pose_wait_s = 0.3;
+};
+
+const ParamTable<GroundBasedParams>& ground_based_params() {
+  using P = GroundBasedParams;
+  static const auto table =
+      ParamTable<P>()
+          .param(
+              "voxel_m", [](P & p) -> auto& { return p.core.voxel_m; }, "m", {0.01, 0.5},
+              "voxel grid size")
+          .param(
+              "sampling_factor", [](P & p) -> auto& { return p.core.sampling_factor; }, "", {1, 16},
+              "use every n-th row and column of the cloud")
+          .param(
+              "min_height_m", [](P & p) -> auto& { return p.core.min_height_m; }, "m", {0.3, 2.5},
+              "shortest person")
+          .param(
+              "max_height_m", [](P & p) -> auto& { return p.core.max_height_m; }, "m", {0.5, 3.0},
+              "tallest person")
+          .param(
+              "min_width_m", [](P & p) -> auto& { return p.core.min_width_m; }, "m", {0.01, 2},
+              "narrowest person (voxel count)")
+          .param(
+              "max_width_m", [](P & p) -> auto& { return p.core.max_width_m; }, "m", {0.1, 20},
+              "widest cluster (voxel count)")
+          .param(
+              "heads_min_distance_m", [](P & p) -> auto& { return p.core.heads_min_distance_m; },
+              "m", {0.05, 2}, "two heads closer than this on the floor are one person")
+          .choice("ground", &P::ground,
+                  {{"calibration", GroundMode::kCalibration},
+                   {"plane", GroundMode::kPlane},
+                   {"auto", GroundMode::kAuto}},
+                  "calibration: the camera frame's plane in the calibration's ground_planes "
+                  "(ptfloor --calibration), else the world's floor (z = 0) through the camera's "
+                  "pose; plane: ground_plane; auto: the lowest plane of the first cloud near the "
+                  "calibration's up (RANSAC)")
+          .text("ground_plane", &P::ground_plane, {},
+                "'a b c d': a x + b y + c z + d = 0 in the camera frame (PCL's convention)")
+          .flag(
+              "refit_ground", [](P & p) -> auto& { return p.core.refit_ground; },
+              "refit the plane to each cloud's floor points")
+          .text("classifier", &P::classifier, {},
+                "HOG + SVM file (PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml); empty: "
+                "no HOG, confidence 1")
+          .param(
+              "min_confidence", [](P & p) -> auto& { return p.core.min_confidence; }, "", {-10, 10},
+              "with a classifier: people at or below are dropped")
+          .text("exclude", &P::exclude, {},
+                "boxes never holding people, 'x0 y0 z0 x1 y1 z1; ...' (m, frame): equipment, a "
+                "robot arm")
+          .text("frame", &P::frame, {}, "frame of the detections")
+          .text("camera", &P::camera, {}, "camera name in the detections; default: NAME")
+          .choice("pose_at", &P::pose_at, {{"stamp", PoseAt::kStamp}, {"latest", PoseAt::kLatest}},
+                  "the camera pose used: at the cloud's stamp (interpolated), or the latest one "
+                  "known (only to show the drag of a moving camera, seed 004 figures 26-28)")
+          .param("pose_wait_s", &P::pose_wait_s, "s", {0, 10},
+                 "a cloud newer than its camera's newest pose waits this long for the pose at "
+                 "its stamp (a camera on the robot); then the newest pose is held or the cloud "
+                 "refused");
+  return table;
+}
+
+// A core's config, refused with its first problem.
+template <class Config>
+const Config& checked(const Config& c) {
   if (const auto problems = c.problems(); !problems.empty()) {
     throw std::invalid_argument("params: " + problems.front());
   }
   return c;
 }
 
+constexpr In<msg::PointCloud> kCloud{"cloud"};
+constexpr Out<msg::Detections> kDetections{"detections"};
+
 // detector.ground_based: one organized cloud in, the people on it out in the world frame,
 // transformed with the camera pose at the cloud's own stamp.
 class GroundBasedPeople final : public Component {
  public:
   explicit GroundBasedPeople(Setup& setup)
-      : config_(config_from(setup.params())),
-        ground_mode_(setup.params().text("ground")),
-        latest_pose_(setup.params().text("pose_at") == "latest"),
-        pose_wait_ns_(
-            static_cast<TimeNs>(std::llround(setup.params().number("pose_wait_s") * 1e9))),
-        frame_(setup.params().text("frame")),
-        camera_(setup.params().text("camera").empty() ? setup.name()
-                                                      : setup.params().text("camera")) {
-    if (ground_mode_ == "plane") {
-      ground_ = parse_plane(setup.params().text("ground_plane"));
+      : GroundBasedPeople(setup, ground_based_params().from(setup.params())) {}
+  GroundBasedPeople(Setup& setup, const GroundBasedParams& p)
+      : config_(checked(p.core)),
+        ground_mode_(p.ground),
+        latest_pose_(p.pose_at == PoseAt::kLatest),
+        pose_wait_ns_(static_cast<TimeNs>(std::llround(p.pose_wait_s * 1e9))),
+        frame_(p.frame),
+        camera_(p.camera.empty() ? setup.name() : p.camera) {
+    if (ground_mode_ == GroundMode::kPlane) {
+      ground_ = parse_plane(p.ground_plane);
       detector_.emplace(config_, *ground_);
     }
-    if (const auto& file = setup.params().text("classifier"); !file.empty()) {
-      classifier_.emplace(file);
-    }
-    exclusions_ = parse_boxes(setup.params().text("exclude"));
-    setup.on<msg::PointCloud>("cloud",
-                              [this](const msg::PointCloud& c, Context& ctx) { on_cloud(c, ctx); });
+    if (!p.classifier.empty()) classifier_.emplace(p.classifier);
+    exclusions_ = parse_boxes(p.exclude);
+    setup.on(kCloud, [this](const msg::PointCloud& c, Context& ctx) { on_cloud(c, ctx); });
     // Detections waiting for their camera's pose (a camera on the robot) go out as it arrives.
     setup.every(std::chrono::milliseconds(10), [this](TimeNs, Context& ctx) { flush(ctx); });
   }
@@ -205,14 +274,14 @@ class GroundBasedPeople final : public Component {
     if (!detector_) {
       auto plane = floor_of(world_T_camera);
       if (const auto stored = ctx.stored_ground_plane(camera_frame);
-          stored && ground_mode_ == "calibration") {
+          stored && ground_mode_ == GroundMode::kCalibration) {
         const auto& c = *stored;
         plane = {Eigen::Vector3d(c[0], c[1], c[2]).normalized(), c[3]};
         ctx.log(LogLevel::kInfo, "ground from the calibration's ground_planes for '" +
                                      camera_frame + "': camera " + std::to_string(plane.d) +
                                      " m above it (the pose says " +
                                      std::to_string(floor_of(world_T_camera).d) + " m)");
-      } else if (ground_mode_ == "auto") {
+      } else if (ground_mode_ == GroundMode::kAuto) {
         const auto estimated = estimate_ground(cloud, plane.normal);
         if (!estimated) {
           refusals_.add(ctx,
@@ -271,8 +340,8 @@ class GroundBasedPeople final : public Component {
                                std::to_string(static_cast<double>(pose_wait_ns_) / 1e9) +
                                " s: " + error->message);
       } else {
-        ctx.emit("detections", detections_message(p.stamp, frame_, camera_, p.people,
-                                                  std::get<Eigen::Isometry3d>(found)));
+        ctx.emit(kDetections, detections_message(p.stamp, frame_, camera_, p.people,
+                                                 std::get<Eigen::Isometry3d>(found)));
       }
       pending_.pop_front();
     }
@@ -285,7 +354,7 @@ class GroundBasedPeople final : public Component {
   };
 
   detection::GroundBasedConfig config_;
-  std::string ground_mode_;
+  GroundMode ground_mode_;
   bool latest_pose_;
   TimeNs pose_wait_ns_;
   std::deque<Pending> pending_;
@@ -304,63 +373,46 @@ class GroundBasedPeople final : public Component {
 };
 
 Contract ground_based() {
-  const detection::GroundBasedConfig d;
   return Contract("detector.ground_based",
                   "people on a ground plane from an organized cloud (seed 004, OpenPTrack)")
-      .input("cloud", "PointCloud", "organized cloud in the camera frame (colour for the HOG)")
-      .output("detections", "Detections", traffic::per_input_message(kDetectionsBytes, "cloud"),
+      .input(kCloud, "organized cloud in the camera frame (colour for the HOG)")
+      .output(kDetections, traffic::per_input_message(kDetectionsBytes, std::string(kCloud.name)),
               "people in the world frame, one message per cloud")
-      .param("voxel_m", d.voxel_m, "m", {0.01, 0.5}, "voxel grid size")
-      .param("sampling_factor", std::int64_t{d.sampling_factor}, "", {1, 16},
-             "use every n-th row and column of the cloud")
-      .param("min_height_m", d.min_height_m, "m", {0.3, 2.5}, "shortest person")
-      .param("max_height_m", d.max_height_m, "m", {0.5, 3.0}, "tallest person")
-      .param("min_width_m", d.min_width_m, "m", {0.01, 2}, "narrowest person (voxel count)")
-      .param("max_width_m", d.max_width_m, "m", {0.1, 20}, "widest cluster (voxel count)")
-      .param("heads_min_distance_m", d.heads_min_distance_m, "m", {0.05, 2},
-             "two heads closer than this on the floor are one person")
-      .param("ground", std::string("calibration"), {"calibration", "plane", "auto"},
-             "calibration: the camera frame's plane in the calibration's ground_planes (ptfloor "
-             "--calibration), else the world's floor (z = 0) through the camera's pose; plane: "
-             "ground_plane; auto: the lowest plane of the first cloud near the calibration's up "
-             "(RANSAC)")
-      .param("ground_plane", std::string(), {},
-             "'a b c d': a x + b y + c z + d = 0 in the camera frame (PCL's convention)")
-      .param("refit_ground", d.refit_ground, "refit the plane to each cloud's floor points")
-      .param("classifier", std::string(), {},
-             "HOG + SVM file (PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml); empty: no "
-             "HOG, confidence 1")
-      .param("min_confidence", d.min_confidence, "", {-10, 10},
-             "with a classifier: people at or below are dropped")
-      .param("exclude", std::string(), {},
-             "boxes never holding people, 'x0 y0 z0 x1 y1 z1; ...' (m, frame): equipment, a "
-             "robot arm")
-      .param("frame", std::string("world"), {}, "frame of the detections")
-      .param("camera", std::string(), {}, "camera name in the detections; default: NAME")
-      .param("pose_at", std::string("stamp"), {"stamp", "latest"},
-             "the camera pose used: at the cloud's stamp (interpolated), or the latest one known "
-             "(only to show the drag of a moving camera, seed 004 figures 26-28)")
-      .param("pose_wait_s", 0.3, "s", {0, 10},
-             "a cloud newer than its camera's newest pose waits this long for the pose at its "
-             "stamp (a camera on the robot); then the newest pose is held or the cloud refused")
+      .params(ground_based_params())
       .implementation<GroundBasedPeople>();
 }
+
+// The params every depth-image detector has, first in its table.
+struct DepthDetectorParams {
+  std::string frame = "world";
+  std::string camera;
+};
+
+template <class P>
+ParamTable<P> with_depth_detector_params() {
+  return ParamTable<P>()
+      .text(
+          "frame", [](P & p) -> auto& { return p.depth.frame; }, {}, "frame of the detections")
+      .text(
+          "camera", [](P & p) -> auto& { return p.depth.camera; }, {},
+          "camera name in the detections; default: NAME");
+}
+
+constexpr In<msg::DepthImage> kDepth{"depth"};
+constexpr In<msg::CameraInfo> kCameraInfo{"camera_info"};
 
 // What the depth-image detectors share: the latest CameraInfo, a DepthImage in metres, the
 // camera's pose at the frame's stamp and the world's floor seen from the camera; refusals
 // (wrong encoding, size mismatch, no intrinsics, no pose) counted and logged every 5 s at most.
 class DepthDetector : public Component {
  protected:
-  explicit DepthDetector(Setup& setup)
-      : frame_(setup.params().text("frame")),
-        camera_(setup.params().text("camera").empty() ? setup.name()
-                                                      : setup.params().text("camera")) {
-    setup.on<msg::CameraInfo>("camera_info", [this](const msg::CameraInfo& info, Context&) {
+  DepthDetector(Setup& setup, const DepthDetectorParams& p)
+      : frame_(p.frame), camera_(p.camera.empty() ? setup.name() : p.camera) {
+    setup.on(kCameraInfo, [this](const msg::CameraInfo& info, Context&) {
       intrinsics_ = {info.k()[0], info.k()[4], info.k()[2], info.k()[5]};
       info_size_ = {info.width(), info.height()};
     });
-    setup.on<msg::DepthImage>("depth",
-                              [this](const msg::DepthImage& d, Context& ctx) { on_depth(d, ctx); });
+    setup.on(kDepth, [this](const msg::DepthImage& d, Context& ctx) { on_depth(d, ctx); });
   }
 
   // The frame in metres with its intrinsics (camera frame), and the camera's pose at its stamp.
@@ -438,27 +490,51 @@ class DepthDetector : public Component {
   Refusals refusals_;
 };
 
-detection::TopviewConfig topview_config_from(const Params& p) {
-  detection::TopviewConfig c;
-  c.h_m = p.number("h_m");
-  c.min_height_m = p.number("min_height_m");
-  c.max_height_m = p.number("max_height_m");
-  c.min_area_px = static_cast<double>(p.integer("min_area_px"));
-  c.min_aspect = p.number("min_aspect");
-  c.max_width_m = p.number("max_width_m");
-  if (const auto problems = c.problems(); !problems.empty()) {
-    throw std::invalid_argument("params: " + problems.front());
-  }
-  return c;
+// detector.topview_heads's params: the depth detectors', the core's config, the exclusions.
+struct TopviewParams {
+  DepthDetectorParams depth;
+  detection::TopviewConfig core;
+  // The core's min_area_px is a double; the param is an int (whole pixels), copied over.
+  std::int64_t min_area_px = static_cast<std::int64_t>(detection::TopviewConfig{}.min_area_px);
+  std::string exclude;
+};
+
+const ParamTable<TopviewParams>& topview_params() {
+  using P = TopviewParams;
+  static const auto table =
+      with_depth_detector_params<P>()
+          .param(
+              "h_m", [](P & p) -> auto& { return p.core.h_m; }, "m", {0.02, 0.5}, "h-maxima height")
+          .param(
+              "min_height_m", [](P & p) -> auto& { return p.core.min_height_m; }, "m", {0.3, 2.5},
+              "height threshold above the floor")
+          .param(
+              "max_height_m", [](P & p) -> auto& { return p.core.max_height_m; }, "m", {0.5, 3.0},
+              "tallest head above the floor")
+          .param("min_area_px", &P::min_area_px, "px", {1, 100000},
+                 "smallest head region at 320x240")
+          .param(
+              "min_aspect", [](P & p) -> auto& { return p.core.min_aspect; }, "", {0.01, 1},
+              "short / long axis of a head region")
+          .param(
+              "max_width_m", [](P & p) -> auto& { return p.core.max_width_m; }, "m", {0.1, 5},
+              "widest head region (not a counter)")
+          .text("exclude", &P::exclude, {},
+                "structure that is never a head, boxes 'x0 y0 z0 x1 y1 z1; ...' (m, frame): a "
+                "door frame")
+          .then([](P& p) { p.core.min_area_px = static_cast<double>(p.min_area_px); });
+  return table;
 }
 
 // detector.topview_heads: heads under a ceiling camera, in the world frame.
 class TopviewHeads final : public DepthDetector {
  public:
   explicit TopviewHeads(Setup& setup)
-      : DepthDetector(setup),
-        config_(topview_config_from(setup.params())),
-        exclusions_(parse_boxes(setup.params().text("exclude"))) {}
+      : TopviewHeads(setup, topview_params().from(setup.params())) {}
+  TopviewHeads(Setup& setup, const TopviewParams& p)
+      : DepthDetector(setup, p.depth),
+        config_(checked(p.core)),
+        exclusions_(parse_boxes(p.exclude)) {}
 
   void stop(Context& ctx) override {
     if (!detector_) return;
@@ -476,7 +552,7 @@ class TopviewHeads final : public DepthDetector {
     if (!detector_) detector_.emplace(config_, floor_of(world_T_camera));
     if (!exclusions_.empty()) detector_->set_exclusions(world_T_camera, exclusions_);
     detector_->detect(depth, people_);
-    ctx.emit("detections", detections_message(image, people_, world_T_camera));
+    ctx.emit(kDetections, detections_message(image, people_, world_T_camera));
   }
 
   detection::TopviewConfig config_;
@@ -486,53 +562,63 @@ class TopviewHeads final : public DepthDetector {
 };
 
 Contract depth_detector_ports(Contract c, const char* what) {
-  return c.input("depth", "DepthImage", "16UC1 (depth_scale m per unit, 0 = none) or 32FC1 m")
-      .optional_input("camera_info", "CameraInfo", "the depth's intrinsics (needed)")
-      .output("detections", "Detections", traffic::per_input_message(kDetectionsBytes, "depth"),
-              what)
-      .param("frame", std::string("world"), {}, "frame of the detections")
-      .param("camera", std::string(), {}, "camera name in the detections; default: NAME");
+  return c.input(kDepth, "16UC1 (depth_scale m per unit, 0 = none) or 32FC1 m")
+      .optional_input(kCameraInfo, "the depth's intrinsics (needed)")
+      .output(kDetections, traffic::per_input_message(kDetectionsBytes, std::string(kDepth.name)),
+              what);
 }
 
 Contract topview_heads() {
-  const detection::TopviewConfig d;
   return depth_detector_ports(
              Contract("detector.topview_heads",
                       "heads seen from a ceiling depth camera, for doorway counting (seed 003)"),
              "heads in the world frame, one message per frame")
-      .param("h_m", d.h_m, "m", {0.02, 0.5}, "h-maxima height")
-      .param("min_height_m", d.min_height_m, "m", {0.3, 2.5}, "height threshold above the floor")
-      .param("max_height_m", d.max_height_m, "m", {0.5, 3.0}, "tallest head above the floor")
-      .param("min_area_px", std::int64_t{150}, "px", {1, 100000}, "smallest head region at 320x240")
-      .param("min_aspect", d.min_aspect, "", {0.01, 1}, "short / long axis of a head region")
-      .param("max_width_m", d.max_width_m, "m", {0.1, 5}, "widest head region (not a counter)")
-      .param("exclude", std::string(), {},
-             "structure that is never a head, boxes 'x0 y0 z0 x1 y1 z1; ...' (m, frame): a "
-             "door frame")
+      .params(topview_params())
       .implementation<TopviewHeads>();
 }
 
-detection::UserConfig users_config_from(const Params& p) {
-  detection::UserConfig c;
-  c.erosion_size = static_cast<int>(p.integer("erosion_px"));
-  c.sor_k = static_cast<int>(p.integer("outlier_k"));
-  c.sor_alpha = p.number("outlier_alpha");
-  c.voxel_m = p.number("voxel_m");
-  c.min_user_height_m = p.number("min_height_m");
-  if (const auto problems = c.problems(); !problems.empty()) {
-    throw std::invalid_argument("params: " + problems.front());
-  }
-  return c;
+// detector.users's params: the depth detectors', the core's config, the clouds' voxel grid.
+struct UsersParams {
+  DepthDetectorParams depth;
+  detection::UserConfig core;
+  double cloud_voxel_m = 0.05;
+};
+
+const ParamTable<UsersParams>& users_params() {
+  using P = UsersParams;
+  static const auto table =
+      with_depth_detector_params<P>()
+          .param(
+              "erosion_px", [](P & p) -> auto& { return p.core.erosion_size; }, "px", {0, 10},
+              "rectangular erosion kernel")
+          .param(
+              "outlier_k", [](P & p) -> auto& { return p.core.sor_k; }, "", {1, 500},
+              "statistical outlier removal neighbours")
+          .param(
+              "outlier_alpha", [](P & p) -> auto& { return p.core.sor_alpha; }, "", {0.1, 10},
+              "standard deviations kept")
+          .param(
+              "voxel_m", [](P & p) -> auto& { return p.core.voxel_m; }, "m", {0.005, 0.2},
+              "voxel grid before the outlier removal")
+          .param(
+              "min_height_m", [](P & p) -> auto& { return p.core.min_user_height_m; }, "m",
+              {0.3, 2.5}, "shortest user")
+          .param("cloud_voxel_m", &P::cloud_voxel_m, "m", {0.005, 0.5},
+                 "voxel grid of the clouds sent");
+  return table;
 }
+
+constexpr Out<msg::HumanClouds> kUserClouds{"users"};
 
 // detector.users: each user's floor position and downsampled cloud, in the world frame.
 class Users final : public DepthDetector {
  public:
-  explicit Users(Setup& setup)
-      : DepthDetector(setup),
-        config_(users_config_from(setup.params())),
-        cloud_voxel_(static_cast<float>(setup.params().number("cloud_voxel_m"))),
-        clouds_read_(!setup.output_topic("users").empty()) {}
+  explicit Users(Setup& setup) : Users(setup, users_params().from(setup.params())) {}
+  Users(Setup& setup, const UsersParams& p)
+      : DepthDetector(setup, p.depth),
+        config_(checked(p.core)),
+        cloud_voxel_(static_cast<float>(p.cloud_voxel_m)),
+        clouds_read_(!setup.output_topic(kUserClouds.name).empty()) {}
 
   void stop(Context& ctx) override {
     if (!segmenter_) return;
@@ -547,7 +633,7 @@ class Users final : public DepthDetector {
              const msg::DepthImage& image, Context& ctx) override {
     if (!segmenter_) segmenter_.emplace(config_, floor_of(world_T_camera));
     segmenter_->segment(depth, result_);
-    ctx.emit("detections", detections_message(image, result_.detections, world_T_camera));
+    ctx.emit(kDetections, detections_message(image, result_.detections, world_T_camera));
     if (!clouds_read_) return;
     msg::HumanClouds clouds;
     clouds.header().stamp_ns(image.header().stamp_ns());
@@ -571,7 +657,7 @@ class Users final : public DepthDetector {
       }
       clouds.items().push_back(std::move(c));
     }
-    ctx.emit("users", std::move(clouds));
+    ctx.emit(kUserClouds, std::move(clouds));
   }
 
   static constexpr std::size_t kMaxClouds = 16;    // HumanClouds' bound
@@ -584,31 +670,23 @@ class Users final : public DepthDetector {
 };
 
 Contract users() {
-  const detection::UserConfig d;
   return depth_detector_ports(
              Contract(
                  "detector.users",
                  "per-user clouds by background subtraction, centroid on the floor (seed 001)"),
              "users' floor positions in the world frame")
       .output(
-          "users", "HumanClouds",
-          [](const Params& p, const InputRates& rates) {
+          kUserClouds,
+          [](const Params& params, const InputRates& rates) {
             // A person's visible surface is about 1.0 m^2: one point per cloud_voxel_m^2, 12
             // bytes each, for up to 4 people.
-            const double v = p.number("cloud_voxel_m");
+            const double v = users_params().from(params).cloud_voxel_m;
             const double points = std::min(8192.0, 1.0 / (v * v));
             return Traffic{traffic::kHeaderBytes + 4 * points * 12,
-                           traffic::input_rate(rates, "depth")};
+                           traffic::input_rate(rates, std::string(kDepth.name))};
           },
           "each user's downsampled cloud in the world frame")
-      .param("erosion_px", std::int64_t{d.erosion_size}, "px", {0, 10},
-             "rectangular erosion kernel")
-      .param("outlier_k", std::int64_t{d.sor_k}, "", {1, 500},
-             "statistical outlier removal neighbours")
-      .param("outlier_alpha", d.sor_alpha, "", {0.1, 10}, "standard deviations kept")
-      .param("voxel_m", d.voxel_m, "m", {0.005, 0.2}, "voxel grid before the outlier removal")
-      .param("min_height_m", d.min_user_height_m, "m", {0.3, 2.5}, "shortest user")
-      .param("cloud_voxel_m", 0.05, "m", {0.005, 0.5}, "voxel grid of the clouds sent")
+      .params(users_params())
       .implementation<Users>();
 }
 

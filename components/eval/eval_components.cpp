@@ -10,20 +10,47 @@
 namespace ptg::component {
 namespace {
 
+struct TrackScorerParams {
+  double threshold_m = 1.0;
+  eval::TrackStates states = eval::TrackStates::kConfirmed;
+  double log_every_s = 10.0;
+  std::string report;
+};
+
+const ParamTable<TrackScorerParams>& track_scorer_params() {
+  using P = TrackScorerParams;
+  static const auto table =
+      ParamTable<P>()
+          .param("threshold_m", &P::threshold_m, "m", {0.05, 10},
+                 "match distance; the report also scores at half of it")
+          .choice("states", &P::states,
+                  {{"confirmed", eval::TrackStates::kConfirmed},
+                   {"lost", eval::TrackStates::kConfirmedAndLost},
+                   {"all", eval::TrackStates::kAll}},
+                  "which tracks count: confirmed, also lost, or every track")
+          .param("log_every_s", &P::log_every_s, "s", {0.5, 3600},
+                 "how often the scores so far are logged")
+          .text("report", &P::report, {},
+                "file for the tables when the run stops (and FILE.json); empty: log only");
+  return table;
+}
+
+constexpr In<msg::GroundTruth> kTruth{"truth"};
+constexpr In<msg::Tracks> kTracks{"tracks"};
+
 class TrackScorer final : public Component {
  public:
   explicit TrackScorer(Setup& setup)
-      : states_(eval::parse_track_states(setup.params().text("states"))),
-        threshold_m_(setup.params().number("threshold_m")),
-        report_(setup.params().text("report")) {
-    setup.on<msg::GroundTruth>("truth", [this](const msg::GroundTruth& t, Context&) {
+      : TrackScorer(setup, track_scorer_params().from(setup.params())) {}
+  TrackScorer(Setup& setup, const TrackScorerParams& p)
+      : states_(p.states), threshold_m_(p.threshold_m), report_(p.report) {
+    setup.on(kTruth, [this](const msg::GroundTruth& t, Context&) {
       truth_.push_back(eval::truth_sample(t));
     });
-    setup.on<msg::Tracks>("tracks", [this](const msg::Tracks& t, Context&) {
+    setup.on(kTracks, [this](const msg::Tracks& t, Context&) {
       tracks_.push_back(eval::track_sample(t, states_));
     });
-    setup.every(period_of(1.0 / setup.params().number("log_every_s")),
-                [this](TimeNs, Context& ctx) { log_so_far(ctx); });
+    setup.every(period_of(1.0 / p.log_every_s), [this](TimeNs, Context& ctx) { log_so_far(ctx); });
   }
 
   void stop(Context& ctx) override {
@@ -67,15 +94,9 @@ class TrackScorer final : public Component {
 Contract tracks() {
   return Contract("eval.tracks",
                   "pteval on live topics: the tracker's CLEAR MOT, IDF1 and HOTA against the truth")
-      .input("truth", "GroundTruth", "from sim.truth (or labelled truth played back)")
-      .input("tracks", "Tracks", "from tracker.people")
-      .param("threshold_m", 1.0, "m", {0.05, 10},
-             "match distance; the report also scores at half of it")
-      .param("states", std::string("confirmed"), {"confirmed", "lost", "all"},
-             "which tracks count: confirmed, also lost, or every track")
-      .param("log_every_s", 10.0, "s", {0.5, 3600}, "how often the scores so far are logged")
-      .param("report", std::string(), {},
-             "file for the tables when the run stops (and FILE.json); empty: log only")
+      .input(kTruth, "from sim.truth (or labelled truth played back)")
+      .input(kTracks, "from tracker.people")
+      .params(track_scorer_params())
       .implementation<TrackScorer>();
 }
 

@@ -17,26 +17,54 @@ constexpr TimeNs kWarnEveryNs = 5'000'000'000;
 constexpr std::size_t kMaxPeople = 16;    // HumanClouds' bound
 constexpr std::size_t kMaxPoints = 8192;  // BoundedPoints' bound
 
-fusion::FusionConfig config_from(const Params& p) {
-  fusion::FusionConfig c;
-  c.correspondence_m = p.number("correspondence_m");
-  c.voxel_m = p.number("voxel_m");
-  c.id_match_m = p.number("id_match_m");
-  c.max_age_s = p.number("max_age_s");
+// The component's params: the core's config, and what the adapter itself uses.
+struct UsersFusionParams {
+  fusion::FusionConfig core;
+  double rate_hz = 10.0;
+  std::int64_t max_people = 4;
+  std::string frame = "world";
+};
+
+const ParamTable<UsersFusionParams>& users_fusion_params() {
+  using P = UsersFusionParams;
+  static const auto table =
+      ParamTable<P>()
+          .param("rate_hz", &P::rate_hz, "Hz", {1, 60}, "output rate")
+          .param("max_people", &P::max_people, "", {1, 16}, "people in the room, for sizing")
+          .param(
+              "correspondence_m", [](P & p) -> auto& { return p.core.correspondence_m; }, "m",
+              {0.05, 2}, "centroids closer than this are one person")
+          .param(
+              "voxel_m", [](P & p) -> auto& { return p.core.voxel_m; }, "m", {0.001, 0.1},
+              "voxel grid of the fused cloud")
+          .param(
+              "id_match_m", [](P & p) -> auto& { return p.core.id_match_m; }, "m", {0.05, 3},
+              "a person keeps its id within this")
+          .param(
+              "max_age_s", [](P & p) -> auto& { return p.core.max_age_s; }, "s", {0.05, 10},
+              "a camera's users older than this are left out (a vanished host)")
+          .text("frame", &P::frame, {}, "frame of the clouds");
+  return table;
+}
+
+const fusion::FusionConfig& checked(const fusion::FusionConfig& c) {
   if (const auto problems = c.problems(); !problems.empty()) {
     throw std::invalid_argument("params: " + problems.front());
   }
   return c;
 }
 
+constexpr In<msg::HumanClouds> kUsers{"users"};
+constexpr Out<msg::HumanClouds> kFused{"fused"};
+
 class UsersFusion final : public Component {
  public:
   explicit UsersFusion(Setup& setup)
-      : fusion_(config_from(setup.params())), frame_(setup.params().text("frame")) {
-    setup.on<msg::HumanClouds>(
-        "users", [this](const msg::HumanClouds& c, Context& ctx) { on_users(c, ctx); });
-    setup.every(period_of(setup.params().number("rate_hz")),
-                [this](TimeNs at, Context& ctx) { emit(at, ctx); });
+      : UsersFusion(setup, users_fusion_params().from(setup.params())) {}
+  UsersFusion(Setup& setup, const UsersFusionParams& p)
+      : fusion_(checked(p.core)), frame_(p.frame) {
+    setup.on(kUsers, [this](const msg::HumanClouds& c, Context& ctx) { on_users(c, ctx); });
+    setup.every(period_of(p.rate_hz), [this](TimeNs at, Context& ctx) { emit(at, ctx); });
   }
 
   void stop(Context& ctx) override {
@@ -106,7 +134,7 @@ class UsersFusion final : public Component {
       }
       out.items().push_back(std::move(c));
     }
-    ctx.emit("fused", std::move(out));
+    ctx.emit(kFused, std::move(out));
   }
 
   void warn(Context& ctx, const std::string& text) {
@@ -122,28 +150,19 @@ class UsersFusion final : public Component {
 };
 
 Contract fusion_users() {
-  const fusion::FusionConfig d;
   return Contract("fusion.users",
                   "users of several cameras matched at 0.4 m, concatenated, voxel-filtered")
-      .input("users", "HumanClouds", "per-camera user clouds, world frame")
+      .input(kUsers, "per-camera user clouds, world frame")
       .output(
-          "fused", "HumanClouds",
-          [](const Params& p, const InputRates&) {
+          kFused,
+          [](const Params& params, const InputRates&) {
+            const auto p = users_fusion_params().from(params);
             // At most 8192 points of 12 bytes per person (the message's bound).
-            return Traffic{
-                traffic::kHeaderBytes + static_cast<double>(p.integer("max_people")) * 8192 * 12,
-                p.number("rate_hz")};
+            return Traffic{traffic::kHeaderBytes + static_cast<double>(p.max_people) * 8192 * 12,
+                           p.rate_hz};
           },
           "one cloud per person (stable ids), at most 8192 points each")
-      .param("rate_hz", 10.0, "Hz", {1, 60}, "output rate")
-      .param("max_people", std::int64_t{4}, "", {1, 16}, "people in the room, for sizing")
-      .param("correspondence_m", d.correspondence_m, "m", {0.05, 2},
-             "centroids closer than this are one person")
-      .param("voxel_m", d.voxel_m, "m", {0.001, 0.1}, "voxel grid of the fused cloud")
-      .param("id_match_m", d.id_match_m, "m", {0.05, 3}, "a person keeps its id within this")
-      .param("max_age_s", d.max_age_s, "s", {0.05, 10},
-             "a camera's users older than this are left out (a vanished host)")
-      .param("frame", std::string("world"), {}, "frame of the clouds")
+      .params(users_fusion_params())
       .implementation<UsersFusion>();
 }
 

@@ -27,20 +27,55 @@ std::string join(const std::vector<std::string>& lines) {
   return out;
 }
 
-marker::TagDetectorConfig detector_config_from(const Params& p) {
-  marker::TagDetectorConfig c;
-  c.tag_size_m = p.number("tag_size_m");
-  c.decimate = static_cast<float>(p.number("decimate"));
-  c.threads = static_cast<int>(p.integer("threads"));
-  c.sigma = p.number("sigma");
-  c.full_scan_every = static_cast<int>(p.integer("full_scan_every"));
-  c.max_hamming = static_cast<int>(p.integer("max_hamming"));
-  c.min_decision_margin = static_cast<float>(p.number("min_decision_margin"));
+// marker.tag_detector's params: the core's config, and the camera name in the messages.
+struct TagDetectorParams {
+  // The cube's tags (configs/markers/) are 0.24 m: the component's default, not the core's
+  // 0.08 m.
+  marker::TagDetectorConfig core{.tag_size_m = 0.24};
+  std::string camera;
+};
+
+const ParamTable<TagDetectorParams>& tag_detector_params() {
+  using P = TagDetectorParams;
+  static const auto table =
+      ParamTable<P>()
+          .param(
+              "tag_size_m", [](P & p) -> auto& { return p.core.tag_size_m; }, "m", {0.01, 1},
+              "black square edge (the cube model's tag_size_m)")
+          .param(
+              "decimate", [](P & p) -> auto& { return p.core.decimate; }, "", {1, 8},
+              "quad decimation: 1, 1.5 or an integer")
+          .param(
+              "threads", [](P & p) -> auto& { return p.core.threads; }, "", {1, 16},
+              "libapriltag worker threads")
+          .param(
+              "sigma", [](P & p) -> auto& { return p.core.sigma; }, "px", {0, 5},
+              "Gaussian blur before segmentation (noisy images)")
+          .param(
+              "full_scan_every", [](P & p) -> auto& { return p.core.full_scan_every; }, "frames",
+              {1, 1000},
+              "full-frame search at least this often between region-of-interest searches")
+          .param(
+              "max_hamming", [](P & p) -> auto& { return p.core.max_hamming; }, "bits", {0, 2},
+              "corrected bits accepted")
+          .param(
+              "min_decision_margin", [](P & p) -> auto& { return p.core.min_decision_margin; }, "",
+              {0, 255}, "weaker decodes are rejected")
+          .text("camera", &P::camera, {},
+                "camera name in the messages; default: the frame id without _optical");
+  return table;
+}
+
+const marker::TagDetectorConfig& checked(const marker::TagDetectorConfig& c) {
   if (const auto problems = c.problems(); !problems.empty()) {
     throw std::invalid_argument("params: " + join(problems));
   }
   return c;
 }
+
+constexpr In<msg::Image> kImage{"image"};
+constexpr In<msg::CameraInfo> kCameraInfo{"camera_info"};
+constexpr Out<msg::TagDetections> kDetectedTags{"tags"};
 
 msg::TagDetection tag_message(const marker::TagObservation& o, double tag_size_m) {
   msg::TagDetection t;
@@ -63,12 +98,12 @@ msg::TagDetection tag_message(const marker::TagObservation& o, double tag_size_m
 class TagDetectorComponent final : public Component {
  public:
   explicit TagDetectorComponent(Setup& setup)
-      : config_(detector_config_from(setup.params())), camera_(setup.params().text("camera")) {
-    setup.on<msg::CameraInfo>("camera_info", [this](const msg::CameraInfo& info, Context& ctx) {
-      intrinsics(info, ctx);
-    });
-    setup.on<msg::Image>("image",
-                         [this](const msg::Image& image, Context& ctx) { frame(image, ctx); });
+      : TagDetectorComponent(setup, tag_detector_params().from(setup.params())) {}
+  TagDetectorComponent(Setup& setup, const TagDetectorParams& p)
+      : config_(checked(p.core)), camera_(p.camera) {
+    setup.on(kCameraInfo,
+             [this](const msg::CameraInfo& info, Context& ctx) { intrinsics(info, ctx); });
+    setup.on(kImage, [this](const msg::Image& image, Context& ctx) { frame(image, ctx); });
   }
 
   void stop(Context& ctx) override {
@@ -149,7 +184,7 @@ class TagDetectorComponent final : public Component {
     out->camera(camera);
     out->items().reserve(tags.size());
     for (const auto& t : tags) out->items().push_back(tag_message(t, config_.tag_size_m));
-    ctx.emit("tags", std::move(out));
+    ctx.emit(kDetectedTags, std::move(out));
   }
 
   void refuse(Context& ctx, const std::string& why) { refusals_.add(ctx, "image refused: " + why); }
@@ -164,42 +199,100 @@ class TagDetectorComponent final : public Component {
 Contract tag_detector() {
   return Contract("marker.tag_detector",
                   "AprilTag 36h11 poses on FullHD images, next to the camera (seed 004)")
-      .input("image", "Image", "rgb8, bgr8 or mono8 image")
-      .input("camera_info", "CameraInfo", "the image's intrinsics (needed for the tag poses)")
-      .output("tags", "TagDetections",
-              traffic::per_input_message(traffic::kHeaderBytes + 5 * 420, "image"),
+      .input(kImage, "rgb8, bgr8 or mono8 image")
+      .input(kCameraInfo, "the image's intrinsics (needed for the tag poses)")
+      .output(kDetectedTags,
+              traffic::per_input_message(traffic::kHeaderBytes + 5 * 420, std::string(kImage.name)),
               "tag poses in the camera's optical frame, one message per image (empty: none seen)")
-      .param("tag_size_m", 0.24, "m", {0.01, 1}, "black square edge (the cube model's tag_size_m)")
-      .param("decimate", 2.0, "", {1, 8}, "quad decimation: 1, 1.5 or an integer")
-      .param("threads", std::int64_t{1}, "", {1, 16}, "libapriltag worker threads")
-      .param("sigma", 0.8, "px", {0, 5}, "Gaussian blur before segmentation (noisy images)")
-      .param("full_scan_every", std::int64_t{30}, "frames", {1, 1000},
-             "full-frame search at least this often between region-of-interest searches")
-      .param("max_hamming", std::int64_t{1}, "bits", {0, 2}, "corrected bits accepted")
-      .param("min_decision_margin", 20.0, "", {0, 255}, "weaker decodes are rejected")
-      .param("camera", std::string(), {},
-             "camera name in the messages; default: the frame id "
-             "without _optical")
+      .params(tag_detector_params())
       .implementation<TagDetectorComponent>();
 }
 
-marker::CubeFusionConfig fusion_config_from(const Params& p) {
-  marker::CubeFusionConfig c;
-  c.tag_position_noise = p.number("tag_position_noise");
-  c.tag_rotation_noise = p.number("tag_rotation_noise");
-  c.acceleration_noise = p.number("acceleration_noise");
-  c.angular_acceleration_noise = p.number("angular_acceleration_noise");
-  c.min_position_sigma_m = p.number("min_position_sigma_m");
-  c.min_rotation_sigma_deg = p.number("min_rotation_sigma_deg");
-  c.max_disagreement_m = p.number("max_disagreement_m");
-  c.max_disagreement_deg = p.number("max_disagreement_deg");
-  c.max_speed_mps = p.number("max_speed_mps");
-  c.max_turn_rate_deg_s = p.number("max_turn_rate_deg_s");
-  c.max_lag_s = p.number("max_lag_s");
-  c.reacquire_after_s = p.number("reacquire_after_s");
-  c.lost_after_s = p.number("lost_after_s");
-  return c;
+// The frame whose pose marker.fusion's `pose` output carries.
+enum class PoseFrame { kChassis, kCube };
+
+// marker.fusion's params: the cube model, the two cores' configs, and what the adapter uses.
+struct CubeFusionParams {
+  std::string cube;
+  double rate_hz = 30.0;
+  std::string world_frame = "world";
+  PoseFrame pose_frame = PoseFrame::kChassis;
+  bool predict = true;
+  double max_reprojection_px = 2.0;
+  marker::CubeFusionConfig core;
+  marker::OdometryRefinementConfig odometry;
+};
+
+const ParamTable<CubeFusionParams>& cube_fusion_params() {
+  using P = CubeFusionParams;
+  static const auto table =
+      ParamTable<P>()
+          .required("cube", &P::cube, "", "cube model file (configs/markers/)")
+          .param("rate_hz", &P::rate_hz, "Hz", {1, 200}, "level-2 steps and outputs")
+          .text("world_frame", &P::world_frame, {}, "the fixed frame of the cameras' poses")
+          .choice("pose_frame", &P::pose_frame,
+                  {{"chassis", PoseFrame::kChassis}, {"cube", PoseFrame::kCube}},
+                  "the frame whose pose `pose` carries")
+          .flag("predict", &P::predict,
+                "without odometry, also send world -> cube predicted to each tick's time (so that "
+                "a detection newer than the last fix interpolates instead of holding it)")
+          .param("max_reprojection_px", &P::max_reprojection_px, "px", {0.1, 100},
+                 "tags above: ignored")
+          .param(
+              "tag_position_noise", [](P & p) -> auto& { return p.core.tag_position_noise; },
+              "m/sqrt(s)", {1e-4, 100}, "level 1: a tag's random walk")
+          .param(
+              "tag_rotation_noise", [](P & p) -> auto& { return p.core.tag_rotation_noise; },
+              "rad/sqrt(s)", {1e-4, 100}, "level 1: a tag's random walk")
+          .param(
+              "acceleration_noise", [](P & p) -> auto& { return p.core.acceleration_noise; },
+              "m/s^2/sqrt(Hz)", {1e-4, 100}, "level 2: the cube's white acceleration")
+          .param(
+              "angular_acceleration_noise",
+              [](P & p) -> auto& { return p.core.angular_acceleration_noise; }, "rad/s^2/sqrt(Hz)",
+              {1e-4, 100}, "level 2: the cube's white angular acceleration")
+          .param(
+              "min_position_sigma_m", [](P & p) -> auto& { return p.core.min_position_sigma_m; },
+              "m", {1e-5, 1}, "added to every view: calibration and print errors")
+          .param(
+              "min_rotation_sigma_deg",
+              [](P & p) -> auto& { return p.core.min_rotation_sigma_deg; }, "deg", {1e-4, 30},
+              "added to every view")
+          .param(
+              "max_disagreement_m", [](P & p) -> auto& { return p.core.max_disagreement_m; }, "m",
+              {1e-3, 10}, "projected centres further apart disagree (the outlier is dropped)")
+          .param(
+              "max_disagreement_deg", [](P & p) -> auto& { return p.core.max_disagreement_deg; },
+              "deg", {0.01, 180}, "projected centres turned further apart disagree")
+          .param(
+              "max_speed_mps", [](P & p) -> auto& { return p.core.max_speed_mps; }, "m/s",
+              {0.01, 20}, "the robot's top speed: a centre implying more is a pose jump")
+          .param(
+              "max_turn_rate_deg_s", [](P & p) -> auto& { return p.core.max_turn_rate_deg_s; },
+              "deg/s", {1, 2000},
+              "the robot's top turn rate: a centre implying more is a pose jump")
+          .param(
+              "max_lag_s", [](P & p) -> auto& { return p.core.max_lag_s; }, "s", {1e-3, 10},
+              "views later than this are dropped")
+          .param(
+              "reacquire_after_s", [](P & p) -> auto& { return p.core.reacquire_after_s; }, "s",
+              {0.01, 60}, "rejected for this long: start again from the views")
+          .param(
+              "lost_after_s", [](P & p) -> auto& { return p.core.lost_after_s; }, "s", {0.05, 600},
+              "no fix this long: lost")
+          .param(
+              "odometry_gate_m", [](P & p) -> auto& { return p.odometry.gate_m; }, "m", {1e-3, 10},
+              "a fix further from the odometry does not re-anchor it")
+          .param(
+              "odometry_gate_deg", [](P & p) -> auto& { return p.odometry.gate_deg; }, "deg",
+              {0.01, 180}, "likewise for the heading");
+  return table;
 }
+
+constexpr In<msg::TagDetections> kTags{"tags"};
+constexpr In<msg::Odometry> kOdometry{"odometry"};
+constexpr Out<msg::PoseWithCovariance> kPose{"pose"};
+constexpr Out<msg::Transforms> kTransforms{"transforms"};
 
 marker::Matrix6d covariance_of(const std::array<double, 36>& c) {
   return Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(c.data());
@@ -210,22 +303,19 @@ marker::Matrix6d covariance_of(const std::array<double, 36>& c) {
 class FusionComponent final : public Component {
  public:
   explicit FusionComponent(Setup& setup)
-      : fusion_(marker::load_cube_model_or_throw(setup.params().text("cube")),
-                fusion_config_from(setup.params())),
-        odometry_({setup.params().number("odometry_gate_m"),
-                   setup.params().number("odometry_gate_deg"), 1.0, 5.0, 0.1}),
-        world_(setup.params().text("world_frame")),
-        pose_of_chassis_(setup.params().text("pose_frame") == "chassis"),
-        predict_(setup.params().flag("predict")),
-        max_reprojection_px_(setup.params().number("max_reprojection_px")) {
-    setup.on<msg::TagDetections>(
-        "tags", [this](const msg::TagDetections& m, Context& ctx) { tags(m, ctx); });
-    if (!setup.input_topic("odometry").empty()) {
-      setup.on<msg::Odometry>("odometry",
-                              [this](const msg::Odometry& m, Context& ctx) { odometry(m, ctx); });
+      : FusionComponent(setup, cube_fusion_params().from(setup.params())) {}
+  FusionComponent(Setup& setup, const CubeFusionParams& p)
+      : fusion_(marker::load_cube_model_or_throw(p.cube), p.core),
+        odometry_(p.odometry),
+        world_(p.world_frame),
+        pose_of_chassis_(p.pose_frame == PoseFrame::kChassis),
+        predict_(p.predict),
+        max_reprojection_px_(p.max_reprojection_px) {
+    setup.on(kTags, [this](const msg::TagDetections& m, Context& ctx) { tags(m, ctx); });
+    if (!setup.input_topic(kOdometry.name).empty()) {
+      setup.on(kOdometry, [this](const msg::Odometry& m, Context& ctx) { odometry(m, ctx); });
     }
-    setup.every(period_of(setup.params().number("rate_hz")),
-                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+    setup.every(period_of(p.rate_hz), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
   }
 
   void stop(Context& ctx) override {
@@ -334,7 +424,7 @@ class FusionComponent final : public Component {
     }
     out->header().stamp_ns(stamp);
     msgs::set_frame_id(*out, world_);
-    ctx.emit("transforms", std::move(out));
+    ctx.emit(kTransforms, std::move(out));
     newest_sent_ = std::max(newest_sent_, stamp);
   }
 
@@ -354,7 +444,7 @@ class FusionComponent final : public Component {
     msgs::set_pose(pose.pose(), world_T_child);
     Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(pose.covariance().data()) =
         0.5 * (cov + cov.transpose());
-    ctx.emit("pose", std::move(pose));
+    ctx.emit(kPose, std::move(pose));
   }
 
   marker::CubeFusion fusion_;
@@ -370,58 +460,22 @@ class FusionComponent final : public Component {
 };
 
 Contract fusion() {
-  const marker::CubeFusionConfig d;
   return Contract("marker.fusion",
                   "cube of five tags fused over cameras by two Kalman levels (seed 004)")
-      .input("tags", "TagDetections", "from every tag detector (camera poses from the frames)")
-      .optional_input("odometry", "Odometry", "wheel odometry (odom -> chassis) between fixes")
-      .output("pose", "PoseWithCovariance", traffic::at_param_rate(480, "rate_hz"),
+      .input(kTags, "from every tag detector (camera poses from the frames)")
+      .optional_input(kOdometry, "wheel odometry (odom -> chassis) between fixes")
+      .output(kPose, traffic::at_param_rate(480, "rate_hz"),
               "the robot's pose in the world at each fix (pose_frame), with covariance")
       .output(
-          "transforms", "Transforms",
-          [](const Params& p, const InputRates& rates) {
+          kTransforms,
+          [](const Params& params, const InputRates& rates) {
+            const auto p = cube_fusion_params().from(params);
             // One message per fix or prediction, and one per odometry sample between fixes.
             return Traffic{traffic::kHeaderBytes + 4 * 180,
-                           p.number("rate_hz") + traffic::input_rate(rates, "odometry")};
+                           p.rate_hz + traffic::input_rate(rates, std::string(kOdometry.name))};
           },
           "world -> cube (dynamic), cube -> chassis -> robot cameras (static)")
-      .required_param("cube", ParamKind::kString, "", "cube model file (configs/markers/)")
-      .param("rate_hz", 30.0, "Hz", {1, 200}, "level-2 steps and outputs")
-      .param("world_frame", std::string("world"), {}, "the fixed frame of the cameras' poses")
-      .param("pose_frame", std::string("chassis"), {"chassis", "cube"},
-             "the frame whose pose `pose` carries")
-      .param("predict", true,
-             "without odometry, also send world -> cube predicted to each tick's time (so that "
-             "a detection newer than the last fix interpolates instead of holding it)")
-      .param("max_reprojection_px", 2.0, "px", {0.1, 100}, "tags above: ignored")
-      .param("tag_position_noise", d.tag_position_noise, "m/sqrt(s)", {1e-4, 100},
-             "level 1: a tag's random walk")
-      .param("tag_rotation_noise", d.tag_rotation_noise, "rad/sqrt(s)", {1e-4, 100},
-             "level 1: a tag's random walk")
-      .param("acceleration_noise", d.acceleration_noise, "m/s^2/sqrt(Hz)", {1e-4, 100},
-             "level 2: the cube's white acceleration")
-      .param("angular_acceleration_noise", d.angular_acceleration_noise, "rad/s^2/sqrt(Hz)",
-             {1e-4, 100}, "level 2: the cube's white angular acceleration")
-      .param("min_position_sigma_m", d.min_position_sigma_m, "m", {1e-5, 1},
-             "added to every view: calibration and print errors")
-      .param("min_rotation_sigma_deg", d.min_rotation_sigma_deg, "deg", {1e-4, 30},
-             "added to every view")
-      .param("max_disagreement_m", d.max_disagreement_m, "m", {1e-3, 10},
-             "projected centres further apart disagree (the outlier is dropped)")
-      .param("max_disagreement_deg", d.max_disagreement_deg, "deg", {0.01, 180},
-             "projected centres turned further apart disagree")
-      .param("max_speed_mps", d.max_speed_mps, "m/s", {0.01, 20},
-             "the robot's top speed: a centre implying more is a pose jump")
-      .param("max_turn_rate_deg_s", d.max_turn_rate_deg_s, "deg/s", {1, 2000},
-             "the robot's top turn rate: a centre implying more is a pose jump")
-      .param("max_lag_s", d.max_lag_s, "s", {1e-3, 10}, "views later than this are dropped")
-      .param("reacquire_after_s", d.reacquire_after_s, "s", {0.01, 60},
-             "rejected for this long: start again from the views")
-      .param("lost_after_s", d.lost_after_s, "s", {0.05, 600}, "no fix this long: lost")
-      .param("odometry_gate_m", 0.15, "m", {1e-3, 10},
-             "a fix further from the odometry does "
-             "not re-anchor it")
-      .param("odometry_gate_deg", 5.0, "deg", {0.01, 180}, "likewise for the heading")
+      .params(cube_fusion_params())
       .implementation<FusionComponent>();
 }
 

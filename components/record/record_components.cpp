@@ -27,15 +27,51 @@
 namespace ptg::component {
 namespace {
 
+// The recorder's input and the player's output for message type T: one per catalog topic type,
+// named after the type (record::port_name), the name made once per type.
+template <class T>
+std::string_view port_name_of() {
+  static const std::string name = record::port_name(port_type_name<T>());
+  return name;
+}
+template <class T>
+In<T> recorded_input() {
+  return In<T>{port_name_of<T>()};
+}
+template <class T>
+Out<T> played_output() {
+  return Out<T>{port_name_of<T>()};
+}
+
+struct RecorderParams {
+  std::string file;
+  bool overwrite = false;
+  std::int64_t chunk_kib = 1024;
+  double flush_s = 1.0;
+};
+
+const ParamTable<RecorderParams>& recorder_params() {
+  using P = RecorderParams;
+  static const auto table =
+      ParamTable<P>()
+          .required("file", &P::file, "", "the .mcap file to write (its folder is created)")
+          .flag("overwrite", &P::overwrite, "replace an existing file (default: refuse to start)")
+          .param("chunk_kib", &P::chunk_kib, "KiB", {16, 1048576},
+                 "chunk size: a crash loses at most the open chunk")
+          .param("flush_s", &P::flush_s, "s", {0.01, 3600},
+                 "the open chunk is written out at least this often, whatever its size");
+  return table;
+}
+
 class Recorder final : public Component {
  public:
-  explicit Recorder(Setup& setup)
-      : file_(checked_path(setup.params().text("file"), setup.params().flag("overwrite"))),
+  explicit Recorder(Setup& setup) : Recorder(setup, recorder_params().from(setup.params())) {}
+  Recorder(Setup& setup, const RecorderParams& p)
+      : file_(checked_path(p.file, p.overwrite)),
         writer_(std::make_unique<record::McapWriter>(
-            file_, record::McapWriterOptions{
-                       static_cast<std::size_t>(setup.params().integer("chunk_kib")) * 1024, "",
-                       "ptgraph"})) {
-    flush_ns_ = static_cast<std::int64_t>(setup.params().number("flush_s") * 1e9);
+            file_, record::McapWriterOptions{static_cast<std::size_t>(p.chunk_kib) * 1024, "",
+                                             "ptgraph"})) {
+    flush_ns_ = static_cast<std::int64_t>(p.flush_s * 1e9);
     register_all(setup, static_cast<msgs::reflect::TopicTypes*>(nullptr));
   }
 
@@ -68,8 +104,8 @@ class Recorder final : public Component {
   template <class T>
   void register_port(Setup& setup) {
     const std::string type(port_type_name<T>());
-    const auto port = record::port_name(type);
-    const auto topic = setup.input_topic(port);
+    const auto port = recorded_input<T>();
+    const auto topic = setup.input_topic(port.name);
     if (topic.empty()) return;
     const auto& schema = msgs::catalog_idl_schema();
     const auto schema_id =
@@ -78,7 +114,7 @@ class Recorder final : public Component {
     const auto channel = writer_->add_channel(
         schema_id, topic, "cdr", {{"ptgraph.type", type}, {"ptgraph.recorder", setup.name()}});
     ++channels_;
-    setup.on<T>(port, [this, channel](const T& m, Context& ctx) {
+    setup.on(port, [this, channel](const T& m, Context& ctx) {
       try {
         const auto bytes = msgs::serialize(m);
         const auto now = ctx.now_ns();
@@ -107,43 +143,55 @@ class Recorder final : public Component {
 
 template <class... T>
 void add_inputs(Contract& c, std::tuple<T...>* /*types*/) {
-  (c.optional_input(record::port_name(port_type_name<T>()), std::string(port_type_name<T>()),
-                    "recorded as its topic"),
-   ...);
+  (c.optional_input(recorded_input<T>(), "recorded as its topic"), ...);
 }
 
 Contract sink_record() {
   Contract c("sink.record", "records topics into an MCAP file (CDR payloads, OMG IDL schemas)");
   add_inputs(c, static_cast<msgs::reflect::TopicTypes*>(nullptr));
-  return c
-      .required_param("file", ParamKind::kString, "",
-                      "the .mcap file to write (its folder is created)")
-      .param("overwrite", false, "replace an existing file (default: refuse to start)")
-      .param("chunk_kib", std::int64_t{1024}, "KiB", {16, 1048576},
-             "chunk size: a crash loses at most the open chunk")
-      .param("flush_s", 1.0, "s", {0.01, 3600},
-             "the open chunk is written out at least this often, whatever its size")
-      .implementation<Recorder>();
+  return c.params(recorder_params()).implementation<Recorder>();
+}
+
+struct PlayerParams {
+  std::string file;
+  std::string topics;
+  double speed = 1.0;
+  bool loop = false;
+  bool restamp = true;
+  double rate_hz = 500.0;
+};
+
+const ParamTable<PlayerParams>& player_params() {
+  using P = PlayerParams;
+  static const auto table =
+      ParamTable<P>()
+          .required("file", &P::file, "", "the .mcap file to play")
+          .text("topics", &P::topics, {},
+                "recorded topics to play, comma-separated; empty: every topic with a connected "
+                "output of its type")
+          .param("speed", &P::speed, "", {0.01, 100}, "playback speed against the graph clock")
+          .flag("loop", &P::loop, "start over at the end")
+          .flag("restamp", &P::restamp,
+                "shift stamps so that the first message is stamped now (false: as recorded)")
+          .param("rate_hz", &P::rate_hz, "Hz", {1, 10000}, "how often due messages are sent");
+  return table;
 }
 
 // The player: a recording's messages on the graph's topics, at the pace they were recorded
 // (or `speed` times faster, on the graph clock), each on the output of its type.
 class Player final : public Component {
  public:
-  explicit Player(Setup& setup)
-      : cursor_(setup.params().text("file")),
-        speed_(setup.params().number("speed")),
-        loop_(setup.params().flag("loop")),
-        restamp_(setup.params().flag("restamp")) {
-    const auto& wanted = setup.params().text("topics");
+  explicit Player(Setup& setup) : Player(setup, player_params().from(setup.params())) {}
+  Player(Setup& setup, const PlayerParams& p)
+      : cursor_(p.file), speed_(p.speed), loop_(p.loop), restamp_(p.restamp) {
+    const auto& wanted = p.topics;
     for (std::size_t at = 0; at < wanted.size();) {
       const auto comma = std::min(wanted.find(',', at), wanted.size());
       if (comma > at) topics_.insert(wanted.substr(at, comma - at));
       at = comma + 1;
     }
     collect_outputs(setup, static_cast<msgs::reflect::TopicTypes*>(nullptr));
-    setup.every(period_of(setup.params().number("rate_hz")),
-                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+    setup.every(period_of(p.rate_hz), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
   }
 
  private:
@@ -168,10 +216,11 @@ class Player final : public Component {
   template <class T>
   void add_output(Setup& setup) {
     const std::string type(port_type_name<T>());
-    const auto port = record::port_name(type);
-    if (setup.output_topic(port).empty()) return;
+    const auto port = played_output<T>();
+    if (setup.output_topic(port.name).empty()) return;
     emitters_[msgs::schema_name(type)] = {
-        port, [port](std::span<const std::byte> bytes, const Restamp& restamp, Context& ctx) {
+        std::string(port.name),
+        [port](std::span<const std::byte> bytes, const Restamp& restamp, Context& ctx) {
           auto m = std::make_shared<T>();
           msgs::deserialize(bytes, *m);
           m->header().stamp_ns(restamp(m->header().stamp_ns()));
@@ -265,9 +314,9 @@ class Player final : public Component {
 template <class... T>
 void add_outputs(Contract& c, std::tuple<T...>* /*types*/) {
   (c.output(
-       record::port_name(port_type_name<T>()), std::string(port_type_name<T>()),
-       [](const Params& p, const InputRates&) {
-         return Traffic{1000, p.number("rate_hz")};
+       played_output<T>(),
+       [](const Params& params, const InputRates&) {
+         return Traffic{1000, player_params().from(params).rate_hz};
        },
        "the recording's topic of this type"),
    ...);
@@ -277,16 +326,7 @@ Contract source_replay() {
   Contract c("source.replay",
              "plays an MCAP recording of sink.record back onto the graph's topics, in time");
   add_outputs(c, static_cast<msgs::reflect::TopicTypes*>(nullptr));
-  return c.required_param("file", ParamKind::kString, "", "the .mcap file to play")
-      .param("topics", std::string(), {},
-             "recorded topics to play, comma-separated; empty: every topic with a connected "
-             "output of its type")
-      .param("speed", 1.0, "", {0.01, 100}, "playback speed against the graph clock")
-      .param("loop", false, "start over at the end")
-      .param("restamp", true,
-             "shift stamps so that the first message is stamped now (false: as recorded)")
-      .param("rate_hz", 500.0, "Hz", {1, 10000}, "how often due messages are sent")
-      .implementation<Player>();
+  return c.params(player_params()).implementation<Player>();
 }
 
 }  // namespace

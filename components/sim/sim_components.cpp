@@ -26,12 +26,42 @@ namespace {
 constexpr double kHeader = traffic::kHeaderBytes;
 constexpr double kNsPerS = 1e9;
 
+// The params of every simulated camera; publish_cloud and cloud_colour are sim.rgbd's only.
+struct SimCameraParams {
+  std::string scenario;
+  std::string camera;
+  std::string frame_id;
+  bool publish_cloud = true;
+  bool cloud_colour = true;
+};
+
+const ParamTable<SimCameraParams>& sim_camera_params() {
+  using P = SimCameraParams;
+  static const auto table =
+      ParamTable<P>()
+          .required("scenario", &P::scenario, "", "scenario file (configs/scenarios/)")
+          .required("camera", &P::camera, "", "the camera's name in the scenario")
+          .text("frame_id", &P::frame_id, {}, "frame id of the messages; default CAMERA_optical");
+  return table;
+}
+
+const ParamTable<SimCameraParams>& sim_rgbd_params() {
+  using P = SimCameraParams;
+  static const auto table =
+      sim_camera_params()
+          .flag("publish_cloud", &P::publish_cloud,
+                "publish the organized point cloud (false: depth and rgb only)")
+          .flag("cloud_colour", &P::cloud_colour,
+                "colour the cloud (false: xyz only, and no colour rendering unless rgb is read)");
+  return table;
+}
+
 // The scenario's camera, for traffic estimates while planning. A file that does not load plans
 // as a Kinect v1 at 30 Hz; `ptgraph run` then refuses it with every diagnostic.
-sim::Camera planned_camera(const Params& p) {
+sim::Camera planned_camera(const SimCameraParams& p) {
   graph::Diagnostics ignored;
-  const auto s = sim::load_scenario(p.text("scenario"), ignored);
-  if (const auto* c = s.camera(p.text("camera")); c != nullptr && !ignored.has_errors()) return *c;
+  const auto s = sim::load_scenario(p.scenario, ignored);
+  if (const auto* c = s.camera(p.camera); c != nullptr && !ignored.has_errors()) return *c;
   sim::Camera fallback;
   const auto d = sim::model_defaults(sim::CameraModel::kKinect1);
   fallback.depth = d.depth;
@@ -42,8 +72,8 @@ double pixels(const sim::Intrinsics& in) {
   return static_cast<double>(in.width) * static_cast<double>(in.height);
 }
 
-std::string frame_of(const Params& p) {
-  return p.text("frame_id").empty() ? p.text("camera") + "_optical" : p.text("frame_id");
+std::string frame_of(const SimCameraParams& p) {
+  return p.frame_id.empty() ? p.camera + "_optical" : p.frame_id;
 }
 
 msg::CameraInfo camera_info(const sim::Intrinsics& in, std::int64_t stamp,
@@ -87,10 +117,10 @@ class SimulatedCamera : public Component {
  protected:
   // `renders` says whether this component can render the scenario's camera; `needs` what it
   // renders, for the error when it cannot.
-  SimulatedCamera(Setup& setup, bool (*renders)(const sim::CameraSimulator&), const char* needs)
-      : sim_(sim::load_scenario_or_throw(setup.params().text("scenario")),
-             setup.params().text("camera")),
-        frame_(frame_of(setup.params())),
+  SimulatedCamera(Setup& setup, const SimCameraParams& p,
+                  bool (*renders)(const sim::CameraSimulator&), const char* needs)
+      : sim_(sim::load_scenario_or_throw(p.scenario), p.camera),
+        frame_(frame_of(p)),
         origin_ns_(setup.run_origin_ns()) {
     if (!renders(sim_)) {
       throw std::invalid_argument("camera '" + sim_.camera().name + "' is a " +
@@ -117,15 +147,22 @@ class SimulatedCamera : public Component {
   std::int64_t origin_ns_;
 };
 
+constexpr Out<msg::DepthImage> kDepth{"depth"};
+constexpr Out<msg::Image> kRgb{"rgb"};
+constexpr Out<msg::PointCloud> kCloud{"cloud"};
+constexpr Out<msg::CameraInfo> kCameraInfo{"camera_info"};
+constexpr Out<msg::CameraInfo> kRgbCameraInfo{"rgb_camera_info"};
+
 class SimRgbd final : public SimulatedCamera {
  public:
-  explicit SimRgbd(Setup& setup)
+  explicit SimRgbd(Setup& setup) : SimRgbd(setup, sim_rgbd_params().from(setup.params())) {}
+  SimRgbd(Setup& setup, const SimCameraParams& p)
       : SimulatedCamera(
-            setup, [](const sim::CameraSimulator& c) { return c.has_depth() && !c.is_tof(); },
+            setup, p, [](const sim::CameraSimulator& c) { return c.has_depth() && !c.is_tof(); },
             "sim.rgbd renders kinect1 and kinect2 (use sim.tof or sim.rgb)"),
-        cloud_(setup.params().flag("publish_cloud") && !setup.output_topic("cloud").empty()),
-        cloud_colour_(setup.params().flag("cloud_colour")),
-        rgb_read_(!setup.output_topic("rgb").empty()) {}
+        cloud_(p.publish_cloud && !setup.output_topic(kCloud.name).empty()),
+        cloud_colour_(p.cloud_colour),
+        rgb_read_(!setup.output_topic(kRgb.name).empty()) {}
 
  private:
   void frame(std::int64_t stamp, double t, Context& ctx) override {
@@ -145,18 +182,18 @@ class SimRgbd final : public SimulatedCamera {
       image->data()[2 * i + 1] = static_cast<std::uint8_t>(depth.mm[i] >> 8U);
     }
     // The intrinsics first: a reader that needs them for the depth has them with the first frame.
-    ctx.emit("camera_info", camera_info(cam.depth, stamp, frame_));
-    ctx.emit("rgb_camera_info", camera_info(cam.rgb, stamp, frame_));
+    ctx.emit(kCameraInfo, camera_info(cam.depth, stamp, frame_));
+    ctx.emit(kRgbCameraInfo, camera_info(cam.rgb, stamp, frame_));
     // Colour costs as much as depth (a Kinect v2's is FullHD): rendered only when the rgb image
     // or a coloured cloud is read.
     if (rgb_read_ || (cloud_ && cloud_colour_)) {
       auto rgb = sim_.colour(t);
-      if (cloud_) ctx.emit("cloud", cloud(depth, rgb, stamp));
-      if (rgb_read_) ctx.emit("rgb", rgb_image(cam.rgb, stamp, frame_, std::move(rgb)));
+      if (cloud_) ctx.emit(kCloud, cloud(depth, rgb, stamp));
+      if (rgb_read_) ctx.emit(kRgb, rgb_image(cam.rgb, stamp, frame_, std::move(rgb)));
     } else if (cloud_) {
-      ctx.emit("cloud", cloud(depth, {}, stamp));
+      ctx.emit(kCloud, cloud(depth, {}, stamp));
     }
-    ctx.emit("depth", std::move(image));
+    ctx.emit(kDepth, std::move(image));
   }
 
   // Organized, in the optical frame; each depth pixel's colour is the rgb pixel on the same ray
@@ -236,52 +273,52 @@ class SimRgbd final : public SimulatedCamera {
 Contract sim_rgbd() {
   return Contract("sim.rgbd", "simulated RGB-D camera (Kinect v1 or v2) rendering a scenario")
       .output(
-          "depth", "DepthImage",
-          [](const Params& p, const InputRates&) {
-            const auto c = planned_camera(p);
+          kDepth,
+          [](const Params& params, const InputRates&) {
+            const auto c = planned_camera(sim_rgbd_params().from(params));
             return Traffic{kHeader + pixels(c.depth) * 2, c.fps};
           },
           "16UC1 depth in millimetres, 0 = invalid; stamp = acquisition")
       .output(
-          "rgb", "Image",
-          [](const Params& p, const InputRates&) {
-            const auto c = planned_camera(p);
+          kRgb,
+          [](const Params& params, const InputRates&) {
+            const auto c = planned_camera(sim_rgbd_params().from(params));
             return Traffic{kHeader + pixels(c.rgb) * 3, c.fps};
           },
           "rgb8 colour image")
       .output(
-          "cloud", "PointCloud",
-          [](const Params& p, const InputRates&) {
+          kCloud,
+          [](const Params& params, const InputRates&) {
+            const auto p = sim_rgbd_params().from(params);
             const auto c = planned_camera(p);
-            return Traffic{p.flag("publish_cloud") ? kHeader + pixels(c.depth) * 15 : 0, c.fps};
+            return Traffic{p.publish_cloud ? kHeader + pixels(c.depth) * 15 : 0, c.fps};
           },
           "organized cloud in the optical frame, xyz + rgb, NaN where depth is invalid")
       .output(
-          "camera_info", "CameraInfo",
-          [](const Params& p, const InputRates&) {
-            return Traffic{400, planned_camera(p).fps};
+          kCameraInfo,
+          [](const Params& params, const InputRates&) {
+            return Traffic{400, planned_camera(sim_rgbd_params().from(params)).fps};
           },
           "depth intrinsics")
       .output(
-          "rgb_camera_info", "CameraInfo",
-          [](const Params& p, const InputRates&) {
-            return Traffic{400, planned_camera(p).fps};
+          kRgbCameraInfo,
+          [](const Params& params, const InputRates&) {
+            return Traffic{400, planned_camera(sim_rgbd_params().from(params)).fps};
           },
           "colour intrinsics (a Kinect v2's 1920x1080 differ from its depth's)")
-      .required_param("scenario", ParamKind::kString, "", "scenario file (configs/scenarios/)")
-      .required_param("camera", ParamKind::kString, "", "the camera's name in the scenario")
-      .param("frame_id", std::string(), {}, "frame id of the messages; default CAMERA_optical")
-      .param("publish_cloud", true, "publish the organized point cloud (false: depth and rgb only)")
-      .param("cloud_colour", true,
-             "colour the cloud (false: xyz only, and no colour rendering unless rgb is read)")
+      .params(sim_rgbd_params())
       .implementation<SimRgbd>();
 }
+
+constexpr Out<msg::ToFFrame> kTofFrame{"frame"};
+constexpr Out<msg::HumanSegmentation> kTruthMask{"truth_mask"};
 
 class SimTof final : public SimulatedCamera {
  public:
   explicit SimTof(Setup& setup)
       : SimulatedCamera(
-            setup, [](const sim::CameraSimulator& c) { return c.is_tof(); },
+            setup, sim_camera_params().from(setup.params()),
+            [](const sim::CameraSimulator& c) { return c.is_tof(); },
             "sim.tof renders tof_p100 and pmd_s3") {}
 
  private:
@@ -309,8 +346,8 @@ class SimTof final : public SimulatedCamera {
         px.z()[i] = z;
       }
     }
-    ctx.emit("frame", std::move(f));
-    ctx.emit("truth_mask", truth_mask(stamp));
+    ctx.emit(kTofFrame, std::move(f));
+    ctx.emit(kTruthMask, truth_mask(stamp));
   }
 
   // The ground truth of this very frame: which person each pixel sees (its id, up to 255).
@@ -373,31 +410,32 @@ class SimTof final : public SimulatedCamera {
 Contract sim_tof() {
   return Contract("sim.tof", "simulated time-of-flight camera (PMD/Mesa class), depth + amplitude")
       .output(
-          "frame", "ToFFrame",
-          [](const Params& p, const InputRates&) {
-            const auto c = planned_camera(p);
+          kTofFrame,
+          [](const Params& params, const InputRates&) {
+            const auto c = planned_camera(sim_camera_params().from(params));
             return Traffic{kHeader + pixels(c.depth) * (4 + 2 + 12), c.fps};
           },
           "depth (m, NaN = invalid), amplitude and organized points in the optical frame")
       .output(
-          "truth_mask", "HumanSegmentation",
-          [](const Params& p, const InputRates&) {
-            const auto c = planned_camera(p);
+          kTruthMask,
+          [](const Params& params, const InputRates&) {
+            const auto c = planned_camera(sim_camera_params().from(params));
             return Traffic{kHeader + pixels(c.depth) * 1.5, c.fps};
           },
           "ground truth of each frame: mask k = targets[k-1] (0: nobody), target_id = the person's "
           "id, the people's points")
-      .required_param("scenario", ParamKind::kString, "", "scenario file (configs/scenarios/)")
-      .required_param("camera", ParamKind::kString, "", "the camera's name in the scenario")
-      .param("frame_id", std::string(), {}, "frame id of the messages; default CAMERA_optical")
+      .params(sim_camera_params())
       .implementation<SimTof>();
 }
+
+constexpr Out<msg::Image> kImage{"image"};
 
 class SimRgb final : public SimulatedCamera {
  public:
   explicit SimRgb(Setup& setup)
       : SimulatedCamera(
-            setup, [](const sim::CameraSimulator& c) { return c.has_colour(); },
+            setup, sim_camera_params().from(setup.params()),
+            [](const sim::CameraSimulator& c) { return c.has_colour(); },
             "it has no colour sensor") {}
 
  private:
@@ -405,8 +443,8 @@ class SimRgb final : public SimulatedCamera {
     const auto& in = sim_.camera().rgb;
     // The intrinsics first, as sim.rgbd: a tag detector refuses an image it has none for, so the
     // other order would lose the very first frame.
-    ctx.emit("camera_info", camera_info(in, stamp, frame_));
-    ctx.emit("image", rgb_image(in, stamp, frame_, sim_.colour(t)));
+    ctx.emit(kCameraInfo, camera_info(in, stamp, frame_));
+    ctx.emit(kImage, rgb_image(in, stamp, frame_, sim_.colour(t)));
   }
 };
 
@@ -414,38 +452,63 @@ Contract sim_rgb() {
   return Contract("sim.rgb",
                   "simulated colour camera (FullHD by default) with the cube's AprilTags")
       .output(
-          "image", "Image",
-          [](const Params& p, const InputRates&) {
-            const auto c = planned_camera(p);
+          kImage,
+          [](const Params& params, const InputRates&) {
+            const auto c = planned_camera(sim_camera_params().from(params));
             return Traffic{kHeader + pixels(c.rgb.width > 0 ? c.rgb : c.depth) * 3, c.fps};
           },
           "rgb8 image: 3x3 optical blur and sensor noise")
       .output(
-          "camera_info", "CameraInfo",
-          [](const Params& p, const InputRates&) {
-            return Traffic{400, planned_camera(p).fps};
+          kCameraInfo,
+          [](const Params& params, const InputRates&) {
+            return Traffic{400, planned_camera(sim_camera_params().from(params)).fps};
           },
           "intrinsics")
-      .required_param("scenario", ParamKind::kString, "", "scenario file (configs/scenarios/)")
-      .required_param("camera", ParamKind::kString, "", "the camera's name in the scenario")
-      .param("frame_id", std::string(), {}, "frame id of the messages; default CAMERA_optical")
+      .params(sim_camera_params())
       .implementation<SimRgb>();
 }
 
+struct SimTruthParams {
+  double rate_hz = 30.0;
+  double robot_frames_delay_s = 0.0;
+  double delay_s = 1.0;
+  double voxel_m = 0.05;
+  std::int64_t max_people = 8;
+  std::string scenario;
+};
+
+const ParamTable<SimTruthParams>& sim_truth_params() {
+  using P = SimTruthParams;
+  static const auto table =
+      ParamTable<P>()
+          .param("rate_hz", &P::rate_hz, "Hz", {1, 200}, "output rate")
+          .param("robot_frames_delay_s", &P::robot_frames_delay_s, "s", {0, 10},
+                 "how late robot_frames comes (a slow registration)")
+          .param("delay_s", &P::delay_s, "s", {0, 10}, "delay of human_clouds")
+          .param("voxel_m", &P::voxel_m, "m", {0.01, 0.5}, "point spacing of human_clouds")
+          .param("max_people", &P::max_people, "", {1, 16}, "people in the scenario, for sizing")
+          .required("scenario", &P::scenario, "", "scenario file (configs/scenarios/)");
+  return table;
+}
+
+constexpr Out<msg::GroundTruth> kTruth{"truth"};
+constexpr Out<msg::HumanClouds> kHumanClouds{"human_clouds"};
+constexpr Out<msg::Odometry> kOdometry{"odometry"};
+constexpr Out<msg::Transforms> kRobotFrames{"robot_frames"};
+
 class SimTruth final : public Component {
  public:
-  explicit SimTruth(Setup& setup)
-      : motion_(sim::load_scenario_or_throw(setup.params().text("scenario"))),
+  explicit SimTruth(Setup& setup) : SimTruth(setup, sim_truth_params().from(setup.params())) {}
+  SimTruth(Setup& setup, const SimTruthParams& p)
+      : motion_(sim::load_scenario_or_throw(p.scenario)),
         origin_ns_(setup.run_origin_ns()),
-        delay_ns_(
-            static_cast<std::int64_t>(std::llround(setup.params().number("delay_s") * kNsPerS))),
-        voxel_m_(setup.params().number("voxel_m")),
-        clouds_read_(!setup.output_topic("human_clouds").empty()),
-        frames_read_(!setup.output_topic("robot_frames").empty()),
-        frames_delay_ns_(static_cast<std::int64_t>(
-            std::llround(setup.params().number("robot_frames_delay_s") * kNsPerS))) {
-    setup.every(period_of(setup.params().number("rate_hz")),
-                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+        delay_ns_(static_cast<std::int64_t>(std::llround(p.delay_s * kNsPerS))),
+        voxel_m_(p.voxel_m),
+        clouds_read_(!setup.output_topic(kHumanClouds.name).empty()),
+        frames_read_(!setup.output_topic(kRobotFrames.name).empty()),
+        frames_delay_ns_(
+            static_cast<std::int64_t>(std::llround(p.robot_frames_delay_s * kNsPerS))) {
+    setup.every(period_of(p.rate_hz), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
     const auto& robot = motion_.scenario().robot;
     if (robot && robot->odometry.enabled) {
       setup.every(period_of(robot->odometry.rate_hz),
@@ -478,7 +541,7 @@ class SimTruth final : public Component {
       truth.has_robot(true);
       set(truth.robot_pose(), robot->base);
     }
-    ctx.emit("truth", std::move(truth));
+    ctx.emit(kTruth, std::move(truth));
     robot_frames(at, ctx);
     // The delayed clouds: what the scene looked like delay_s ago, stamped then. Surfaces cost
     // most of this component's time: only when someone reads them.
@@ -505,7 +568,7 @@ class SimTruth final : public Component {
       set(c.centroid(), sum.x(), sum.y(), sum.z());
       clouds.items().push_back(std::move(c));
     }
-    ctx.emit("human_clouds", std::move(clouds));
+    ctx.emit(kHumanClouds, std::move(clouds));
   }
 
   // world -> robot_base from the truth, as a registration robot_frames_delay_s slow would give
@@ -521,7 +584,7 @@ class SimTruth final : public Component {
     msgs::set_frame_id(*out, "world");
     out->items().push_back(
         msgs::transform_message(past, "world", "robot_base", robot->base, false));
-    ctx.emit("robot_frames", std::move(out));
+    ctx.emit(kRobotFrames, std::move(out));
   }
 
   void odometry(TimeNs at, Context& ctx) {
@@ -539,7 +602,7 @@ class SimTruth final : public Component {
     // The true turn rate: nonzero only while the robot turns on the spot (a turn rate or a
     // spin); a heading that jumps at a corner has none.
     set(odom.angular_velocity(), 0, 0, robot->yaw_rate_rad_s);
-    ctx.emit("odometry", std::move(odom));
+    ctx.emit(kOdometry, std::move(odom));
   }
 
   sim::Motion motion_;
@@ -554,70 +617,94 @@ class SimTruth final : public Component {
 Contract sim_truth() {
   return Contract("sim.truth", "ground truth of a scenario: people, robot, delayed human clouds")
       .output(
-          "truth", "GroundTruth",
-          [](const Params& p, const InputRates&) {
-            return Traffic{kHeader + 64.0 * static_cast<double>(p.integer("max_people")),
-                           p.number("rate_hz")};
+          kTruth,
+          [](const Params& params, const InputRates&) {
+            const auto p = sim_truth_params().from(params);
+            return Traffic{kHeader + 64.0 * static_cast<double>(p.max_people), p.rate_hz};
           },
           "positions, ids and velocities of the people present; the robot base pose")
       .output(
-          "human_clouds", "HumanClouds",
-          [](const Params& p, const InputRates&) {
-            return Traffic{kHeader + static_cast<double>(p.integer("max_people")) * 2000 * 12,
-                           p.number("rate_hz")};
+          kHumanClouds,
+          [](const Params& params, const InputRates&) {
+            const auto p = sim_truth_params().from(params);
+            return Traffic{kHeader + static_cast<double>(p.max_people) * 2000 * 12, p.rate_hz};
           },
           "each person's surface, one point per voxel, stamped and posed delay_s ago (world)")
       .output(
-          "odometry", "Odometry",
-          [](const Params& p, const InputRates&) {
+          kOdometry,
+          [](const Params& params, const InputRates&) {
             // An unreadable scenario plans as a robot with odometry at the default 50 Hz.
             graph::Diagnostics problems;
-            const auto s = sim::load_scenario(p.text("scenario"), problems);
+            const auto s = sim::load_scenario(sim_truth_params().from(params).scenario, problems);
             if (problems.has_errors()) return Traffic{kHeader + 400, sim::Odometry{}.rate_hz};
             const bool has = s.robot && s.robot->odometry.enabled;
             return Traffic{kHeader + 400, has ? s.robot->odometry.rate_hz : 0.0};
           },
           "the robot's drifting wheel odometry (odom -> robot_base), when the scenario has it")
-      .output("robot_frames", "Transforms",
-              traffic::at_param_rate(traffic::kHeaderBytes + 180, "rate_hz"),
+      .output(kRobotFrames, traffic::at_param_rate(traffic::kHeaderBytes + 180, "rate_hz"),
               "world -> robot_base from the truth, robot_frames_delay_s late (for frames.topics: "
               "a camera on the robot without marker fusion)")
-      .param("rate_hz", 30.0, "Hz", {1, 200}, "output rate")
-      .param("robot_frames_delay_s", 0.0, "s", {0, 10},
-             "how late robot_frames comes (a slow registration)")
-      .param("delay_s", 1.0, "s", {0, 10}, "delay of human_clouds")
-      .param("voxel_m", 0.05, "m", {0.01, 0.5}, "point spacing of human_clouds")
-      .param("max_people", std::int64_t{8}, "", {1, 16}, "people in the scenario, for sizing")
-      .required_param("scenario", ParamKind::kString, "", "scenario file (configs/scenarios/)")
+      .params(sim_truth_params())
       .implementation<SimTruth>();
 }
+
+// sim.detections's params: the core's noise model, and where the camera that sees comes from.
+struct SimDetectionsParams {
+  sim::DetectionNoise noise;
+  std::int64_t seed = 0;
+  std::string scenario;
+  std::string camera;
+  double calibration_error_m = 0.0;
+};
+
+const ParamTable<SimDetectionsParams>& sim_detections_params() {
+  using P = SimDetectionsParams;
+  static const auto table =
+      ParamTable<P>()
+          .param(
+              "noise_m", [](P & p) -> auto& { return p.noise.position_sigma_m; }, "m", {0, 1},
+              "standard deviation of position noise")
+          .param(
+              "miss_rate", [](P & p) -> auto& { return p.noise.miss_rate; }, "", {0, 1},
+              "probability that a person is not detected")
+          .param(
+              "false_positives", [](P & p) -> auto& { return p.noise.false_positives; }, "1/frame",
+              {0, 10}, "mean false detections per frame")
+          .param("seed", &P::seed, "", {0, 4294967295.0}, "noise seed")
+          .text("scenario", &P::scenario, {}, "scenario file, for camera")
+          .text("camera", &P::camera, {},
+                "a camera of the scenario: only people it sees (frustum and range, no occlusion) "
+                "are detected; empty: everyone")
+          .param("calibration_error_m", &P::calibration_error_m, "m", {0, 1},
+                 "with camera: every detection shifted this far (a camera's extrinsic error)");
+  return table;
+}
+
+constexpr In<msg::GroundTruth> kDetectorTruth{"truth"};
+constexpr Out<msg::Detections> kDetections{"detections"};
 
 class SimDetections final : public Component {
  public:
   explicit SimDetections(Setup& setup)
-      : seed_(static_cast<std::uint64_t>(setup.params().integer("seed"))) {
-    const auto& p = setup.params();
-    if (!p.text("camera").empty()) {
-      if (p.text("scenario").empty()) {
-        throw std::invalid_argument("param camera '" + p.text("camera") +
+      : SimDetections(setup, sim_detections_params().from(setup.params())) {}
+  SimDetections(Setup& setup, const SimDetectionsParams& p)
+      : seed_(static_cast<std::uint64_t>(p.seed)), noise_(p.noise) {
+    if (!p.camera.empty()) {
+      if (p.scenario.empty()) {
+        throw std::invalid_argument("param camera '" + p.camera +
                                     "' needs param scenario, the file that places it");
       }
-      const auto scenario = sim::load_scenario_or_throw(p.text("scenario"));
-      const sim::Camera* found = scenario.camera(p.text("camera"));
+      const auto scenario = sim::load_scenario_or_throw(p.scenario);
+      const sim::Camera* found = scenario.camera(p.camera);
       if (found == nullptr) {
-        throw std::invalid_argument("camera '" + p.text("camera") + "' is not in scenario " +
-                                    p.text("scenario"));
+        throw std::invalid_argument("camera '" + p.camera + "' is not in scenario " + p.scenario);
       }
       camera_ = *found;
       // A fixed calibration error: the whole camera's view shifted, direction from the seed.
       const double angle = static_cast<double>(seed_ % 360) * std::numbers::pi / 180.0;
-      bias_ = p.number("calibration_error_m") * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+      bias_ = p.calibration_error_m * Eigen::Vector2d(std::cos(angle), std::sin(angle));
     }
-    noise_.position_sigma_m = p.number("noise_m");
-    noise_.miss_rate = p.number("miss_rate");
-    noise_.false_positives = p.number("false_positives");
-    setup.on<msg::GroundTruth>(
-        "truth", [this](const msg::GroundTruth& t, Context& ctx) { on_truth(t, ctx); });
+    setup.on(kDetectorTruth, [this](const msg::GroundTruth& t, Context& ctx) { on_truth(t, ctx); });
   }
 
  private:
@@ -666,7 +753,7 @@ class SimDetections final : public Component {
       det.confidence(static_cast<float>(d.confidence));
       out.items().push_back(det);
     }
-    ctx.emit("detections", std::move(out));
+    ctx.emit(kDetections, std::move(out));
   }
 
   void stop(Context& ctx) override {
@@ -689,19 +776,11 @@ class SimDetections final : public Component {
 Contract sim_detections() {
   return Contract("sim.detections",
                   "ground truth turned into detections with noise, misses and false positives")
-      .input("truth", "GroundTruth", "from sim.truth")
-      .output("detections", "Detections", traffic::per_input_message(kHeader + 8 * 96, "truth"),
+      .input(kDetectorTruth, "from sim.truth")
+      .output(kDetections,
+              traffic::per_input_message(kHeader + 8 * 96, std::string(kDetectorTruth.name)),
               "noisy detections in the world frame, one message per truth message")
-      .param("noise_m", 0.05, "m", {0, 1}, "standard deviation of position noise")
-      .param("miss_rate", 0.05, "", {0, 1}, "probability that a person is not detected")
-      .param("false_positives", 0.1, "1/frame", {0, 10}, "mean false detections per frame")
-      .param("seed", std::int64_t{0}, "", {0, 4294967295.0}, "noise seed")
-      .param("scenario", std::string(), {}, "scenario file, for camera")
-      .param("camera", std::string(), {},
-             "a camera of the scenario: only people it sees (frustum and range, no occlusion) "
-             "are detected; empty: everyone")
-      .param("calibration_error_m", 0.0, "m", {0, 1},
-             "with camera: every detection shifted this far (a camera's extrinsic error)")
+      .params(sim_detections_params())
       .implementation<SimDetections>();
 }
 

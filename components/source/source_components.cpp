@@ -64,19 +64,29 @@ class FilePlayer {
   std::optional<TimeNs> lap_origin_;  // the tick the names' times count from on this lap
 };
 
+// What a file's stamp is: the tick, or the time in the file's name.
+enum class Timing { kRate, kNames };
+
+// The params of source.pcd and source.images (source.images has no timing: always kRate).
+struct FileSourceParams {
+  std::string path;
+  double fps = 10.0;
+  Timing timing = Timing::kRate;
+  bool loop = true;
+  std::string frame_id = "camera_optical";
+};
+
 // One file per due tick, as message M on output `port`. A bad file is skipped, not the stream:
 // named in the log as an error. A single file looped over is read once and kept.
 template <class M, M (*Read)(const std::filesystem::path&)>
 class FileSource final : public Component {
  public:
-  FileSource(Setup& setup, const char* port, const std::vector<std::string>& extensions,
-             bool timed_by_names)
-      : player_(source::list_sequence(setup.params().text("path"), extensions),
-                setup.params().flag("loop"), timed_by_names),
+  FileSource(Setup& setup, const FileSourceParams& p, Out<M> port,
+             const std::vector<std::string>& extensions)
+      : player_(source::list_sequence(p.path, extensions), p.loop, p.timing == Timing::kNames),
         port_(port),
-        frame_(setup.params().text("frame_id")) {
-    setup.every(period_of(setup.params().number("fps")),
-                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+        frame_(p.frame_id) {
+    setup.every(period_of(p.fps), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
   }
 
  private:
@@ -101,7 +111,7 @@ class FileSource final : public Component {
   }
 
   FilePlayer player_;
-  std::string port_;
+  Out<M> port_;
   std::string frame_;
   std::shared_ptr<M> cached_;
   bool announced_ = false;
@@ -110,56 +120,100 @@ class FileSource final : public Component {
 using PcdFiles = FileSource<msg::PointCloud, &source::read_pcd>;
 using ImageFiles = FileSource<msg::Image, &source::read_image>;
 
+const ParamTable<FileSourceParams>& pcd_params() {
+  using P = FileSourceParams;
+  static const auto table =
+      ParamTable<P>()
+          .required("path", &P::path, "", "a .pcd file or a folder of them")
+          .param("fps", &P::fps, "Hz", {0.1, 120}, "clouds per second (timing: rate)")
+          .choice("timing", &P::timing, {{"rate", Timing::kRate}, {"names", Timing::kNames}},
+                  "rate: fps; names: the times in PCL grabber file names "
+                  "(frame_YYYYMMDDTHHMMSS.ffffff)")
+          .flag("loop", &P::loop, "start over after the last file")
+          .text("frame_id", &P::frame_id, {}, "frame id of the clouds");
+  return table;
+}
+
+constexpr Out<msg::PointCloud> kCloud{"cloud"};
+
 Contract source_pcd() {
   return Contract("source.pcd",
                   "PCD files as a point cloud stream: one file, or a folder in name order")
       .output(
-          "cloud", "PointCloud",
-          [](const Params& p, const InputRates&) {
-            return Traffic{kHeader + 640.0 * 480 * 15, p.number("fps")};  // a Kinect-size cloud
+          kCloud,
+          [](const Params& params, const InputRates&) {
+            const auto p = pcd_params().from(params);
+            return Traffic{kHeader + 640.0 * 480 * 15, p.fps};  // a Kinect-size cloud
           },
           "xyz (+ rgb when the file has it), organized when the file is; stamp: the tick, or the "
           "time in the file name with timing: names")
-      .required_param("path", ParamKind::kString, "", "a .pcd file or a folder of them")
-      .param("fps", 10.0, "Hz", {0.1, 120}, "clouds per second (timing: rate)")
-      .param("timing", std::string("rate"), {"rate", "names"},
-             "rate: fps; names: the times in PCL grabber file names (frame_YYYYMMDDTHHMMSS.ffffff)")
-      .param("loop", true, "start over after the last file")
-      .param("frame_id", std::string("camera_optical"), {}, "frame id of the clouds")
+      .params(pcd_params())
       .implementation(Factory([](Setup& setup) -> std::unique_ptr<Component> {
-        return std::make_unique<PcdFiles>(setup, "cloud", std::vector<std::string>{".pcd"},
-                                          setup.params().text("timing") == "names");
+        return std::make_unique<PcdFiles>(setup, pcd_params().from(setup.params()), kCloud,
+                                          std::vector<std::string>{".pcd"});
       }));
 }
 PTG_REGISTER_COMPONENT(source_pcd)
 
+const ParamTable<FileSourceParams>& images_params() {
+  using P = FileSourceParams;
+  static const auto table =
+      ParamTable<P>()
+          .required("path", &P::path, "", "an image file (PNG, JPEG, ...) or a folder of them")
+          .param("fps", &P::fps, "Hz", {0.1, 120}, "images per second")
+          .flag("loop", &P::loop, "start over after the last file")
+          .text("frame_id", &P::frame_id, {}, "frame id of the images");
+  return table;
+}
+
+constexpr Out<msg::Image> kImage{"image"};
+
 Contract source_images() {
   return Contract("source.images", "image files as a camera: one file, or a folder in name order")
-      .output("image", "Image", traffic::at_param_rate(kHeader + 1920.0 * 1080 * 3, "fps"),
+      .output(kImage, traffic::at_param_rate(kHeader + 1920.0 * 1080 * 3, "fps"),
               "rgb8 (colour files), mono8 or mono16 (grey files); stamp: the tick")
-      .required_param("path", ParamKind::kString, "",
-                      "an image file (PNG, JPEG, ...) or a folder of them")
-      .param("fps", 10.0, "Hz", {0.1, 120}, "images per second")
-      .param("loop", true, "start over after the last file")
-      .param("frame_id", std::string("camera_optical"), {}, "frame id of the images")
+      .params(images_params())
       .implementation(Factory([](Setup& setup) -> std::unique_ptr<Component> {
         return std::make_unique<ImageFiles>(
-            setup, "image",
+            setup, images_params().from(setup.params()), kImage,
             std::vector<std::string>{".png", ".jpg", ".jpeg", ".ppm", ".pgm", ".bmp", ".tif",
-                                     ".tiff"},
-            false);
+                                     ".tiff"});
       }));
 }
 PTG_REGISTER_COMPONENT(source_images)
 
+struct OpenNi2Params {
+  std::string uri;
+  double fps = 30.0;
+  bool colour = true;
+  bool registration = true;
+  std::string frame_id = "camera_optical";
+};
+
+const ParamTable<OpenNi2Params>& openni2_params() {
+  using P = OpenNi2Params;
+  static const auto table =
+      ParamTable<P>()
+          .text("uri", &P::uri, {}, "device URI or .oni file; empty: the first device found")
+          .param("fps", &P::fps, "Hz", {1, 60}, "how often frames are read")
+          .flag("colour", &P::colour, "open the colour stream too")
+          .flag("registration", &P::registration,
+                "register depth to colour (devices that support it)")
+          .text("frame_id", &P::frame_id, {}, "frame id of the messages");
+  return table;
+}
+
+constexpr Out<msg::DepthImage> kDepth{"depth"};
+constexpr Out<msg::Image> kRgb{"rgb"};
+constexpr Out<msg::CameraInfo> kCameraInfo{"camera_info"};
+
 class OpenNi2Source final : public Component {
  public:
   explicit OpenNi2Source(Setup& setup)
-      : camera_(setup.params().text("uri"), setup.params().flag("colour"),
-                setup.params().flag("registration")),
-        frame_(setup.params().text("frame_id")) {
-    setup.every(period_of(setup.params().number("fps")),
-                [this](TimeNs at, Context& ctx) { tick(at, ctx); });
+      : OpenNi2Source(setup, openni2_params().from(setup.params())) {}
+  OpenNi2Source(Setup& setup, const OpenNi2Params& p)
+      : camera_(p.uri, p.colour, p.registration), frame_(p.frame_id) {
+    setup.every(period_of(p.fps), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
   }
 
  private:
@@ -169,17 +223,17 @@ class OpenNi2Source final : public Component {
     if (frames->depth) {
       frames->depth->header().stamp_ns(at);
       msgs::set_frame_id(*frames->depth, frame_);
-      ctx.emit("depth", std::move(frames->depth));
+      ctx.emit(kDepth, std::move(frames->depth));
     }
     if (frames->colour) {
       frames->colour->header().stamp_ns(at);
       msgs::set_frame_id(*frames->colour, frame_);
-      ctx.emit("rgb", std::move(frames->colour));
+      ctx.emit(kRgb, std::move(frames->colour));
     }
     auto info = camera_.camera_info();
     info.header().stamp_ns(at);
     msgs::set_frame_id(info, frame_);
-    ctx.emit("camera_info", std::move(info));
+    ctx.emit(kCameraInfo, std::move(info));
   }
 
   source::OpenNi2Camera camera_;
@@ -189,17 +243,13 @@ class OpenNi2Source final : public Component {
 Contract source_openni2() {
   return Contract("source.openni2",
                   "an OpenNI2 depth camera (Kinect v1, Xtion) or an .oni recording")
-      .output("depth", "DepthImage", traffic::at_param_rate(kHeader + 640.0 * 480 * 2, "fps"),
+      .output(kDepth, traffic::at_param_rate(kHeader + 640.0 * 480 * 2, "fps"),
               "16UC1 millimetres, 0 = invalid; stamp: when read")
-      .output("rgb", "Image", traffic::at_param_rate(kHeader + 640.0 * 480 * 3, "fps"),
+      .output(kRgb, traffic::at_param_rate(kHeader + 640.0 * 480 * 3, "fps"),
               "rgb8; depth is registered to it when registration is on")
-      .output("camera_info", "CameraInfo", traffic::at_param_rate(400, "fps"),
+      .output(kCameraInfo, traffic::at_param_rate(400, "fps"),
               "depth intrinsics from the device's field of view")
-      .param("uri", std::string(), {}, "device URI or .oni file; empty: the first device found")
-      .param("fps", 30.0, "Hz", {1, 60}, "how often frames are read")
-      .param("colour", true, "open the colour stream too")
-      .param("registration", true, "register depth to colour (devices that support it)")
-      .param("frame_id", std::string("camera_optical"), {}, "frame id of the messages")
+      .params(openni2_params())
       .implementation<OpenNi2Source>();
 }
 PTG_REGISTER_COMPONENT(source_openni2)

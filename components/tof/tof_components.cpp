@@ -18,37 +18,96 @@
 namespace ptg::component {
 namespace {
 
-tof::PropagatorConfig config_from(const Params& p) {
-  tof::PropagatorConfig c;
-  c.max_delay_s = p.number("max_delay_s");
-  c.max_frames = static_cast<std::size_t>(p.integer("max_frames"));
-  const auto flow = tof::flow_method_from(p.text("flow"));
-  if (!flow) throw std::invalid_argument("param flow: expected tvl1, dis or farneback");
-  c.flow = *flow;
-  c.distance_m = p.number("distance_m");
-  c.match_tolerance_s = p.number("match_tolerance_s");
-  c.flood_step_m = p.number("flood_step_m");
-  c.probability_threshold = p.number("probability_threshold");
-  c.background.history = p.number("background_history");
-  c.max_ground_truth_hz = p.number("max_ground_truth_hz");
-  c.refine_interval_s = p.number("refine_interval_s");
-  c.target_radius_m = p.number("target_radius_m");
-  c.entry_prediction_s = p.number("entry_prediction_s");
-  c.entry_margin_m = p.number("entry_margin_m");
+// The component's params: the core's config, and the frame the adapter looks poses up in.
+struct PropagatorParams {
+  tof::PropagatorConfig core;
+  std::string world_frame = "world";
+};
+
+// The flow methods under the names the core gives them.
+std::vector<std::pair<std::string, tof::FlowMethod>> flow_methods() {
+  std::vector<std::pair<std::string, tof::FlowMethod>> named;
+  for (const auto m :
+       {tof::FlowMethod::kTvl1, tof::FlowMethod::kDis, tof::FlowMethod::kFarneback}) {
+    named.emplace_back(tof::flow_method_name(m), m);
+  }
+  return named;
+}
+
+const ParamTable<PropagatorParams>& propagator_params() {
+  using P = PropagatorParams;
+  static const auto table =
+      ParamTable<P>()
+          .param(
+              "max_delay_s", [](P & p) -> auto& { return p.core.max_delay_s; }, "s", {0.1, 30},
+              "ring buffer length: older ground truth is refused")
+          .param(
+              "max_frames", [](P & p) -> auto& { return p.core.max_frames; }, "", {2, 10000},
+              "at most this many buffered frames (150 KiB each at 160x120)")
+          .choice(
+              "flow", [](P & p) -> auto& { return p.core.flow; }, flow_methods(),
+              "optical flow: tvl1 as seed 000 (2 warps, 3 levels: a 160x120 frame in 8-35 ms "
+              "here), dis (~2 ms), farneback (~3 ms)")
+          .param(
+              "distance_m", [](P & p) -> auto& { return p.core.distance_m; }, "m", {0.005, 0.5},
+              "ground-truth correspondence threshold")
+          .param(
+              "match_tolerance_s", [](P & p) -> auto& { return p.core.match_tolerance_s; }, "s",
+              {0.001, 1}, "a ground truth farther from every buffered frame is refused")
+          .param(
+              "flood_step_m", [](P & p) -> auto& { return p.core.flood_step_m; }, "m", {0, 1},
+              "flood fill joins neighbours whose depth differs by less")
+          .param(
+              "probability_threshold", [](P & p) -> auto& { return p.core.probability_threshold; },
+              "", {0.01, 1}, "binarisation of the propagated map")
+          .param(
+              "max_ground_truth_hz", [](P & p) -> auto& { return p.core.max_ground_truth_hz; },
+              "Hz", {0, 1000},
+              "ground truth applied at most this often (each costs a pass over the delay); 0: all")
+          .param(
+              "refine_interval_s", [](P & p) -> auto& { return p.core.refine_interval_s; }, "s",
+              {0, 10},
+              "the forward propagation refines the map this often (buffered time); 0: never, "
+              "as seed 000")
+          .param(
+              "target_radius_m", [](P & p) -> auto& { return p.core.target_radius_m; }, "m",
+              {0.05, 3}, "a target's regions farther from its main one are outliers")
+          .param(
+              "entry_prediction_s", [](P & p) -> auto& { return p.core.entry_prediction_s; }, "s",
+              {0, 10},
+              "a person no pixel carries is predicted on at constant velocity for this long after "
+              "the ground truth, and seeded from the foreground inside the predicted box; 0: "
+              "never, as seed 000")
+          .param(
+              "entry_margin_m", [](P & p) -> auto& { return p.core.entry_margin_m; }, "m", {0, 2},
+              "the predicted box grows by this, plus a quarter of the distance predicted")
+          .param(
+              "background_history", [](P & p) -> auto& { return p.core.background.history; },
+              "updates", {2, 100000}, "the background model's memory, in ground truths")
+          .text("world_frame", &P::world_frame, {},
+                "frame the camera poses are looked up in; ground truth in another is transformed");
+  return table;
+}
+
+const tof::PropagatorConfig& checked(const tof::PropagatorConfig& c) {
   if (const auto problems = c.problems(); !problems.empty()) {
     throw std::invalid_argument("params: " + problems.front());
   }
   return c;
 }
 
+constexpr In<msg::ToFFrame> kFrame{"frame"};
+constexpr In<msg::HumanClouds> kGroundTruth{"ground_truth"};
+constexpr Out<msg::HumanSegmentation> kSegmentation{"segmentation"};
+
 class ToFPropagator final : public Component {
  public:
   explicit ToFPropagator(Setup& setup)
-      : propagator_(config_from(setup.params())), frame_(setup.params().text("world_frame")) {
-    setup.on<msg::ToFFrame>("frame",
-                            [this](const msg::ToFFrame& f, Context& ctx) { on_frame(f, ctx); });
-    setup.on<msg::HumanClouds>(
-        "ground_truth", [this](const msg::HumanClouds& g, Context& ctx) { on_truth(g, ctx); });
+      : ToFPropagator(setup, propagator_params().from(setup.params())) {}
+  ToFPropagator(Setup& setup, const PropagatorParams& p)
+      : propagator_(checked(p.core)), frame_(p.world_frame) {
+    setup.on(kFrame, [this](const msg::ToFFrame& f, Context& ctx) { on_frame(f, ctx); });
+    setup.on(kGroundTruth, [this](const msg::HumanClouds& g, Context& ctx) { on_truth(g, ctx); });
   }
 
   void stop(Context& ctx) override {
@@ -115,7 +174,7 @@ class ToFPropagator final : public Component {
                                    : "ToF frame refused");
       return;
     }
-    ctx.emit("segmentation", message(std::move(*s), camera));
+    ctx.emit(kSegmentation, message(std::move(*s), camera));
   }
 
   // Takes the segmentation: its mask and probabilities move into the message.
@@ -211,47 +270,17 @@ class ToFPropagator final : public Component {
 };
 
 Contract propagator() {
-  const tof::PropagatorConfig d;
   return Contract("tof.propagator",
                   "human segmentation at ToF speed, propagated from late ground truth (seed 000)")
-      .input("frame", "ToFFrame", "ToF frames, up to 160 fps")
-      .input("ground_truth", "HumanClouds", "human clouds 1 to 10 s late")
+      .input(kFrame, "ToF frames, up to 160 fps")
+      .input(kGroundTruth, "human clouds 1 to 10 s late")
       // One per ToF frame: 160x120 mask + probabilities + a quarter of the points selected.
-      .output("segmentation", "HumanSegmentation",
+      .output(kSegmentation,
               traffic::per_input_message(
-                  traffic::kHeaderBytes + 160.0 * 120.0 * 2 + 160.0 * 120.0 / 4 * 12, "frame"),
+                  traffic::kHeaderBytes + 160.0 * 120.0 * 2 + 160.0 * 120.0 / 4 * 12,
+                  std::string(kFrame.name)),
               "human mask, probabilities and points for every ToF frame (the camera's frame)")
-      .param("max_delay_s", d.max_delay_s, "s", {0.1, 30},
-             "ring buffer length: older ground truth is refused")
-      .param("max_frames", static_cast<std::int64_t>(d.max_frames), "", {2, 10000},
-             "at most this many buffered frames (150 KiB each at 160x120)")
-      .param("flow", std::string(tof::flow_method_name(d.flow)), {"tvl1", "dis", "farneback"},
-             "optical flow: tvl1 as seed 000 (2 warps, 3 levels: a 160x120 frame in 8-35 ms "
-             "here), dis (~2 ms), farneback (~3 ms)")
-      .param("distance_m", d.distance_m, "m", {0.005, 0.5}, "ground-truth correspondence threshold")
-      .param("match_tolerance_s", d.match_tolerance_s, "s", {0.001, 1},
-             "a ground truth farther from every buffered frame is refused")
-      .param("flood_step_m", d.flood_step_m, "m", {0, 1},
-             "flood fill joins neighbours whose depth differs by less")
-      .param("probability_threshold", d.probability_threshold, "", {0.01, 1},
-             "binarisation of the propagated map")
-      .param("max_ground_truth_hz", d.max_ground_truth_hz, "Hz", {0, 1000},
-             "ground truth applied at most this often (each costs a pass over the delay); 0: all")
-      .param("refine_interval_s", d.refine_interval_s, "s", {0, 10},
-             "the forward propagation refines the map this often (buffered time); 0: never, "
-             "as seed 000")
-      .param("target_radius_m", d.target_radius_m, "m", {0.05, 3},
-             "a target's regions farther from its main one are outliers")
-      .param("entry_prediction_s", d.entry_prediction_s, "s", {0, 10},
-             "a person no pixel carries is predicted on at constant velocity for this long after "
-             "the ground truth, and seeded from the foreground inside the predicted box; 0: "
-             "never, as seed 000")
-      .param("entry_margin_m", d.entry_margin_m, "m", {0, 2},
-             "the predicted box grows by this, plus a quarter of the distance predicted")
-      .param("background_history", d.background.history, "updates", {2, 100000},
-             "the background model's memory, in ground truths")
-      .param("world_frame", std::string("world"), {},
-             "frame the camera poses are looked up in; ground truth in another is transformed")
+      .params(propagator_params())
       .implementation<ToFPropagator>();
 }
 
