@@ -1,3 +1,4 @@
+add_subdirectory(cli)
 add_subdirectory(ptgraph)
 add_subdirectory(ptsim)
 add_subdirectory(pteval)

@@ -12,7 +12,8 @@ set_tests_properties(ptgraph_unknown_command_message PROPERTIES LABELS "tools"
                      PASS_REGULAR_EXPRESSION "unknown command 'frobnicate'")
 add_test(NAME ptgraph_selfcheck_bad_option COMMAND ptgraph selfcheck --messages 0)
 set_tests_properties(ptgraph_selfcheck_bad_option PROPERTIES LABELS "tools"
-                     PASS_REGULAR_EXPRESSION "--messages expects a number in 1..100000")
+                     PASS_REGULAR_EXPRESSION
+                     "selfcheck: --messages: expected an integer in 1..100000, got '0'")
 add_test(NAME ptgraph_selfcheck COMMAND ptgraph selfcheck --messages 200)
 set_tests_properties(ptgraph_selfcheck PROPERTIES LABELS "tools;runtime;sanitize" TIMEOUT 60
                      PASS_REGULAR_EXPRESSION "selfcheck: OK: 200/200 messages")
@@ -24,6 +25,17 @@ ptg_test(ptgraph_cli_test SOURCES cli_test.cpp DEPS ptg_process LABELS "tools;gr
 target_compile_definitions(ptgraph_cli_test PRIVATE PTG_PTGRAPH="$<TARGET_FILE:ptgraph>"
                            PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ptgraph_cli_test ptgraph)
+# The option tables, and every command's --help page listing every option of its table.
+ptg_test(cli_options_test
+         SOURCES cli_options_test.cpp ${PROJECT_SOURCE_DIR}/tools/ptgraph/command_line.cpp
+                 ${PROJECT_SOURCE_DIR}/tools/pteval/command_line.cpp
+                 ${PROJECT_SOURCE_DIR}/tools/ptsim/command_line.cpp
+                 ${PROJECT_SOURCE_DIR}/tools/ptfloor/command_line.cpp
+         DEPS ptg_process ptg_cli LABELS "tools")
+target_compile_definitions(cli_options_test PRIVATE PTG_PTGRAPH="$<TARGET_FILE:ptgraph>"
+                           PTG_PTEVAL="$<TARGET_FILE:pteval>" PTG_PTSIM="$<TARGET_FILE:ptsim>"
+                           PTG_PTFLOOR="$<TARGET_FILE:ptfloor>")
+add_dependencies(cli_options_test ptgraph pteval ptsim ptfloor)
 # Two hosts in network namespaces (root only; skipped otherwise): FullHD images stay on the
 # client, the bytes on the veth are printed against the image bytes.
 add_test(NAME runtime_multihost_test

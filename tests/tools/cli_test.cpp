@@ -49,6 +49,43 @@ TEST_F(Cli, UsageErrorsExitOne) {
   EXPECT_EQ(ptgraph({"components", "--bogus"}).status, 1);
 }
 
+// Malformed options name the command, the option and what it expects; integers are integers.
+TEST_F(Cli, MalformedOptionsSayWhatIsExpected) {
+  const auto fraction = ptgraph({"run", "configs/graphs/demo.yaml", "--local", "--threads", "2.5"});
+  EXPECT_EQ(fraction.status, 1);
+  EXPECT_NE(fraction.output.find("ptgraph: run: --threads: expected an integer in 1..256, got "
+                                 "'2.5'\nTry 'ptgraph run --help'."),
+            std::string::npos)
+      << fraction.output;
+  const auto typo = ptgraph({"status", "configs/graphs/demo.yaml", "--wiat", "1"});
+  EXPECT_EQ(typo.status, 1);
+  EXPECT_NE(typo.output.find("status: unknown option '--wiat'; did you mean '--wait'?"),
+            std::string::npos)
+      << typo.output;
+  const auto origin =
+      ptgraph({"run", "configs/graphs/demo.yaml", "--local", "--clock-origin", "1.5e18"});
+  EXPECT_EQ(origin.status, 1);
+  EXPECT_NE(origin.output.find("--clock-origin: expected an integer, got '1.5e18'"),
+            std::string::npos)
+      << origin.output;
+  const auto command = ptgraph({"valdate", "configs/graphs/demo.yaml"});
+  EXPECT_EQ(command.status, 1);
+  EXPECT_NE(command.output.find("unknown command 'valdate'; did you mean 'validate'?"),
+            std::string::npos)
+      << command.output;
+}
+
+TEST_F(Cli, EveryCommandHasItsOwnPage) {
+  const auto page = ptgraph({"run", "--help"});
+  EXPECT_EQ(page.status, 0);
+  EXPECT_NE(page.output.find("NAME\n    ptgraph run - "), std::string::npos) << page.output;
+  EXPECT_NE(page.output.find("\n    --threads N        worker threads; N in 1..256, default one "
+                             "per core\n"),
+            std::string::npos)
+      << page.output;
+  EXPECT_NE(page.output.find("\nEXIT STATUS\n    0   success"), std::string::npos);
+}
+
 TEST_F(Cli, PlanJsonNamesEveryTopic) {
   const auto r = ptgraph({"plan", "configs/graphs/demo.yaml", "--json"});
   EXPECT_EQ(r.status, 0) << r.output;

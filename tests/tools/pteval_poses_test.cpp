@@ -684,7 +684,8 @@ TEST_F(PtevalPoses, SaysWhatIsMissingForTheCubeOrAnUnknownFrame) {
   EXPECT_NE(none.output.find("no pose has truth at its stamp"), std::string::npos) << none.output;
   const auto bad = pteval({file, "--frame", "chassis"});
   EXPECT_EQ(bad.status, 1);
-  EXPECT_NE(bad.output.find("--frame expects base or cube, got 'chassis'"), std::string::npos)
+  EXPECT_NE(bad.output.find("poses: --frame: expected base or cube, got 'chassis'"),
+            std::string::npos)
       << bad.output;
 }
 

@@ -205,7 +205,7 @@ components:
   EXPECT_NE(o2.find("host 'nowhere' is not in the graph's hosts: m"), std::string::npos) << o2;
   auto [s3, o3] = run({"run", file.string(), "--host", "m", "--clock", "fast"});
   EXPECT_EQ(s3, 1);
-  EXPECT_NE(o3.find("--clock expects wall or sim"), std::string::npos) << o3;
+  EXPECT_NE(o3.find("run: --clock: expected wall or sim, got 'fast'"), std::string::npos) << o3;
   auto [s4, o4] = run({"run", "configs/graphs/or_supervision.yaml", "--local"});
   EXPECT_EQ(s4, 2);
   EXPECT_NE(o4.find("cannot run components.safety (safety.distance)"), std::string::npos) << o4;

@@ -1,3 +1,5 @@
-ptg_executable(pteval SOURCES main.cpp common.cpp tracks.cpp poses.cpp tof.cpp
-  DEPS ptg_eval_msgs ptg_counter_zones ptg_record_core ptg_tracker_core ptg_msgs ptg_sim_scenario
-  ptg_tof_replay)
+# command_line.cpp (the option tables and the manual) is compiled into tests/tools too, which read
+# what each command declares.
+ptg_executable(pteval SOURCES main.cpp command_line.cpp common.cpp tracks.cpp poses.cpp tof.cpp
+  DEPS ptg_cli ptg_eval_msgs ptg_counter_zones ptg_record_core ptg_tracker_core
+  ptg_msgs ptg_sim_scenario ptg_tof_replay)

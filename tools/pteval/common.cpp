@@ -9,9 +9,10 @@
 
 namespace ptg::pteval {
 
-int usage(const std::string& message) {
-  std::cerr << "pteval: " << message << "\nTry 'pteval --help'.\n";
-  return kUsage;
+int usage(const std::string& command, const std::string& what) {
+  std::cerr << "pteval: " << (command.empty() ? "" : command + ": ") << what << "\nTry 'pteval "
+            << (command.empty() ? "" : command + " ") << "--help'.\n";
+  return exit_status::kUsage;
 }
 
 double parse_number(const std::string& text, const std::string& what) {
@@ -23,28 +24,11 @@ double parse_number(const std::string& text, const std::string& what) {
   return out;
 }
 
-Args parse(const std::vector<std::string>& args, std::size_t from,
-           const std::set<std::string>& known) {
-  Args a;
-  for (std::size_t i = from; i < args.size(); ++i) {
-    const std::string& s = args[i];
-    if (s.rfind("--", 0) == 0 || s == "-o") {
-      const std::string name = s == "-o" ? "o" : s.substr(2);
-      if (known.count(name) == 0) throw std::invalid_argument("unknown option '" + s + "'");
-      if (i + 1 >= args.size()) throw std::invalid_argument(s + " needs a value");
-      a.options.emplace(name, args[++i]);
-    } else {
-      a.positional.push_back(s);
-    }
-  }
-  return a;
-}
-
-bool write_file(const std::string& path, const std::string& text) {
+bool write_file(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
   if (out) return true;
-  std::cerr << "pteval: cannot write " << path << "\n";
+  std::cerr << "pteval: cannot write " << path.string() << "\n";
   return false;
 }
 

@@ -1,61 +1,31 @@
-// pteval's shared pieces: exit statuses, command-line options, reading a recording, and the
-// commands (one file each: tracks.cpp, poses.cpp, tof.cpp; main.cpp dispatches).
+// pteval's shared pieces: usage errors, reading a recording, and the commands (tracks.cpp,
+// poses.cpp, tof.cpp; main.cpp dispatches; their option tables are in command_line.hpp).
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <optional>
-#include <set>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "components/record/core/mcap.hpp"
 #include "idl/msgs/serialize.hpp"
+#include "tools/cli/exit_codes.hpp"
+#include "tools/cli/options.hpp"
+#include "tools/pteval/command_line.hpp"
 
 namespace ptg::pteval {
 
-inline constexpr int kOk = 0;
-inline constexpr int kUsage = 1;
-inline constexpr int kInvalid = 2;
-inline constexpr int kBelowGoal = 4;
+namespace exit_status = cli::exit_status;
 
-// Says `message` and where the manual is on stderr; returns kUsage.
-int usage(const std::string& message);
+// "pteval: COMMAND: WHAT" and the pointer to the command's page (`command` empty: "pteval: WHAT"
+// and the manual) on stderr; returns the usage exit status.
+int usage(const std::string& command, const std::string& what);
 
-// A finite number, or std::invalid_argument naming `what` (an option, a sweep value).
+// A finite number, or std::invalid_argument naming `what` (a sweep value, a delay of a list).
 double parse_number(const std::string& text, const std::string& what);
-
-// A command's arguments: positionals, and --name value options (repeatable).
-struct Args {
-  std::vector<std::string> positional;
-  std::multimap<std::string, std::string> options;
-
-  std::optional<std::string> get(const std::string& name) const {
-    const auto it = options.find(name);
-    if (it == options.end()) return std::nullopt;
-    return it->second;
-  }
-  std::string text(const std::string& name, const std::string& fallback = {}) const {
-    return get(name).value_or(fallback);
-  }
-  double number(const std::string& name, double fallback) const {
-    const auto v = get(name);
-    return v ? parse_number(*v, "--" + name) : fallback;
-  }
-  std::vector<double> numbers(const std::string& name) const {
-    std::vector<double> out;
-    for (auto [it, end] = options.equal_range(name); it != end; ++it) {
-      out.push_back(parse_number(it->second, "--" + name));
-    }
-    return out;
-  }
-};
-
-// Positionals and the --options named in `known` of args[from...]; std::invalid_argument for
-// an unknown option or one without a value.
-Args parse(const std::vector<std::string>& args, std::size_t from,
-           const std::set<std::string>& known);
 
 // Every message of a recording, decoded by the caller per schema ("ptg::msg::Tracks").
 struct Recording {
@@ -131,21 +101,21 @@ T decode(std::span<const std::byte> payload) {
 }
 
 // Writes `text` to `path`; false, said on stderr, when it cannot.
-bool write_file(const std::string& path, const std::string& text);
+bool write_file(const std::filesystem::path& path, const std::string& text);
 
 // A figure for the tables: `digits` decimals, "-" when there is none (NaN).
 std::string fixed(double value, int digits);
 
 std::string number_text(double value);
 
-// The commands: a parsed command line in, an exit status out.
-int tracks_command(const Args& a);
-int flow_command(const Args& a);
-int detections_command(const Args& a);
-int masks_command(const Args& a);
-int poses_command(const Args& a);
-int em_command(const Args& a);
-int sweep_command(const Args& a);
-int tof_command(const Args& a);
+// The commands: the command line parsed by their table in, an exit status out.
+int tracks_command(const TracksOptions& options, const cli::ParsedArgs& args);
+int flow_command(const FlowOptions& options, const cli::ParsedArgs& args);
+int detections_command(const DetectionsOptions& options, const cli::ParsedArgs& args);
+int masks_command(const MasksOptions& options, const cli::ParsedArgs& args);
+int poses_command(const PosesOptions& options, const cli::ParsedArgs& args);
+int em_command(const EmOptions& options, const cli::ParsedArgs& args);
+int sweep_command(const SweepOptions& options, const cli::ParsedArgs& args);
+int tof_command(const TofOptions& options, const cli::ParsedArgs& args);
 
 }  // namespace ptg::pteval

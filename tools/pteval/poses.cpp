@@ -209,35 +209,19 @@ void write_optional(ptg::eval::JsonWriter& w, const std::optional<T>& value) {
 
 }  // namespace
 
-int poses_command(const Args& a) {
-  if (a.positional.size() != 1) return usage("poses: expected one RECORDING.mcap");
+int poses_command(const PosesOptions& keys, const cli::ParsedArgs& args) {
+  if (args.operands().size() != 1) return usage("poses", "expected one RECORDING.mcap");
   std::optional<PoseFrame> forced;
-  std::optional<double> cube_height, max_position, max_orientation;
-  double max_gap_s = 0;
-  double tolerance_s = 0;
-  try {
-    if (const auto f = a.get("frame")) {
-      if (*f != "base" && *f != "cube") {
-        throw std::invalid_argument("--frame expects base or cube, got '" + *f + "'");
-      }
-      forced = *f == "base" ? PoseFrame::kBase : PoseFrame::kCube;
-    }
-    max_gap_s = a.number("max-gap-s", 0.05);
-    tolerance_s = a.number("stamp-tolerance-s", 0.005);
-    if (a.get("cube-height")) cube_height = a.number("cube-height", 0);
-    if (a.get("max-position-rmse")) max_position = a.number("max-position-rmse", 0);
-    if (a.get("max-orientation-rmse")) max_orientation = a.number("max-orientation-rmse", 0);
-  } catch (const std::invalid_argument& e) {
-    return usage(std::string("poses: ") + e.what());
-  }
-  if (!(max_gap_s >= 0)) return usage("poses: --max-gap-s must be >= 0 s");
-  if (!(tolerance_s >= 0)) return usage("poses: --stamp-tolerance-s must be >= 0 s");
-  if ((max_position && !(*max_position > 0)) || (max_orientation && !(*max_orientation > 0))) {
-    return usage("poses: --max-position-rmse and --max-orientation-rmse must be > 0");
-  }
+  if (const auto f = args.get(keys.frame))
+    forced = *f == "base" ? PoseFrame::kBase : PoseFrame::kCube;
+  const double max_gap_s = args.value(keys.max_gap);
+  const double tolerance_s = args.value(keys.stamp_tolerance);
+  std::optional<double> cube_height = args.get(keys.cube_height);
+  const std::optional<double> max_position = args.get(keys.max_position_rmse);
+  const std::optional<double> max_orientation = args.get(keys.max_orientation_rmse);
 
   std::optional<ptg::sim::Scenario> scenario;
-  const std::string scenario_file = a.text("scenario");
+  const std::string scenario_file = args.get(keys.scenario).value_or("").string();
   if (!scenario_file.empty()) scenario = ptg::sim::load_scenario_or_throw(scenario_file);
   std::string height_from;
   if (cube_height) {
@@ -253,22 +237,23 @@ int poses_command(const Args& a) {
     cube_ids.insert(scenario->robot->marker.tag_ids.begin(), scenario->robot->marker.tag_ids.end());
   }
 
-  Recording rec{a.positional[0]};
-  const auto estimate_topic = rec.topic_for("PoseWithCovariance", a.text("estimate"));
-  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
+  Recording rec{args.operands()[0]};
+  const auto estimate_topic =
+      rec.topic_for("PoseWithCovariance", args.get(keys.estimate).value_or(""));
+  const auto truth_topic = rec.topic_for("GroundTruth", args.get(keys.truth).value_or(""));
   const auto recorded_tags = rec.topics_of("TagDetections");
   std::vector<std::string> tag_topics;
-  for (auto [it, end] = a.options.equal_range("tags"); it != end; ++it) {
-    if (std::find(recorded_tags.begin(), recorded_tags.end(), it->second) == recorded_tags.end()) {
+  for (const auto& asked : args.all(keys.tags)) {
+    if (std::find(recorded_tags.begin(), recorded_tags.end(), asked) == recorded_tags.end()) {
       throw std::invalid_argument(
-          rec.file + ": no TagDetections topic '" + it->second + "'" +
+          rec.file + ": no TagDetections topic '" + asked + "'" +
           (recorded_tags.empty() ? "" : " (there is " + joined(recorded_tags) + ")"));
     }
-    if (std::find(tag_topics.begin(), tag_topics.end(), it->second) == tag_topics.end()) {
-      tag_topics.push_back(it->second);
+    if (std::find(tag_topics.begin(), tag_topics.end(), asked) == tag_topics.end()) {
+      tag_topics.push_back(asked);
     }
   }
-  if (!a.get("tags")) tag_topics = recorded_tags;
+  if (!args.has(keys.tags)) tag_topics = recorded_tags;
 
   std::vector<ptg::eval::StampedPose> truth;
   std::vector<PoseEstimate> estimates;
@@ -300,12 +285,12 @@ int poses_command(const Args& a) {
   });
   if (estimates.empty()) {
     std::cerr << "pteval: " << rec.file << ": no pose on " << estimate_topic << "\n";
-    return kInvalid;
+    return exit_status::pteval::kUnusableInput;
   }
   if (truth.empty()) {
     std::cerr << "pteval: " << rec.file << ": no GroundTruth message on " << truth_topic
               << " has the robot\n";
-    return kInvalid;
+    return exit_status::pteval::kUnusableInput;
   }
   const auto by_stamp = [](const auto& x, const auto& y) { return x.stamp_ns < y.stamp_ns; };
   std::stable_sort(truth.begin(), truth.end(), by_stamp);
@@ -316,10 +301,9 @@ int poses_command(const Args& a) {
   if (!forced) {
     for (const auto& [child, count] : children) {
       if (!frame_named(child)) {
-        std::string message = "poses: " + estimate_topic;
-        message += ": child_frame_id '" + child;
+        std::string message = estimate_topic + ": child_frame_id '" + child;
         message += "' is neither robot_base (or base) nor cube: say --frame base or --frame cube";
-        return usage(message);
+        return usage("poses", message);
       }
     }
   }
@@ -329,10 +313,10 @@ int poses_command(const Args& a) {
   const bool any_cube = std::any_of(estimates.begin(), estimates.end(),
                                     [&](const auto& e) { return frame_of(e) == PoseFrame::kCube; });
   if (any_cube && !cube_height) {
-    return usage(
-        "poses: the cube's truth needs its centre's height above the robot base: "
-        "--scenario FILE (its robot.marker.centre_height_m) or --cube-height M" +
-        (scenario ? " (" + scenario_file + " has no robot)" : std::string()));
+    return usage("poses",
+                 "the cube's truth needs its centre's height above the robot base: "
+                 "--scenario FILE (its robot.marker.centre_height_m) or --cube-height M" +
+                     (scenario ? " (" + scenario_file + " has no robot)" : std::string()));
   }
 
   const auto gap_ns = static_cast<std::int64_t>(std::llround(max_gap_s * 1e9));
@@ -481,7 +465,7 @@ int poses_command(const Args& a) {
   check("orientation", goal_row.orientation().rmse, max_orientation, 1, "deg",
         "--max-orientation-rmse");
 
-  if (const auto f = a.get("json")) {
+  if (const auto f = args.get(keys.json)) {
     ptg::eval::JsonWriter w;
     w.begin_object();
     w.key("metric").string("pose");
@@ -598,13 +582,13 @@ int poses_command(const Args& a) {
     w.end_array();
     w.end_object();
     w.end_object();
-    if (!write_file(*f, w.str() + "\n")) return kInvalid;
+    if (!write_file(*f, w.str() + "\n")) return exit_status::pteval::kWriteFailed;
   }
   if (results.empty()) {
     std::cerr << "pteval: " << rec.file << ": no pose has truth at its stamp\n";
-    return kInvalid;
+    return exit_status::pteval::kUnusableInput;
   }
-  return met ? kOk : kBelowGoal;
+  return met ? exit_status::kSuccess : exit_status::pteval::kGoalMissed;
 }
 
 }  // namespace ptg::pteval

@@ -126,11 +126,12 @@ void write_stats(ptg::eval::JsonWriter& w, const ptg::tof::PropagatorStats& s) {
 
 constexpr double kMaxToFDelayS = 30;
 
-// --delays 1,2,5 and --delay S (repeatable, as the scenarios' comments write it), in order given.
-std::vector<double> tof_delays(const Args& a) {
+// --delays 1,2,5 (repeatable), then --delay S (repeatable, as the scenarios' comments write it,
+// checked by the table), each in the order given.
+std::vector<double> tof_delays(const TofOptions& keys, const cli::ParsedArgs& args) {
   std::vector<std::string> texts;
-  for (auto [it, end] = a.options.equal_range("delays"); it != end; ++it) {
-    std::string_view list = it->second;
+  for (const auto& text : args.all(keys.delays)) {
+    std::string_view list = text;
     while (true) {
       const auto comma = list.find(',');
       texts.emplace_back(list.substr(0, comma));
@@ -138,10 +139,8 @@ std::vector<double> tof_delays(const Args& a) {
       list.remove_prefix(comma + 1);
     }
   }
-  for (auto [it, end] = a.options.equal_range("delay"); it != end; ++it) {
-    texts.push_back(it->second);
-  }
-  if (texts.empty()) texts = {"1", "2", "5", "10"};
+  const auto single = args.all(keys.delay);
+  if (texts.empty() && single.empty()) texts = {"1", "2", "5", "10"};
   std::vector<double> out;
   for (const auto& t : texts) {
     const double d = parse_number(t, "--delays");
@@ -151,57 +150,39 @@ std::vector<double> tof_delays(const Args& a) {
     }
     out.push_back(d);
   }
+  out.insert(out.end(), single.begin(), single.end());
   return out;
 }
 
 }  // namespace
 
-int tof_command(const Args& a) {
-  if (a.positional.size() != 1) return usage("tof: expected one SCENARIO.yaml");
-  if (!a.get("camera")) {
-    return usage("tof: --camera NAME is required (a ToF camera of the scenario)");
-  }
+int tof_command(const TofOptions& keys, const cli::ParsedArgs& args) {
+  if (args.operands().size() != 1) return usage("tof", "expected one SCENARIO.yaml");
   ptg::tof::ReplayOptions base;
   std::vector<double> delays;
-  double min_precision = 0;
-  double min_recall = 0;
   try {
-    delays = tof_delays(a);
-    base.camera = a.text("camera");
-    base.truth_camera = a.text("truth-camera");
-    base.start_s = a.number("start", 0);
-    base.duration_s = a.number("duration", 0);
-    base.ground_truth_hz = a.number("ground-truth-hz", 30);
-    min_precision = a.number("min-precision", 0);
-    min_recall = a.number("min-recall", 0);
-    if (const auto f = a.get("flow")) {
-      const auto method = ptg::tof::flow_method_from(*f);
-      if (!method) {
-        throw std::invalid_argument("--flow expects dis, tvl1 or farneback, got '" + *f + "'");
-      }
-      base.propagator.flow = *method;
-    }
+    delays = tof_delays(keys, args);
   } catch (const std::invalid_argument& e) {
-    return usage(std::string("tof: ") + e.what());
+    return usage("tof", e.what());
   }
-  if (a.get("duration") && !(base.duration_s > 0)) return usage("tof: --duration must be > 0 s");
-  if (!(base.start_s >= 0)) return usage("tof: --start must be >= 0 s");
-  if (!(base.ground_truth_hz > 0)) return usage("tof: --ground-truth-hz must be > 0");
-  for (const auto& [name, goal] :
-       {std::pair{"--min-precision", min_precision}, std::pair{"--min-recall", min_recall}}) {
-    if (!(goal >= 0 && goal <= 1)) {
-      return usage(std::string("tof: ") + name + " " + number_text(goal) + ": expected 0 to 1");
-    }
-  }
+  base.camera = args.value(keys.camera);
+  base.truth_camera = args.get(keys.truth_camera).value_or("");
+  base.start_s = args.value(keys.start);
+  base.duration_s = args.get(keys.duration).value_or(0);  // 0: to the end
+  base.ground_truth_hz = args.value(keys.ground_truth_hz);
+  // The table knows each method by the name flow_method_from reads.
+  base.propagator.flow = ptg::tof::flow_method_from(args.value(keys.flow)).value();
+  const std::optional<double> min_precision = args.get(keys.min_precision);
+  const std::optional<double> min_recall = args.get(keys.min_recall);
 
-  const std::string& file = a.positional[0];
+  const std::string& file = args.operands()[0];
   ptg::graph::Diagnostics diagnostics;
   const auto scenario = ptg::sim::load_scenario(file, diagnostics);
   if (!diagnostics.all().empty()) std::cerr << diagnostics.format();
-  if (diagnostics.has_errors()) return kInvalid;
+  if (diagnostics.has_errors()) return exit_status::pteval::kUnusableInput;
   if (base.start_s >= scenario.duration_s) {
-    return usage("tof: --start " + number_text(base.start_s) + " s is past the end of " + file +
-                 " (" + number_text(scenario.duration_s) + " s)");
+    return usage("tof", "--start " + number_text(base.start_s) + " s is past the end of " + file +
+                            " (" + number_text(scenario.duration_s) + " s)");
   }
   const double end = base.duration_s > 0
                          ? std::min(base.start_s + base.duration_s, scenario.duration_s)
@@ -309,7 +290,7 @@ int tof_command(const Args& a) {
   }
   if (!any_refused) std::cout << "\nrefused: nothing\n";
 
-  if (const auto f = a.get("json")) {
+  if (const auto f = args.get(keys.json)) {
     ptg::eval::JsonWriter w;
     w.begin_object();
     w.key("metric").string("tof_propagator");
@@ -364,9 +345,9 @@ int tof_command(const Args& a) {
     }
     w.end_array();
     w.end_object();
-    if (!write_file(*f, w.str() + "\n")) return kInvalid;
+    if (!write_file(*f, w.str() + "\n")) return exit_status::pteval::kWriteFailed;
   }
-  if (const auto f = a.get("svg")) {
+  if (const auto f = args.get(keys.svg)) {
     // plot_series has no dashes: the subsets are told apart by name (the legend is narrow).
     std::vector<ptg::eval::Series> series{{"precision, subset 1", {}},
                                           {"recall, subset 1", {}},
@@ -385,7 +366,9 @@ int tof_command(const Args& a) {
         "ground-truth delay, s (subset 1: all frames; 2: after the first ground truth)";
     options.y_label = "per-pixel precision and recall";
     options.y_range = std::pair{0.0, 1.0};
-    if (!write_file(*f, ptg::eval::plot_series(series, options))) return kInvalid;
+    if (!write_file(*f, ptg::eval::plot_series(series, options))) {
+      return exit_status::pteval::kWriteFailed;
+    }
   }
 
   // The goals hold at every delay, on subset 2 (the frames the propagator can answer). No
@@ -394,8 +377,8 @@ int tof_command(const Args& a) {
   for (const auto& r : runs) {
     const auto& c = r.result.after_first_truth;
     for (const auto& [name, value, goal] :
-         {std::tuple{"precision", c.precision(), a.get("min-precision") ? min_precision : -1.0},
-          std::tuple{"recall", c.recall(), a.get("min-recall") ? min_recall : -1.0}}) {
+         {std::tuple{"precision", c.precision(), min_precision.value_or(-1.0)},
+          std::tuple{"recall", c.recall(), min_recall.value_or(-1.0)}}) {
       if (goal < 0 || value >= goal) continue;
       std::cerr << "pteval: below the goal at delay " << number_text(r.delay_s) << " s: subset 2 "
                 << name << " " << (std::isfinite(value) ? fixed(value, 4) : "none") << " (min "
@@ -403,8 +386,8 @@ int tof_command(const Args& a) {
       below = true;
     }
   }
-  if (below) return kBelowGoal;
-  return kOk;
+  if (below) return exit_status::pteval::kGoalMissed;
+  return exit_status::kSuccess;
 }
 
 }  // namespace ptg::pteval

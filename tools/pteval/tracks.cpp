@@ -38,10 +38,12 @@ struct TrackStreams {
   std::vector<ptg::eval::Sample> tracks;
 };
 
-TrackStreams read_tracks(Recording& rec, const Args& a) {
-  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
-  const auto tracks_topic = rec.topic_for("Tracks", a.text("tracks"));
-  const auto states = ptg::eval::parse_track_states(a.text("states", "confirmed"));
+// The truth and the tracks of a recording; `truth` and `tracks` empty: the only topic of the type.
+TrackStreams read_tracks(Recording& rec, const std::string& asked_truth,
+                         const std::string& asked_tracks, const std::string& states_text) {
+  const auto truth_topic = rec.topic_for("GroundTruth", asked_truth);
+  const auto tracks_topic = rec.topic_for("Tracks", asked_tracks);
+  const auto states = ptg::eval::parse_track_states(states_text);
   TrackStreams s;
   rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
     if (topic == truth_topic) {
@@ -68,56 +70,60 @@ std::string seconds_text(const std::vector<ptg::eval::Frame>& frames) {
 
 }  // namespace
 
-int tracks_command(const Args& a) {
-  if (a.positional.size() != 1) return usage("tracks: expected one RECORDING.mcap");
-  Recording rec{a.positional[0]};
-  const auto frames = frames_of(read_tracks(rec, a));
+int tracks_command(const TracksOptions& keys, const cli::ParsedArgs& args) {
+  if (args.operands().size() != 1) return usage("tracks", "expected one RECORDING.mcap");
+  Recording rec{args.operands()[0]};
+  const std::string states = args.value(keys.states);
+  const auto frames = frames_of(read_tracks(rec, args.get(keys.truth).value_or(""),
+                                            args.get(keys.tracks).value_or(""), states));
   if (frames.empty()) {
     std::cerr << "pteval: " << rec.file << ": no tracks message has truth within "
               << ptg::eval::kTruthGapNs / 1'000'000 << " ms\n";
-    return kInvalid;
+    return exit_status::pteval::kUnusableInput;
   }
-  auto thresholds = a.numbers("threshold");
+  auto thresholds = args.all(keys.thresholds);
   if (thresholds.empty()) thresholds = {1.0, 0.5};
   std::cout << rec.file << ": " << frames.size() << " frames of tracks against the truth over "
-            << seconds_text(frames) << " (" << a.text("states", "confirmed") << " tracks)\n";
+            << seconds_text(frames) << " (" << states << " tracks)\n";
   std::vector<ptg::eval::TrackingScores> scores;
   for (const double t : thresholds) {
     scores.push_back(ptg::eval::score_tracking(frames, t));
     std::cout << "\n" << ptg::eval::to_table(scores.back());
   }
   if (rec.malformed > 0) std::cout << "\n" << rec.malformed << " messages did not decode\n";
-  if (const auto f = a.get("json"); f && !write_file(*f, ptg::eval::to_json(scores) + "\n")) {
-    return kInvalid;
+  if (const auto f = args.get(keys.json); f && !write_file(*f, ptg::eval::to_json(scores) + "\n")) {
+    return exit_status::pteval::kWriteFailed;
   }
   const auto& first_mot = scores.front().clear_mot;
   const auto& first_idf1 = scores.front().idf1;
-  if (const auto f = a.get("svg")) {
+  if (const auto f = args.get(keys.svg)) {
     ptg::eval::TrackPlotOptions options;
     options.title = "Tracks (solid) against truth (dashed): " + rec.file;
     for (const auto& m : first_idf1.matches) {
       options.hypothesis_to_truth[m.hypothesis_id] = m.truth_id;
     }
-    if (!write_file(*f, ptg::eval::plot_tracks(frames, options))) return kInvalid;
+    if (!write_file(*f, ptg::eval::plot_tracks(frames, options))) {
+      return exit_status::pteval::kWriteFailed;
+    }
   }
-  const double min_mota = a.number("min-mota", -1e300);
-  const double min_idf1 = a.number("min-idf1", -1e300);
+  const double min_mota = args.get(keys.min_mota).value_or(-1e300);
+  const double min_idf1 = args.get(keys.min_idf1).value_or(-1e300);
   if (!(first_mot.mota >= min_mota) || !(first_idf1.idf1 >= min_idf1)) {
     std::cerr << "pteval: below the goal at " << thresholds[0] << " m: MOTA " << first_mot.mota
               << " (min " << min_mota << "), IDF1 " << first_idf1.idf1 << " (min " << min_idf1
               << ")\n";
-    return kBelowGoal;
+    return exit_status::pteval::kGoalMissed;
   }
-  return kOk;
+  return exit_status::kSuccess;
 }
 
-int flow_command(const Args& a) {
-  if (a.positional.size() != 1) return usage("flow: expected one RECORDING.mcap");
-  if (!a.get("zones")) return usage("flow: --zones FILE is required (the counter's zones)");
-  const auto zones = ptg::counting::load_zones_or_throw(a.text("zones"));
-  Recording rec{a.positional[0]};
-  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
-  const auto events_topic = rec.topic_for("FlowEvent", a.text("events"));
+int flow_command(const FlowOptions& keys, const cli::ParsedArgs& args) {
+  if (args.operands().size() != 1) return usage("flow", "expected one RECORDING.mcap");
+  const std::string zones_file = args.value(keys.zones).string();
+  const auto zones = ptg::counting::load_zones_or_throw(zones_file);
+  Recording rec{args.operands()[0]};
+  const auto truth_topic = rec.topic_for("GroundTruth", args.get(keys.truth).value_or(""));
+  const auto events_topic = rec.topic_for("FlowEvent", args.get(keys.events).value_or(""));
   std::map<std::uint32_t, std::vector<ptg::counting::TrajectoryPoint>> paths;
   std::vector<ptg::eval::FlowEvent> counted;
   rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
@@ -138,21 +144,20 @@ int flow_command(const Args& a) {
       truth.push_back(ptg::eval::flow_event(e));
     }
   }
-  const auto tolerance = static_cast<std::int64_t>(a.number("tolerance-s", 2.0) * 1e9);
+  const auto tolerance = static_cast<std::int64_t>(args.value(keys.tolerance) * 1e9);
   const auto m = ptg::eval::score_flow(truth, counted, tolerance);
   std::cout << rec.file << ": " << counted.size() << " counted events against " << truth.size()
-            << " real crossings of " << paths.size() << " people (zones " << a.text("zones")
-            << ")\n\n"
+            << " real crossings of " << paths.size() << " people (zones " << zones_file << ")\n\n"
             << ptg::eval::to_table(m);
-  if (const auto f = a.get("json"); f && !write_file(*f, ptg::eval::to_json(m) + "\n")) {
-    return kInvalid;
+  if (const auto f = args.get(keys.json); f && !write_file(*f, ptg::eval::to_json(m) + "\n")) {
+    return exit_status::pteval::kWriteFailed;
   }
-  const double goal = a.number("min-accuracy", -1e300);
+  const double goal = args.get(keys.min_accuracy).value_or(-1e300);
   if (!(m.both.accuracy >= goal)) {
     std::cerr << "pteval: flow accuracy " << m.both.accuracy << " is below " << goal << "\n";
-    return kBelowGoal;
+    return exit_status::pteval::kGoalMissed;
   }
-  return kOk;
+  return exit_status::kSuccess;
 }
 
 namespace {
@@ -167,11 +172,11 @@ ptg::eval::DetectionScores merged(ptg::eval::DetectionScores seen,
 
 }  // namespace
 
-int detections_command(const Args& a) {
-  if (a.positional.size() != 1) return usage("detections: expected one RECORDING.mcap");
-  Recording rec{a.positional[0]};
-  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
-  const auto detections_topic = rec.topic_for("Detections", a.text("detections"));
+int detections_command(const DetectionsOptions& keys, const cli::ParsedArgs& args) {
+  if (args.operands().size() != 1) return usage("detections", "expected one RECORDING.mcap");
+  Recording rec{args.operands()[0]};
+  const auto truth_topic = rec.topic_for("GroundTruth", args.get(keys.truth).value_or(""));
+  const auto detections_topic = rec.topic_for("Detections", args.get(keys.detections).value_or(""));
   std::vector<ptg::eval::Sample> truth;
   std::map<std::uint32_t, double> height_of;  // person id -> height, m
   std::map<std::string, std::vector<ptg::eval::Sample>> per_camera;
@@ -189,14 +194,13 @@ int detections_command(const Args& a) {
       per_camera[d.camera().to_string()].push_back(std::move(s));
     }
   });
-  const double threshold = a.number("threshold", 0.3);
+  const double threshold = args.value(keys.threshold);
   std::optional<ptg::sim::Scenario> scenario;
-  if (const auto file = a.get("scenario")) scenario = ptg::sim::load_scenario_or_throw(*file);
-  const double max_range = a.number("max-range", 6.0);
-  const std::string seen_at = a.text("seen-at", "middle");
-  if (seen_at != "middle" && seen_at != "head") {
-    return usage("detections: --seen-at expects middle or head, got '" + seen_at + "'");
+  if (const auto file = args.get(keys.scenario)) {
+    scenario = ptg::sim::load_scenario_or_throw(file->string());
   }
+  const double max_range = args.value(keys.max_range);
+  const std::string seen_at = args.value(keys.seen_at);
   std::vector<ptg::eval::Frame> all, all_everyone;
   std::string json = "[";
   std::cout << rec.file << ": " << per_camera.size() << " cameras\n";
@@ -236,8 +240,10 @@ int detections_command(const Args& a) {
                             ptg::eval::score_detections(all_everyone, threshold));
   std::cout << "\nall cameras: " << ptg::eval::to_table(total);
   json += (json.size() > 1 ? "," : "") + ptg::eval::to_json(total) + "]\n";
-  if (const auto f = a.get("json"); f && !write_file(*f, json)) return kInvalid;
-  return kOk;
+  if (const auto f = args.get(keys.json); f && !write_file(*f, json)) {
+    return exit_status::pteval::kWriteFailed;
+  }
+  return exit_status::kSuccess;
 }
 
 namespace {
@@ -249,14 +255,13 @@ ptg::eval::MaskView view_of(const ptg::msg::HumanSegmentation& s) {
 
 }  // namespace
 
-int masks_command(const Args& a) {
-  if (a.positional.size() != 1) return usage("masks: expected one RECORDING.mcap");
-  if (!a.get("truth") || !a.get("estimate")) return usage("masks: --truth and --estimate needed");
+int masks_command(const MasksOptions& keys, const cli::ParsedArgs& args) {
+  if (args.operands().size() != 1) return usage("masks", "expected one RECORDING.mcap");
   // sink.record takes one topic per type: the truth masks may come from a second recording.
-  Recording rec{a.positional[0]};
-  Recording truth_rec{a.text("truth-file", a.positional[0])};
-  const auto truth_topic = truth_rec.topic_for("HumanSegmentation", a.text("truth"));
-  const auto estimate_topic = rec.topic_for("HumanSegmentation", a.text("estimate"));
+  Recording rec{args.operands()[0]};
+  Recording truth_rec{args.get(keys.truth_file).value_or(args.operands()[0]).string()};
+  const auto truth_topic = truth_rec.topic_for("HumanSegmentation", args.value(keys.truth));
+  const auto estimate_topic = rec.topic_for("HumanSegmentation", args.value(keys.estimate));
   std::map<std::int64_t, ptg::msg::HumanSegmentation> truth, estimate;
   const auto collect = [](const std::string& wanted, auto& into) {
     return [&wanted, &into](const std::string& topic, std::span<const std::byte> payload) {
@@ -280,19 +285,19 @@ int masks_command(const Args& a) {
   std::cout << rec.file << ": " << scorer.metrics().per_frame.size() << " masks paired by stamp, "
             << unpaired << " without truth\n\n"
             << ptg::eval::to_table(scorer.metrics());
-  if (const auto f = a.get("json");
+  if (const auto f = args.get(keys.json);
       f && !write_file(*f, ptg::eval::to_json(scorer.metrics()) + "\n")) {
-    return kInvalid;
+    return exit_status::pteval::kWriteFailed;
   }
-  return kOk;
+  return exit_status::kSuccess;
 }
 
-int em_command(const Args& a) {
-  if (a.positional.size() != 1) return usage("em: expected one RECORDING.mcap");
-  Recording rec{a.positional[0]};
-  const auto truth_topic = rec.topic_for("GroundTruth", a.text("truth"));
-  const auto detections_topic = rec.topic_for("Detections", a.text("detections"));
-  const double radius = a.number("radius", 0.5);
+int em_command(const EmOptions& keys, const cli::ParsedArgs& args) {
+  if (args.operands().size() != 1) return usage("em", "expected one RECORDING.mcap");
+  Recording rec{args.operands()[0]};
+  const auto truth_topic = rec.topic_for("GroundTruth", args.get(keys.truth).value_or(""));
+  const auto detections_topic = rec.topic_for("Detections", args.get(keys.detections).value_or(""));
+  const double radius = args.value(keys.radius);
   std::vector<ptg::eval::Sample> truth;
   std::vector<ptg::msg::Detections> detections;
   rec.each([&](const std::string& topic, std::span<const std::byte> payload) {
@@ -339,7 +344,8 @@ int em_command(const Args& a) {
     if (!t.stamps_ns.empty()) trajectories.push_back(std::move(t));
   }
   ptg::tracking::EmOptions options;
-  options.max_iterations = static_cast<int>(a.number("iterations", 100));
+  // The table's range keeps the count within int.
+  options.max_iterations = static_cast<int>(args.value(keys.iterations));
   // On a terminal one line rewritten in place; in a log, every tenth iteration.
   const bool terminal = isatty(STDERR_FILENO) != 0;
   options.on_iteration = [terminal](int i, double ll) {
@@ -363,23 +369,27 @@ int em_command(const Args& a) {
             << " m, " << std::sqrt(R(1, 1)) << " m)\n\n"
             << "tracker.people params:\n  params: { accel_density: " << r.model.accel_density
             << ", r_xx: " << R(0, 0) << ", r_yy: " << R(1, 1) << ", r_xy: " << R(0, 1) << " }\n";
-  return r.samples > 0 ? kOk : kInvalid;
+  return r.samples > 0 ? exit_status::kSuccess : exit_status::pteval::kUnusableInput;
 }
 
-int sweep_command(const Args& a) {
-  if (a.positional.size() < 2) return usage("sweep: expected PARAM and VALUE=RECORDING...");
-  if (!a.get("o")) return usage("sweep: -o OUT.svg is required");
-  const std::string& param = a.positional[0];
-  const double threshold = a.number("threshold", 1.0);
+int sweep_command(const SweepOptions& keys, const cli::ParsedArgs& args) {
+  const auto& operands = args.operands();
+  if (operands.size() < 2) return usage("sweep", "expected PARAM and VALUE=RECORDING...");
+  const std::string& param = operands[0];
+  const double threshold = args.value(keys.threshold);
+  const std::string truth = args.get(keys.truth).value_or("");
+  const std::string tracks = args.get(keys.tracks).value_or("");
+  const std::string states = args.value(keys.states);
   std::vector<ptg::eval::Series> series{{"MOTA", {}}, {"IDF1", {}}, {"HOTA", {}}};
   std::cout << param << "  MOTA  IDF1  HOTA  (at " << threshold << " m)\n";
-  for (std::size_t i = 1; i < a.positional.size(); ++i) {
-    const auto& pair = a.positional[i];
+  for (std::size_t i = 1; i < operands.size(); ++i) {
+    const auto& pair = operands[i];
     const auto eq = pair.find('=');
-    if (eq == std::string::npos) return usage("sweep: '" + pair + "': expected VALUE=RECORDING");
+    if (eq == std::string::npos) return usage("sweep", "'" + pair + "': expected VALUE=RECORDING");
     const double x = parse_number(pair.substr(0, eq), "sweep value");
     Recording rec{pair.substr(eq + 1)};
-    const auto r = ptg::eval::score_tracking(frames_of(read_tracks(rec, a)), threshold);
+    const auto r =
+        ptg::eval::score_tracking(frames_of(read_tracks(rec, truth, tracks, states)), threshold);
     series[0].points.push_back({x, r.clear_mot.mota});
     series[1].points.push_back({x, r.idf1.idf1});
     series[2].points.push_back({x, r.hota.hota});
@@ -390,7 +400,9 @@ int sweep_command(const Args& a) {
   options.title = "Tracking accuracy against " + param;
   options.x_label = param;
   options.y_label = "score at " + std::to_string(threshold).substr(0, 4) + " m";
-  return write_file(a.text("o"), ptg::eval::plot_series(series, options)) ? kOk : kInvalid;
+  return write_file(args.value(keys.out), ptg::eval::plot_series(series, options))
+             ? exit_status::kSuccess
+             : exit_status::pteval::kWriteFailed;
 }
 
 }  // namespace ptg::pteval

@@ -3,6 +3,7 @@
 // and tilt above it, and the plane written for detector.ground_based's ground_plane param.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,81 +17,17 @@
 #include "components/source/readers.hpp"
 #include "graph/loader/calibration.hpp"
 #include "idl/fastdds/sensors.h"
+#include "tools/cli/exit_codes.hpp"
+#include "tools/cli/options.hpp"
+#include "tools/ptfloor/command_line.hpp"
 
 namespace {
 
-constexpr int kOk = 0;
-constexpr int kUsage = 1;
-constexpr int kNoFloor = 2;
-constexpr int kFailed = 3;
-
-constexpr const char* kHelp = R"(NAME
-    ptfloor - the floor plane in a depth camera's cloud: candidates, choice, height and tilt
-
-SYNOPSIS
-    ptfloor CLOUD.pcd [--up y|z] [--pick N] [--inlier-m M] [--planes N] [-o OUT.yaml]
-            [--calibration RIG.yaml --frame FRAME]
-    ptfloor --help
-
-DESCRIPTION
-    Reads one PCD file (organized or not, in the camera's optical frame: x right, y down,
-    z forward), finds up to --planes (default 5) planes by sequential RANSAC with a
-    least-squares refit, and lists them, largest first: index, inlier share, the plane
-    a x + b y + c z + d = 0 (unit normal towards the camera, d = the camera's height above it),
-    the camera's tilt (0 degrees: looking straight down at it; 90: parallel to it) and the
-    inliers' centroid.
-
-    Automatic choice (marked *): of the planes whose normal is within 45 degrees of "up" in the
-    camera frame, the lowest (the floor, not a table top). --up y (default): an upright camera,
-    up is -y; --up z: a ceiling camera looking down, up is -z.
-
-    Semi-automatic: --pick N takes candidate N instead (from the listing of a first run).
-
-    The chosen plane is printed as the param line of detector.ground_based
-    (ground: plane, ground_plane: "a b c d") and, with -o, written to OUT.yaml with the
-    camera's height and tilt.
-
-    Stored with the calibration: --calibration RIG.yaml --frame FRAME adds (or replaces) the
-    line "- { frame: FRAME, plane: [a, b, c, d] }" under the file's ground_planes (created when
-    missing; the transforms and comments are kept). detector.ground_based with
-    ground: calibration (its default) then uses this plane for clouds in FRAME. The file is
-    rewritten only when the result loads cleanly (checked with the graph's own calibration
-    reader); otherwise it stays as it was and the error names the line.
-
-OPTIONS
-    --up y|z        which way is up in the camera frame, roughly (default y)
-    --pick N        use candidate N (0-based)
-    --inlier-m M    RANSAC inlier distance in metres (default 0.03)
-    --planes N      at most N candidates (default 5)
-    -o OUT.yaml     write the chosen plane
-    --calibration RIG.yaml
-                    store the chosen plane in the rig's calibration file (needs --frame)
-    --frame FRAME   the cloud's camera frame in the calibration, e.g. kinect_a_optical
-    --help          this text
-
-EXIT STATUS
-    0 a floor was chosen; 1 usage error; 2 no plane qualifies as the floor (or --pick is out
-    of range); 3 the file cannot be read or written.
-
-EXAMPLE
-    ptfloor ../shared/data/pcl/grabber_sequences/frame_20121214T142255.814212.pcd
-    ptfloor kinect_a.pcd --calibration configs/calibration/lab.yaml --frame kinect_a_optical
-)";
+namespace exit_status = ptg::cli::exit_status;
 
 int usage(const std::string& message) {
   std::cerr << "ptfloor: " << message << "\nTry 'ptfloor --help'.\n";
-  return kUsage;
-}
-
-std::optional<double> number(const std::string& text) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used != text.size() || !std::isfinite(v)) return std::nullopt;
-    return v;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
+  return exit_status::kUsage;
 }
 
 // Adds or replaces FRAME's line under ground_planes in a calibration file's text, then keeps
@@ -182,54 +119,30 @@ std::optional<std::string> store_in_calibration(const std::filesystem::path& pat
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
-  std::string file, out, up = "y", calibration, frame;
-  std::optional<long> pick;
-  ptg::detection::PlaneSearchConfig search;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const auto& a = args[i];
-    const auto value = [&]() -> std::optional<std::string> {
-      if (i + 1 >= args.size()) return std::nullopt;
-      return args[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kHelp;
-      return kOk;
-    } else if (a == "--up") {
-      const auto v = value();
-      if (!v || (*v != "y" && *v != "z")) return usage("--up expects y or z");
-      up = *v;
-    } else if (a == "--pick") {
-      const auto v = value();
-      const auto n = v ? number(*v) : std::nullopt;
-      if (!n || *n < 0 || *n != std::floor(*n)) return usage("--pick expects an index >= 0");
-      pick = static_cast<long>(*n);
-    } else if (a == "--inlier-m") {
-      const auto v = value();
-      const auto n = v ? number(*v) : std::nullopt;
-      if (!n || *n <= 0) return usage("--inlier-m expects metres > 0");
-      search.inlier_m = *n;
-    } else if (a == "--planes") {
-      const auto v = value();
-      const auto n = v ? number(*v) : std::nullopt;
-      if (!n || *n < 1 || *n > 20) return usage("--planes expects 1..20");
-      search.max_planes = static_cast<std::size_t>(*n);
-    } else if (a == "--calibration" || a == "--frame") {
-      const auto v = value();
-      if (!v || v->empty()) return usage(a + " expects " + (a == "--frame" ? "a frame" : "a file"));
-      (a == "--frame" ? frame : calibration) = *v;
-    } else if (a == "-o") {
-      const auto v = value();
-      if (!v) return usage("-o expects a file");
-      out = *v;
-    } else if (!a.empty() && a[0] == '-') {
-      return usage("unknown option '" + a + "'");
-    } else if (file.empty()) {
-      file = a;
-    } else {
-      return usage("expected one CLOUD.pcd, got a second: '" + a + "'");
-    }
+  const ptg::ptfloor::CommandLine cli;
+  std::optional<ptg::cli::ParsedArgs> parsed;
+  try {
+    parsed = cli.table.parse(args);
+  } catch (const ptg::cli::UsageError& e) {
+    return usage(e.what());
   }
-  if (file.empty()) return usage("expected a CLOUD.pcd");
+  if (parsed->help_requested()) {
+    std::cout << ptg::ptfloor::manual(cli);
+    return exit_status::kSuccess;
+  }
+  const auto& operands = parsed->operands();
+  if (operands.empty()) return usage("expected a CLOUD.pcd");
+  if (operands.size() > 1)
+    return usage("expected one CLOUD.pcd, got a second: '" + operands[1] + "'");
+  const std::string& file = operands[0];
+  const std::string out = parsed->get(cli.out).value_or("").string();
+  const std::string up = parsed->value(cli.up);
+  const std::string calibration = parsed->get(cli.calibration).value_or("").string();
+  const std::string frame = parsed->get(cli.frame).value_or("");
+  const std::optional<std::int64_t> pick = parsed->get(cli.pick);
+  ptg::detection::PlaneSearchConfig search;
+  search.inlier_m = parsed->value(cli.inlier);
+  search.max_planes = static_cast<std::size_t>(parsed->value(cli.planes));
   if (calibration.empty() != frame.empty()) {
     return usage("--calibration and --frame go together");
   }
@@ -239,7 +152,7 @@ int main(int argc, char** argv) {
     cloud = ptg::source::read_pcd(file);
   } catch (const std::exception& e) {
     std::cerr << "ptfloor: " << e.what() << "\n";
-    return kFailed;
+    return exit_status::ptfloor::kCannotRead;
   }
   std::vector<Eigen::Vector3f> points;
   points.reserve(cloud.points().x().size());
@@ -271,14 +184,14 @@ int main(int argc, char** argv) {
     if (static_cast<std::size_t>(*pick) >= planes.size()) {
       std::cerr << "ptfloor: --pick " << *pick << ": there are " << planes.size()
                 << " candidates (0.." << static_cast<long>(planes.size()) - 1 << ")\n";
-      return kNoFloor;
+      return exit_status::ptfloor::kNoFloor;
     }
     chosen = static_cast<std::size_t>(*pick);
   }
   if (!chosen) {
     std::cerr << "ptfloor: no plane within 45 degrees of up (-" << up << "): try --up "
               << (up == "y" ? "z" : "y") << " or --pick N\n";
-    return kNoFloor;
+    return exit_status::ptfloor::kNoFloor;
   }
   const auto& floor = planes[*chosen];
   const auto& n = floor.plane.normal;
@@ -295,7 +208,7 @@ int main(int argc, char** argv) {
       << "\ntilt_deg: " << floor.tilt_deg << "\n";
     if (!o) {
       std::cerr << "ptfloor: cannot write " << out << "\n";
-      return kFailed;
+      return exit_status::ptfloor::kCannotWrite;
     }
   }
   if (!calibration.empty()) {
@@ -310,10 +223,10 @@ int main(int argc, char** argv) {
     const auto done = store_in_calibration(calibration, frame, entry, error);
     if (!done) {
       std::cerr << "ptfloor: " << calibration << " left as it was: " << error << "\n";
-      return kFailed;
+      return exit_status::ptfloor::kCannotWrite;
     }
     std::printf("stored in %s: ground_planes entry for frame %s %s\n", calibration.c_str(),
                 frame.c_str(), done->c_str());
   }
-  return kOk;
+  return exit_status::kSuccess;
 }

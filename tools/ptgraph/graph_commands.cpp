@@ -16,14 +16,13 @@
 #include "graph/check.hpp"
 #include "graph/plan/dot.hpp"
 #include "graph/schema/schema.hpp"
+#include "tools/cli/exit_codes.hpp"
 
 namespace ptg::tools {
 
 namespace {
 
-constexpr int kValid = 0;
-constexpr int kUsage = 1;
-constexpr int kInvalid = 2;
+namespace exit_status = cli::exit_status;
 
 using Checked = graph::CheckedGraph;
 
@@ -31,27 +30,27 @@ Checked check(const std::filesystem::path& file) {
   return graph::check_graph_file(file, component::builtin_registry());
 }
 
-int usage(const std::string& what) {
-  return usage_error(what);
-}
-
-// The one FILE argument of a command, checked to be a readable file.
-bool graph_file_arg(const std::vector<std::string_view>& args, std::size_t index,
+// The one FILE operand of `command`, checked to be a readable file; nothing after it.
+bool graph_file_arg(const std::vector<std::string>& args, const std::string& command,
                     std::filesystem::path& file, int& status) {
-  if (index >= args.size()) {
-    status = usage("missing graph FILE");
+  if (args.empty()) {
+    status = usage_error(command + ": missing graph FILE", command);
     return false;
   }
-  file = std::filesystem::path(args[index]);
+  if (args.size() > 1) {
+    status = usage_error(command + ": unexpected argument '" + args[1] + "'", command);
+    return false;
+  }
+  file = std::filesystem::path(args[0]);
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) {
     std::cerr << "ptgraph: " << file.string() << ": no such file\n";
-    status = kUsage;
+    status = exit_status::kUsage;
     return false;
   }
   if (std::filesystem::is_directory(file, ec)) {
     std::cerr << "ptgraph: " << file.string() << ": is a directory, expected a graph file\n";
-    status = kUsage;
+    status = exit_status::kUsage;
     return false;
   }
   return true;
@@ -91,70 +90,50 @@ struct PipeCloser {
 
 }  // namespace
 
-int usage_error(const std::string& what) {
-  std::cerr << "ptgraph: " << what << "\nTry 'ptgraph --help'.\n";
-  return kUsage;
+int usage_error(const std::string& what, std::string_view command) {
+  std::cerr << "ptgraph: " << what << "\nTry 'ptgraph " << command << (command.empty() ? "" : " ")
+            << "--help'.\n";
+  return exit_status::kUsage;
 }
 
-int validate_command(const std::vector<std::string_view>& args) {
+int validate_command(const ValidateOptions& /*options: --help only*/, const cli::ParsedArgs& args) {
   std::filesystem::path file;
-  int status = kValid;
-  if (!graph_file_arg(args, 0, file, status)) return status;
-  if (args.size() > 1) return usage("validate: unexpected argument '" + std::string(args[1]) + "'");
+  int status = exit_status::kSuccess;
+  if (!graph_file_arg(args.operands(), "validate", file, status)) return status;
   const auto c = check(file);
   std::cerr << c.diagnostics.format();
   if (c.diagnostics.has_errors()) {
     std::cerr << file.string() << ": invalid: " << c.diagnostics.errors() << " error(s), "
               << c.diagnostics.warnings() << " warning(s)\n";
-    return kInvalid;
+    return exit_status::ptgraph::kInvalidGraph;
   }
   std::cout << file.string() << ": valid: " << summary(c);
   if (c.diagnostics.warnings() != 0) std::cout << ", " << c.diagnostics.warnings() << " warning(s)";
   std::cout << "\n";
-  return kValid;
+  return exit_status::kSuccess;
 }
 
-int plan_command(const std::vector<std::string_view>& args) {
+int plan_command(const PlanOptions& options, const cli::ParsedArgs& args) {
   std::filesystem::path file;
-  int status = kValid;
-  bool json = false;
-  std::vector<std::string_view> rest;
-  for (const auto a : args) {
-    if (a == "--json") {
-      json = true;
-    } else {
-      rest.push_back(a);
-    }
-  }
-  if (!graph_file_arg(rest, 0, file, status)) return status;
-  if (rest.size() > 1) return usage("plan: unexpected argument '" + std::string(rest[1]) + "'");
+  int status = exit_status::kSuccess;
+  if (!graph_file_arg(args.operands(), "plan", file, status)) return status;
   const auto c = check(file);
   std::cerr << c.diagnostics.format();
-  std::cout << (json ? graph::plan_json(c.plan) : graph::plan_table(c.plan));
-  return c.diagnostics.has_errors() ? kInvalid : kValid;
+  std::cout << (args.has(options.json) ? graph::plan_json(c.plan) : graph::plan_table(c.plan));
+  return c.diagnostics.has_errors() ? exit_status::ptgraph::kInvalidGraph : exit_status::kSuccess;
 }
 
-int dot_command(const std::vector<std::string_view>& args) {
-  bool svg = false;
-  std::string out_file;
-  std::vector<std::string_view> rest;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--svg") {
-      svg = true;
-    } else if (args[i] == "-o" && i + 1 < args.size()) {
-      out_file = std::string(args[++i]);
-    } else {
-      rest.push_back(args[i]);
-    }
-  }
+int dot_command(const DotOptions& options, const cli::ParsedArgs& args) {
+  const bool svg = args.has(options.svg);
+  const std::string out_file = args.get(options.out).value_or("").string();
   std::filesystem::path file;
-  int status = kValid;
-  if (!graph_file_arg(rest, 0, file, status)) return status;
-  if (rest.size() > 1) return usage("dot: unexpected argument '" + std::string(rest[1]) + "'");
+  int status = exit_status::kSuccess;
+  if (!graph_file_arg(args.operands(), "dot", file, status)) return status;
   const auto c = check(file);
   std::cerr << c.diagnostics.format();
   // An invalid graph is drawn too: its forbidden crossings are what the picture is for.
-  const int result = c.diagnostics.has_errors() ? kInvalid : kValid;
+  const int result =
+      c.diagnostics.has_errors() ? exit_status::ptgraph::kInvalidGraph : exit_status::kSuccess;
   const std::string dot = graph::to_dot(c.graph, c.plan);
   if (!svg) {
     if (out_file.empty()) {
@@ -168,7 +147,7 @@ int dot_command(const std::vector<std::string_view>& args) {
     std::cerr << "ptgraph: --svg needs Graphviz's dot, which is not installed.\n"
                  "  Install it with: apt-get install graphviz   (or drop --svg and render the\n"
                  "  printed DOT text elsewhere)\n";
-    return kUsage;
+    return exit_status::kUsage;
   }
   const std::string command =
       "dot -Tsvg" + (out_file.empty() ? std::string() : " -o " + shell_quoted(out_file));
@@ -176,26 +155,25 @@ int dot_command(const std::vector<std::string_view>& args) {
   const std::unique_ptr<FILE, PipeCloser> pipe(popen(command.c_str(), "w"));
   if (!pipe || std::fwrite(dot.data(), 1, dot.size(), pipe.get()) != dot.size()) {
     std::cerr << "ptgraph: cannot run '" << command << "'\n";
-    return kUsage;
+    return exit_status::kUsage;
   }
   return result;
 }
 
-int schema_command(const std::vector<std::string_view>& args) {
-  if (!args.empty()) return usage("schema: unexpected argument '" + std::string(args[0]) + "'");
+int schema_command(const SchemaOptions& /*options: --help only*/, const cli::ParsedArgs& args) {
+  if (!args.operands().empty()) {
+    return usage_error("schema: unexpected argument '" + args.operands()[0] + "'", "schema");
+  }
   std::cout << graph::graph_json_schema(component::builtin_registry());
-  return kValid;
+  return exit_status::kSuccess;
 }
 
-int components_command(const std::vector<std::string_view>& args) {
-  bool markdown = false;
-  for (const auto a : args) {
-    if (a == "--markdown") {
-      markdown = true;
-    } else {
-      return usage("components: unknown option '" + std::string(a) + "'");
-    }
+int components_command(const ComponentsOptions& options, const cli::ParsedArgs& args) {
+  if (!args.operands().empty()) {
+    return usage_error("components: unexpected argument '" + args.operands()[0] + "'",
+                       "components");
   }
+  const bool markdown = args.has(options.markdown);
   const auto& registry = component::builtin_registry();
   for (const auto& type : registry.types()) {
     const auto& c = *registry.find(type);
@@ -237,7 +215,7 @@ int components_command(const std::vector<std::string_view>& args) {
     }
     std::cout << "\n";
   }
-  return 0;
+  return exit_status::kSuccess;
 }
 
 }  // namespace ptg::tools

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -21,29 +20,16 @@
 #include "graph/process/child_process.hpp"
 #include "graph/runtime/host_runtime.hpp"
 #include "graph/runtime/status_monitor.hpp"
+#include "tools/cli/exit_codes.hpp"
 #include "tools/ptgraph/graph_commands.hpp"
 
 namespace ptg::tools {
 
 namespace {
 
-constexpr int kOk = 0;
-constexpr int kUsage = 1;
-constexpr int kInvalid = 2;
-constexpr int kRuntimeFailed = 3;
+namespace exit_status = cli::exit_status;
 
 using Clock = std::chrono::steady_clock;
-
-int usage(const std::string& what) {
-  return usage_error(what);
-}
-
-std::optional<double> parse_double(std::string_view s) {
-  double v = 0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc{} || ptr != s.data() + s.size()) return std::nullopt;
-  return v;
-}
 
 // SIGINT and SIGTERM are blocked in every thread and taken synchronously with sigtimedwait, so
 // that no handler and no global flag is needed. Must run before any thread is started.
@@ -165,22 +151,15 @@ bool apply_inventory(const std::filesystem::path& file, const graph::ResolvedGra
   return true;
 }
 
-// Parses the options shared by run and status; returns an error text or "".
-std::string parse_network_option(const std::vector<std::string_view>& args, std::size_t& i,
-                                 std::vector<std::string>& interfaces,
-                                 std::vector<std::string>& peers, bool& matched) {
-  matched = true;
-  const auto a = args[i];
-  if (a == "--loopback") {
-    interfaces = {"127.0.0.1"};
-    peers = {"127.0.0.1"};
-  } else if (a == "--interface" || a == "--peer") {
-    if (i + 1 >= args.size()) return std::string(a) + " expects an IPv4 address";
-    (a == "--interface" ? interfaces : peers).emplace_back(args[++i]);
-  } else {
-    matched = false;
+// --loopback, then every --interface and --peer given, in their order.
+void network_of(const NetworkOptions& options, const cli::ParsedArgs& args,
+                std::vector<std::string>& interfaces, std::vector<std::string>& peers) {
+  if (args.has(options.loopback)) {
+    interfaces.emplace_back("127.0.0.1");
+    peers.emplace_back("127.0.0.1");
   }
-  return "";
+  for (auto& a : args.all(options.interfaces)) interfaces.push_back(std::move(a));
+  for (auto& p : args.all(options.peers)) peers.push_back(std::move(p));
 }
 
 std::optional<graph::CheckedGraph> checked_graph(const std::filesystem::path& file,
@@ -190,14 +169,14 @@ std::optional<graph::CheckedGraph> checked_graph(const std::filesystem::path& fi
     std::cerr << "ptgraph " << command << ": " << file.string()
               << (std::filesystem::exists(file, ec) ? ": not a regular file\n"
                                                     : ": no such file\n");
-    status = kUsage;
+    status = exit_status::kUsage;
     return std::nullopt;
   }
   auto c = graph::check_graph_file(file, component::builtin_registry());
   std::cerr << c.diagnostics.format();
   if (c.diagnostics.has_errors()) {
     std::cerr << "ptgraph " << command << ": " << file.string() << " is invalid; nothing started\n";
-    status = kInvalid;
+    status = exit_status::ptgraph::kInvalidGraph;
     return std::nullopt;
   }
   return c;
@@ -287,7 +266,7 @@ int run_host(const RunArgs& a, const graph::ResolvedGraph& g) {
     host->start();
   } catch (const std::exception& e) {
     std::cerr << "ptgraph run: host " << a.host << ": " << e.what() << "\n";
-    return kRuntimeFailed;
+    return exit_status::ptgraph::kRunFailed;
   }
   const auto start = Clock::now();
   int signal = 0;
@@ -313,9 +292,9 @@ int run_host(const RunArgs& a, const graph::ResolvedGraph& g) {
   console.log(runtime::log_line(a.host, "stopped"));
   if (!failed.empty()) {
     console.log(runtime::log_line(a.host, "failed: " + failed));
-    return kRuntimeFailed;
+    return exit_status::ptgraph::kRunFailed;
   }
-  return kOk;
+  return exit_status::kSuccess;
 }
 
 // --local: one child process per host, this process watches them and prints the table.
@@ -389,64 +368,32 @@ int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
       ++failed;
     }
   }
-  return failed == 0 ? kOk : kRuntimeFailed;
+  return failed == 0 ? exit_status::kSuccess : exit_status::ptgraph::kRunFailed;
 }
 
 }  // namespace
 
-int run_command(const std::vector<std::string_view>& args) {
+int run_command(const RunOptions& options, const cli::ParsedArgs& args) {
+  const auto usage = [](const std::string& what) { return usage_error("run: " + what, "run"); };
+  const auto& operands = args.operands();
+  if (operands.empty()) return usage("missing graph FILE");
+  if (operands.size() > 1) return usage("unexpected argument '" + operands[1] + "'");
   RunArgs a;
-  std::vector<std::string_view> rest;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const auto arg = args[i];
-    const bool has_value = i + 1 < args.size();
-    bool matched = false;
-    const auto error = parse_network_option(args, i, a.interfaces, a.peers, matched);
-    if (!error.empty()) return usage("run: " + error);
-    if (matched) continue;
-    if (arg == "--inventory" && has_value) {
-      a.inventory = std::filesystem::path(args[++i]);
-    } else if (arg == "--host" && has_value) {
-      a.host = std::string(args[++i]);
-    } else if (arg == "--local") {
-      a.local = true;
-    } else if (arg == "--clock" && has_value) {
-      const auto v = args[++i];
-      if (v != "wall" && v != "sim") return usage("run: --clock expects wall or sim");
-      a.simulated = v == "sim";
-    } else if (arg == "--speed" && has_value) {
-      const auto v = parse_double(args[++i]);
-      if (!v || !(*v > 0 && *v <= 1000)) return usage("run: --speed expects a factor in (0, 1000]");
-      a.speed = *v;
-    } else if (arg == "--clock-origin" && has_value) {
-      const auto v = parse_double(args[++i]);
-      if (!v) return usage("run: --clock-origin expects nanoseconds since the epoch");
-      a.clock_origin = static_cast<std::int64_t>(*v);
-    } else if (arg == "--duration" && has_value) {
-      const auto v = parse_double(args[++i]);
-      if (!v || !(*v > 0)) return usage("run: --duration expects seconds > 0");
-      a.duration_s = *v;
-    } else if (arg == "--threads" && has_value) {
-      const auto v = parse_double(args[++i]);
-      if (!v || *v < 1 || *v > 256) return usage("run: --threads expects 1..256");
-      a.threads = static_cast<std::size_t>(*v);
-    } else if (arg == "--report" && has_value) {
-      a.report = std::string(args[++i]);
-    } else if (arg == "--runnable-only") {
-      a.runnable_only = true;
-    } else if (arg == "--no-table") {
-      a.table = false;
-    } else if (arg.starts_with("-")) {
-      return usage("run: unknown option '" + std::string(arg) + "'");
-    } else {
-      rest.push_back(arg);
-    }
-  }
-  if (rest.empty()) return usage("run: missing graph FILE");
-  if (rest.size() > 1) return usage("run: unexpected argument '" + std::string(rest[1]) + "'");
-  a.file = std::filesystem::path(rest[0]);
-  if (a.host.empty() == !a.local) return usage("run: give either --host NAME or --local");
-  int status = kOk;
+  a.file = std::filesystem::path(operands[0]);
+  a.host = args.get(options.host).value_or("");
+  a.local = args.has(options.local);
+  a.simulated = args.value(options.clock) == "sim";
+  a.speed = args.value(options.speed);
+  a.clock_origin = args.get(options.clock_origin);
+  a.duration_s = args.get(options.duration);
+  network_of(options.network, args, a.interfaces, a.peers);
+  a.table = !args.has(options.no_table);
+  a.threads = static_cast<std::size_t>(args.get(options.threads).value_or(0));
+  a.inventory = args.get(options.network.inventory).value_or("");
+  a.runnable_only = args.has(options.runnable_only);
+  a.report = args.get(options.report).value_or("");
+  if (a.host.empty() == !a.local) return usage("give either --host NAME or --local");
+  int status = exit_status::kSuccess;
   const auto c = checked_graph(a.file, "run", status);
   if (!c) return status;
   if (!a.host.empty() &&
@@ -455,52 +402,33 @@ int run_command(const std::vector<std::string_view>& args) {
     for (const auto& h : c->graph.hosts) hosts += " " + h;
     std::cerr << "ptgraph run: host '" << a.host << "' is not in the graph's hosts:" << hosts
               << "\n";
-    return kUsage;
+    return exit_status::kUsage;
   }
   const graph::ResolvedGraph g = a.runnable_only ? runnable_part(c->graph, a.host) : c->graph;
-  if (refuse_not_runnable(g, a.host) > 0) return kInvalid;
+  if (refuse_not_runnable(g, a.host) > 0) return exit_status::ptgraph::kNotRunnable;
   if (!a.inventory.empty()) {
-    if (a.local) return usage("run: --inventory is for --host; --local runs on loopback");
-    if (!apply_inventory(a.inventory, g, a.host, a.interfaces, a.peers)) return kInvalid;
+    if (a.local) return usage("--inventory is for --host; --local runs on loopback");
+    if (!apply_inventory(a.inventory, g, a.host, a.interfaces, a.peers)) {
+      return exit_status::ptgraph::kInvalidGraph;
+    }
   }
   return a.local ? run_local(a, g) : run_host(a, g);
 }
 
-int status_command(const std::vector<std::string_view>& args) {
+int status_command(const StatusOptions& options, const cli::ParsedArgs& args) {
   std::vector<std::string> interfaces;
   std::vector<std::string> peers;
-  bool json = false;
-  bool watch = false;
-  double wait_s = 2.5;
-  std::filesystem::path inventory;
-  std::vector<std::string_view> rest;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    bool matched = false;
-    const auto error = parse_network_option(args, i, interfaces, peers, matched);
-    if (!error.empty()) return usage("status: " + error);
-    if (matched) continue;
-    if (args[i] == "--inventory" && i + 1 < args.size()) {
-      inventory = std::filesystem::path(args[++i]);
-    } else if (args[i] == "--json") {
-      json = true;
-    } else if (args[i] == "--watch") {
-      watch = true;
-    } else if (args[i] == "--wait" && i + 1 < args.size()) {
-      const auto v = parse_double(args[++i]);
-      if (!v || !(*v > 0 && *v <= 600)) return usage("status: --wait expects seconds in (0, 600]");
-      wait_s = *v;
-    } else if (args[i].starts_with("-")) {
-      return usage("status: unknown option '" + std::string(args[i]) + "'");
-    } else {
-      rest.push_back(args[i]);
-    }
-  }
-  if (rest.size() != 1) return usage("status: expected one graph FILE");
-  int status = kOk;
-  const auto c = checked_graph(std::filesystem::path(rest[0]), "status", status);
+  network_of(options.network, args, interfaces, peers);
+  const bool json = args.has(options.json);
+  const bool watch = args.has(options.watch);
+  const double wait_s = args.value(options.wait);
+  const std::filesystem::path inventory = args.get(options.network.inventory).value_or("");
+  if (args.operands().size() != 1) return usage_error("status: expected one graph FILE", "status");
+  int status = exit_status::kSuccess;
+  const auto c = checked_graph(std::filesystem::path(args.operands()[0]), "status", status);
   if (!c) return status;
   if (!inventory.empty() && !apply_inventory(inventory, c->graph, "", interfaces, peers)) {
-    return kInvalid;
+    return exit_status::ptgraph::kInvalidGraph;
   }
   const StopSignals signals;
   dds::ParticipantConfig config;
@@ -531,14 +459,14 @@ int status_command(const std::vector<std::string_view>& args) {
   };
   const auto start = Clock::now();
   while (!past(wait_s, start)) {
-    if (signals.wait(std::chrono::milliseconds(100)) != 0) return kOk;
+    if (signals.wait(std::chrono::milliseconds(100)) != 0) return exit_status::kSuccess;
   }
   bool all_up = report();
   while (watch && signals.wait(std::chrono::milliseconds(1000)) == 0) {
     if (!json) std::cout << "\n";
     all_up = report();
   }
-  return all_up ? kOk : kRuntimeFailed;
+  return all_up ? exit_status::kSuccess : exit_status::ptgraph::kHostSilent;
 }
 
 }  // namespace ptg::tools

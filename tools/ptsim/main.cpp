@@ -3,12 +3,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,75 +21,18 @@
 #include "idl/fastdds/perception.h"
 #include "idl/fastdds/system.h"
 #include "idl/msgs/serialize.hpp"
+#include "tools/cli/exit_codes.hpp"
+#include "tools/cli/options.hpp"
+#include "tools/ptsim/command_line.hpp"
 
 namespace {
 
-constexpr int kOk = 0;
-constexpr int kUsage = 1;
-constexpr int kInvalid = 2;
-constexpr int kFailed = 3;
+namespace exit_status = ptg::cli::exit_status;
 
-constexpr std::string_view kHelp = R"(NAME
-    ptsim - check, draw and render ptgraph's simulated rigs
-
-SYNOPSIS
-    ptsim check SCENARIO
-    ptsim preview SCENARIO [-o OUT.svg]
-    ptsim render SCENARIO --camera NAME [--t SECONDS] [--what depth|rgb|amplitude|labels]
-                 [--scale N] -o OUT.png
-    ptsim calibration SCENARIO [-o OUT.yaml]
-    ptsim report SCENARIO RECORDING.mcap -o DIR
-    ptsim --help
-
-DESCRIPTION
-    A scenario (configs/scenarios/*.yaml) is a room with boxes, cameras (kinect1, kinect2,
-    tof_p100, pmd_s3, rgb_fullhd) fixed in the room or riding on the robot, people walking
-    paths, and optionally a robot carrying the AprilTag cube and a static arm. Everything is
-    deterministic from the seeds: the same file renders the same bytes. The sim.* components
-    render the same scenes inside a graph; configs/scenarios/README.md describes every key.
-
-COMMANDS
-    check SCENARIO
-        Parses and checks the file; every problem is printed as FILE:LINE:COLUMN: error: KEY:
-        MESSAGE with a hint. Prints a one-line summary when the file is valid.
-
-    preview SCENARIO [-o OUT.svg]
-        A top-down map: the room with a metre grid, boxes, each camera with the floor area it
-        sees, every person's path from their start (numbered), the robot's path, a legend.
-        Writes SVG to OUT (default: stdout).
-
-    render SCENARIO --camera NAME [--t SECONDS] [--what W] [--scale N] -o OUT.png
-        One frame of camera NAME at scenario time SECONDS (default 0), as a PNG, with the
-        device's noise and invalid pixels. W: depth (colour-mapped, near red to far blue,
-        invalid black; the default for depth cameras), rgb (the default for rgb_fullhd),
-        amplitude (ToF cameras, grey), labels (ground truth: each person's id in its own
-        colour, the robot grey, the room dark). Images narrower than 640 px are enlarged by
-        an integer factor unless --scale is given.
-
-    calibration SCENARIO [-o OUT.yaml]
-        The cameras' poses as a calibration file for a graph's frames.calibration: one static
-        transform world -> NAME_optical per camera (optical frame: x right, y down, z forward);
-        for a camera on the robot (mount: robot) robot_base -> NAME_optical, its mount on the
-        base, since the base itself is placed in the world at run time (marker fusion).
-
-    report SCENARIO RECORDING.mcap -o DIR
-        What a run recorded (sink.record) drawn over the scenario's map: each person's true
-        path (GroundTruth topics, solid) and each track (Tracks topics, dashed), as
-        DIR/top.svg and DIR/top.png, and DIR/report.md with the topics, message counts and time
-        span of the recording. Accuracy metrics against the truth: `pteval tracks`.
-
-EXIT STATUS
-    0 done; 1 usage error; 2 the scenario is invalid; 3 a file could not be written.
-
-EXAMPLES
-    ptsim preview configs/scenarios/demo.yaml -o /tmp/top.svg
-    ptsim render configs/scenarios/demo.yaml --camera kinect_a --t 3.5 -o /tmp/depth.png
-    ptsim render configs/scenarios/demo.yaml --camera marker_cam --t 10 -o /tmp/rgb.png
-)";
-
-int usage(const std::string& message) {
-  std::cerr << "ptsim: " << message << "\nTry 'ptsim --help'.\n";
-  return kUsage;
+int usage(const std::string& command, const std::string& what) {
+  std::cerr << "ptsim: " << (command.empty() ? "" : command + ": ") << what << "\nTry 'ptsim "
+            << (command.empty() ? "" : command + " ") << "--help'.\n";
+  return exit_status::kUsage;
 }
 
 std::optional<ptg::sim::Scenario> load(const std::string& file) {
@@ -151,34 +94,25 @@ cv::Mat colour_labels(const std::vector<std::uint16_t>& labels, int w, int h) {
   return out;
 }
 
-int render(const std::string& file, const std::map<std::string, std::string>& opts) {
+int render(const ptg::ptsim::RenderOptions& o, const ptg::cli::ParsedArgs& args,
+           const std::string& file) {
   const auto s = load(file);
-  if (!s) return kInvalid;
-  const auto camera = opts.find("--camera");
-  const auto out = opts.find("-o");
-  if (camera == opts.end()) return usage("render: --camera NAME is required");
-  if (out == opts.end()) return usage("render: -o OUT.png is required");
-  double t = 0;
-  if (const auto it = opts.find("--t"); it != opts.end()) {
-    const auto& v = it->second;
-    if (std::from_chars(v.data(), v.data() + v.size(), t).ec != std::errc{} || t < 0) {
-      return usage("render: --t expects seconds >= 0, got '" + v + "'");
-    }
-  }
+  if (!s) return exit_status::ptsim::kInvalidScenario;
+  const std::string out = args.value(o.out).string();
+  const double t = args.value(o.time);
   std::optional<ptg::sim::CameraSimulator> sim;
   try {
-    sim.emplace(*s, camera->second);
+    sim.emplace(*s, args.value(o.camera));
   } catch (const std::invalid_argument& e) {
     std::cerr << "ptsim: " << e.what() << "\n";
-    return kInvalid;
+    return exit_status::ptsim::kInvalidScenario;
   }
-  std::string what = sim->has_depth() ? "depth" : "rgb";
-  if (const auto it = opts.find("--what"); it != opts.end()) what = it->second;
+  const std::string what = args.get(o.what).value_or(sim->has_depth() ? "depth" : "rgb");
   const auto& cam = sim->camera();
   cv::Mat image;
   if (what == "depth" || what == "amplitude" || what == "labels") {
     if (!sim->has_depth() && what != "labels")
-      return usage("render: " + cam.name + " has no depth sensor; use --what rgb");
+      return usage("render", cam.name + " has no depth sensor; use --what rgb");
     const int w = sim->has_depth() ? cam.depth.width : cam.rgb.width;
     const int h = sim->has_depth() ? cam.depth.height : cam.rgb.height;
     if (what == "labels") {
@@ -212,32 +146,26 @@ int render(const std::string& file, const std::map<std::string, std::string>& op
         m[i] = f.mm[i] == 0 ? NAN : static_cast<float>(f.mm[i]) / 1000.0F;
       image = colour_map_depth(m, w, h, cam.min_range_m, cam.max_range_m);
     } else {
-      return usage("render: amplitude is only for ToF cameras (tof_p100, pmd_s3)");
+      return usage("render", "amplitude is only for ToF cameras (tof_p100, pmd_s3)");
     }
-  } else if (what == "rgb") {
-    if (!sim->has_colour()) return usage("render: " + cam.name + " has no colour sensor");
+  } else {
+    if (!sim->has_colour()) return usage("render", cam.name + " has no colour sensor");
     const auto rgb = sim->colour(t);
     cv::Mat m(cam.rgb.height, cam.rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data()));
     cv::cvtColor(m, image, cv::COLOR_RGB2BGR);
-  } else {
-    return usage("render: --what expects depth, rgb, amplitude or labels, got '" + what + "'");
   }
-  int scale = image.cols < 640 ? (640 + image.cols - 1) / image.cols : 1;
-  if (const auto it = opts.find("--scale"); it != opts.end()) {
-    const auto& v = it->second;
-    if (std::from_chars(v.data(), v.data() + v.size(), scale).ec != std::errc{} || scale < 1 ||
-        scale > 16) {
-      return usage("render: --scale expects 1..16, got '" + v + "'");
-    }
-  }
+  // The table's range (1..16) keeps the factor within int.
+  const int scale = args.has(o.scale)
+                        ? static_cast<int>(args.value(o.scale))
+                        : (image.cols < 640 ? (640 + image.cols - 1) / image.cols : 1);
   if (scale > 1) cv::resize(image, image, cv::Size(), scale, scale, cv::INTER_NEAREST);
-  if (!cv::imwrite(out->second, image)) {
-    std::cerr << "ptsim: cannot write " << out->second << "\n";
-    return kFailed;
+  if (!cv::imwrite(out, image)) {
+    std::cerr << "ptsim: cannot write " << out << "\n";
+    return exit_status::ptsim::kWriteFailed;
   }
   std::cerr << "ptsim: " << cam.name << " (" << ptg::sim::model_name(cam.model) << ") " << what
-            << " at t = " << t << " s -> " << out->second << "\n";
-  return kOk;
+            << " at t = " << t << " s -> " << out << "\n";
+  return exit_status::kSuccess;
 }
 
 std::string calibration_yaml(const ptg::sim::Scenario& s) {
@@ -261,13 +189,13 @@ std::string calibration_yaml(const ptg::sim::Scenario& s) {
 
 int report(const std::string& scenario_file, const std::string& recording, const std::string& dir) {
   const auto s = load(scenario_file);
-  if (!s) return kInvalid;
+  if (!s) return exit_status::ptsim::kInvalidScenario;
   std::optional<ptg::record::McapCursor> cursor;
   try {
     cursor.emplace(recording);
   } catch (const std::exception& e) {
     std::cerr << "ptsim: " << e.what() << "\n";
-    return kInvalid;
+    return exit_status::ptsim::kUnreadableRecording;
   }
   std::map<std::uint32_t, ptg::sim::Trail> truth, tracks;
   std::map<std::string, std::uint64_t> per_topic;
@@ -308,7 +236,7 @@ int report(const std::string& scenario_file, const std::string& recording, const
     }
   } catch (const std::exception& e) {
     std::cerr << "ptsim: " << recording << ": " << e.what() << "\n";
-    return kInvalid;
+    return exit_status::ptsim::kUnreadableRecording;
   }
   std::vector<ptg::sim::Trail> trails;
   trails.reserve(truth.size() + tracks.size());
@@ -317,14 +245,16 @@ int report(const std::string& scenario_file, const std::string& recording, const
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   const auto base = std::filesystem::path(dir);
-  if (!write_text((base / "top.svg").string(), ptg::sim::preview_svg(*s, trails))) return kFailed;
+  if (!write_text((base / "top.svg").string(), ptg::sim::preview_svg(*s, trails))) {
+    return exit_status::ptsim::kWriteFailed;
+  }
   auto top = ptg::sim::preview_image(*s, trails);
   cv::Mat rgb(top.height, top.width, CV_8UC3, top.rgb.data());
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   if (!cv::imwrite((base / "top.png").string(), bgr)) {
     std::cerr << "ptsim: cannot write " << (base / "top.png").string() << "\n";
-    return kFailed;
+    return exit_status::ptsim::kWriteFailed;
   }
   std::ostringstream md;
   md << "# Run report: scenario " << s->name << "\n\n"
@@ -341,54 +271,121 @@ int report(const std::string& scenario_file, const std::string& recording, const
   md << "Accuracy metrics (MOTA, IDF1, HOTA, identity switches): `pteval tracks " << recording
      << "`.\n";
   if (malformed > 0) md << "\n" << malformed << " messages did not decode and were skipped.\n";
-  if (!write_text((base / "report.md").string(), md.str())) return kFailed;
+  if (!write_text((base / "report.md").string(), md.str())) {
+    return exit_status::ptsim::kWriteFailed;
+  }
   std::cerr << "ptsim: report of " << recording << " in " << dir
             << " (top.svg, top.png, report.md)\n";
-  return kOk;
+  return exit_status::kSuccess;
+}
+
+// The one SCENARIO operand of `command`, or the usage error that says what is missing.
+std::optional<std::string> scenario_operand(const std::string& command,
+                                            const ptg::cli::ParsedArgs& args, int& status) {
+  const auto& operands = args.operands();
+  if (operands.empty()) {
+    status = usage(command, "expected a SCENARIO file");
+    return std::nullopt;
+  }
+  if (operands.size() > 1) {
+    status = usage(command, "unexpected argument '" + operands[1] + "'");
+    return std::nullopt;
+  }
+  return operands[0];
+}
+
+int check(const ptg::cli::ParsedArgs& args) {
+  int status = exit_status::kSuccess;
+  const auto file = scenario_operand("check", args, status);
+  if (!file) return status;
+  const auto s = load(*file);
+  if (!s) return exit_status::ptsim::kInvalidScenario;
+  std::cout << *file << ": valid: " << s->cameras.size() << " cameras, " << s->people.size()
+            << " people" << (s->robot ? ", a robot" : "") << ", " << s->duration_s << " s\n";
+  return exit_status::kSuccess;
+}
+
+// preview and calibration: the scenario drawn or described, to -o or stdout.
+int write_command(const std::string& command, const ptg::cli::ParsedArgs& args,
+                  const ptg::cli::PathOption& out,
+                  std::string (*text)(const ptg::sim::Scenario& scenario)) {
+  int status = exit_status::kSuccess;
+  const auto file = scenario_operand(command, args, status);
+  if (!file) return status;
+  const auto s = load(*file);
+  if (!s) return exit_status::ptsim::kInvalidScenario;
+  return write_text(args.get(out).value_or("").string(), text(*s))
+             ? exit_status::kSuccess
+             : exit_status::ptsim::kWriteFailed;
+}
+
+std::string preview_text(const ptg::sim::Scenario& s) {
+  return ptg::sim::preview_svg(s);
+}
+
+// Parses a command's arguments with its table: its page on --help, else the command's result.
+template <class Options, class Command>
+int dispatch(const Options& options, std::span<const std::string> args, Command command) {
+  const auto parsed = options.table.parse(args);
+  if (parsed.help_requested()) {
+    std::cout << ptg::ptsim::command_page(options.table);
+    return exit_status::kSuccess;
+  }
+  return command(options, parsed);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty())
-    return usage("expected a command: check, preview, render, calibration or report");
+  const ptg::ptsim::CommandLine cli;
+  if (args.empty()) {
+    return usage("", "expected a command: check, preview, render, calibration or report");
+  }
   if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    std::cout << kHelp;
-    return kOk;
+    std::cout << ptg::ptsim::manual(cli);
+    return exit_status::kSuccess;
   }
   const std::string& command = args[0];
-  if (command == "report") {
-    if (args.size() != 5 || args[3] != "-o") {
-      return usage("report: expected SCENARIO RECORDING.mcap -o DIR");
+  const std::span<const std::string> rest(args.begin() + 1, args.end());
+  try {
+    if (command == "check") {
+      return dispatch(cli.check, rest,
+                      [](const auto&, const auto& parsed) { return check(parsed); });
     }
-    return report(args[1], args[2], args[4]);
-  }
-  if (command != "check" && command != "preview" && command != "render" &&
-      command != "calibration") {
-    return usage("unknown command '" + command + "'");
-  }
-  if (args.size() < 2 || args[1].starts_with("-"))
-    return usage(command + ": expected a SCENARIO file");
-  const std::string& file = args[1];
-  std::map<std::string, std::string> opts;
-  const std::vector<std::string> with_value = {"--camera", "--t", "--what", "--scale", "-o"};
-  for (std::size_t i = 2; i < args.size(); i += 2) {  // OPTION VALUE pairs
-    if (std::find(with_value.begin(), with_value.end(), args[i]) == with_value.end()) {
-      return usage(command + ": unknown option '" + args[i] + "'");
+    if (command == "preview") {
+      return dispatch(cli.preview, rest, [](const auto& o, const auto& parsed) {
+        return write_command("preview", parsed, o.out, preview_text);
+      });
     }
-    if (i + 1 >= args.size()) return usage(command + ": " + args[i] + " expects a value");
-    opts[args[i]] = args[i + 1];
+    if (command == "calibration") {
+      return dispatch(cli.calibration, rest, [](const auto& o, const auto& parsed) {
+        return write_command("calibration", parsed, o.out, calibration_yaml);
+      });
+    }
+    if (command == "render") {
+      return dispatch(cli.render, rest, [](const auto& o, const auto& parsed) {
+        int status = exit_status::kSuccess;
+        const auto file = scenario_operand("render", parsed, status);
+        return file ? render(o, parsed, *file) : status;
+      });
+    }
+    if (command == "report") {
+      return dispatch(cli.report, rest, [](const auto& o, const auto& parsed) {
+        const auto& operands = parsed.operands();
+        if (operands.size() != 2) {
+          return usage("report", "expected SCENARIO RECORDING.mcap -o DIR");
+        }
+        return report(operands[0], operands[1], parsed.value(o.out).string());
+      });
+    }
+  } catch (const ptg::cli::UsageError& e) {
+    std::cerr << "ptsim: " << e.what() << "\nTry 'ptsim " << command << " --help'.\n";
+    return exit_status::kUsage;
   }
-  const auto out = opts.count("-o") != 0U ? opts["-o"] : std::string();
-  if (command == "render") return render(file, opts);
-  const auto s = load(file);
-  if (!s) return kInvalid;
-  if (command == "check") {
-    std::cout << file << ": valid: " << s->cameras.size() << " cameras, " << s->people.size()
-              << " people" << (s->robot ? ", a robot" : "") << ", " << s->duration_s << " s\n";
-    return kOk;
-  }
-  if (command == "preview") return write_text(out, ptg::sim::preview_svg(*s)) ? kOk : kFailed;
-  return write_text(out, calibration_yaml(*s)) ? kOk : kFailed;
+  std::vector<std::string> names;
+  for (const auto* table : cli.commands()) names.push_back(table->info().command);
+  const std::string near = ptg::cli::closest_name(command, names);
+  return usage("", "unknown command '" + command + "'" +
+                       (near.empty() ? "" : "; did you mean '" + near + "'?"));
 }

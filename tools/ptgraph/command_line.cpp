@@ -1,0 +1,269 @@
+#include "tools/ptgraph/command_line.hpp"
+
+#include "tools/cli/exit_codes.hpp"
+#include "tools/cli/manual.hpp"
+#include "tools/cli/text.hpp"
+
+namespace ptg::tools {
+
+namespace {
+
+constexpr const char* kProgram = "ptgraph";
+
+constexpr const char* kDescription =
+    R"(ptgraph tracks people and robots with many cameras on several computers: typed components
+exchange IDL messages over DDS, and a YAML graph file places each component on a host.
+
+This build checks, plans, draws and runs graph files. Runnable components: the simulator
+(sim.*), recording and playback (sink.record, source.replay), real data (source.pcd,
+source.images, source.openni2), the people detectors (detector.*, fusion.users), the ToF
+propagator (tof.propagator), the robot's marker (marker.tag_detector, marker.fusion), the
+tracker and the flow counter (tracker.people, counter.flow), live scores (eval.tracks) and
+utilities (util.*). Components not built yet (safety.distance) are registered for their
+contracts: their graphs validate and plan, `run` refuses them by name and `run
+--runnable-only` leaves them out (`ptgraph components` says which).)";
+
+constexpr const char* kValidate =
+    R"(Loads FILE (with its include: files and replicate: blocks), checks it against the
+registered component contracts, and plans its placement. Every error and warning is
+printed as FILE:LINE:COLUMN: error: KEY: MESSAGE, with a hint. Checks: top-level keys,
+component types, params (unknown, mistyped, out of range, not among the choices,
+missing), ports (unknown, required input unconnected), topics (two writers where one
+is allowed, two types), hosts (undeclared, missing), duplicate names, include cycles,
+cycles without a feedback edge, QoS a reader asks but its writer does not offer,
+forbidden types crossing hosts (lan.forbid), and the LAN budget (lan.budget_mbps).
+Warnings: topics nobody reads or nobody writes.)";
+
+constexpr const char* kPlan =
+    R"(The placement: each host's components; each topic's type, transport (in-process or
+LAN), estimated Mbit/s and route; the LAN traffic per host pair against the budget.
+Diagnostics go to stderr. --json prints the plan as JSON for scripts.)";
+
+constexpr const char* kDot =
+    R"(The graph as a Graphviz picture: one box per host, a node per component (yellow: not
+runnable in this build), an edge per writer -> reader labelled with the topic, its type
+and estimated Mbit/s. Edges crossing the LAN are blue; forbidden crossings red. Prints
+DOT; --svg renders SVG with Graphviz's dot (apt-get install graphviz). Writes to OUT
+with -o. An invalid graph is drawn too, and the exit status is 2.)";
+
+constexpr const char* kSchema =
+    R"(Prints a JSON Schema (2020-12) of graph files, generated from the registered
+components: with it, an editor's YAML language server completes and checks component
+types, params (type, range, choices) and ports. Put it next to your graphs and add
+`# yaml-language-server: $schema=graph.schema.json` as a graph's first line. What ties
+values together (declared hosts, one writer per topic, cycles, includes, LAN traffic)
+only `ptgraph validate` checks.)";
+
+constexpr const char* kRun =
+    R"(Checks FILE like validate (an invalid graph starts nothing, exit 2), then runs it.
+--host NAME starts the components placed on NAME in this process: each on its own
+strand (never two of its callbacks at once) over a thread pool sized to the cores;
+readers on this host get each message in process, readers on other hosts over Fast
+DDS (UDP). A heavy type (lan.forbid) is never bound to a participant that reaches the
+LAN, even when validation was skipped. Publishes this host's status at 1 Hz and
+heartbeats at 4 Hz, logs every other host's joining, loss (within 2 s), return and
+restart, and prints the live table of all hosts: in place on a terminal, every 5 s
+otherwise. A component that throws is marked failed and isolated; with restart:
+on-failure it is rebuilt after a backoff (0.5 s, doubling, at most 30 s). SIGINT or
+SIGTERM stops within about 2 s: queued messages are handled, components' stop() runs
+(sinks flush), then DDS closes.
+--local starts every host of FILE as a child process of this machine (on loopback),
+prints their table, and stops them all on SIGINT, SIGTERM, --duration, or when one
+exits.)";
+
+constexpr const char* kStatus =
+    R"(Listens on FILE's DDS domain for --wait seconds (default 2.5) and prints the status of
+every host of the graph that is running: its clock offset to the master, CPU, memory,
+each component's state, CPU time, errors and restarts, each port's messages/s, bytes/s,
+drops and receive latency p50/p99; and names the hosts it did not hear from. --json
+prints the same as JSON for scripts; --watch keeps printing every second until
+SIGINT. Takes --inventory (every host a peer), --interface, --peer and --loopback
+like run. Exit 0 when every host of the graph is up, 3 when one is silent.)";
+
+constexpr const char* kComponents =
+    R"(Every registered component type with its ports, params (type, default, unit, range or
+choices) and whether it is runnable in this build.)";
+
+constexpr const char* kSelfcheck =
+    R"(Starts a second ptgraph process, sends it N Heartbeat messages over DDS (shared-memory
+transport, as between two processes of one host), and checks that each echo comes back
+with the same counter and send time, from the other process. Prints the round-trip
+time. Touches no network interface.)";
+
+constexpr const char* kEnvironment =
+    R"(FASTRTPS_DEFAULT_PROFILES_FILE   Fast DDS XML profiles; ptgraph sets every QoS it relies on
+                                 in code, so profiles are not needed.)";
+
+}  // namespace
+
+ProgramOptions::ProgramOptions()
+    : table({.program = kProgram,
+             .command = "",
+             .operands = "",
+             .summary = "run and check ptgraph dataflow graphs",
+             .description = kDescription}),
+      version(
+          table.flag("--version").help("print the version, the git revision and the build type")) {}
+
+ValidateOptions::ValidateOptions()
+    : table({.program = kProgram,
+             .command = "validate",
+             .operands = "FILE",
+             .summary = "check a graph file against the component contracts",
+             .description = kValidate}) {}
+
+PlanOptions::PlanOptions()
+    : table({.program = kProgram,
+             .command = "plan",
+             .operands = "FILE",
+             .summary = "print where each component runs and what crosses the LAN",
+             .description = kPlan}),
+      json(table.flag("--json").help("print the plan as JSON for scripts")) {}
+
+DotOptions::DotOptions()
+    : table({.program = kProgram,
+             .command = "dot",
+             .operands = "FILE",
+             .summary = "draw a graph with Graphviz",
+             .description = kDot}),
+      svg(table.flag("--svg").help(
+          "render SVG with Graphviz's dot (apt-get install graphviz) instead of printing DOT")),
+      out(table.path("-o", "OUT").help("write to OUT").default_text("stdout")) {}
+
+SchemaOptions::SchemaOptions()
+    : table({.program = kProgram,
+             .command = "schema",
+             .operands = "",
+             .summary = "print the JSON Schema of graph files, for editors",
+             .description = kSchema}) {}
+
+ComponentsOptions::ComponentsOptions()
+    : table({.program = kProgram,
+             .command = "components",
+             .operands = "",
+             .summary = "list every registered component type",
+             .description = kComponents}),
+      markdown(table.flag("--markdown").help("print Markdown: a section and a table per type")) {}
+
+NetworkOptions::NetworkOptions(cli::OptionTable& table, std::string inventory_help)
+    : inventory(table.path("--inventory", "FILE").help(std::move(inventory_help))),
+      interfaces(table.text("--interface", "ADDR")
+                     .help("an IPv4 address of this host's LAN interface")
+                     .default_text("every interface")
+                     .repeatable()),
+      peers(table.text("--peer", "ADDR")
+                .help("unicast discovery peer")
+                .default_text("multicast discovery")
+                .repeatable()),
+      loopback(table.flag("--loopback")
+                   .help("--interface 127.0.0.1 --peer 127.0.0.1: hosts on this machine only")) {}
+
+RunOptions::RunOptions()
+    : table({.program = kProgram,
+             .command = "run",
+             .operands = "FILE (--host NAME | --local)",
+             .summary = "run a graph's components on this host, or every host on this machine",
+             .description = kRun}),
+      host(table.text("--host", "NAME")
+               .help("start the components placed on NAME in this process")
+               .not_in_synopsis()),
+      local(table.flag("--local")
+                .help("start every host of FILE as a child process of this machine (on loopback)")
+                .not_in_synopsis()),
+      duration(table.number("--duration", "S", cli::NumberRange::above(0), "s")
+                   .help("stop after this long")),
+      clock(table.choice("--clock", {"wall", "sim"})
+                .help("the graph clock. sim runs --speed X times faster than real time; timers "
+                      "tick faster and every stamp is the tick's own graph time, consistent "
+                      "across --local hosts")
+                .default_value("wall")),
+      speed(table.number("--speed", "X", cli::NumberRange::above_up_to(0, 1000))
+                .help("with --clock sim: how many times faster than real time the clock runs")
+                .default_value(10)),
+      report(table.path("--report", "DIR")
+                 .help("with --local: write the last status of every host (per-component CPU "
+                       "time, message rates, drops, skipped ticks) to DIR/status.txt and "
+                       "DIR/status.json when the run ends")),
+      runnable_only(table.flag("--runnable-only")
+                        .help("leave out the components this build cannot run yet (each named "
+                              "on stderr) instead of refusing to start; their topics keep only "
+                              "the endpoints that run")),
+      clock_origin(table.integer("--clock-origin", "NS", {})
+                       .help("when the run started, in ns since the epoch: give every host of a "
+                             "rig the same value so that their simulated cameras render the same "
+                             "scenario instants and sim clocks agree (--local does this)")
+                       .default_text("now")),
+      network(table,
+              "the rig's host inventory (deploy/inventory.yaml, hosts: NAME: {address: IPv4}): "
+              "this host's address as the interface, the others' as unicast discovery peers; a "
+              "host of the graph missing from it is an error (exit 2)"),
+      threads(table.integer("--threads", "N", {1, 256})
+                  .help("worker threads")
+                  .default_text("one per core")),
+      no_table(table.flag("--no-table").help("log lines only")) {}
+
+StatusOptions::StatusOptions()
+    : table({.program = kProgram,
+             .command = "status",
+             .operands = "FILE",
+             .summary = "print the status of every host of a running graph",
+             .description = kStatus}),
+      json(table.flag("--json").help("print the same as JSON for scripts")),
+      watch(table.flag("--watch").help("keep printing every second until SIGINT")),
+      wait(table.number("--wait", "S", cli::NumberRange::above_up_to(0, 600), "s")
+               .help("listen this long before printing")
+               .default_value(2.5)),
+      network(table,
+              "the rig's host inventory (deploy/inventory.yaml): every host's address as a "
+              "unicast discovery peer; a host of the graph missing from it is an error (exit "
+              "2)") {}
+
+SelfcheckOptions::SelfcheckOptions()
+    : table({.program = kProgram,
+             .command = "selfcheck",
+             .operands = "",
+             .summary = "check DDS between two ptgraph processes of this machine",
+             .description = kSelfcheck}),
+      messages(
+          table.integer("--messages", "N", {1, 100000}).help("messages to send").default_value(20)),
+      timeout_ms(table.integer("--timeout-ms", "MS", {100, 600000})
+                     .help("for discovery and for the echoes")
+                     .default_value(10000)),
+      domain(table.integer("--domain", "D", {1, 232})
+                 .help("DDS domain id")
+                 .default_text("100 + pid % 100")),
+      echo(table.flag("--echo")
+               .help("be the second process: echo --messages Heartbeats on --topic in --domain "
+                     "(selfcheck starts itself so)")
+               .not_in_synopsis()),
+      topic(table.text("--topic", "NAME")
+                .help("with --echo: the topic the Heartbeats come on")
+                .not_in_synopsis()) {}
+
+std::vector<const cli::OptionTable*> CommandLine::commands() const {
+  return {&validate.table, &plan.table,   &dot.table,        &schema.table,
+          &run.table,      &status.table, &components.table, &selfcheck.table};
+}
+
+std::string manual(const CommandLine& command_line) {
+  const auto& program = command_line.program.table;
+  std::string page = "NAME\n    ptgraph - " + program.info().summary + "\n\n";
+  page += "SYNOPSIS\n    ptgraph --version\n    ptgraph --help\n";
+  for (const auto* command : command_line.commands()) page += command->synopsis(4, cli::kPageWidth);
+  page += "\nDESCRIPTION\n" + cli::indented(program.info().description, 4) + "\nCOMMANDS\n";
+  for (const auto* command : command_line.commands())
+    page += cli::command_entry(*command, 4) + "\n";
+  page += "OPTIONS\n" + program.options_text(4, cli::kPageWidth) +
+          "    Every command takes --help too: `ptgraph run --help` prints the page of run.\n\n";
+  page += "EXIT STATUS\n" + cli::exit_status_text(cli::exit_status::ptgraph::kManual, 4);
+  page += "\nENVIRONMENT\n" + cli::indented(kEnvironment, 4);
+  page += "\nSEE ALSO\n    README.md, ../shared/DESIGN.md\n";
+  return page;
+}
+
+std::string command_page(const cli::OptionTable& table) {
+  return cli::command_page(table, cli::exit_status::ptgraph::kManual,
+                           "ptgraph --help: every command; README.md, ../shared/DESIGN.md");
+}
+
+}  // namespace ptg::tools

@@ -1,0 +1,113 @@
+// ptgraph's command line: each command's option table, with the command's prose, and the keys
+// its code reads the parsed values with; the manual and the command pages are written from them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tools/cli/options.hpp"
+
+namespace ptg::tools {
+
+// The program's own options: `ptgraph --version`, `ptgraph --help`.
+struct ProgramOptions {
+  ProgramOptions();
+  cli::OptionTable table;
+  cli::FlagOption version;
+};
+
+struct ValidateOptions {
+  ValidateOptions();
+  cli::OptionTable table;
+};
+
+struct PlanOptions {
+  PlanOptions();
+  cli::OptionTable table;
+  cli::FlagOption json;
+};
+
+struct DotOptions {
+  DotOptions();
+  cli::OptionTable table;
+  cli::FlagOption svg;
+  cli::PathOption out;
+};
+
+struct SchemaOptions {
+  SchemaOptions();
+  cli::OptionTable table;
+};
+
+struct ComponentsOptions {
+  ComponentsOptions();
+  cli::OptionTable table;
+  cli::FlagOption markdown;
+};
+
+// How run and status reach the rig's hosts over DDS; declared in their tables by both.
+struct NetworkOptions {
+  NetworkOptions(cli::OptionTable& table, std::string inventory_help);
+  cli::PathOption inventory;
+  cli::TextOption interfaces;
+  cli::TextOption peers;
+  cli::FlagOption loopback;
+};
+
+struct RunOptions {
+  RunOptions();
+  cli::OptionTable table;
+  cli::TextOption host;
+  cli::FlagOption local;
+  cli::NumberOption duration;
+  cli::TextOption clock;
+  cli::NumberOption speed;
+  cli::PathOption report;
+  cli::FlagOption runnable_only;
+  cli::IntegerOption clock_origin;
+  NetworkOptions network;
+  cli::IntegerOption threads;
+  cli::FlagOption no_table;
+};
+
+struct StatusOptions {
+  StatusOptions();
+  cli::OptionTable table;
+  cli::FlagOption json;
+  cli::FlagOption watch;
+  cli::NumberOption wait;
+  NetworkOptions network;
+};
+
+struct SelfcheckOptions {
+  SelfcheckOptions();
+  cli::OptionTable table;
+  cli::IntegerOption messages;
+  cli::IntegerOption timeout_ms;
+  cli::IntegerOption domain;
+  cli::FlagOption echo;
+  cli::TextOption topic;
+};
+
+// Every table of ptgraph.
+struct CommandLine {
+  ProgramOptions program;
+  ValidateOptions validate;
+  PlanOptions plan;
+  DotOptions dot;
+  SchemaOptions schema;
+  RunOptions run;
+  StatusOptions status;
+  ComponentsOptions components;
+  SelfcheckOptions selfcheck;
+
+  // The commands' tables in the manual's order.
+  std::vector<const cli::OptionTable*> commands() const;
+};
+
+// `ptgraph --help`.
+std::string manual(const CommandLine& command_line);
+// `ptgraph COMMAND --help`.
+std::string command_page(const cli::OptionTable& table);
+
+}  // namespace ptg::tools
