@@ -15,7 +15,8 @@ ptg_library(ptg_diagnostics SOURCES model/diagnostics.cpp)
 
 ptg_library(ptg_graph
   SOURCES model/json.cpp model/message_kinds.cpp loader/loader.cpp loader/calibration.cpp loader/inventory.cpp
-          validate/validator.cpp plan/planner.cpp plan/dot.cpp schema/schema.cpp check.cpp
+          validate/validator.cpp plan/planner.cpp plan/dot.cpp schema/schema.cpp docs/contract_tables.cpp check.cpp
+  HEADERS model/graph_document.hpp model/resolved_graph.hpp
   DEPS ptg_component_api ptg_diagnostics
   PRIVATE_DEPS ptg_msgs ptg::dep::yaml)
 
@@ -32,6 +33,7 @@ ptg_library(ptg_runtime SOURCES runtime/executor.cpp runtime/edge_policy.cpp
                               runtime/status_monitor.cpp runtime/host_runtime.cpp
                               runtime/runtime_binding.cpp runtime/runtime_scheduling.cpp
                               runtime/runtime_health.cpp
+            HEADERS runtime/host_runtime_impl.hpp runtime/local_bus.hpp
             DEPS ptg_runtime_core ptg_graph ptg_dds ptg_component_api ptg_msgs ptg::dep::threads
                  ptg::dep::eigen)
 

@@ -65,7 +65,9 @@ add_custom_command(
   COMMENT "embedding the catalog's IDL text"
   VERBATIM)
 ptg_library(ptg_msgs SOURCES msgs/print.cpp msgs/serialize.cpp msgs/schema.cpp
-            ${PTG_GENERATED_DIR}/idl/catalog_idl.cpp DEPS ptg_msgs_types)
+            ${PTG_GENERATED_DIR}/idl/catalog_idl.cpp
+            HEADERS msgs/bounds.hpp msgs/geometry.hpp msgs/header.hpp msgs/traits.hpp
+            DEPS ptg_msgs_types ptg::dep::eigen)
 
 # PubSubTypes: what DDS needs to register a type. Only graph/ links it.
 add_library(ptg_msgs_pubsub STATIC ${fast_pubsub_src} ${PTG_GENERATED_DIR}/idl/pubsub_traits.hpp)

@@ -33,3 +33,8 @@ ptg_test(graph_harness_test SOURCES harness_test.cpp
 ptg_test(graph_host_bindings_test SOURCES host_bindings_test.cpp
          DEPS ptg_graph "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>" LABELS "graph;sanitize")
 target_compile_definitions(graph_host_bindings_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The README tables of ports and params, generated from the contracts.
+ptg_test(graph_readme_tables_test SOURCES readme_tables_test.cpp
+         DEPS ptg_graph ptg_test_support "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         LABELS "graph;sanitize")
+target_compile_definitions(graph_readme_tables_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

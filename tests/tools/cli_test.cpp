@@ -103,7 +103,7 @@ TEST_F(Cli, ComponentsShowsWhatIsNotRunnable) {
       << r.output.substr(0, 2000);
   const auto md = ptgraph({"components", "--markdown"});
   EXPECT_NE(md.output.find("### `detector.ground_based`"), std::string::npos);
-  EXPECT_NE(md.output.find("| param | `voxel_m` | double | 0.06 | m | 0.01..0.5 |"),
+  EXPECT_NE(md.output.find("| param | `voxel_m` | double | `0.06` | m | 0.01..0.5 |"),
             std::string::npos)
       << md.output.substr(0, 2000);
 }

@@ -35,6 +35,8 @@ inline constexpr int kNotRunnable = 2;
 inline constexpr int kRunFailed = 3;
 // status: a host of the graph sent no status.
 inline constexpr int kHostSilent = 3;
+// components --readme --check: a README's contract table differs from its contract.
+inline constexpr int kReadmeDiffers = 2;
 
 inline constexpr std::array<Meaning, 4> kManual{{
     {kSuccess, "success; for validate and plan: the graph is valid (warnings allowed)"},
@@ -43,7 +45,8 @@ inline constexpr std::array<Meaning, 4> kManual{{
      "failed self-check, or an unexpected error (said on stderr)"},
     {kInvalidGraph,
      "the graph (or the --inventory) is invalid: the errors are on stderr; for run also: a "
-     "component of the hosts to start is not runnable in this build (named on stderr)"},
+     "component of the hosts to start is not runnable in this build (named on stderr); for "
+     "components --readme --check: a README's table differs from its contract"},
     {kRunFailed,
      "run: a host could not start (the reason on stderr), a component ended failed (could not "
      "start, or failed past its restarts; named on stderr), or a --local host failed; status: a "

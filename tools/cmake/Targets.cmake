@@ -20,12 +20,16 @@ endif()
 # generated code relative to ${PTG_GENERATED_DIR} ("idl/fastdds/perception.h").
 set(PTG_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
 
-# ptg_library(NAME SOURCES... [DEPS targets...]): a static library of our own code.
+# ptg_library(NAME SOURCES... [HEADERS...] [DEPS targets...] [PRIVATE_DEPS targets...]): a
+# static library of our own code.
+# HEADERS: headers without a source of their name in a folder shared by several libraries
+# (Layering.cmake: each include is checked against the libraries it may reach).
 function(ptg_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
-  add_library(${name} STATIC ${ARG_SOURCES})
+  cmake_parse_arguments(ARG "" "" "SOURCES;HEADERS;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES} ${ARG_HEADERS})
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ptg_warnings ${ARG_PRIVATE_DEPS})
+  ptg_layering_add(${name} SOURCES ${ARG_SOURCES} HEADERS ${ARG_HEADERS})
 endfunction()
 
 # ptg_executable(NAME SOURCES... [DEPS targets...])

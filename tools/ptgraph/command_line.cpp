@@ -82,7 +82,11 @@ like run. Exit 0 when every host of the graph is up, 3 when one is silent.)";
 
 constexpr const char* kComponents =
     R"(Every registered component type with its ports, params (type, default, unit, range or
-choices) and whether it is runnable in this build.)";
+choices) and whether it is runnable in this build.
+--readme FILE... rewrites the port and param tables of the READMEs given, each between a
+`<!-- contract: TYPE -->` line and a `<!-- end contract -->` line, from the contracts;
+with --check it changes nothing and exits 2 when a table differs (as the READMEs' test
+does).)";
 
 constexpr const char* kSelfcheck =
     R"(Starts a second ptgraph process, sends it N Heartbeat messages over DDS (shared-memory
@@ -140,10 +144,15 @@ SchemaOptions::SchemaOptions()
 ComponentsOptions::ComponentsOptions()
     : table({.program = kProgram,
              .command = "components",
-             .operands = "",
+             .operands = "[--readme FILE...]",
              .summary = "list every registered component type",
              .description = kComponents}),
-      markdown(table.flag("--markdown").help("print Markdown: a section and a table per type")) {}
+      markdown(table.flag("--markdown").help("print Markdown: a section and a table per type")),
+      readme(table.flag("--readme")
+                 .help("rewrite the contract tables of the README FILEs given as operands")
+                 .not_in_synopsis()),
+      check(table.flag("--check").help(
+          "with --readme: change nothing, say which tables differ, exit 2 if any does")) {}
 
 NetworkOptions::NetworkOptions(cli::OptionTable& table, std::string inventory_help)
     : inventory(table.path("--inventory", "FILE").help(std::move(inventory_help))),

@@ -43,6 +43,8 @@ struct ComponentsOptions {
   ComponentsOptions();
   cli::OptionTable table;
   cli::FlagOption markdown;
+  cli::FlagOption readme;
+  cli::FlagOption check;
 };
 
 // How run and status reach the rig's hosts over DDS; declared in their tables by both.

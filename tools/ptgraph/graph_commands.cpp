@@ -14,6 +14,7 @@
 
 #include "components/api/registry.hpp"
 #include "graph/check.hpp"
+#include "graph/docs/contract_tables.hpp"
 #include "graph/plan/dot.hpp"
 #include "graph/schema/schema.hpp"
 #include "tools/cli/exit_codes.hpp"
@@ -168,7 +169,51 @@ int schema_command(const SchemaOptions& /*options: --help only*/, const cli::Par
   return exit_status::kSuccess;
 }
 
+namespace {
+
+// `components --readme FILE...`: each README's contract tables regenerated, or with --check
+// compared.
+int refresh_readmes(const std::vector<std::string>& files, bool check_only) {
+  if (files.empty()) return usage_error("components: --readme needs README FILEs", "components");
+  bool differs = false;
+  bool failed = false;
+  for (const auto& file : files) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) {
+      std::cerr << file << ": cannot read\n";
+      failed = true;
+      continue;
+    }
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto refreshed = graph::refresh_contract_tables(text, component::builtin_registry());
+    for (const auto& e : refreshed.errors) std::cerr << file << ":" << e << "\n";
+    if (!refreshed.errors.empty()) {
+      failed = true;
+      continue;
+    }
+    if (refreshed.text == text) continue;
+    differs = true;
+    if (check_only) {
+      std::cerr << file << ": a contract table differs from its contract\n";
+      continue;
+    }
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
+    out << refreshed.text;
+    if (!out) {
+      std::cerr << file << ": cannot write\n";
+      failed = true;
+      continue;
+    }
+    std::cout << file << ": " << refreshed.types.size() << " table(s) refreshed\n";
+  }
+  if (failed) return exit_status::kUsage;
+  return check_only && differs ? exit_status::ptgraph::kReadmeDiffers : exit_status::kSuccess;
+}
+
+}  // namespace
+
 int components_command(const ComponentsOptions& options, const cli::ParsedArgs& args) {
+  if (args.has(options.readme)) return refresh_readmes(args.operands(), args.has(options.check));
   if (!args.operands().empty()) {
     return usage_error("components: unexpected argument '" + args.operands()[0] + "'",
                        "components");
@@ -182,20 +227,14 @@ int components_command(const ComponentsOptions& options, const cli::ParsedArgs& 
     if (markdown) {
       std::cout << "### `" << c.type() << "`\n\n"
                 << c.doc() << " (" << state << ")\n\n"
-                << "| | name | type | default | unit | range / choices | doc |\n"
-                << "|---|---|---|---|---|---|---|\n";
-    } else {
-      std::cout << c.type() << "  (" << state << ")\n    " << c.doc() << "\n";
+                << graph::contract_table(c) << "\n";
+      continue;
     }
+    std::cout << c.type() << "  (" << state << ")\n    " << c.doc() << "\n";
     auto port_line = [&](const char* dir, const component::PortSpec& p) {
       const std::string opt = (std::string(dir) == "in" && !p.required) ? " (optional)" : "";
-      if (markdown) {
-        std::cout << "| " << dir << " | `" << p.name << "` | " << p.message_type << opt
-                  << " | | | | " << p.doc << " |\n";
-      } else {
-        std::cout << "    " << dir << "  " << p.name << ": " << p.message_type << opt << "  -- "
-                  << p.doc << "\n";
-      }
+      std::cout << "    " << dir << "  " << p.name << ": " << p.message_type << opt << "  -- "
+                << p.doc << "\n";
     };
     for (const auto& p : c.inputs()) port_line("in", p);
     for (const auto& p : c.outputs()) port_line("out", p);
@@ -204,14 +243,9 @@ int components_command(const ComponentsOptions& options, const cli::ParsedArgs& 
       for (std::size_t i = 0; i < p.choices.size(); ++i) limits += (i ? "|" : "") + p.choices[i];
       const std::string def =
           p.default_value ? component::to_string(*p.default_value) : "(required)";
-      if (markdown) {
-        std::cout << "| param | `" << p.name << "` | " << component::kind_name(p.kind) << " | "
-                  << def << " | " << p.unit << " | " << limits << " | " << p.doc << " |\n";
-      } else {
-        std::cout << "    param " << p.name << ": " << component::kind_name(p.kind) << " = " << def
-                  << (p.unit.empty() ? "" : " " + p.unit)
-                  << (limits.empty() ? "" : "  [" + limits + "]") << "  -- " << p.doc << "\n";
-      }
+      std::cout << "    param " << p.name << ": " << component::kind_name(p.kind) << " = " << def
+                << (p.unit.empty() ? "" : " " + p.unit)
+                << (limits.empty() ? "" : "  [" + limits + "]") << "  -- " << p.doc << "\n";
     }
     std::cout << "\n";
   }
