@@ -1,10 +1,19 @@
 # components/: the component API (contracts, registry) and every component family's adapters.
+
+# What every file reader shares, below graph/ and the components' own file readers alike:
+# diagnostics (file:line:column, key, message, hint; load_or_throw), and for the YAML readers
+# where a node is (yaml-cpp in that header only).
+ptg_library(ptg_files SOURCES files/diagnostics.cpp)
+ptg_library(ptg_files_yaml SOURCES files/yaml_reading.cpp DEPS ptg_files ptg::dep::yaml)
 ptg_library(ptg_component_api SOURCES api/contract.cpp api/registry.cpp api/component.cpp
   DEPS ptg_msgs ptg::dep::eigen)
-ptg_library(ptg_util_core SOURCES util/core/probe_check.cpp util/core/test_pattern.cpp)
-# MCAP files (recorder and player): writer, reader, CRC-32. Plain C++.
+# Shared algorithms (plain C++): global and greedy assignment (the tracker, pteval's metrics),
+# CRC-32 (MCAP, the flow counter's event log), the probe check and test pattern.
+ptg_library(ptg_util_core SOURCES util/core/probe_check.cpp util/core/test_pattern.cpp
+                                  util/core/assignment.cpp util/core/crc32.cpp)
+# MCAP files (recorder and player): writer, reader. Plain C++.
 ptg_library(ptg_record_core SOURCES record/core/mcap_codec.cpp record/core/mcap_writer.cpp
-  record/core/mcap_scanner.cpp record/core/mcap_reader.cpp record/core/crc32.cpp)
+  record/core/mcap_scanner.cpp record/core/mcap_reader.cpp DEPS ptg_util_core)
 
 # Real data as streams. The core (file sequences and their times) is plain C++; the readers of
 # PCD and image files (PCL and OpenCV inside) and the OpenNI2 camera make messages.
@@ -21,23 +30,22 @@ ptg_library(ptg_sim_core
   PRIVATE_DEPS ptg::dep::apriltag ptg::dep::opencv)
 # Scenario files (YAML, line:column diagnostics) into the core's Scenario.
 ptg_library(ptg_sim_scenario SOURCES sim/scenario_file.cpp
-  DEPS ptg_sim_core ptg_diagnostics PRIVATE_DEPS ptg::dep::yaml)
+  DEPS ptg_sim_core ptg_files PRIVATE_DEPS ptg_files_yaml)
 
 # The people tracker: assignment, constant-velocity Kalman filter, multi-camera fusion
 # in stamp order, EM estimation of its noise. Plain C++.
 ptg_library(ptg_tracker_core
-  SOURCES tracker/core/assignment.cpp tracker/core/kalman.cpp tracker/core/tracker.cpp
-          tracker/core/em.cpp
-  DEPS ptg::dep::eigen)
+  SOURCES tracker/core/kalman.cpp tracker/core/tracker.cpp tracker/core/em.cpp
+  DEPS ptg_util_core ptg::dep::eigen)
 
 # The people-flow counter (seed 003 section 2.4.4): zones, trajectories, the event log
 # that keeps totals across restarts. Plain C++.
 ptg_library(ptg_counter_core
   SOURCES counter/core/zones.cpp counter/core/flow_counter.cpp counter/core/event_log.cpp
-  DEPS ptg_record_core)
+  DEPS ptg_util_core)
 # Zones files (YAML, line:column diagnostics) into the core's Zones.
 ptg_library(ptg_counter_zones SOURCES counter/zones_file.cpp
-  DEPS ptg_counter_core ptg_diagnostics PRIVATE_DEPS ptg::dep::yaml)
+  DEPS ptg_counter_core ptg_files PRIVATE_DEPS ptg_files_yaml)
 
 # pteval's metrics: CLEAR MOT, IDF1, HOTA, flow counts, masks, poses, tables, JSON,
 # SVG plots. Plain C++; pairs objects with the tracker's own assignment.
@@ -46,7 +54,7 @@ ptg_library(ptg_eval_core
           eval/core/detail.cpp eval/core/flow_metrics.cpp eval/core/mask_metrics.cpp
           eval/core/pose_metrics.cpp eval/core/json_writer.cpp eval/core/report.cpp
           eval/core/plots.cpp
-  DEPS ptg_tracker_core ptg::dep::eigen)
+  DEPS ptg_util_core ptg::dep::eigen)
 # Catalog messages into pteval's types.
 ptg_library(ptg_eval_msgs SOURCES eval/convert.cpp DEPS ptg_eval_core ptg_counter_core ptg_msgs)
 
@@ -103,4 +111,4 @@ ptg_library(ptg_marker_fusion SOURCES marker/core/cube_model.cpp marker/core/cub
   DEPS ptg::dep::eigen)
 # Cube model files (configs/markers/*.yaml) with line:column diagnostics.
 ptg_library(ptg_marker_model SOURCES marker/cube_model_file.cpp
-  DEPS ptg_marker_fusion ptg_diagnostics PRIVATE_DEPS ptg::dep::yaml)
+  DEPS ptg_marker_fusion ptg_files PRIVATE_DEPS ptg_files_yaml)

@@ -9,16 +9,15 @@ ptg_library(ptg_selfcheck SOURCES selfcheck/selfcheck.cpp PRIVATE_DEPS ptg_dds p
 # Child processes: the self-check's echo, `run --local`, multi-process tests.
 ptg_library(ptg_process SOURCES process/child_process.cpp)
 
-# Graph files: diagnostics, loader (YAML), validator, planner. No DDS.
-# Compiler-style diagnostics, shared with every other file format (scenarios, calibration).
-ptg_library(ptg_diagnostics SOURCES model/diagnostics.cpp)
+# Graph files: loader (YAML), validator, planner, schema, the README tables. No DDS. The
+# diagnostics are every file reader's (components/files).
 
 ptg_library(ptg_graph
   SOURCES model/json.cpp model/message_kinds.cpp loader/loader.cpp loader/calibration.cpp loader/inventory.cpp
           validate/validator.cpp plan/planner.cpp plan/dot.cpp schema/schema.cpp docs/contract_tables.cpp check.cpp
-  HEADERS model/graph_document.hpp model/resolved_graph.hpp
-  DEPS ptg_component_api ptg_diagnostics
-  PRIVATE_DEPS ptg_msgs ptg::dep::yaml)
+  HEADERS model/diagnostics.hpp model/graph_document.hpp model/resolved_graph.hpp
+  DEPS ptg_component_api ptg_files
+  PRIVATE_DEPS ptg_msgs ptg_files_yaml)
 
 # What a component sees of what runs it (Setup, Context, port checks, transforms, the clock),
 # shared by the host runtime and the harness. No DDS, no threads.

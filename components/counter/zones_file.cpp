@@ -1,31 +1,27 @@
 #include "components/counter/zones_file.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "components/files/yaml_reading.hpp"
 
 namespace ptg::counting {
 namespace {
 
 constexpr std::uintmax_t kMaxBytes = 1 << 20;
 
-graph::SourceLocation at(const std::string& file, const YAML::Mark& m) {
-  if (m.is_null()) return {file, 0, 0};
-  return {file, m.line + 1, m.column + 1};
-}
-
 Polygon read_polygon(const YAML::Node& node, const std::string& key, const std::string& file,
-                     graph::Diagnostics& diags) {
+                     files::Diagnostics& diags) {
   Polygon p;
   if (!node) {
     diags.error({file, 0, 0}, key, "missing: expected a polygon [[x, y], ...] in metres");
     return p;
   }
   if (!node.IsSequence()) {
-    diags.error(at(file, node.Mark()), key, "expected a list of [x, y] points in metres");
+    diags.error(files::location(file, node.Mark()), key,
+                "expected a list of [x, y] points in metres");
     return p;
   }
   for (std::size_t i = 0; i < node.size(); ++i) {
@@ -37,29 +33,31 @@ Polygon read_polygon(const YAML::Node& node, const std::string& key, const std::
       if (!std::isfinite(point.x) || !std::isfinite(point.y)) throw YAML::Exception(v.Mark(), "");
       p.vertices.push_back(point);
     } catch (const YAML::Exception&) {
-      diags.error(at(file, v.Mark()), where, "expected a point [x, y] of two finite numbers (m)");
+      diags.error(files::location(file, v.Mark()), where,
+                  "expected a point [x, y] of two finite numbers (m)");
     }
   }
-  if (const auto problem = polygon_problem(p)) diags.error(at(file, node.Mark()), key, *problem);
+  if (const auto problem = polygon_problem(p))
+    diags.error(files::location(file, node.Mark()), key, *problem);
   return p;
 }
 
 }  // namespace
 
 Zones parse_zones(const std::string& text, const std::string& file,
-                  graph::Diagnostics& diagnostics) {
+                  files::Diagnostics& diagnostics) {
   Zones z;
   try {
     const YAML::Node root = YAML::Load(text);
     if (!root.IsMap()) {
-      diagnostics.error(at(file, root.Mark()), "", "expected a map with keys a and b");
+      diagnostics.error(files::location(file, root.Mark()), "", "expected a map with keys a and b");
       return z;
     }
     for (const auto& kv : root) {
       const auto k = kv.first.Scalar();
       if (k != "a" && k != "b") {
-        diagnostics.error(at(file, kv.first.Mark()), k, "unknown key '" + k + "'",
-                          graph::suggestion(k, {"a", "b"}));
+        diagnostics.error(files::location(file, kv.first.Mark()), k, "unknown key '" + k + "'",
+                          files::suggestion(k, {"a", "b"}));
       }
     }
     const std::size_t before = diagnostics.errors();
@@ -67,25 +65,22 @@ Zones parse_zones(const std::string& text, const std::string& file,
     z.b = read_polygon(root["b"], "b", file, diagnostics);
     if (diagnostics.errors() == before) {
       if (const auto problem = zones_problem(z)) {
-        diagnostics.error(at(file, root["b"].Mark()), "b", *problem);
+        diagnostics.error(files::location(file, root["b"].Mark()), "b", *problem);
       }
     }
   } catch (const YAML::Exception& e) {
-    diagnostics.error(at(file, e.mark), "", e.msg);
+    diagnostics.error(files::location(file, e.mark), "", e.msg);
   }
   return z;
 }
 
-Zones load_zones(const std::filesystem::path& file, graph::Diagnostics& diagnostics) {
-  const auto text = graph::read_config_file(file, kMaxBytes, "zones file", diagnostics);
+Zones load_zones(const std::filesystem::path& file, files::Diagnostics& diagnostics) {
+  const auto text = files::read_config_file(file, kMaxBytes, "zones file", diagnostics);
   return text ? parse_zones(*text, file.string(), diagnostics) : Zones{};
 }
 
 Zones load_zones_or_throw(const std::filesystem::path& file) {
-  graph::Diagnostics diagnostics;
-  auto z = load_zones(file, diagnostics);
-  if (diagnostics.has_errors()) throw std::runtime_error(diagnostics.format());
-  return z;
+  return files::load_or_throw(file, load_zones);
 }
 
 }  // namespace ptg::counting

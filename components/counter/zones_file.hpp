@@ -10,13 +10,13 @@
 #include <string>
 
 #include "components/counter/core/zones.hpp"
-#include "graph/model/diagnostics.hpp"
+#include "components/files/diagnostics.hpp"
 
 namespace ptg::counting {
 
-Zones load_zones(const std::filesystem::path& file, graph::Diagnostics& diagnostics);
+Zones load_zones(const std::filesystem::path& file, files::Diagnostics& diagnostics);
 Zones parse_zones(const std::string& text, const std::string& file,
-                  graph::Diagnostics& diagnostics);
+                  files::Diagnostics& diagnostics);
 // Loads or throws std::runtime_error carrying every diagnostic.
 Zones load_zones_or_throw(const std::filesystem::path& file);
 

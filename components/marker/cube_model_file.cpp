@@ -1,7 +1,5 @@
 #include "components/marker/cube_model_file.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -9,23 +7,20 @@
 #include <optional>
 #include <stdexcept>
 
+#include "components/files/yaml_reading.hpp"
+
 namespace ptg::marker {
 namespace {
 
 constexpr std::uintmax_t kMaxBytes = 1 << 20;
 
-graph::SourceLocation at(const std::string& file, const YAML::Mark& m) {
-  if (m.is_null()) return {file, 0, 0};
-  return {file, m.line + 1, m.column + 1};
-}
-
 class Reader {
  public:
-  Reader(std::string file, graph::Diagnostics& diags) : file_(std::move(file)), diags_(diags) {}
+  Reader(std::string file, files::Diagnostics& diags) : file_(std::move(file)), diags_(diags) {}
 
   void error(const YAML::Node& node, const std::string& key, const std::string& message,
              const std::string& hint = {}) {
-    diags_.error(at(file_, node.Mark()), key, message, hint);
+    diags_.error(files::location(file_, node.Mark()), key, message, hint);
   }
 
   void only_keys(const YAML::Node& map, const std::string& where,
@@ -37,8 +32,8 @@ class Reader {
         std::string key = where;
         if (!key.empty()) key += '.';
         key += k;
-        diags_.error(at(file_, kv.first.Mark()), key, "unknown key '" + k + "'",
-                     graph::suggestion(k, known));
+        diags_.error(files::location(file_, kv.first.Mark()), key, "unknown key '" + k + "'",
+                     files::suggestion(k, known));
       }
     }
   }
@@ -131,19 +126,20 @@ class Reader {
   }
 
   std::string file_;
-  graph::Diagnostics& diags_;
+  files::Diagnostics& diags_;
 };
 
 }  // namespace
 
 CubeModel parse_cube_model(const std::string& text, const std::string& file,
-                           graph::Diagnostics& diagnostics) {
+                           files::Diagnostics& diagnostics) {
   CubeModel model;
   Reader r(file, diagnostics);
   try {
     const YAML::Node root = YAML::Load(text);
     if (!root.IsMap()) {
-      diagnostics.error(at(file, root.Mark()), "", "expected a map with tag_size_m and tags");
+      diagnostics.error(files::location(file, root.Mark()), "",
+                        "expected a map with tag_size_m and tags");
       return model;
     }
     r.only_keys(
@@ -166,9 +162,10 @@ CubeModel parse_cube_model(const std::string& text, const std::string& file,
 
     const auto tags = root["tags"];
     if (!tags || !tags.IsSequence() || tags.size() == 0) {
-      diagnostics.error(tags ? at(file, tags.Mark()) : graph::SourceLocation{file, 0, 0}, "tags",
-                        "expected a list of tags: - { id: N, face: front|left|back|right|top } "
-                        "or - { id: N, position: [x, y, z], rpy_deg: [r, p, y] }");
+      diagnostics.error(
+          tags ? files::location(file, tags.Mark()) : files::SourceLocation{file, 0, 0}, "tags",
+          "expected a list of tags: - { id: N, face: front|left|back|right|top } "
+          "or - { id: N, position: [x, y, z], rpy_deg: [r, p, y] }");
     } else {
       for (std::size_t i = 0; i < tags.size(); ++i) {
         const auto& t = tags[i];
@@ -194,7 +191,7 @@ CubeModel parse_cube_model(const std::string& text, const std::string& file,
             ok = false;
           } else if (const auto f = face_from_name(face.Scalar()); !f) {
             r.error(face, key + ".face", "unknown face '" + face.Scalar() + "'",
-                    graph::suggestion(face.Scalar(), {"front", "left", "back", "right", "top"}));
+                    files::suggestion(face.Scalar(), {"front", "left", "back", "right", "top"}));
             ok = false;
           } else if (!cube_size) {
             r.error(face, key + ".face",
@@ -239,21 +236,18 @@ CubeModel parse_cube_model(const std::string& text, const std::string& file,
       for (const auto& p : model.problems()) diagnostics.error({file, 0, 0}, "", p);
     }
   } catch (const YAML::Exception& e) {
-    diagnostics.error(at(file, e.mark), "", e.msg);
+    diagnostics.error(files::location(file, e.mark), "", e.msg);
   }
   return model;
 }
 
-CubeModel load_cube_model(const std::filesystem::path& file, graph::Diagnostics& diagnostics) {
-  const auto text = graph::read_config_file(file, kMaxBytes, "cube model file", diagnostics);
+CubeModel load_cube_model(const std::filesystem::path& file, files::Diagnostics& diagnostics) {
+  const auto text = files::read_config_file(file, kMaxBytes, "cube model file", diagnostics);
   return text ? parse_cube_model(*text, file.string(), diagnostics) : CubeModel{};
 }
 
 CubeModel load_cube_model_or_throw(const std::filesystem::path& file) {
-  graph::Diagnostics diagnostics;
-  auto model = load_cube_model(file, diagnostics);
-  if (diagnostics.has_errors()) throw std::runtime_error(diagnostics.format());
-  return model;
+  return files::load_or_throw(file, load_cube_model);
 }
 
 }  // namespace ptg::marker

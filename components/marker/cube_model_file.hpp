@@ -17,14 +17,14 @@
 #include <filesystem>
 #include <string>
 
+#include "components/files/diagnostics.hpp"
 #include "components/marker/core/cube_model.hpp"
-#include "graph/model/diagnostics.hpp"
 
 namespace ptg::marker {
 
-CubeModel load_cube_model(const std::filesystem::path& file, graph::Diagnostics& diagnostics);
+CubeModel load_cube_model(const std::filesystem::path& file, files::Diagnostics& diagnostics);
 CubeModel parse_cube_model(const std::string& text, const std::string& file,
-                           graph::Diagnostics& diagnostics);
+                           files::Diagnostics& diagnostics);
 // Loads or throws std::runtime_error carrying every diagnostic.
 CubeModel load_cube_model_or_throw(const std::filesystem::path& file);
 

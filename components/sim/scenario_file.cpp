@@ -1,7 +1,5 @@
 #include "components/sim/scenario_file.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -11,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "components/files/yaml_reading.hpp"
 #include "components/sim/core/motion.hpp"
 
 namespace ptg::sim {
@@ -30,7 +29,7 @@ std::string number_text(double x) {
 // pass reports every mistake of the file.
 class ScenarioReader {
  public:
-  ScenarioReader(std::string file, graph::Diagnostics& diagnostics)
+  ScenarioReader(std::string file, files::Diagnostics& diagnostics)
       : file_(std::move(file)), diags_(diagnostics) {}
 
   Scenario read(const YAML::Node& root) {
@@ -65,11 +64,7 @@ class ScenarioReader {
   }
 
  private:
-  graph::SourceLocation at(const YAML::Node& node) const {
-    const auto m = node.Mark();
-    if (m.is_null()) return {file_, 0, 0};
-    return {file_, m.line + 1, m.column + 1};
-  }
+  files::SourceLocation at(const YAML::Node& node) const { return files::location(file_, node); }
   void error(const YAML::Node& node, const std::string& key, const std::string& message,
              const std::string& hint = {}) {
     diags_.error(at(node), key, message, hint);
@@ -80,7 +75,7 @@ class ScenarioReader {
     for (const auto& kv : map) {
       const auto k = kv.first.Scalar();
       if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-        error(kv.first, join(key, k), "unknown key '" + k + "'", graph::suggestion(k, allowed));
+        error(kv.first, join(key, k), "unknown key '" + k + "'", files::suggestion(k, allowed));
       }
     }
   }
@@ -318,7 +313,7 @@ class ScenarioReader {
       } else if (!m.IsScalar() || m.Scalar() != "world") {
         error(m, join(key, "mount"),
               "expected world or robot, got '" + (m.IsScalar() ? m.Scalar() : "") + "'",
-              graph::suggestion(m.IsScalar() ? m.Scalar() : "", {"world", "robot"}));
+              files::suggestion(m.IsScalar() ? m.Scalar() : "", {"world", "robot"}));
       }
     }
     const bool on_robot = c.mount == Mount::kRobot;
@@ -327,7 +322,7 @@ class ScenarioReader {
         c.model = *parsed;
       } else {
         error(m, join(key, "model"), "unknown camera model '" + m.Scalar() + "'",
-              graph::suggestion(m.Scalar(), model_names()));
+              files::suggestion(m.Scalar(), model_names()));
       }
     } else {
       error(node, join(key, "model"),
@@ -443,7 +438,7 @@ class ScenarioReader {
       error(kind, join(key, "kind"), "spin is the robot's path: people do not spin on the spot");
       return p;
     } else {
-      error(kind, join(key, "kind"), "unknown path kind '" + k + "'", graph::suggestion(k, kinds));
+      error(kind, join(key, "kind"), "unknown path kind '" + k + "'", files::suggestion(k, kinds));
       return p;
     }
     const bool spin = p.kind == PathSpec::Kind::kSpin;
@@ -777,7 +772,7 @@ class ScenarioReader {
   }
 
   std::string file_;
-  graph::Diagnostics& diags_;
+  files::Diagnostics& diags_;
   Eigen::Vector3d room_{8, 6, 3};
   std::uint64_t camera_count_ = 0;
   std::vector<std::pair<std::string, YAML::Node>> mounted_;  // cameras on the robot, by name
@@ -786,20 +781,18 @@ class ScenarioReader {
 }  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& file,
-                        graph::Diagnostics& diagnostics) {
+                        files::Diagnostics& diagnostics) {
   try {
     const YAML::Node root = YAML::Load(text);
     return ScenarioReader(file, diagnostics).read(root);
   } catch (const YAML::Exception& e) {
-    diagnostics.error(
-        {file, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1},
-        "", e.msg);
+    diagnostics.error(files::location(file, e.mark), "", e.msg);
     return {};
   }
 }
 
-Scenario load_scenario(const std::filesystem::path& file, graph::Diagnostics& diagnostics) {
-  const auto text = graph::read_config_file(file, kMaxBytes, "scenario file", diagnostics);
+Scenario load_scenario(const std::filesystem::path& file, files::Diagnostics& diagnostics) {
+  const auto text = files::read_config_file(file, kMaxBytes, "scenario file", diagnostics);
   if (!text) return {};
   auto s = parse_scenario(*text, file.string(), diagnostics);
   s.file = file;
@@ -807,10 +800,7 @@ Scenario load_scenario(const std::filesystem::path& file, graph::Diagnostics& di
 }
 
 Scenario load_scenario_or_throw(const std::filesystem::path& file) {
-  graph::Diagnostics diagnostics;
-  auto s = load_scenario(file, diagnostics);
-  if (diagnostics.has_errors()) throw std::runtime_error(diagnostics.format());
-  return s;
+  return files::load_or_throw(file, load_scenario);
 }
 
 }  // namespace ptg::sim

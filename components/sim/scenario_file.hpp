@@ -6,17 +6,17 @@
 #include <filesystem>
 #include <string>
 
+#include "components/files/diagnostics.hpp"
 #include "components/sim/core/scenario.hpp"
-#include "graph/model/diagnostics.hpp"
 
 namespace ptg::sim {
 
 // Parses and checks a scenario file. Errors go to `diagnostics` (file:line:column); the result is
 // meaningful only when no error was added.
-Scenario load_scenario(const std::filesystem::path& file, graph::Diagnostics& diagnostics);
+Scenario load_scenario(const std::filesystem::path& file, files::Diagnostics& diagnostics);
 // The same from text (tests), with `file` used in messages.
 Scenario parse_scenario(const std::string& text, const std::string& file,
-                        graph::Diagnostics& diagnostics);
+                        files::Diagnostics& diagnostics);
 
 // Loads or throws std::runtime_error carrying every diagnostic (components use it at start).
 Scenario load_scenario_or_throw(const std::filesystem::path& file);

@@ -59,7 +59,7 @@ const ParamTable<SimCameraParams>& sim_rgbd_params() {
 // The scenario's camera, for traffic estimates while planning. A file that does not load plans
 // as a Kinect v1 at 30 Hz; `ptgraph run` then refuses it with every diagnostic.
 sim::Camera planned_camera(const SimCameraParams& p) {
-  graph::Diagnostics ignored;
+  files::Diagnostics ignored;
   const auto s = sim::load_scenario(p.scenario, ignored);
   if (const auto* c = s.camera(p.camera); c != nullptr && !ignored.has_errors()) return *c;
   sim::Camera fallback;
@@ -634,7 +634,7 @@ Contract sim_truth() {
           kOdometry,
           [](const Params& params, const InputRates&) {
             // An unreadable scenario plans as a robot with odometry at the default 50 Hz.
-            graph::Diagnostics problems;
+            files::Diagnostics problems;
             const auto s = sim::load_scenario(sim_truth_params().from(params).scenario, problems);
             if (problems.has_errors()) return Traffic{kHeader + 400, sim::Odometry{}.rate_hz};
             const bool has = s.robot && s.robot->odometry.enabled;

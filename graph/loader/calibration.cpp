@@ -1,11 +1,11 @@
 #include "graph/loader/calibration.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include "components/files/yaml_reading.hpp"
 
 namespace ptg::graph {
 
@@ -127,10 +127,7 @@ class CalibrationReader {
     return g;
   }
 
-  SourceLocation at(const YAML::Mark& m) const {
-    if (m.is_null()) return {file_, 0, 0};
-    return {file_, m.line + 1, m.column + 1};
-  }
+  SourceLocation at(const YAML::Mark& m) const { return files::location(file_, m); }
 
   std::optional<std::vector<double>> numbers(const YAML::Node& node, const std::string& key,
                                              std::size_t count, const char* what) {
@@ -258,9 +255,7 @@ CalibrationFile load_calibration_file(const std::filesystem::path& file,
     const YAML::Node root = YAML::Load(text.str());
     return CalibrationReader(file.string(), diagnostics).read(root);
   } catch (const YAML::Exception& e) {
-    diagnostics.error({file.string(), e.mark.is_null() ? 0 : e.mark.line + 1,
-                       e.mark.is_null() ? 0 : e.mark.column + 1},
-                      "", e.msg);
+    diagnostics.error(files::location(file.string(), e.mark), "", e.msg);
     return {};
   }
 }

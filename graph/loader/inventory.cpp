@@ -1,10 +1,11 @@
 #include "graph/loader/inventory.hpp"
 
 #include <arpa/inet.h>
-#include <yaml-cpp/yaml.h>
 
 #include <fstream>
 #include <sstream>
+
+#include "components/files/yaml_reading.hpp"
 
 namespace ptg::graph {
 
@@ -21,10 +22,7 @@ bool is_ipv4(const std::string& s) {
 
 Inventory load_inventory_file(const std::filesystem::path& file, Diagnostics& diagnostics) {
   const std::string name = file.string();
-  const auto at = [&](const YAML::Mark& m) {
-    return m.is_null() ? SourceLocation{name, 0, 0}
-                       : SourceLocation{name, m.line + 1, m.column + 1};
-  };
+  const auto at = [&](const YAML::Mark& m) { return files::location(name, m); };
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
     diagnostics.error({name, 0, 0}, "",

@@ -1,12 +1,12 @@
 #include "graph/loader/loader.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+
+#include "components/files/yaml_reading.hpp"
 
 namespace ptg::graph {
 
@@ -230,10 +230,7 @@ class FileLoader {
   }
 
  private:
-  SourceLocation at(const YAML::Mark& m) const {
-    if (m.is_null()) return {file_, 0, 0};
-    return {file_, m.line + 1, m.column + 1};
-  }
+  SourceLocation at(const YAML::Mark& m) const { return files::location(file_, m); }
 
   std::string scalar_key(const YAML::Node& key) {
     if (!key.IsScalar()) {

@@ -157,7 +157,7 @@ TEST_F(DepthDetectors, WithoutTheCamerasPoseEveryFrameIsRefusedByName) {
 // param, on the same clouds, every person it finds is 0.5 m shorter: the stored plane is used.
 TEST(GroundBasedDetector, TakesItsFloorFromTheCalibrationsGroundPlanes) {
   testing::TempDir dir("ptg_ground_planes_");
-  graph::Diagnostics d;
+  files::Diagnostics d;
   const auto demo =
       graph::load_calibration_file(source("configs/calibration/demo.yaml"), {}, d).transforms;
   ASSERT_FALSE(d.has_errors()) << d.format();

@@ -219,7 +219,7 @@ people:
   - { id: 2, height_m: 1.62, path: { kind: stand, at: [3.6, 3.4] } }
   - { id: 3, height_m: 1.75, path: { kind: stand, at: [3.6, 3.95] } }
 )";
-  graph::Diagnostics diagnostics;
+  files::Diagnostics diagnostics;
   const auto scenario = sim::parse_scenario(yaml, "tilted.yaml", diagnostics);
   ASSERT_FALSE(diagnostics.has_errors()) << diagnostics.format();
   sim::CameraSimulator camera(scenario, "tilted");

@@ -124,7 +124,7 @@ TEST(CubeModel, ProblemsAreNamed) {
 }
 
 TEST(CubeModelFile, ReadsFacesPosesChassisAndCameras) {
-  graph::Diagnostics d;
+  files::Diagnostics d;
   const auto m = parse_cube_model(R"(cube_frame: box
 chassis_frame: base
 cube_size_m: 0.30
@@ -153,7 +153,7 @@ cameras:
 }
 
 TEST(CubeModelFile, ErrorsNameLineColumnAndWhatIsExpected) {
-  graph::Diagnostics d;
+  files::Diagnostics d;
   parse_cube_model(R"(tag_size_m: 0.24
 tags:
   - { id: 0, face: frnt }
@@ -172,7 +172,7 @@ colour: red
   EXPECT_NE(text.find("bad.yaml:6:1"), std::string::npos) << text;
   EXPECT_NE(text.find("unknown key 'colour'"), std::string::npos) << text;
 
-  graph::Diagnostics missing;
+  files::Diagnostics missing;
   load_cube_model("/nonexistent/cube.yaml", missing);
   EXPECT_NE(missing.format().find("/nonexistent/cube.yaml"), std::string::npos);
   EXPECT_THROW(load_cube_model_or_throw("/nonexistent/cube.yaml"), std::runtime_error);

@@ -18,14 +18,16 @@
 #include <utility>
 #include <vector>
 
-#include "components/record/core/crc32.hpp"
 #include "components/record/core/mcap.hpp"
+#include "components/util/core/crc32.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace ptg::record {
 namespace {
 
 namespace fs = std::filesystem;
+using util::Crc32;
+using util::crc32;
 
 using Bytes = std::vector<std::byte>;
 

@@ -23,14 +23,14 @@ namespace {
 namespace fs = std::filesystem;
 
 Scenario parse_ok(const std::string& text) {
-  graph::Diagnostics d;
+  files::Diagnostics d;
   auto s = parse_scenario(text, "test.yaml", d);
   EXPECT_FALSE(d.has_errors()) << d.format();
   return s;
 }
 
 std::string parse_errors(const std::string& text) {
-  graph::Diagnostics d;
+  files::Diagnostics d;
   (void)parse_scenario(text, "bad.yaml", d);
   EXPECT_TRUE(d.has_errors()) << "expected errors for:\n" << text;
   return d.format();
@@ -748,7 +748,7 @@ TEST(SimScenario, TheShippedScenariosAreValid) {
   for (const auto& entry : std::filesystem::directory_iterator(
            std::filesystem::path(PTG_SOURCE_DIR) / "configs/scenarios")) {
     if (entry.path().extension() != ".yaml") continue;
-    graph::Diagnostics d;
+    files::Diagnostics d;
     const auto s = load_scenario(entry.path(), d);
     EXPECT_FALSE(d.has_errors()) << d.format();
     EXPECT_FALSE(s.cameras.empty()) << entry.path();

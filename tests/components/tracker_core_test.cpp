@@ -8,12 +8,17 @@
 #include <random>
 #include <set>
 
-#include "components/tracker/core/assignment.hpp"
 #include "components/tracker/core/kalman.hpp"
 #include "components/tracker/core/tracker.hpp"
+#include "components/util/core/assignment.hpp"
 
 namespace ptg::tracking {
 namespace {
+
+using util::CostMatrix;
+using util::greedy;
+using util::hungarian;
+using util::kUnassigned;
 
 constexpr std::int64_t kMs = 1'000'000;
 constexpr std::int64_t kFrame = 33 * kMs;

@@ -21,7 +21,7 @@ void require(bool holds, const char* property) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  ptg::graph::Diagnostics diagnostics;
+  ptg::files::Diagnostics diagnostics;
   const auto doc = ptg::graph::load_graph_text(text, "fuzz.yaml", diagnostics);
   // Every diagnostic must format; every location must be inside the text.
   for (const auto& d : diagnostics.all()) {

@@ -14,18 +14,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-graph::GraphDocument load(const std::string& text, graph::Diagnostics& d) {
+graph::GraphDocument load(const std::string& text, files::Diagnostics& d) {
   return graph::load_graph_text(text, "test.yaml", d);
 }
 
 std::string errors_of(const std::string& text) {
-  graph::Diagnostics d;
+  files::Diagnostics d;
   load(text, d);
   return d.format();
 }
 
 TEST(Loader, ReadsEverySectionWithLocations) {
-  graph::Diagnostics d;
+  files::Diagnostics d;
   const auto doc = load(
       "graph: g\n"
       "dds: { domain: 7 }\n"
@@ -62,7 +62,7 @@ TEST(Loader, ReadsEverySectionWithLocations) {
 }
 
 TEST(Loader, InputQueueOptionsAndFrames) {
-  graph::Diagnostics d;
+  files::Diagnostics d;
   const auto doc = load(R"(graph: g
 hosts: [m]
 frames: { calibration: [rig.yaml], topics: tf }
@@ -98,7 +98,7 @@ components:
 }
 
 TEST(Loader, AnchorsAndAliasesShareSettings) {
-  graph::Diagnostics d;
+  files::Diagnostics d;
   const auto doc = load(
       "graph: g\n"
       "hosts: [a]\n"
@@ -113,7 +113,7 @@ TEST(Loader, AnchorsAndAliasesShareSettings) {
 }
 
 TEST(Loader, ReplicateSubstitutesTheIndexEverywhere) {
-  graph::Diagnostics d;
+  files::Diagnostics d;
   const auto doc = load(
       "graph: g\n"
       "hosts: [c3, c4]\n"
@@ -164,7 +164,7 @@ class LoaderFiles : public ::testing::Test {
 TEST_F(LoaderFiles, IncludeMergesAnOverlay) {
   write("rig.yaml", "hosts: [client1]\ncomponents:\n  cam: { type: sim.tof, host: client1 }\n");
   const auto top = write("top.yaml", "graph: g\nhosts: [master]\ninclude: rig.yaml\n");
-  graph::Diagnostics d;
+  files::Diagnostics d;
   const auto doc = graph::load_graph_file(top, d);
   ASSERT_FALSE(d.has_errors()) << d.format();
   EXPECT_EQ(doc.hosts.size(), 2U);
@@ -175,7 +175,7 @@ TEST_F(LoaderFiles, IncludeMergesAnOverlay) {
 
 TEST_F(LoaderFiles, MissingIncludeNamesTheIncludeLine) {
   const auto top = write("top.yaml", "graph: g\nhosts: [a]\ninclude: [gone.yaml]\n");
-  graph::Diagnostics d;
+  files::Diagnostics d;
   graph::load_graph_file(top, d);
   EXPECT_NE(d.format().find("top.yaml:3:11: error: include: cannot open"), std::string::npos)
       << d.format();
@@ -207,7 +207,7 @@ TEST_F(LoaderFiles, BadInputGivesOneClearErrorEach) {
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
-    graph::Diagnostics d;
+    files::Diagnostics d;
     graph::load_graph_file(write(c.name, c.text), d);
     ASSERT_TRUE(d.has_errors());
     EXPECT_NE(d.format().find(c.expected), std::string::npos) << d.format();
@@ -217,14 +217,14 @@ TEST_F(LoaderFiles, BadInputGivesOneClearErrorEach) {
 
 TEST_F(LoaderFiles, HugeFileIsRefusedUnread) {
   const auto big = write("big.yaml", "graph: g\n# " + std::string(10U << 20U, 'x') + "\n");
-  graph::Diagnostics d;
+  files::Diagnostics d;
   graph::load_graph_file(big, d);
   EXPECT_NE(d.format().find("more than the 1048576 a graph file may have"), std::string::npos)
       << d.format();
 }
 
 TEST_F(LoaderFiles, DirectoryAndMissingFile) {
-  graph::Diagnostics d;
+  files::Diagnostics d;
   graph::load_graph_file(dir_, d);
   graph::load_graph_file(dir_ / "nothing.yaml", d);
   const auto text = d.format();
@@ -234,10 +234,10 @@ TEST_F(LoaderFiles, DirectoryAndMissingFile) {
 
 TEST(Diagnostics, ClosestNameIsAPlausibleTypo) {
   const std::vector<std::string> names = {"tracker.people", "counter.flow", "sim.rgbd"};
-  EXPECT_EQ(graph::closest("tracker.peopel", names), "tracker.people");
-  EXPECT_EQ(graph::closest("sim.rgb", names), "sim.rgbd");
-  EXPECT_EQ(graph::closest("camera", names), "");
-  EXPECT_EQ(graph::suggestion("xyz", {"a", "b"}), "expected one of: a, b");
+  EXPECT_EQ(files::closest("tracker.peopel", names), "tracker.people");
+  EXPECT_EQ(files::closest("sim.rgb", names), "sim.rgbd");
+  EXPECT_EQ(files::closest("camera", names), "");
+  EXPECT_EQ(files::suggestion("xyz", {"a", "b"}), "expected one of: a, b");
 }
 
 }  // namespace

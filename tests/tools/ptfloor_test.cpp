@@ -69,7 +69,7 @@ TEST(Ptfloor, StoresTheFloorWithTheRigsCalibration) {
   EXPECT_NE(added.output.find("frame kinect added"), std::string::npos) << added.output;
   const auto text = testing::read_text(rig);
   EXPECT_EQ(text.rfind(original.substr(0, original.size() - 1), 0), 0U) << text;
-  graph::Diagnostics d;
+  files::Diagnostics d;
   auto loaded = graph::load_calibration_file(rig, {}, d);
   ASSERT_EQ(d.errors(), 0U) << d.format();
   ASSERT_EQ(loaded.transforms.size(), 1U);

@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   const std::string text = make_graph(components);
   const auto& registry = ptg::component::builtin_registry();
   {
-    ptg::graph::Diagnostics d;
+    ptg::files::Diagnostics d;
     const auto doc = ptg::graph::load_graph_text(text, "bench.yaml", d);
     const auto g = ptg::graph::validate(doc, registry, d);
     const auto plan = ptg::graph::make_plan(g, d);
@@ -83,14 +83,14 @@ int main(int argc, char** argv) {
        ptg::bench::measure(
            "load_graph_text (checks, replicate)",
            [&] {
-             ptg::graph::Diagnostics d;
+             ptg::files::Diagnostics d;
              ptg::bench::keep(ptg::graph::load_graph_text(text, "bench.yaml", d));
            },
            0, budget),
        ptg::bench::measure(
            "load + validate + plan (ptgraph validate)",
            [&] {
-             ptg::graph::Diagnostics d;
+             ptg::files::Diagnostics d;
              const auto doc = ptg::graph::load_graph_text(text, "bench.yaml", d);
              const auto g = ptg::graph::validate(doc, registry, d);
              ptg::bench::keep(ptg::graph::make_plan(g, d));

@@ -176,7 +176,7 @@ int tof_command(const TofOptions& keys, const cli::ParsedArgs& args) {
   const std::optional<double> min_recall = args.get(keys.min_recall);
 
   const std::string& file = args.operands()[0];
-  ptg::graph::Diagnostics diagnostics;
+  ptg::files::Diagnostics diagnostics;
   const auto scenario = ptg::sim::load_scenario(file, diagnostics);
   if (!diagnostics.all().empty()) std::cerr << diagnostics.format();
   if (diagnostics.has_errors()) return exit_status::pteval::kUnusableInput;

@@ -98,7 +98,7 @@ std::optional<std::string> store_in_calibration(const std::filesystem::path& pat
       return std::nullopt;
     }
   }
-  ptg::graph::Diagnostics diagnostics;
+  ptg::files::Diagnostics diagnostics;
   ptg::graph::load_calibration_file(temporary, {path.string(), 0, 0}, diagnostics);
   if (diagnostics.errors() > 0) {
     std::filesystem::remove(temporary);

@@ -131,7 +131,7 @@ struct RunArgs {
 bool apply_inventory(const std::filesystem::path& file, const graph::ResolvedGraph& g,
                      const std::string& self, std::vector<std::string>& interfaces,
                      std::vector<std::string>& peers) {
-  graph::Diagnostics d;
+  files::Diagnostics d;
   const auto inventory = graph::load_inventory_file(file, d);
   for (const auto& host : g.hosts) {
     if (d.has_errors()) break;

@@ -36,7 +36,7 @@ int usage(const std::string& command, const std::string& what) {
 }
 
 std::optional<ptg::sim::Scenario> load(const std::string& file) {
-  ptg::graph::Diagnostics diagnostics;
+  ptg::files::Diagnostics diagnostics;
   auto s = ptg::sim::load_scenario(file, diagnostics);
   if (!diagnostics.all().empty()) std::cerr << diagnostics.format();
   if (diagnostics.has_errors()) return std::nullopt;

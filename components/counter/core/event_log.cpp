@@ -12,7 +12,7 @@
 #include <system_error>
 #include <utility>
 
-#include "components/record/core/crc32.hpp"
+#include "components/util/core/crc32.hpp"
 
 namespace ptg::counting {
 namespace {
@@ -211,7 +211,7 @@ class Replayer {
 }  // namespace
 
 std::uint32_t crc32(std::string_view bytes) {
-  return record::crc32(std::as_bytes(std::span(bytes.data(), bytes.size())));
+  return util::crc32(std::as_bytes(std::span(bytes.data(), bytes.size())));
 }
 
 std::string format_event_line(const FlowEvent& event) {

@@ -7,7 +7,7 @@
 
 #include "components/eval/core/detail.hpp"
 #include "components/eval/core/tracking_metrics.hpp"
-#include "components/tracker/core/assignment.hpp"
+#include "components/util/core/assignment.hpp"
 
 namespace ptg::eval {
 namespace {
@@ -51,21 +51,21 @@ void match_remaining(const Frame& frame, double threshold_m, FrameMatch& match,
   std::vector<std::size_t> free_truth;
   std::vector<std::size_t> free_hypotheses;
   for (std::size_t t = 0; t < match.size(); ++t) {
-    if (match[t] == tracking::kUnassigned) free_truth.push_back(t);
+    if (match[t] == util::kUnassigned) free_truth.push_back(t);
   }
   for (std::size_t h = 0; h < taken.size(); ++h) {
     if (!taken[h]) free_hypotheses.push_back(h);
   }
-  tracking::CostMatrix costs(free_truth.size(), free_hypotheses.size(), 0.0);
+  util::CostMatrix costs(free_truth.size(), free_hypotheses.size(), 0.0);
   for (std::size_t r = 0; r < free_truth.size(); ++r) {
     for (std::size_t c = 0; c < free_hypotheses.size(); ++c) {
       costs.at(r, c) =
           detail::floor_distance(frame.truth[free_truth[r]], frame.hypotheses[free_hypotheses[c]]);
     }
   }
-  const std::vector<int> pairs = tracking::hungarian(costs, threshold_m);
+  const std::vector<int> pairs = util::hungarian(costs, threshold_m);
   for (std::size_t r = 0; r < pairs.size(); ++r) {
-    if (pairs[r] == tracking::kUnassigned) continue;
+    if (pairs[r] == util::kUnassigned) continue;
     const std::size_t h = free_hypotheses[static_cast<std::size_t>(pairs[r])];
     match[free_truth[r]] = static_cast<int>(h);
     taken[h] = true;
@@ -90,7 +90,7 @@ void count_missed(TruthHistory& truth, ClearMot& result) {
 
 std::size_t matched_count(const FrameMatch& match) {
   return static_cast<std::size_t>(
-      std::count_if(match.begin(), match.end(), [](int h) { return h != tracking::kUnassigned; }));
+      std::count_if(match.begin(), match.end(), [](int h) { return h != util::kUnassigned; }));
 }
 
 void count_frame(const Frame& frame, std::size_t frame_index, const FrameMatch& match,
@@ -99,7 +99,7 @@ void count_frame(const Frame& frame, std::size_t frame_index, const FrameMatch& 
   for (std::size_t t = 0; t < frame.truth.size(); ++t) {
     TruthHistory& truth = history[frame.truth[t].id];
     ++truth.present;
-    if (match[t] == tracking::kUnassigned) {
+    if (match[t] == util::kUnassigned) {
       count_missed(truth, result);
       continue;
     }
@@ -140,7 +140,7 @@ ClearMot score_clear_mot(std::span<const Frame> frames, double threshold_m) {
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const Frame& frame = frames[f];
     detail::require_unique_ids(frame);
-    FrameMatch match(frame.truth.size(), tracking::kUnassigned);
+    FrameMatch match(frame.truth.size(), util::kUnassigned);
     std::vector<bool> taken(frame.hypotheses.size(), false);
     keep_previous(frame, f, threshold_m, history, match, taken);
     match_remaining(frame, threshold_m, match, taken);

@@ -35,9 +35,9 @@ void require_unique_ids(const Frame& frame) {
   require_unique(frame.hypotheses, "hypothesis", frame.stamp_ns);
 }
 
-tracking::CostMatrix distance_matrix(const std::vector<Object>& truth,
-                                     const std::vector<Object>& hypotheses) {
-  tracking::CostMatrix costs(truth.size(), hypotheses.size(), 0.0);
+util::CostMatrix distance_matrix(const std::vector<Object>& truth,
+                                 const std::vector<Object>& hypotheses) {
+  util::CostMatrix costs(truth.size(), hypotheses.size(), 0.0);
   for (std::size_t t = 0; t < truth.size(); ++t) {
     for (std::size_t h = 0; h < hypotheses.size(); ++h) {
       costs.at(t, h) = floor_distance(truth[t], hypotheses[h]);

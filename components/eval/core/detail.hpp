@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "components/eval/core/tracking_metrics.hpp"
-#include "components/tracker/core/assignment.hpp"
+#include "components/util/core/assignment.hpp"
 
 namespace ptg::eval::detail {
 
@@ -31,8 +31,8 @@ void require_valid_threshold(double threshold_m);
 // frame: per-id bookkeeping (ID switches, identities) would be meaningless.
 void require_unique_ids(const Frame& frame);
 
-// truth.size() x hypotheses.size() floor distances, for tracking::hungarian.
-tracking::CostMatrix distance_matrix(const std::vector<Object>& truth,
-                                     const std::vector<Object>& hypotheses);
+// truth.size() x hypotheses.size() floor distances, for util::hungarian.
+util::CostMatrix distance_matrix(const std::vector<Object>& truth,
+                                 const std::vector<Object>& hypotheses);
 
 }  // namespace ptg::eval::detail

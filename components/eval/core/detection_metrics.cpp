@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "components/tracker/core/assignment.hpp"
+#include "components/util/core/assignment.hpp"
 
 namespace ptg::eval {
 
@@ -17,16 +17,16 @@ DetectionScores score_detections(std::span<const Frame> frames, double threshold
   double sum = 0, sum_squares = 0;
   for (const Frame& f : frames) {
     ++s.frames;
-    tracking::CostMatrix d(f.truth.size(), f.hypotheses.size(), 0.0);
+    util::CostMatrix d(f.truth.size(), f.hypotheses.size(), 0.0);
     for (std::size_t r = 0; r < f.truth.size(); ++r) {
       for (std::size_t c = 0; c < f.hypotheses.size(); ++c) {
         d.at(r, c) = std::hypot(f.truth[r].x - f.hypotheses[c].x, f.truth[r].y - f.hypotheses[c].y);
       }
     }
     std::size_t matched = 0;
-    const auto pairs = tracking::hungarian(d, threshold_m);
+    const auto pairs = util::hungarian(d, threshold_m);
     for (std::size_t r = 0; r < pairs.size(); ++r) {
-      if (pairs[r] == tracking::kUnassigned) continue;
+      if (pairs[r] == util::kUnassigned) continue;
       ++matched;
       const double e = d.at(r, static_cast<std::size_t>(pairs[r]));
       sum += e;

@@ -1,5 +1,5 @@
 // How well a detector finds people, frame by frame, without identities: its detections paired
-// one to one with the true people within a distance on the floor (tracking::hungarian), then
+// one to one with the true people within a distance on the floor (util::hungarian), then
 // precision and recall. Plain C++; the measure of the people detectors.
 #pragma once
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "components/eval/core/detail.hpp"
-#include "components/tracker/core/assignment.hpp"
+#include "components/util/core/assignment.hpp"
 
 namespace ptg::eval {
 namespace {
@@ -42,15 +42,15 @@ std::size_t match_window(std::span<const Stamp> window, std::int64_t tolerance_n
   std::vector<std::int64_t> truth;
   std::vector<std::int64_t> detected;
   for (const Stamp& s : window) (s.truth ? truth : detected).push_back(s.ns);
-  tracking::CostMatrix costs(truth.size(), detected.size(), 0.0);
+  util::CostMatrix costs(truth.size(), detected.size(), 0.0);
   for (std::size_t t = 0; t < truth.size(); ++t) {
     for (std::size_t d = 0; d < detected.size(); ++d) {
       costs.at(t, d) = static_cast<double>(abs_diff(truth[t], detected[d]));
     }
   }
-  const std::vector<int> pairs = tracking::hungarian(costs, static_cast<double>(tolerance_ns));
+  const std::vector<int> pairs = util::hungarian(costs, static_cast<double>(tolerance_ns));
   return static_cast<std::size_t>(
-      std::count_if(pairs.begin(), pairs.end(), [](int d) { return d != tracking::kUnassigned; }));
+      std::count_if(pairs.begin(), pairs.end(), [](int d) { return d != util::kUnassigned; }));
 }
 
 // A gap longer than the tolerance between consecutive stamps separates events that can never

@@ -9,7 +9,7 @@
 
 #include "components/eval/core/detail.hpp"
 #include "components/eval/core/tracking_metrics.hpp"
-#include "components/tracker/core/assignment.hpp"
+#include "components/util/core/assignment.hpp"
 
 namespace ptg::eval {
 namespace {
@@ -41,8 +41,8 @@ struct Potential {
 };
 
 // truth x hypotheses similarities max(0, 1 - d / threshold).
-tracking::CostMatrix similarities(const Frame& frame, double threshold_m) {
-  tracking::CostMatrix s = detail::distance_matrix(frame.truth, frame.hypotheses);
+util::CostMatrix similarities(const Frame& frame, double threshold_m) {
+  util::CostMatrix s = detail::distance_matrix(frame.truth, frame.hypotheses);
   for (double& value : s.cost) value = std::max(0.0, 1.0 - value / threshold_m);
   return s;
 }
@@ -53,7 +53,7 @@ Potential count_potential(std::span<const Frame> frames, double threshold_m) {
     detail::require_unique_ids(frame);
     for (const Object& t : frame.truth) ++p.truth[t.id];
     for (const Object& h : frame.hypotheses) ++p.hypotheses[h.id];
-    const tracking::CostMatrix s = similarities(frame, threshold_m);
+    const util::CostMatrix s = similarities(frame, threshold_m);
     for (std::size_t t = 0; t < s.rows; ++t) {
       for (std::size_t h = 0; h < s.cols; ++h) {
         if (s.at(t, h) <= 0.0) continue;
@@ -82,9 +82,9 @@ struct AlphaTally {
 
 // Pairs allowed at alpha cost 1 - A_max (the association score the pair would have if it
 // matched wherever it could) plus a tiny share of 1 - S; hungarian takes the most pairs first.
-void match_frame(const Frame& frame, const tracking::CostMatrix& s, const Potential& p,
-                 std::size_t k, AlphaTally& tally) {
-  tracking::CostMatrix costs(s.rows, s.cols, std::numeric_limits<double>::infinity());
+void match_frame(const Frame& frame, const util::CostMatrix& s, const Potential& p, std::size_t k,
+                 AlphaTally& tally) {
+  util::CostMatrix costs(s.rows, s.cols, std::numeric_limits<double>::infinity());
   for (std::size_t t = 0; t < s.rows; ++t) {
     for (std::size_t h = 0; h < s.cols; ++h) {
       if (!reaches(s.at(t, h), k)) continue;
@@ -95,9 +95,9 @@ void match_frame(const Frame& frame, const tracking::CostMatrix& s, const Potent
       costs.at(t, h) = (1.0 - a_max) + kSimilarityWeight * (1.0 - s.at(t, h));
     }
   }
-  const std::vector<int> pairs = tracking::hungarian(costs, std::numeric_limits<double>::max());
+  const std::vector<int> pairs = util::hungarian(costs, std::numeric_limits<double>::max());
   for (std::size_t t = 0; t < pairs.size(); ++t) {
-    if (pairs[t] == tracking::kUnassigned) continue;
+    if (pairs[t] == util::kUnassigned) continue;
     const auto h = static_cast<std::size_t>(pairs[t]);
     ++tally.tp;
     tally.similarity_sum += s.at(t, h);
@@ -146,7 +146,7 @@ Hota score_hota(std::span<const Frame> frames, double threshold_m) {
   const Potential p = count_potential(frames, threshold_m);
   std::array<AlphaTally, kAlphas> tallies;
   for (const Frame& frame : frames) {
-    const tracking::CostMatrix s = similarities(frame, threshold_m);
+    const util::CostMatrix s = similarities(frame, threshold_m);
     for (std::size_t k = 0; k < kAlphas; ++k) match_frame(frame, s, p, k, tallies[k]);
   }
   Hota result;

@@ -7,7 +7,7 @@
 
 #include "components/eval/core/detail.hpp"
 #include "components/eval/core/tracking_metrics.hpp"
-#include "components/tracker/core/assignment.hpp"
+#include "components/util/core/assignment.hpp"
 
 namespace ptg::eval {
 namespace {
@@ -61,10 +61,10 @@ Candidates candidates(const Occurrences& occ) {
 // one "unmatched" column per truth id. A real pair costs its IDFN + IDFP, leaving an id
 // unmatched costs all its detections, and two dummies pair for free; forbidden entries are
 // infinite, so hungarian (which maximises the pairs) always finds a perfect matching.
-tracking::CostMatrix identity_costs(const Occurrences& occ, const Candidates& c) {
+util::CostMatrix identity_costs(const Occurrences& occ, const Candidates& c) {
   const std::size_t nt = c.truth.size();
   const std::size_t nh = c.hypotheses.size();
-  tracking::CostMatrix costs(nt + nh, nh + nt, std::numeric_limits<double>::infinity());
+  util::CostMatrix costs(nt + nh, nh + nt, std::numeric_limits<double>::infinity());
   for (std::size_t t = 0; t < nt; ++t) {
     const std::size_t truth_n = occ.truth.at(c.truth[t]);
     for (std::size_t h = 0; h < nh; ++h) {
@@ -85,10 +85,10 @@ tracking::CostMatrix identity_costs(const Occurrences& occ, const Candidates& c)
 std::vector<IdentityMatch> match_identities(const Occurrences& occ) {
   const Candidates c = candidates(occ);
   const std::vector<int> assigned =
-      tracking::hungarian(identity_costs(occ, c), std::numeric_limits<double>::max());
+      util::hungarian(identity_costs(occ, c), std::numeric_limits<double>::max());
   std::vector<IdentityMatch> matches;
   for (std::size_t t = 0; t < c.truth.size(); ++t) {
-    if (assigned[t] == tracking::kUnassigned) continue;
+    if (assigned[t] == util::kUnassigned) continue;
     const auto h = static_cast<std::size_t>(assigned[t]);
     if (h >= c.hypotheses.size()) continue;  // its "unmatched" column
     const std::size_t frames = occ.covered.at({c.truth[t], c.hypotheses[h]});

@@ -1,6 +1,6 @@
 // Multi-object tracking accuracy of floor tracks against ground truth, for pteval: CLEAR MOT
 // (Bernardin & Stiefelhagen 2008), IDF1 (Ristani et al. 2016) and HOTA (Luiten et al. 2021).
-// Plain C++; every optimal pairing goes through tracking::hungarian, like the tracker's own.
+// Plain C++; every optimal pairing goes through util::hungarian, like the tracker's own.
 #pragma once
 
 #include <cstddef>

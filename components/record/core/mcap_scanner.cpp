@@ -75,7 +75,7 @@ void InputFile::read(std::span<std::byte> out) {
   position_ += got;
 }
 
-void InputFile::read_into(Crc32& crc, std::uint64_t length) {
+void InputFile::read_into(util::Crc32& crc, std::uint64_t length) {
   std::array<std::byte, std::size_t{64} * 1024> block{};
   while (length > 0) {
     const auto step = static_cast<std::size_t>(std::min<std::uint64_t>(length, block.size()));
@@ -134,7 +134,7 @@ std::optional<McapMessageView> Scanner::read_record() {
     truncate(offset, "the file ends inside a record prefix");
     return std::nullopt;
   }
-  const Crc32 crc_before_record = running_crc_;
+  const util::Crc32 crc_before_record = running_crc_;
   std::array<std::byte, kMcapRecordPrefixSize> prefix_bytes{};
   read(prefix_bytes);
   ByteCursor prefix(prefix_bytes, path_, offset, "record prefix");
@@ -155,7 +155,7 @@ std::optional<McapMessageView> Scanner::read_record() {
     throw McapFormatError(path_.string() + ": expected a Header record at offset " +
                           std::to_string(offset) + ", found " + opcode_text(opcode));
   }
-  const Crc32 crc_after_prefix = running_crc_;
+  const util::Crc32 crc_after_prefix = running_crc_;
 
   switch (static_cast<McapOpcode>(opcode)) {
     case McapOpcode::kHeader: {
@@ -226,7 +226,7 @@ std::optional<McapMessageView> Scanner::read_record() {
 }
 
 void Scanner::read_footer(std::uint64_t offset, std::uint64_t length,
-                          const Crc32& crc_after_prefix) {
+                          const util::Crc32& crc_after_prefix) {
   const auto content = read_content(length);
   ByteCursor cursor(content, path_, offset, "Footer");
   // summary_offset_start is not needed by a scan.
@@ -239,7 +239,7 @@ void Scanner::read_footer(std::uint64_t offset, std::uint64_t length,
   }
   if (options_.verify_crcs && footer.summary_crc != 0 && footer.summary_start != 0 &&
       data_end_seen_) {
-    Crc32 summary_crc = crc_after_prefix;
+    util::Crc32 summary_crc = crc_after_prefix;
     summary_crc.update(content.first(kFooterCrcCoveredSize - kMcapRecordPrefixSize));
     if (summary_crc.value() != footer.summary_crc) {
       throw_summary_crc_mismatch(path_, offset, footer.summary_crc, summary_crc.value());
@@ -281,7 +281,7 @@ void Scanner::open_chunk(ByteCursor& cursor, std::uint64_t chunk_offset,
   }
   // Checked before the first of its messages is handed out, so none from a corrupt chunk is.
   if (options_.verify_crcs && fields.uncompressed_crc != 0) {
-    const std::uint32_t computed = crc32(chunk.records);
+    const std::uint32_t computed = util::crc32(chunk.records);
     if (computed != fields.uncompressed_crc) {
       throw McapFormatError(path_.string() + ": chunk CRC mismatch in the " +
                             chunk_text(chunk_offset) +
@@ -426,7 +426,7 @@ std::optional<McapSummary> read_summary_section(InputFile& file, const McapReadO
     // Checked before parsing, so that a damaged summary is reported as such and not as the
     // malformed record the damage may have made.
     file.seek(fields.summary_start);
-    Crc32 crc;
+    util::Crc32 crc;
     file.read_into(crc, footer_offset - fields.summary_start);
     crc.update(std::span(tail).first(kFooterCrcCoveredSize));
     if (crc.value() != fields.summary_crc) {

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "components/record/core/crc32.hpp"
 #include "components/record/core/mcap_codec.hpp"
 #include "components/record/core/mcap_format.hpp"
 #include "components/record/core/mcap_reader.hpp"
+#include "components/util/core/crc32.hpp"
 
 namespace ptg::record::detail {
 
@@ -36,7 +36,7 @@ class InputFile {
   void read(std::span<std::byte> out);
   // Reads the next `length` bytes into `crc` only, in blocks, so that checking a large section
   // or skipping a large record takes no memory.
-  void read_into(Crc32& crc, std::uint64_t length);
+  void read_into(util::Crc32& crc, std::uint64_t length);
   void seek(std::uint64_t offset);
 
  private:
@@ -92,7 +92,7 @@ class Scanner {
 
   // Reads one record outside chunks; returns it if it is a message.
   std::optional<McapMessageView> read_record();
-  void read_footer(std::uint64_t offset, std::uint64_t length, const Crc32& crc_after_prefix);
+  void read_footer(std::uint64_t offset, std::uint64_t length, const util::Crc32& crc_after_prefix);
   // Checks a chunk's header and CRC; its records are then handed out by next_in_chunk().
   void open_chunk(ByteCursor& cursor, std::uint64_t chunk_offset, std::uint64_t chunk_length);
   // Reads the current chunk's records on to its next message. When none is left, closes the
@@ -121,7 +121,7 @@ class Scanner {
   std::map<std::uint16_t, std::size_t> channel_positions_;  // id -> index in result_.channels
   std::vector<std::byte> record_buffer_;
   std::optional<CurrentChunk> chunk_;
-  Crc32 running_crc_;
+  util::Crc32 running_crc_;
   std::uint64_t summary_section_start_ = 0;
   bool header_seen_ = false;
   bool data_end_seen_ = false;

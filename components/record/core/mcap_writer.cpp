@@ -139,7 +139,7 @@ void McapWriter::close_chunk() {
   fields.message_start_time_ns = chunk_times_.start_ns;
   fields.message_end_time_ns = chunk_times_.end_ns;
   fields.uncompressed_size = chunk_records_.size();
-  fields.uncompressed_crc = crc32(chunk_records_);
+  fields.uncompressed_crc = util::crc32(chunk_records_);
   fields.records_size = chunk_records_.size();
   // Header and records written separately so that a large chunk is never copied.
   emit(detail::chunk_record_head(fields));

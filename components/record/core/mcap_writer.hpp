@@ -19,8 +19,8 @@
 #include <string_view>
 #include <vector>
 
-#include "components/record/core/crc32.hpp"
 #include "components/record/core/mcap_format.hpp"
+#include "components/util/core/crc32.hpp"
 
 namespace ptg::record {
 
@@ -113,7 +113,7 @@ class McapWriter {
   State state_ = State::kOpen;
   std::uint64_t file_offset_ = 0;
   // CRC of everything written since the start of the current section (data, then summary).
-  Crc32 running_crc_;
+  util::Crc32 running_crc_;
 
   std::vector<McapSchema> schemas_;     // id i + 1 at index i
   std::vector<ChannelState> channels_;  // id i + 1 at index i

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "components/tracker/core/assignment.hpp"
+#include "components/util/core/assignment.hpp"
 
 namespace ptg::tracking {
 namespace {
@@ -166,7 +166,7 @@ void MultiTargetTracker::predict_all(std::int64_t stamp_ns) {
 void MultiTargetTracker::fuse(const DetectionBatch& batch) {
   const auto items = usable(batch);
   predict_all(batch.stamp_ns);
-  CostMatrix costs(tracks_.size(), items.size(), 0.0);
+  util::CostMatrix costs(tracks_.size(), items.size(), 0.0);
   // Above every allowed cost: gate_chi2 + ln|S| (bounded below by ln|R|) + confidence term.
   constexpr double kRefused = 1e300;
   for (std::size_t r = 0; r < tracks_.size(); ++r) {
@@ -185,11 +185,11 @@ void MultiTargetTracker::fuse(const DetectionBatch& batch) {
     }
   }
   const double gate = kRefused / 2;
-  const auto pairs =
-      config_.association == Association::kHungarian ? hungarian(costs, gate) : greedy(costs, gate);
+  const auto pairs = config_.association == Association::kHungarian ? util::hungarian(costs, gate)
+                                                                    : util::greedy(costs, gate);
   std::vector<bool> used(items.size(), false);
   for (std::size_t r = 0; r < tracks_.size(); ++r) {
-    if (pairs[r] == kUnassigned) continue;
+    if (pairs[r] == util::kUnassigned) continue;
     const auto c = static_cast<std::size_t>(pairs[r]);
     used[c] = true;
     Track& t = tracks_[r];

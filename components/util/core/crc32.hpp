@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <span>
 
-namespace ptg::record {
+namespace ptg::util {
 
 // Incremental CRC-32: feed the bytes in any number of pieces, read value() at any point.
 class Crc32 {
@@ -25,4 +25,4 @@ class Crc32 {
 // The CRC-32 of one buffer.
 [[nodiscard]] std::uint32_t crc32(std::span<const std::byte> bytes);
 
-}  // namespace ptg::record
+}  // namespace ptg::util

@@ -1,11 +1,11 @@
-#include "graph/model/diagnostics.hpp"
+#include "components/files/diagnostics.hpp"
 
 #include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <tuple>
 
-namespace ptg::graph {
+namespace ptg::files {
 
 void Diagnostics::error(SourceLocation where, std::string key, std::string message,
                         std::string hint) {
@@ -40,7 +40,7 @@ std::string Diagnostics::format() const {
            std::tie(b->where.file, b->where.line, b->where.column);
   });
   std::string out;
-  for (const auto* d : sorted) out += graph::format(*d) + "\n";
+  for (const auto* d : sorted) out += files::format(*d) + "\n";
   return out;
 }
 
@@ -104,4 +104,4 @@ std::optional<std::string> read_config_file(const std::filesystem::path& file,
   return text.str();
 }
 
-}  // namespace ptg::graph
+}  // namespace ptg::files

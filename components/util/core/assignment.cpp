@@ -1,4 +1,4 @@
-#include "components/tracker/core/assignment.hpp"
+#include "components/util/core/assignment.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <numeric>
 #include <utility>
 
-namespace ptg::tracking {
+namespace ptg::util {
 namespace {
 
 // Minimum-cost assignment of every row of an n x m matrix (n <= m) to a distinct column, by
@@ -123,4 +123,4 @@ std::vector<int> greedy(const CostMatrix& costs, double gate) {
   return result;
 }
 
-}  // namespace ptg::tracking
+}  // namespace ptg::util

@@ -1,8 +1,8 @@
-#include "components/record/core/crc32.hpp"
+#include "components/util/core/crc32.hpp"
 
 #include <array>
 
-namespace ptg::record {
+namespace ptg::util {
 namespace {
 
 constexpr std::uint32_t kReflectedPolynomial = 0xEDB88320U;
@@ -57,4 +57,4 @@ std::uint32_t crc32(std::span<const std::byte> bytes) {
   return crc.value();
 }
 
-}  // namespace ptg::record
+}  // namespace ptg::util

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace ptg::tracking {
+namespace ptg::util {
 
 // A dense rows x cols matrix of costs, row-major. Entries above the gate are never paired.
 struct CostMatrix {
@@ -31,4 +31,4 @@ std::vector<int> hungarian(const CostMatrix& costs, double gate);
 // pairs above the gate skipped. O(n m log(n m)); not a global optimum.
 std::vector<int> greedy(const CostMatrix& costs, double gate);
 
-}  // namespace ptg::tracking
+}  // namespace ptg::util
