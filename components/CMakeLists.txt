@@ -76,16 +76,32 @@ ptg_library(ptg_fusion_core SOURCES fusion/core/user_fusion.cpp
 ptg_library(ptg_detector_hog SOURCES detector/hog_classifier.cpp
   DEPS ptg_detector_core PRIVATE_DEPS ptg::dep::pcl)
 
-# Every adapter, in one library. Link it with $<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>:
-# adapters are reached only through their static registrations, which a plain static link drops.
-ptg_library(ptg_components
-  SOURCES sim/sim_components.cpp detector/detector_components.cpp
-          fusion/fusion_components.cpp tof/tof_components.cpp marker/marker_components.cpp
-          tracker/tracker_components.cpp counter/counter_components.cpp
-          safety/safety_components.cpp util/util_components.cpp record/record_components.cpp
-          source/source_components.cpp eval/eval_components.cpp
-  DEPS ptg_component_api ptg_util_core ptg_detector_core ptg_detector_hog ptg_fusion_core ptg_tof_core ptg_tracker_core ptg_counter_zones ptg_marker_core ptg_marker_model ptg_eval_msgs ptg_sim_core ptg_sim_scenario ptg_record_core ptg_source_io
-       ptg_msgs)
+# Each family's adapters: the contracts and the components that run them, on the family's own
+# libraries, the component API, util's shared algorithms and the message catalog.
+function(ptg_adapters family)
+  ptg_library(ptg_${family}_components SOURCES ${family}/${family}_components.cpp
+    DEPS ptg_component_api ptg_msgs ${ARGN})
+endfunction()
+ptg_adapters(sim ptg_sim_core ptg_sim_scenario)
+ptg_adapters(detector ptg_detector_core ptg_detector_hog ptg_geometry_core)
+ptg_adapters(fusion ptg_fusion_core)
+ptg_adapters(tof ptg_tof_core)
+ptg_adapters(marker ptg_marker_core ptg_marker_fusion ptg_marker_model)
+ptg_adapters(tracker ptg_tracker_core)
+ptg_adapters(counter ptg_counter_core ptg_counter_zones)
+ptg_adapters(safety)
+ptg_adapters(util ptg_util_core)
+ptg_adapters(record ptg_record_core)
+ptg_adapters(source ptg_source_core ptg_source_io)
+ptg_adapters(eval ptg_eval_core ptg_eval_msgs)
+
+# Every family's adapters, for programs that run components: adapters are reached only through
+# their static registrations, which a plain static link drops, so each is linked whole.
+add_library(ptg_components INTERFACE)
+foreach(family sim detector fusion tof marker tracker counter safety util record source eval)
+  target_link_libraries(ptg_components
+                        INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_${family}_components>")
+endforeach()
 
 # The ToF propagator's background model (seed 000 section 3.2): Zivkovic's adaptive GMM on depth,
 # masked update, maintenance and detection split. Plain C++.
@@ -96,9 +112,6 @@ ptg_library(ptg_tof_flow SOURCES tof/core/amplitude_flow.cpp PRIVATE_DEPS ptg::d
 # refinement and outlier rejection. Plain C++ (the flow behind its own library).
 ptg_library(ptg_tof_core SOURCES tof/core/propagator.cpp
   DEPS ptg_tof_flow ptg_tof_background ptg_geometry_core ptg::dep::eigen)
-# The propagator on a simulated scenario, scored per pixel (pteval tof, tests, benchmark).
-ptg_library(ptg_tof_replay SOURCES tof/sim_replay.cpp
-  DEPS ptg_tof_core ptg_sim_core ptg_eval_core ptg_geometry_core)
 
 # marker.tag_detector's core (seed 004): AprilTag 36h11 through libapriltag, poses by
 # OpenCV's IPPE_SQUARE, region-of-interest tracking. Plain header; both libraries inside the .cpp.

@@ -6,16 +6,16 @@ target_compile_definitions(components_sim_core_test PRIVATE PTG_SOURCE_DIR="${PR
 ptg_test(components_record_core_test SOURCES record_core_test.cpp DEPS ptg_record_core
          LABELS "components;sanitize")
 ptg_test(components_record_replay_test SOURCES record_replay_test.cpp
-         DEPS ptg_harness ptg_record_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         DEPS ptg_harness ptg_record_core ptg_components
          LABELS "components;sanitize" TIMEOUT 300)
 target_compile_definitions(components_record_replay_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(components_sim_test SOURCES sim_components_test.cpp
-         DEPS ptg_harness ptg_record_core ptg_sim_scenario "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         DEPS ptg_harness ptg_record_core ptg_sim_scenario ptg_components
          LABELS "components;sanitize" TIMEOUT 300)
 target_compile_definitions(components_sim_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(components_source_test SOURCES source_test.cpp
          DEPS ptg_source_io ptg_harness ptg_record_core ptg::dep::opencv
-              "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+              ptg_components
          LABELS "components;sanitize" TIMEOUT 300)
 target_compile_definitions(components_source_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(components_openni2_test SOURCES openni2_test.cpp DEPS ptg_source_io LABELS "components")
@@ -28,7 +28,7 @@ ptg_test(components_eval_core_test SOURCES eval_core_test.cpp DEPS ptg_eval_core
 ptg_test(components_tracker_em_test SOURCES tracker_em_test.cpp DEPS ptg_tracker_core
          LABELS "components;sanitize")
 ptg_test(components_tracker_counter_test SOURCES tracker_counter_test.cpp
-         DEPS ptg_harness ptg_record_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         DEPS ptg_harness ptg_record_core ptg_components
          LABELS "components;sanitize" TIMEOUT 300)
 target_compile_definitions(components_tracker_counter_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(components_detector_ground_based_test SOURCES detector_ground_based_test.cpp
@@ -46,7 +46,7 @@ ptg_test(components_fusion_users_test SOURCES fusion_users_test.cpp DEPS ptg_fus
 ptg_test(components_util_kd_tree_test SOURCES util_kd_tree_test.cpp DEPS ptg_geometry_core
          LABELS "components;sanitize")
 ptg_test(components_detector_components_test SOURCES detector_components_test.cpp
-         DEPS ptg_harness ptg_record_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         DEPS ptg_harness ptg_record_core ptg_components
          LABELS "components" TIMEOUT 300)
 target_compile_definitions(components_detector_components_test
                            PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -59,7 +59,7 @@ ptg_test(components_tof_accuracy_test SOURCES tof_accuracy_test.cpp
 target_compile_definitions(components_tof_accuracy_test
                            PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(components_tof_components_test SOURCES tof_components_test.cpp
-         DEPS ptg_harness ptg_record_core ptg_eval_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         DEPS ptg_harness ptg_record_core ptg_eval_core ptg_components
          LABELS "components" TIMEOUT 300)
 target_compile_definitions(components_tof_components_test
                            PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -73,7 +73,7 @@ ptg_test(components_marker_fusion_test SOURCES marker_fusion_test.cpp
          DEPS ptg_marker_fusion ptg_marker_model LABELS "components;sanitize")
 # marker.tag_detector and marker.fusion on the harness: poses against the truth, bad input.
 ptg_test(components_marker_components_test SOURCES marker_components_test.cpp
-         DEPS ptg_harness ptg_record_core ptg_eval_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         DEPS ptg_harness ptg_record_core ptg_eval_core ptg_components
          LABELS "components" TIMEOUT 300)
 target_compile_definitions(components_marker_components_test
                            PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -82,6 +82,6 @@ ptg_test(components_api_test SOURCES component_api_test.cpp DEPS ptg_component_a
          LABELS "components;sanitize")
 # Every example graph's components built through their factories with the graph's params.
 ptg_test(components_every_component_builds_test SOURCES every_component_builds_test.cpp
-         DEPS ptg_harness "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>" LABELS "components" TIMEOUT 300)
+         DEPS ptg_harness ptg_components LABELS "components" TIMEOUT 300)
 target_compile_definitions(components_every_component_builds_test
                            PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

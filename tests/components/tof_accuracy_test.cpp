@@ -1,4 +1,4 @@
-// The ToF propagator (seed 000) on the simulator: the offline replay (components/tof/sim_replay),
+// The ToF propagator (seed 000) on the simulator: the offline replay (tools/pteval/tof_replay),
 // scored per pixel against the person labels of each frame. The goal at 1 s delay on the
 // evaluation scene, beside the Kinect and on the narrow pmd_s3 with two people; 5 s late with and
 // without the refinement inside the propagation; two people keep their ids; ToF cameras opposite
@@ -10,7 +10,7 @@
 #include <map>
 
 #include "components/sim/scenario_file.hpp"
-#include "components/tof/sim_replay.hpp"
+#include "tools/pteval/tof_replay.hpp"
 
 namespace ptg::tof {
 namespace {

@@ -1,14 +1,14 @@
 ptg_test(graph_dds_test SOURCES dds_test.cpp DEPS ptg_dds LABELS "runtime;sanitize" TIMEOUT 300 FASTDDS)
 ptg_test(graph_loader_test SOURCES loader_test.cpp DEPS ptg_graph LABELS "graph;sanitize")
 ptg_test(graph_golden_test SOURCES golden_test.cpp
-         DEPS ptg_graph "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>" LABELS "graph;sanitize")
+         DEPS ptg_graph ptg_components LABELS "graph;sanitize")
 target_compile_definitions(graph_golden_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(graph_schema_test SOURCES schema_test.cpp
-         DEPS ptg_graph ptg_process "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         DEPS ptg_graph ptg_process ptg_components
          LABELS "graph" TIMEOUT 300)
 target_compile_definitions(graph_schema_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(graph_registry_test SOURCES registry_test.cpp
-         DEPS ptg_graph "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>" LABELS "graph;sanitize")
+         DEPS ptg_graph ptg_components LABELS "graph;sanitize")
 target_compile_definitions(graph_registry_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ptg_test(runtime_executor_test SOURCES executor_test.cpp DEPS ptg_runtime
          LABELS "runtime;sanitize")
@@ -23,18 +23,18 @@ ptg_test(runtime_latency_test SOURCES latency_test.cpp DEPS ptg_runtime LABELS "
 ptg_test(runtime_status_table_test SOURCES status_table_test.cpp DEPS ptg_runtime LABELS "runtime")
 ptg_test(runtime_liveness_test SOURCES liveness_test.cpp DEPS ptg_runtime LABELS "runtime;sanitize")
 ptg_test(runtime_host_test SOURCES host_runtime_test.cpp
-         DEPS ptg_runtime "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         DEPS ptg_runtime ptg_components
          LABELS "runtime;sanitize" TIMEOUT 300 FASTDDS)
 ptg_test(graph_calibration_test SOURCES calibration_test.cpp DEPS ptg_graph LABELS "graph;sanitize")
 ptg_test(graph_inventory_test SOURCES inventory_test.cpp DEPS ptg_graph LABELS "graph;sanitize")
 # The deterministic harness of component tests (graph/harness): no DDS, a manual clock.
 ptg_test(graph_harness_test SOURCES harness_test.cpp
-         DEPS ptg_harness "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>" LABELS "graph;sanitize")
+         DEPS ptg_harness ptg_components LABELS "graph;sanitize")
 ptg_test(graph_host_bindings_test SOURCES host_bindings_test.cpp
-         DEPS ptg_graph "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>" LABELS "graph;sanitize")
+         DEPS ptg_graph ptg_components LABELS "graph;sanitize")
 target_compile_definitions(graph_host_bindings_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The README tables of ports and params, generated from the contracts.
 ptg_test(graph_readme_tables_test SOURCES readme_tables_test.cpp
-         DEPS ptg_graph ptg_test_support "$<LINK_LIBRARY:WHOLE_ARCHIVE,ptg_components>"
+         DEPS ptg_graph ptg_test_support ptg_components
          LABELS "graph;sanitize")
 target_compile_definitions(graph_readme_tables_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,2 +1,2 @@
 # The command-line programs' shared pieces: option tables, manual pages, exit statuses.
-ptg_library(ptg_cli SOURCES options.cpp text.cpp manual.cpp)
+ptg_library(ptg_cli SOURCES options.cpp text.cpp manual.cpp HEADERS exit_codes.hpp)

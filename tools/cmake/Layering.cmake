@@ -1,6 +1,6 @@
 # The layering, enforced by the build. Every library of ours (ptg_library) owns its headers: the
 # one of each source's name (foo.cpp -> foo.hpp or foo.h), the others of its folders when it is
-# the only library there, and those it lists as HEADERS. Each `#include "..."` in a library's
+# the only library there (outside tools/), and those it lists as HEADERS. Each `#include "..."` in a library's
 # sources and headers must name a header of that library or of one it links (DEPS, PRIVATE_DEPS,
 # and transitively their DEPS); each `#include <...>` of a third-party package needs that
 # package's ptg::dep target among them. So a core that includes an adapter, graph/ or DDS, or an
@@ -17,23 +17,33 @@ set(PTG_LAYERING_EXTERNAL
     "pcl/=pcl" "opencv2/=opencv" "apriltag/=apriltag" "Eigen/=eigen" "OpenNI.h=openni2"
     "gtest/=gtest" "gmock/=gtest" "benchmark/=benchmark")
 
+# Where one family's adapters use another family's code, with why; every other edge between
+# families goes through api, files, util or idl.
+set(PTG_LAYERING_FAMILY_USES
+    # pteval's flow metrics count a crossing at the instant the flow counter does.
+    "eval>counter")
+
 # Called by ptg_library: records the library, its sources and its listed headers.
 function(ptg_layering_add name)
   cmake_parse_arguments(ARG "" "" "SOURCES;HEADERS" ${ARGN})
   set(files)
+  set(sources)
   foreach(f IN LISTS ARG_SOURCES ARG_HEADERS)
     get_filename_component(abs "${f}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
     # Generated sources are made by the build, after the check: their generators are ours.
     string(FIND "${abs}" "${PROJECT_BINARY_DIR}/" generated)
     if(NOT generated EQUAL 0)
       list(APPEND files ${abs})
+      if(f IN_LIST ARG_SOURCES)
+        list(APPEND sources ${abs})
+      endif()
     endif()
   endforeach()
   if(NOT files)
     return()
   endif()
   set_property(GLOBAL APPEND PROPERTY PTG_LAYERED_TARGETS ${name})
-  set_property(TARGET ${name} PROPERTY PTG_LAYERING_SOURCES ${ARG_SOURCES})
+  set_property(TARGET ${name} PROPERTY PTG_LAYERING_SOURCES ${sources})
   set_property(TARGET ${name} PROPERTY PTG_LAYERING_FILES ${files})
   set_property(TARGET ${name} PROPERTY PTG_LAYERING_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 endfunction()
@@ -121,16 +131,22 @@ function(_ptg_layering_rule from_layer from_family to what out)
     _ptg_layering_family(${tfirst} to_family)
     set(allowed_core core)
     set(allowed_idl idl)
-    set(allowed_api idl)
-    set(allowed_files)
+    set(allowed_api api idl)
+    set(allowed_files files)
     set(allowed_adapter adapter core api files idl)
     set(allowed_graph graph api files idl)
     set(allowed_tools tools graph adapter core api files idl)
+    set(shared_families util api files idl)
     if(NOT to_layer IN_LIST allowed_${from_layer})
       set(why "${from_layer} code may not depend on ${to_layer} code")
     elseif(from_layer STREQUAL "core" AND NOT to_family STREQUAL from_family
            AND NOT to_family STREQUAL "util")
       set(why "a core reaches only its family's cores and util's shared algorithms")
+    elseif(from_layer STREQUAL "adapter" AND NOT to_family STREQUAL from_family
+           AND NOT to_family IN_LIST shared_families
+           AND NOT "${from_family}>${to_family}" IN_LIST PTG_LAYERING_FAMILY_USES)
+      set(why "a family reaches another family's code only where PTG_LAYERING_FAMILY_USES "
+              "says so (tools/cmake/Layering.cmake)")
     endif()
   endif()
   if(why)
@@ -156,8 +172,7 @@ function(ptg_layering_finish)
     get_target_property(tdir ${t} PTG_LAYERING_DIR)
     get_target_property(sources ${t} PTG_LAYERING_SOURCES)
     foreach(s IN LISTS sources)
-      get_filename_component(sdir ${s} DIRECTORY)
-      get_filename_component(abs "${sdir}" ABSOLUTE BASE_DIR "${tdir}")
+      get_filename_component(abs "${s}" DIRECTORY)
       set_property(GLOBAL APPEND PROPERTY "PTG_DIR_LIBS_${abs}" ${t})
       list(APPEND dir_libraries ${abs})
     endforeach()
@@ -184,7 +199,10 @@ function(ptg_layering_finish)
     get_property(libs GLOBAL PROPERTY "PTG_DIR_LIBS_${d}")
     list(REMOVE_DUPLICATES libs)
     list(LENGTH libs n)
-    if(n EQUAL 1)
+    # A program's folder (tools/) holds the program's own headers too: there each library owns
+    # only the headers of its sources' names.
+    string(FIND "${d}" "${PROJECT_SOURCE_DIR}/tools/" in_tools)
+    if(n EQUAL 1 AND NOT in_tools EQUAL 0)
       file(GLOB headers ${d}/*.hpp ${d}/*.h)
       get_property(owned GLOBAL PROPERTY "PTG_OWNED_${libs}")
       list(APPEND owned ${headers})

@@ -22,8 +22,8 @@
 #include "components/eval/core/report.hpp"
 #include "components/sim/core/truth.hpp"
 #include "components/sim/scenario_file.hpp"
-#include "components/tof/sim_replay.hpp"
 #include "tools/pteval/common.hpp"
+#include "tools/pteval/tof_replay.hpp"
 
 namespace ptg::pteval {
 

@@ -1,4 +1,4 @@
-#include "components/tof/sim_replay.hpp"
+#include "tools/pteval/tof_replay.hpp"
 
 #include <algorithm>
 #include <chrono>

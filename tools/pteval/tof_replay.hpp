@@ -1,7 +1,7 @@
 // The ToF propagator on a simulated scenario, offline and deterministic: the ToF camera's frames
 // at its own rate, the ground truth `delay_s` late, each frame's segmentation scored against the
 // simulator's person labels of that very frame (seed 000's evaluation, section 4). Used by
-// `pteval tof`, the propagator's tests and its benchmark; no runtime, no DDS, simulated time.
+// `pteval tof` and the propagator's accuracy test; no runtime, no DDS, simulated time.
 #pragma once
 
 #include <cstdint>
