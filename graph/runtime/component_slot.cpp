@@ -33,18 +33,30 @@ void SlotSetup::every(std::chrono::nanoseconds period, component::TickHandler ti
   timers.push_back({period.count(), std::move(tick)});
 }
 
-void SlotSetup::add_input(std::string_view input, std::type_index /*type*/,
-                          std::string_view type_name, component::ErasedHandler handler) {
-  const auto* spec = def_.contract->find_input(std::string(input));
+namespace {
+
+// A port that `def`'s code uses: declared by its contract, of the type the code gives it.
+void check_port(const graph::ResolvedComponent& def, std::string_view port,
+                std::string_view type_name, bool input) {
+  const std::string name(port);
+  const auto* spec = input ? def.contract->find_input(name) : def.contract->find_output(name);
+  const char* direction = input ? "input" : "output";
   if (spec == nullptr) {
-    throw component::PortError("component " + def_.name + " (" + def_.type +
-                               ") has no input port '" + std::string(input) + "'");
+    throw component::PortError("component " + def.name + " (" + def.type + ") has no " + direction +
+                               " port '" + name + "'");
   }
   if (spec->message_type != type_name) {
-    throw component::PortError("component " + def_.name + ": input '" + std::string(input) +
-                               "' carries " + spec->message_type + ", the handler takes " +
-                               std::string(type_name));
+    throw component::PortError(
+        "component " + def.name + ": " + direction + " '" + name + "' carries " +
+        spec->message_type + (input ? ", the handler takes " : ", not ") + std::string(type_name));
   }
+}
+
+}  // namespace
+
+void SlotSetup::add_input(std::string_view input, std::type_index /*type*/,
+                          std::string_view type_name, component::ErasedHandler handler) {
+  check_port(def_, input, type_name, true);
   handlers[std::string(input)] = std::move(handler);
 }
 
@@ -94,16 +106,7 @@ std::uint64_t SlotContext::next_sequence(std::string_view port) {
 
 void SlotContext::emit_erased(std::string_view port, std::type_index /*type*/,
                               std::string_view type_name, SharedAny message) {
-  const auto* spec = def_.contract->find_output(std::string(port));
-  if (spec == nullptr) {
-    throw component::PortError("component " + def_.name + " (" + def_.type +
-                               ") has no output port '" + std::string(port) + "'");
-  }
-  if (spec->message_type != type_name) {
-    throw component::PortError("component " + def_.name + ": output '" + std::string(port) +
-                               "' carries " + spec->message_type + ", not " +
-                               std::string(type_name));
-  }
+  check_port(def_, port, type_name, false);
   publish(port, message);
 }
 

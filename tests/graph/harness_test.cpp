@@ -51,6 +51,21 @@ class Batcher final : public Component {
   std::vector<msg::Probe> held_;
 };
 
+// Emits on a port its contract does not declare (a string port, misspelt).
+class Misspelt final : public Component {
+ public:
+  explicit Misspelt(Setup& setup) {
+    setup.on(kIn, [](const msg::Probe& p, Context& ctx) { ctx.emit("outt", p); });
+  }
+};
+
+Contract misspelt() {
+  return Contract("test.misspelt", "emits on a port it does not declare")
+      .input(kIn, "probes")
+      .output(kOut, traffic::per_input_message(100, "in"), "never sent")
+      .implementation<Misspelt>();
+}
+
 Contract faulty() {
   return Contract("test.faulty", "forwards probes, throws on one")
       .input(kIn, "probes")
@@ -68,6 +83,7 @@ Contract batcher() {
 
 }  // namespace
 PTG_REGISTER_COMPONENT(faulty)
+PTG_REGISTER_COMPONENT(misspelt)
 PTG_REGISTER_COMPONENT(batcher)
 }  // namespace ptg::component
 
@@ -194,6 +210,19 @@ TEST_F(Harness, AFailingComponentStopsAloneAndIsLoggedAsTheRuntimeLogsIt) {
       << h.log();
   h.stop();
   EXPECT_NE(h.log().find("6 message(s) reached a component that was not running"),
+            std::string::npos)
+      << h.log();
+}
+
+TEST_F(Harness, APortTheContractDoesNotDeclareStopsTheComponentNamingIt) {
+  harness::GraphHarness h(load(
+      std::string(kSourceToRelay) +
+      "  misspelt: { type: test.misspelt, host: b, inputs: { in: raw }, outputs: { out: o } }\n"));
+  h.start();
+  h.run_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(h.running("misspelt"));
+  EXPECT_NE(h.log().find("component misspelt (test.misspelt) failed: component misspelt "
+                         "(test.misspelt) has no output port 'outt'"),
             std::string::npos)
       << h.log();
 }
