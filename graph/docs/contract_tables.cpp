@@ -54,7 +54,7 @@ std::string contract_table(const component::Contract& c) {
     std::string value = "(required)";
     if (p.default_value) {
       value = component::to_string(*p.default_value);
-      value = value.empty() ? "\"\"" : "`" + value + "`";
+      value = value.empty() ? std::string("\"\"") : "`" + value.append("`");
     }
     row({"param", "`" + p.name + "`", component::kind_name(p.kind), value, p.unit, limits_of(p),
          p.doc});

@@ -393,7 +393,7 @@ std::vector<SharedAny> GraphHarness::tapped_erased(const std::string& topic,
 }
 
 void GraphHarness::inject_erased(const std::string& topic, std::string_view type,
-                                 SharedAny message) {
+                                 const SharedAny& message) {
   const auto t = impl_->graph.topics.find(topic);
   if (t == impl_->graph.topics.end() || t->second.type != type) {
     throw HarnessError("inject: topic '" + topic + "' does not carry " + std::string(type));

@@ -112,7 +112,7 @@ class GraphHarness {
 
  private:
   std::vector<SharedAny> tapped_erased(const std::string& topic, std::string_view type) const;
-  void inject_erased(const std::string& topic, std::string_view type, SharedAny message);
+  void inject_erased(const std::string& topic, std::string_view type, const SharedAny& message);
   std::unique_ptr<Impl> impl_;
 };
 
