@@ -3,7 +3,7 @@
 # What every file reader shares, below graph/ and the components' own file readers alike:
 # diagnostics (file:line:column, key, message, hint; load_or_throw), and for the YAML readers
 # where a node is (yaml-cpp in that header only).
-ptg_library(ptg_files SOURCES files/diagnostics.cpp)
+ptg_library(ptg_files SOURCES files/diagnostics.cpp files/scalar_kind.cpp)
 ptg_library(ptg_files_yaml SOURCES files/yaml_reading.cpp DEPS ptg_files ptg::dep::yaml)
 ptg_library(ptg_component_api SOURCES api/contract.cpp api/registry.cpp api/component.cpp
   DEPS ptg_msgs ptg::dep::eigen)

@@ -221,33 +221,40 @@ const ParamSpec* Contract::find_param(const std::string& name) const {
 
 namespace traffic {
 
-double input_rate(const InputRates& rates, const std::string& input) {
-  const auto it = rates.find(input);
-  return it == rates.end() ? 0.0 : it->second;
+double input_rate(const InputTraffic& inputs, const std::string& input) {
+  const auto it = inputs.find(input);
+  return it == inputs.end() ? 0.0 : it->second.messages_per_second;
 }
 
 TrafficModel at_param_rate(double bytes_per_message, std::string rate_param) {
-  return [bytes_per_message, rate_param](const Params& p, const InputRates&) {
+  return [bytes_per_message, rate_param](const Params& p, const InputTraffic&) {
     return Traffic{bytes_per_message, p.number(rate_param)};
   };
 }
 
 TrafficModel image(std::string width_param, std::string height_param, double bytes_per_pixel,
                    std::string rate_param) {
-  return [=](const Params& p, const InputRates&) {
+  return [=](const Params& p, const InputTraffic&) {
     return Traffic{kHeaderBytes + p.number(width_param) * p.number(height_param) * bytes_per_pixel,
                    p.number(rate_param)};
   };
 }
 
 TrafficModel per_input_message(double bytes_per_message, std::string input) {
-  return [bytes_per_message, input](const Params&, const InputRates& rates) {
-    return Traffic{bytes_per_message, input_rate(rates, input)};
+  return [bytes_per_message, input](const Params&, const InputTraffic& inputs) {
+    return Traffic{bytes_per_message, input_rate(inputs, input)};
+  };
+}
+
+TrafficModel forwarded(std::string input) {
+  return [input](const Params&, const InputTraffic& inputs) {
+    const auto it = inputs.find(input);
+    return it == inputs.end() ? Traffic{} : it->second;
   };
 }
 
 TrafficModel fixed(double bytes_per_message, double messages_per_second) {
-  return [=](const Params&, const InputRates&) {
+  return [=](const Params&, const InputTraffic&) {
     return Traffic{bytes_per_message, messages_per_second};
   };
 }

@@ -58,9 +58,10 @@ struct Traffic {
   double mbit_per_second() const { return bytes_per_message * messages_per_second * 8e-6; }
 };
 
-// Messages per second arriving on each input port, from the writers' models.
-using InputRates = std::map<std::string, double>;
-using TrafficModel = std::function<Traffic(const Params&, const InputRates&)>;
+// What arrives on each input port, from the models of its topic's writers: messages per second
+// and their mean size. The planner computes it writers first, so a model may pass it on.
+using InputTraffic = std::map<std::string, Traffic>;
+using TrafficModel = std::function<Traffic(const Params&, const InputTraffic&)>;
 
 struct PortSpec {
   std::string name;
@@ -172,7 +173,7 @@ namespace traffic {
 // Header and CDR framing of a message: stamps, names, lengths (added to payload estimates).
 inline constexpr double kHeaderBytes = 192;
 // Messages per second arriving on `input`; 0 when it is not connected.
-double input_rate(const InputRates& rates, const std::string& input);
+double input_rate(const InputTraffic& inputs, const std::string& input);
 
 // A fixed message size at the rate given by a param (e.g. "fps").
 TrafficModel at_param_rate(double bytes_per_message, std::string rate_param);
@@ -181,6 +182,9 @@ TrafficModel image(std::string width_param, std::string height_param, double byt
                    std::string rate_param);
 // One message of about `bytes_per_message` per message arriving on `input`.
 TrafficModel per_input_message(double bytes_per_message, std::string input);
+// What arrives on `input`, passed on: a relay, a filter, a throttle up to its rate. A graph that
+// routes a stream through such a component carries the stream's own size and rate onward.
+TrafficModel forwarded(std::string input);
 // A fixed size at a fixed rate (heartbeats, status).
 TrafficModel fixed(double bytes_per_message, double messages_per_second);
 }  // namespace traffic

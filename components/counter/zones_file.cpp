@@ -1,8 +1,6 @@
 #include "components/counter/zones_file.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "components/files/yaml_reading.hpp"
@@ -12,16 +10,15 @@ namespace {
 
 constexpr std::uintmax_t kMaxBytes = 1 << 20;
 
-Polygon read_polygon(const YAML::Node& node, const std::string& key, const std::string& file,
-                     files::Diagnostics& diags) {
+Polygon read_polygon(const YAML::Node& node, const std::string& key,
+                     const files::YamlDocument& yaml, files::Diagnostics& diags) {
   Polygon p;
   if (!node) {
-    diags.error({file, 0, 0}, key, "missing: expected a polygon [[x, y], ...] in metres");
+    diags.error({yaml.file(), 0, 0}, key, "missing: expected a polygon [[x, y], ...] in metres");
     return p;
   }
   if (!node.IsSequence()) {
-    diags.error(files::location(file, node.Mark()), key,
-                "expected a list of [x, y] points in metres");
+    diags.error(yaml.at(node.Mark()), key, "expected a list of [x, y] points in metres");
     return p;
   }
   for (std::size_t i = 0; i < node.size(); ++i) {
@@ -33,12 +30,10 @@ Polygon read_polygon(const YAML::Node& node, const std::string& key, const std::
       if (!std::isfinite(point.x) || !std::isfinite(point.y)) throw YAML::Exception(v.Mark(), "");
       p.vertices.push_back(point);
     } catch (const YAML::Exception&) {
-      diags.error(files::location(file, v.Mark()), where,
-                  "expected a point [x, y] of two finite numbers (m)");
+      diags.error(yaml.at(v.Mark()), where, "expected a point [x, y] of two finite numbers (m)");
     }
   }
-  if (const auto problem = polygon_problem(p))
-    diags.error(files::location(file, node.Mark()), key, *problem);
+  if (const auto problem = polygon_problem(p)) diags.error(yaml.at(node.Mark()), key, *problem);
   return p;
 }
 
@@ -47,29 +42,28 @@ Polygon read_polygon(const YAML::Node& node, const std::string& key, const std::
 Zones parse_zones(const std::string& text, const std::string& file,
                   files::Diagnostics& diagnostics) {
   Zones z;
-  try {
-    const YAML::Node root = YAML::Load(text);
-    if (!root.IsMap()) {
-      diagnostics.error(files::location(file, root.Mark()), "", "expected a map with keys a and b");
-      return z;
+  const auto yaml =
+      files::parse_yaml(file, text, "zones file", {.max_bytes = kMaxBytes}, diagnostics);
+  if (!yaml) return z;
+  const YAML::Node& root = yaml->root();
+  if (!root.IsMap()) {
+    diagnostics.error(yaml->at(root.Mark()), "", "expected a map with keys a and b");
+    return z;
+  }
+  for (const auto& kv : root) {
+    const auto k = kv.first.Scalar();
+    if (k != "a" && k != "b") {
+      diagnostics.error(yaml->at(kv.first.Mark()), k, "unknown key '" + k + "'",
+                        files::suggestion(k, {"a", "b"}));
     }
-    for (const auto& kv : root) {
-      const auto k = kv.first.Scalar();
-      if (k != "a" && k != "b") {
-        diagnostics.error(files::location(file, kv.first.Mark()), k, "unknown key '" + k + "'",
-                          files::suggestion(k, {"a", "b"}));
-      }
+  }
+  const std::size_t before = diagnostics.errors();
+  z.a = read_polygon(root["a"], "a", *yaml, diagnostics);
+  z.b = read_polygon(root["b"], "b", *yaml, diagnostics);
+  if (diagnostics.errors() == before) {
+    if (const auto problem = zones_problem(z)) {
+      diagnostics.error(yaml->at(root["b"].Mark()), "b", *problem);
     }
-    const std::size_t before = diagnostics.errors();
-    z.a = read_polygon(root["a"], "a", file, diagnostics);
-    z.b = read_polygon(root["b"], "b", file, diagnostics);
-    if (diagnostics.errors() == before) {
-      if (const auto problem = zones_problem(z)) {
-        diagnostics.error(files::location(file, root["b"].Mark()), "b", *problem);
-      }
-    }
-  } catch (const YAML::Exception& e) {
-    diagnostics.error(files::location(file, e.mark), "", e.msg);
   }
   return z;
 }

@@ -677,13 +677,13 @@ Contract users() {
              "users' floor positions in the world frame")
       .output(
           kUserClouds,
-          [](const Params& params, const InputRates& rates) {
+          [](const Params& params, const InputTraffic& inputs) {
             // A person's visible surface is about 1.0 m^2: one point per cloud_voxel_m^2, 12
             // bytes each, for up to 4 people.
             const double v = users_params().from(params).cloud_voxel_m;
             const double points = std::min(8192.0, 1.0 / (v * v));
             return Traffic{traffic::kHeaderBytes + 4 * points * 12,
-                           traffic::input_rate(rates, std::string(kDepth.name))};
+                           traffic::input_rate(inputs, std::string(kDepth.name))};
           },
           "each user's downsampled cloud in the world frame")
       .params(users_params())

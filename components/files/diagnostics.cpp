@@ -1,6 +1,7 @@
 #include "components/files/diagnostics.hpp"
 
 #include <algorithm>
+#include <array>
 #include <fstream>
 #include <sstream>
 #include <tuple>
@@ -87,21 +88,48 @@ std::optional<std::string> read_config_file(const std::filesystem::path& file,
                                             Diagnostics& diagnostics) {
   std::error_code ec;
   const std::string name(what);
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    diagnostics.error(
-        {file.string(), 0, 0}, "",
-        std::filesystem::exists(file, ec) ? "not a regular file" : name + " does not exist");
+  const auto status = std::filesystem::status(file, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    diagnostics.error({file.string(), 0, 0}, "", name + " does not exist");
     return std::nullopt;
   }
-  if (std::filesystem::file_size(file, ec) > max_bytes) {
+  if (std::filesystem::is_directory(status)) {
+    diagnostics.error({file.string(), 0, 0}, "", "a directory, expected a " + name);
+    return std::nullopt;
+  }
+  // Never trust the size the file system reports: /dev/zero, a pipe or a file that grows while
+  // it is read have no size or the wrong one. Read at most one byte past the limit.
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    diagnostics.error({file.string(), 0, 0}, "", "cannot open the " + name + " for reading");
+    return std::nullopt;
+  }
+  std::string text;
+  std::array<char, 1 << 16> chunk{};
+  while (in && text.size() <= max_bytes) {
+    in.read(chunk.data(), static_cast<std::streamsize>(
+                              std::min<std::uintmax_t>(chunk.size(), max_bytes + 1 - text.size())));
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  if (text.size() > max_bytes) {
     diagnostics.error({file.string(), 0, 0}, "",
-                      name + " is over " + std::to_string(max_bytes >> 20) + " MiB");
+                      name + " is longer than " + size_text(max_bytes) +
+                          ": stopped reading there; is this the right file?");
     return std::nullopt;
   }
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  if (in.bad()) {
+    diagnostics.error({file.string(), 0, 0}, "", "cannot read the " + name);
+    return std::nullopt;
+  }
+  return text;
+}
+
+std::string size_text(std::uintmax_t bytes) {
+  if (bytes >= (1U << 20U) && bytes % (1U << 20U) == 0)
+    return std::to_string(bytes >> 20U) + " MiB";
+  if (bytes >= (1U << 10U) && bytes % (1U << 10U) == 0)
+    return std::to_string(bytes >> 10U) + " KiB";
+  return std::to_string(bytes) + " bytes";
 }
 
 }  // namespace ptg::files

@@ -52,12 +52,16 @@ class Diagnostics {
 
 std::string format(const Diagnostic& d);
 
-// The text of a configuration file (a scenario, a zones file) of at most `max_bytes`, or
-// nullopt with the reason added to `diagnostics` as FILE: error ("zones file does not exist").
-// `what` names the kind of file in the message.
+// The text of a configuration file (a graph, a scenario, a zones file) of at most `max_bytes`,
+// or nullopt with the reason added to `diagnostics` as FILE: error ("zones file does not
+// exist"). Any readable file that is not a directory (a pipe, /dev/stdin) is read, never more
+// than max_bytes + 1 bytes of it. `what` names the kind of file in the message.
 std::optional<std::string> read_config_file(const std::filesystem::path& file,
                                             std::uintmax_t max_bytes, std::string_view what,
                                             Diagnostics& diagnostics);
+
+// "1 MiB", "64 KiB", "300 bytes".
+std::string size_text(std::uintmax_t bytes);
 
 // What `load(file, diagnostics)` returns, or std::runtime_error with every diagnostic when it
 // reported an error: for a component, whose construction then fails with the file's errors.

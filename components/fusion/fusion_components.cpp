@@ -155,7 +155,7 @@ Contract fusion_users() {
       .input(kUsers, "per-camera user clouds, world frame")
       .output(
           kFused,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             const auto p = users_fusion_params().from(params);
             // At most 8192 points of 12 bytes per person (the message's bound).
             return Traffic{traffic::kHeaderBytes + static_cast<double>(p.max_people) * 8192 * 12,

@@ -16,11 +16,11 @@ constexpr std::uintmax_t kMaxBytes = 1 << 20;
 
 class Reader {
  public:
-  Reader(std::string file, files::Diagnostics& diags) : file_(std::move(file)), diags_(diags) {}
+  Reader(const files::YamlDocument& yaml, files::Diagnostics& diags) : yaml_(yaml), diags_(diags) {}
 
   void error(const YAML::Node& node, const std::string& key, const std::string& message,
              const std::string& hint = {}) {
-    diags_.error(files::location(file_, node.Mark()), key, message, hint);
+    diags_.error(yaml_.at(node.Mark()), key, message, hint);
   }
 
   void only_keys(const YAML::Node& map, const std::string& where,
@@ -32,7 +32,7 @@ class Reader {
         std::string key = where;
         if (!key.empty()) key += '.';
         key += k;
-        diags_.error(files::location(file_, kv.first.Mark()), key, "unknown key '" + k + "'",
+        diags_.error(yaml_.at(kv.first.Mark()), key, "unknown key '" + k + "'",
                      files::suggestion(k, known));
       }
     }
@@ -125,7 +125,7 @@ class Reader {
     return {buf.data(), end};
   }
 
-  std::string file_;
+  const files::YamlDocument& yaml_;
   files::Diagnostics& diags_;
 };
 
@@ -134,12 +134,14 @@ class Reader {
 CubeModel parse_cube_model(const std::string& text, const std::string& file,
                            files::Diagnostics& diagnostics) {
   CubeModel model;
-  Reader r(file, diagnostics);
+  const auto yaml =
+      files::parse_yaml(file, text, "cube model file", {.max_bytes = kMaxBytes}, diagnostics);
+  if (!yaml) return model;
+  Reader r(*yaml, diagnostics);
   try {
-    const YAML::Node root = YAML::Load(text);
+    const YAML::Node& root = yaml->root();
     if (!root.IsMap()) {
-      diagnostics.error(files::location(file, root.Mark()), "",
-                        "expected a map with tag_size_m and tags");
+      diagnostics.error(yaml->at(root.Mark()), "", "expected a map with tag_size_m and tags");
       return model;
     }
     r.only_keys(
@@ -162,10 +164,9 @@ CubeModel parse_cube_model(const std::string& text, const std::string& file,
 
     const auto tags = root["tags"];
     if (!tags || !tags.IsSequence() || tags.size() == 0) {
-      diagnostics.error(
-          tags ? files::location(file, tags.Mark()) : files::SourceLocation{file, 0, 0}, "tags",
-          "expected a list of tags: - { id: N, face: front|left|back|right|top } "
-          "or - { id: N, position: [x, y, z], rpy_deg: [r, p, y] }");
+      diagnostics.error(tags ? yaml->at(tags.Mark()) : files::SourceLocation{file, 0, 0}, "tags",
+                        "expected a list of tags: - { id: N, face: front|left|back|right|top } "
+                        "or - { id: N, position: [x, y, z], rpy_deg: [r, p, y] }");
     } else {
       for (std::size_t i = 0; i < tags.size(); ++i) {
         const auto& t = tags[i];
@@ -236,7 +237,7 @@ CubeModel parse_cube_model(const std::string& text, const std::string& file,
       for (const auto& p : model.problems()) diagnostics.error({file, 0, 0}, "", p);
     }
   } catch (const YAML::Exception& e) {
-    diagnostics.error(files::location(file, e.mark), "", e.msg);
+    diagnostics.error(yaml->at(e.mark), "", e.msg);  // a value yaml-cpp could not convert
   }
   return model;
 }

@@ -468,11 +468,11 @@ Contract fusion() {
               "the robot's pose in the world at each fix (pose_frame), with covariance")
       .output(
           kTransforms,
-          [](const Params& params, const InputRates& rates) {
+          [](const Params& params, const InputTraffic& inputs) {
             const auto p = cube_fusion_params().from(params);
             // One message per fix or prediction, and one per odometry sample between fixes.
             return Traffic{traffic::kHeaderBytes + 4 * 180,
-                           p.rate_hz + traffic::input_rate(rates, std::string(kOdometry.name))};
+                           p.rate_hz + traffic::input_rate(inputs, std::string(kOdometry.name))};
           },
           "world -> cube (dynamic), cube -> chassis -> robot cameras (static)")
       .params(cube_fusion_params())

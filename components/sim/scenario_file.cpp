@@ -29,12 +29,12 @@ std::string number_text(double x) {
 // pass reports every mistake of the file.
 class ScenarioReader {
  public:
-  ScenarioReader(std::string file, files::Diagnostics& diagnostics)
-      : file_(std::move(file)), diags_(diagnostics) {}
+  ScenarioReader(const files::YamlDocument& yaml, files::Diagnostics& diagnostics)
+      : yaml_(yaml), diags_(diagnostics) {}
 
   Scenario read(const YAML::Node& root) {
     Scenario s;
-    s.file = file_;
+    s.file = yaml_.file();
     if (!root.IsMap()) {
       error(root, "", "expected a mapping with name, room, cameras and people");
       return s;
@@ -64,7 +64,7 @@ class ScenarioReader {
   }
 
  private:
-  files::SourceLocation at(const YAML::Node& node) const { return files::location(file_, node); }
+  files::SourceLocation at(const YAML::Node& node) const { return yaml_.at(node); }
   void error(const YAML::Node& node, const std::string& key, const std::string& message,
              const std::string& hint = {}) {
     diags_.error(at(node), key, message, hint);
@@ -771,7 +771,7 @@ class ScenarioReader {
     }
   }
 
-  std::string file_;
+  const files::YamlDocument& yaml_;
   files::Diagnostics& diags_;
   Eigen::Vector3d room_{8, 6, 3};
   std::uint64_t camera_count_ = 0;
@@ -782,11 +782,14 @@ class ScenarioReader {
 
 Scenario parse_scenario(const std::string& text, const std::string& file,
                         files::Diagnostics& diagnostics) {
+  // Crowds and waypoint lists make scenarios longer than other configuration files.
+  const auto yaml = files::parse_yaml(
+      file, text, "scenario file", {.max_bytes = kMaxBytes, .max_nodes = 1'000'000}, diagnostics);
+  if (!yaml) return {};
   try {
-    const YAML::Node root = YAML::Load(text);
-    return ScenarioReader(file, diagnostics).read(root);
-  } catch (const YAML::Exception& e) {
-    diagnostics.error(files::location(file, e.mark), "", e.msg);
+    return ScenarioReader(*yaml, diagnostics).read(yaml->root());
+  } catch (const YAML::Exception& e) {  // a value yaml-cpp could not convert
+    diagnostics.error(yaml->at(e.mark), "", e.msg);
     return {};
   }
 }

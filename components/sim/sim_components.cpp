@@ -274,21 +274,21 @@ Contract sim_rgbd() {
   return Contract("sim.rgbd", "simulated RGB-D camera (Kinect v1 or v2) rendering a scenario")
       .output(
           kDepth,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             const auto c = planned_camera(sim_rgbd_params().from(params));
             return Traffic{kHeader + pixels(c.depth) * 2, c.fps};
           },
           "16UC1 depth in millimetres, 0 = invalid; stamp = acquisition")
       .output(
           kRgb,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             const auto c = planned_camera(sim_rgbd_params().from(params));
             return Traffic{kHeader + pixels(c.rgb) * 3, c.fps};
           },
           "rgb8 colour image")
       .output(
           kCloud,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             const auto p = sim_rgbd_params().from(params);
             const auto c = planned_camera(p);
             return Traffic{p.publish_cloud ? kHeader + pixels(c.depth) * 15 : 0, c.fps};
@@ -296,13 +296,13 @@ Contract sim_rgbd() {
           "organized cloud in the optical frame, xyz + rgb, NaN where depth is invalid")
       .output(
           kCameraInfo,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             return Traffic{400, planned_camera(sim_rgbd_params().from(params)).fps};
           },
           "depth intrinsics")
       .output(
           kRgbCameraInfo,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             return Traffic{400, planned_camera(sim_rgbd_params().from(params)).fps};
           },
           "colour intrinsics (a Kinect v2's 1920x1080 differ from its depth's)")
@@ -411,14 +411,14 @@ Contract sim_tof() {
   return Contract("sim.tof", "simulated time-of-flight camera (PMD/Mesa class), depth + amplitude")
       .output(
           kTofFrame,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             const auto c = planned_camera(sim_camera_params().from(params));
             return Traffic{kHeader + pixels(c.depth) * (4 + 2 + 12), c.fps};
           },
           "depth (m, NaN = invalid), amplitude and organized points in the optical frame")
       .output(
           kTruthMask,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             const auto c = planned_camera(sim_camera_params().from(params));
             return Traffic{kHeader + pixels(c.depth) * 1.5, c.fps};
           },
@@ -453,14 +453,14 @@ Contract sim_rgb() {
                   "simulated colour camera (FullHD by default) with the cube's AprilTags")
       .output(
           kImage,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             const auto c = planned_camera(sim_camera_params().from(params));
             return Traffic{kHeader + pixels(c.rgb.width > 0 ? c.rgb : c.depth) * 3, c.fps};
           },
           "rgb8 image: 3x3 optical blur and sensor noise")
       .output(
           kCameraInfo,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             return Traffic{400, planned_camera(sim_camera_params().from(params)).fps};
           },
           "intrinsics")
@@ -618,21 +618,21 @@ Contract sim_truth() {
   return Contract("sim.truth", "ground truth of a scenario: people, robot, delayed human clouds")
       .output(
           kTruth,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             const auto p = sim_truth_params().from(params);
             return Traffic{kHeader + 64.0 * static_cast<double>(p.max_people), p.rate_hz};
           },
           "positions, ids and velocities of the people present; the robot base pose")
       .output(
           kHumanClouds,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             const auto p = sim_truth_params().from(params);
             return Traffic{kHeader + static_cast<double>(p.max_people) * 2000 * 12, p.rate_hz};
           },
           "each person's surface, one point per voxel, stamped and posed delay_s ago (world)")
       .output(
           kOdometry,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             // An unreadable scenario plans as a robot with odometry at the default 50 Hz.
             files::Diagnostics problems;
             const auto s = sim::load_scenario(sim_truth_params().from(params).scenario, problems);

@@ -141,7 +141,7 @@ Contract source_pcd() {
                   "PCD files as a point cloud stream: one file, or a folder in name order")
       .output(
           kCloud,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             const auto p = pcd_params().from(params);
             return Traffic{kHeader + 640.0 * 480 * 15, p.fps};  // a Kinect-size cloud
           },

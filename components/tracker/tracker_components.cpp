@@ -212,7 +212,7 @@ Contract people() {
       .input(kDetections, "from every detector; any frame the transforms know")
       .output(
           kTracks,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             const auto p = tracker_params().from(params);
             return Traffic{traffic::kHeaderBytes + 88.0 * static_cast<double>(p.core.max_tracks),
                            p.rate_hz};

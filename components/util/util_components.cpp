@@ -72,7 +72,7 @@ Contract probe_source() {
                   "numbered Probe messages at a fixed rate (tests, benchmarks)")
       .output(
           kProbes,
-          [](const Params& params, const InputRates&) {
+          [](const Params& params, const InputTraffic&) {
             const auto p = probe_source_params().from(params);
             return Traffic{kProbeBytes + static_cast<double>(p.payload_bytes), p.rate_hz};
           },
@@ -97,8 +97,8 @@ class Relay final : public Component {
 Contract relay() {
   return Contract("util.relay", "forwards each Probe unchanged, without a copy")
       .input(kRelayIn, "any Probe stream")
-      .output(kRelayOut, traffic::per_input_message(kProbeBytes, std::string(kRelayIn.name)),
-              "the same messages")
+      .output(kRelayOut, traffic::forwarded(std::string(kRelayIn.name)),
+              "the same messages, at their size and rate")
       .inline_handlers()
       .implementation<Relay>();
 }

@@ -1,9 +1,7 @@
 #include "graph/loader/calibration.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "components/files/yaml_reading.hpp"
 
@@ -16,8 +14,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 class CalibrationReader {
  public:
-  CalibrationReader(std::string file, Diagnostics& diagnostics)
-      : file_(std::move(file)), diags_(diagnostics) {}
+  CalibrationReader(const files::YamlDocument& yaml, Diagnostics& diagnostics)
+      : yaml_(yaml), diags_(diagnostics) {}
 
   CalibrationFile read(const YAML::Node& root) {
     CalibrationFile out;
@@ -127,7 +125,7 @@ class CalibrationReader {
     return g;
   }
 
-  SourceLocation at(const YAML::Mark& m) const { return files::location(file_, m); }
+  SourceLocation at(const YAML::Mark& m) const { return yaml_.at(m); }
 
   std::optional<std::vector<double>> numbers(const YAML::Node& node, const std::string& key,
                                              std::size_t count, const char* what) {
@@ -226,7 +224,7 @@ class CalibrationReader {
     return t;
   }
 
-  std::string file_;
+  const files::YamlDocument& yaml_;
   Diagnostics& diags_;
 };
 
@@ -236,28 +234,15 @@ CalibrationFile load_calibration_file(const std::filesystem::path& file,
                                       const SourceLocation& referenced_at,
                                       Diagnostics& diagnostics) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    diagnostics.error(
-        referenced_at, "frames.calibration",
-        "calibration file '" + file.string() + "' " +
-            (std::filesystem::exists(file, ec) ? "is not a regular file" : "does not exist"));
-    return {};
-  }
-  if (std::filesystem::file_size(file, ec) > kMaxBytes) {
+  if (!std::filesystem::exists(file, ec)) {
     diagnostics.error(referenced_at, "frames.calibration",
-                      "calibration file '" + file.string() + "' is over 1 MiB");
+                      "calibration file '" + file.string() + "' does not exist");
     return {};
   }
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  try {
-    const YAML::Node root = YAML::Load(text.str());
-    return CalibrationReader(file.string(), diagnostics).read(root);
-  } catch (const YAML::Exception& e) {
-    diagnostics.error(files::location(file.string(), e.mark), "", e.msg);
-    return {};
-  }
+  const auto yaml =
+      files::read_yaml_file(file, "calibration file", {.max_bytes = kMaxBytes}, diagnostics);
+  if (!yaml) return {};
+  return CalibrationReader(*yaml, diagnostics).read(yaml->root());
 }
 
 }  // namespace ptg::graph

@@ -2,9 +2,6 @@
 
 #include <arpa/inet.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "components/files/yaml_reading.hpp"
 
 namespace ptg::graph {
@@ -21,28 +18,11 @@ bool is_ipv4(const std::string& s) {
 }  // namespace
 
 Inventory load_inventory_file(const std::filesystem::path& file, Diagnostics& diagnostics) {
-  const std::string name = file.string();
-  const auto at = [&](const YAML::Mark& m) { return files::location(name, m); };
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    diagnostics.error({name, 0, 0}, "",
-                      std::filesystem::exists(file, ec) ? "not a regular file" : "no such file");
-    return {};
-  }
-  if (std::filesystem::file_size(file, ec) > kMaxBytes) {
-    diagnostics.error({name, 0, 0}, "", "over 1 MiB: not a host inventory");
-    return {};
-  }
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::Exception& e) {
-    diagnostics.error(at(e.mark), "", e.msg);
-    return {};
-  }
+  const auto yaml =
+      files::read_yaml_file(file, "host inventory", {.max_bytes = kMaxBytes}, diagnostics);
+  if (!yaml) return {};
+  const auto at = [&](const YAML::Mark& m) { return yaml->at(m); };
+  const YAML::Node& root = yaml->root();
   if (!root.IsMap() || !root["hosts"] || !root["hosts"].IsMap()) {
     diagnostics.error(at(root.Mark()), "hosts",
                       "expected a mapping hosts: { NAME: { address: IPv4 } }");

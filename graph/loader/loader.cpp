@@ -1,12 +1,14 @@
 #include "graph/loader/loader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "components/files/yaml_reading.hpp"
+#include "graph/model/names.hpp"
 
 namespace ptg::graph {
 
@@ -22,89 +24,38 @@ std::vector<std::string> names_of(const auto& keys) {
   return {std::begin(keys), std::end(keys)};
 }
 
-// Checks done on the raw bytes, before yaml-cpp sees them: yaml-cpp 0.7 accepts invalid UTF-8,
-// and recurses once per nesting level, so garbage nested deep enough would overflow the stack.
-bool check_text(const std::string& text, const std::string& file, const LoadLimits& limits,
-                Diagnostics& diags) {
-  int line = 1;
-  int column = 1;
-  int flow_depth = 0;
-  bool at_line_start = true;
-  char quote = 0;
-  bool comment = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x80) {  // UTF-8 sequence: lead byte + continuation bytes
-      const int length = (c & 0xE0U) == 0xC0U   ? 2
-                         : (c & 0xF0U) == 0xE0U ? 3
-                         : (c & 0xF8U) == 0xF0U ? 4
-                                                : 0;
-      bool valid = length != 0 && c >= 0xC2U && c <= 0xF4U && i + length <= text.size();
-      for (int k = 1; valid && k < length; ++k) {
-        valid = (static_cast<unsigned char>(text[i + k]) & 0xC0U) == 0x80U;
-      }
-      if (!valid) {
-        diags.error(
-            {file, line, column}, "",
-            "not UTF-8: byte 0x" +
-                [&] {
-                  constexpr char kHex[] = "0123456789abcdef";
-                  return std::string{kHex[c >> 4U], kHex[c & 15U]};
-                }() +
-                " starts no valid character",
-            "save the file as UTF-8");
-        return false;
-      }
-      i += static_cast<std::size_t>(length - 1);
-      ++column;
-      at_line_start = false;
-      continue;
+// What differs between two declarations of one component, for the message; empty when they
+// declare the same thing.
+std::string declaration_difference(const ComponentDecl& a, const ComponentDecl& b) {
+  const auto host = [](const ComponentDecl& c) { return c.host ? c.host->value : ""; };
+  const auto restart = [](const ComponentDecl& c) { return c.restart ? c.restart->value : ""; };
+  if (a.type.value != b.type.value)
+    return "type " + a.type.value + " there, " + b.type.value + " here";
+  if (host(a) != host(b)) return "host " + host(a) + " there, " + host(b) + " here";
+  if (restart(a) != restart(b)) return "restart differs";
+  const auto params = [](const ComponentDecl& c) {
+    std::map<std::string, std::string> m;
+    for (const auto& p : c.params) {
+      m[p.name] =
+          p.text + "/" + std::to_string(static_cast<int>(p.kind)) + (p.is_scalar ? "" : "[]");
     }
-    if (c == '\n') {
-      ++line;
-      column = 1;
-      at_line_start = true;
-      comment = false;  // a quoted scalar may go on over the line break
-      continue;
+    return m;
+  };
+  if (params(a) != params(b)) return "params differ";
+  const auto ports = [](const std::vector<PortBinding>& list) {
+    std::map<std::string, std::string> m;
+    for (const auto& p : list) {
+      m[p.port] = p.topic + (p.feedback ? " feedback" : "") + (p.external ? " external" : "") +
+                  (p.reliable ? (*p.reliable ? " reliable" : " best-effort") : "") +
+                  (p.depth ? " depth " + std::to_string(*p.depth) : "") +
+                  (p.transient_local ? (*p.transient_local ? " transient" : " volatile") : "") +
+                  (p.drop_newest ? " drop-newest" : "");
     }
-    if (at_line_start && c == '\t') {
-      diags.error({file, line, column}, "", "tab in indentation: YAML indents with spaces only",
-                  "replace the tab with spaces");
-      return false;
-    }
-    if (at_line_start && c != ' ') {
-      at_line_start = false;
-      if (column - 1 > 4 * limits.max_nesting) {
-        diags.error({file, line, column}, "",
-                    "indented " + std::to_string(column - 1) + " columns: nested deeper than " +
-                        std::to_string(limits.max_nesting) + " levels",
-                    "a graph file needs a few levels; is this the right file?");
-        return false;
-      }
-    }
-    if (!comment && quote == 0) {
-      if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\n')) {
-        comment = true;
-      } else if (c == '"' || c == '\'') {
-        quote = static_cast<char>(c);
-      } else if (c == '[' || c == '{') {
-        if (++flow_depth > limits.max_nesting) {
-          diags.error(
-              {file, line, column}, "",
-              "brackets nested deeper than " + std::to_string(limits.max_nesting) + " levels",
-              "a graph file needs a few levels; is this the right file?");
-          return false;
-        }
-      } else if (c == ']' || c == '}') {
-        flow_depth = std::max(0, flow_depth - 1);
-      }
-    } else if (quote != 0 && !comment && c == static_cast<unsigned char>(quote) &&
-               (quote == '\'' || text[i - 1] != '\\')) {
-      quote = 0;
-    }
-    ++column;
-  }
-  return true;
+    return m;
+  };
+  if (ports(a.inputs) != ports(b.inputs)) return "inputs differ";
+  if (ports(a.outputs) != ports(b.outputs)) return "outputs differ";
+  return "";
 }
 
 class FileLoader {
@@ -130,22 +81,6 @@ class FileLoader {
       doc_.parsed_all = false;
       return;
     }
-    const auto size = fs::file_size(path, ec);
-    if (!ec && size > limits_.max_file_bytes) {
-      diags_.error({name, 0, 0}, "",
-                   "file is " + std::to_string(size) + " bytes, more than the " +
-                       std::to_string(limits_.max_file_bytes) + " a graph file may have");
-      doc_.parsed_all = false;
-      return;
-    }
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    if (!in && !in.eof()) {
-      diags_.error({name, 0, 0}, "", "cannot read '" + name + "'");
-      doc_.parsed_all = false;
-      return;
-    }
     const auto canonical = fs::weakly_canonical(path, ec).string();
     if (std::find(stack_.begin(), stack_.end(), canonical) != stack_.end()) {
       std::string chain;
@@ -160,39 +95,39 @@ class FileLoader {
                    "includes nested deeper than " + std::to_string(limits_.max_include_depth));
       return;
     }
+    auto text = files::read_config_file(path, limits_.max_file_bytes, "graph file", diags_);
+    if (!text) {
+      doc_.parsed_all = false;
+      return;
+    }
     stack_.push_back(canonical);
-    load_text(buffer.str(), name, path.parent_path());
+    load_text(std::move(*text), name, path.parent_path());
     stack_.pop_back();
   }
 
-  void load_text(const std::string& text, const std::string& name, const fs::path& dir) {
+  void load_text(std::string text, const std::string& name, const fs::path& dir) {
     doc_.files.push_back(name);
-    file_ = name;
-    if (text.size() > limits_.max_file_bytes) {
-      diags_.error({name, 0, 0}, "",
-                   "text is " + std::to_string(text.size()) + " bytes, more than the " +
-                       std::to_string(limits_.max_file_bytes) + " a graph file may have");
+    const auto parsed = files::parse_yaml(name, std::move(text), "graph file",
+                                          {.max_bytes = limits_.max_file_bytes,
+                                           .max_nesting = limits_.max_nesting,
+                                           .max_nodes = limits_.max_nodes},
+                                          diags_);
+    if (!parsed) {
       doc_.parsed_all = false;
       return;
     }
-    if (!check_text(text, name, limits_, diags_)) {
-      doc_.parsed_all = false;
-      return;
-    }
-    YAML::Node root;
-    try {
-      root = YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-      const bool placeholder = text.find("{i}") != std::string::npos;
-      diags_.error(at(e.mark), "", "not valid YAML: " + e.msg,
-                   placeholder ? "inside { } flow mappings, quote values that hold {i}: "
-                                 "\"kinect{i}/points\""
-                               : "");
-      doc_.parsed_all = false;
-      return;
-    }
+    // An include reads another file in the middle of this one: its positions are its own.
+    const auto* const outer = std::exchange(yaml_, &*parsed);
+    const auto outer_copy = std::exchange(copied_at_, std::nullopt);
+    read_root(parsed->root(), dir);
+    yaml_ = outer;
+    copied_at_ = outer_copy;
+  }
+
+ private:
+  void read_root(const YAML::Node& root, const fs::path& dir) {
     if (!root || root.IsNull()) {
-      diags_.error({name, 0, 0}, "",
+      diags_.error({yaml_->file(), 0, 0}, "",
                    "the file is empty, expected a mapping with graph:, hosts:, components:");
       return;
     }
@@ -205,13 +140,13 @@ class FileLoader {
     for (const auto& kv : root) {
       const std::string key = scalar_key(kv.first);
       const YAML::Node& value = kv.second;
+      const auto copy = value_of(kv.first);
       if (key == "graph") {
-        if (!doc_.name) doc_.name = Located<std::string>{scalar(value, "graph"), at(value.Mark())};
+        read_name(value);
       } else if (key == "dds") {
         read_dds(value);
       } else if (key == "include") {
         read_includes(value, dir);
-        file_ = name;
       } else if (key == "hosts") {
         read_hosts(value);
       } else if (key == "lan") {
@@ -229,8 +164,28 @@ class FileLoader {
     }
   }
 
- private:
-  SourceLocation at(const YAML::Mark& m) const { return files::location(file_, m); }
+  // Problems inside a value written as an alias (`t2: *tracker`) are reported at the alias:
+  // the nodes it reaches carry the marks of the anchor, another component's lines.
+  class CopyScope {
+   public:
+    CopyScope(FileLoader& loader, std::optional<SourceLocation> saved)
+        : loader_(loader), saved_(std::move(saved)) {}
+    CopyScope(const CopyScope&) = delete;
+    CopyScope& operator=(const CopyScope&) = delete;
+    ~CopyScope() { loader_.copied_at_ = std::move(saved_); }
+
+   private:
+    FileLoader& loader_;
+    std::optional<SourceLocation> saved_;
+  };
+  [[nodiscard]] CopyScope value_of(const YAML::Node& key) {
+    auto inner = copied_at_ ? copied_at_ : yaml_->alias_of_value(key);
+    return {*this, std::exchange(copied_at_, std::move(inner))};
+  }
+
+  bool top_file() const { return stack_.size() <= 1; }
+
+  SourceLocation at(const YAML::Mark& m) const { return copied_at_ ? *copied_at_ : yaml_->at(m); }
 
   std::string scalar_key(const YAML::Node& key) {
     if (!key.IsScalar()) {
@@ -291,6 +246,10 @@ class FileLoader {
 
   std::string scalar(const YAML::Node& node, const std::string& key,
                      const std::optional<int>& replica = std::nullopt) {
+    if (node.IsNull()) {
+      diags_.error(at(node.Mark()), key, "missing value");
+      return "";
+    }
     if (!node.IsScalar()) {
       diags_.error(at(node.Mark()), key, "expected a single value (a name or number)");
       return "";
@@ -298,29 +257,105 @@ class FileLoader {
     return substitute(node.Scalar(), replica, node, key);
   }
 
-  std::optional<long> integer(const YAML::Node& node, const std::string& key) {
-    const std::string text = scalar(node, key);
-    try {
-      std::size_t used = 0;
-      const long v = std::stol(text, &used);
-      if (used == text.size()) return v;
-    } catch (const std::exception&) {
+  // A scalar meant as a string: `host: 7` is an integer to YAML (and to the schema).
+  std::string text(const YAML::Node& node, const std::string& key,
+                   const std::optional<int>& replica = std::nullopt) {
+    const std::string value = scalar(node, key, replica);
+    if (!node.IsScalar()) return value;
+    if (const auto kind = files::scalar_kind(node); kind != files::ScalarKind::kString) {
+      diags_.error(at(node.Mark()), key,
+                   std::string("expected a name, got ") + files::scalar_kind_name(kind) + " '" +
+                       node.Scalar() + "'",
+                   "quote it to mean the name: \"" + node.Scalar() + "\"");
+      return "";
     }
-    if (!text.empty())
-      diags_.error(at(node.Mark()), key, "expected an integer, got '" + text + "'");
+    return value;
+  }
+
+  // A topic, host or component name: text, and one that fits names.hpp's pattern.
+  std::string name(const YAML::Node& node, const std::string& key, NameKind kind,
+                   const std::optional<int>& replica = std::nullopt) {
+    const std::string value = text(node, key, replica);
+    if (!node.IsScalar() || files::scalar_kind(node) != files::ScalarKind::kString) return value;
+    // substitute() leaves a '{' only where it reported an unknown placeholder.
+    if (replica && value.find('{') != std::string::npos) return "";
+    return checked_name(value, at(node.Mark()), key, kind) ? value : "";
+  }
+
+  bool checked_name(const std::string& value, const SourceLocation& where, const std::string& key,
+                    NameKind kind) {
+    const auto problem = name_problem(kind, value);
+    if (problem.empty()) return true;
+    diags_.error(where, key, std::string(name_kind_text(kind)) + " name '" + value + "' " + problem,
+                 kind == NameKind::kTopic ? "topic names are segments of letters, digits, '_', "
+                                            "'-', '.' joined by single '/': kinect1/points"
+                 : kind == NameKind::kHost
+                     ? "host names are letters, digits, '_', '-', '.': client1"
+                     : "component names have no spaces, '/', '{' or '}': detector_1");
+    return false;
+  }
+
+  std::optional<long> integer(const YAML::Node& node, const std::string& key) {
+    const std::string value = scalar(node, key);
+    if (value.empty()) return std::nullopt;
+    const auto kind = files::scalar_kind(node);
+    if (kind == files::ScalarKind::kInteger) {
+      const bool hex = value.starts_with("0x");
+      const bool octal = value.starts_with("0o");
+      try {
+        std::size_t used = 0;
+        const std::string digits = hex || octal ? value.substr(2) : value;
+        const long v = std::stol(digits, &used, hex ? 16 : octal ? 8 : 10);
+        if (used == digits.size()) return v;
+      } catch (const std::exception&) {
+      }
+    }
+    // 4.0 is an integer to JSON Schema, and so here.
+    if (kind == files::ScalarKind::kFloat) {
+      try {
+        std::size_t used = 0;
+        const double v = std::stod(value, &used);
+        if (used == value.size() && std::isfinite(v) && std::floor(v) == v && std::abs(v) < 1e15) {
+          return static_cast<long>(v);
+        }
+      } catch (const std::exception&) {
+      }
+    }
+    diags_.error(at(node.Mark()), key, "expected an integer, got " + written(node, kind));
     return std::nullopt;
   }
 
   std::optional<double> number(const YAML::Node& node, const std::string& key) {
-    const std::string text = scalar(node, key);
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(text, &used);
-      if (used == text.size()) return v;
-    } catch (const std::exception&) {
+    const std::string value = scalar(node, key);
+    if (value.empty()) return std::nullopt;
+    const auto kind = files::scalar_kind(node);
+    if (kind == files::ScalarKind::kInteger || kind == files::ScalarKind::kFloat) {
+      try {
+        std::size_t used = 0;
+        const double v = std::stod(value, &used);
+        if (used == value.size() && std::isfinite(v)) return v;
+      } catch (const std::exception&) {
+      }
     }
-    if (!text.empty()) diags_.error(at(node.Mark()), key, "expected a number, got '" + text + "'");
+    diags_.error(at(node.Mark()), key, "expected a number, got " + written(node, kind));
     return std::nullopt;
+  }
+
+  std::optional<bool> flag(const YAML::Node& node, const std::string& key) {
+    const std::string value = scalar(node, key);
+    if (value.empty()) return std::nullopt;
+    const auto kind = files::scalar_kind(node);
+    if (kind == files::ScalarKind::kBool) return files::plain_true(value);
+    diags_.error(at(node.Mark()), key, "expected true or false, got " + written(node, kind));
+    return std::nullopt;
+  }
+
+  // How a value was written, for a message: the string "2", the number 2.5, 'abc'.
+  static std::string written(const YAML::Node& node, files::ScalarKind kind) {
+    if (kind == files::ScalarKind::kString && node.Tag() == "!") {
+      return "the string \"" + node.Scalar() + "\"";
+    }
+    return "'" + node.Scalar() + "'";
   }
 
   bool expect_map(const YAML::Node& node, const std::string& key, const char* what) {
@@ -341,6 +376,34 @@ class FileLoader {
     return items;
   }
 
+  // The top file names the graph; an included file's name is its own (a rig file's), kept only
+  // when the top file gives none.
+  void read_name(const YAML::Node& node) {
+    const std::string value = text(node, "graph");
+    if (value.empty() && node.IsScalar()) {
+      diags_.error(at(node.Mark()), "graph", "the graph's name is empty");
+      return;
+    }
+    if (top_file() || !doc_.name) doc_.name = Located<std::string>{value, at(node.Mark())};
+  }
+
+  // Where two files of one graph give the same setting: equal values merge, different ones are
+  // an error naming both places.
+  template <class T>
+  bool agrees(const std::optional<Located<T>>& first, const T& value, const SourceLocation& where,
+              const std::string& key, const std::string& shown, const std::string& first_shown) {
+    if (!first || first->value == value) return true;
+    diags_.error(where, key,
+                 "the graph's files disagree: " + shown + " here, " + first_shown + " at " +
+                     place(first->where),
+                 "give " + key + " in one file only, or the same in both");
+    return false;
+  }
+
+  static std::string place(const SourceLocation& where) {
+    return where.file + ":" + std::to_string(where.line) + ":" + std::to_string(where.column);
+  }
+
   void read_dds(const YAML::Node& node) {
     if (!expect_map(node, "dds", "DDS settings (domain:)")) return;
     for (const auto& kv : node) {
@@ -350,8 +413,10 @@ class FileLoader {
           if (*d < 0 || *d > 232) {
             diags_.error(at(kv.second.Mark()), "dds.domain",
                          "domain " + std::to_string(*d) + " is outside 0..232");
-          } else {
-            doc_.domain = {*d, at(kv.second.Mark())};
+          } else if (agrees(domain_, *d, at(kv.second.Mark()), "dds.domain", std::to_string(*d),
+                            domain_ ? std::to_string(domain_->value) : "")) {
+            domain_ = Located<long>{*d, at(kv.second.Mark())};
+            doc_.domain = *domain_;
           }
         }
       } else {
@@ -362,26 +427,29 @@ class FileLoader {
 
   void read_includes(const YAML::Node& node, const fs::path& dir) {
     for (const auto& item : list_or_single(node, "include")) {
-      const std::string rel = scalar(item, "include");
+      const std::string rel = text(item, "include");
       if (rel.empty()) continue;
       const auto where = at(item.Mark());
       load_file(dir / rel, where);
     }
   }
 
+  // A host declared by several files is one host (a rig file and the graph that includes it);
+  // twice in one file's list is a mistake.
   void read_hosts(const YAML::Node& node) {
     for (const auto& item : list_or_single(node, "hosts")) {
-      const std::string host = scalar(item, "hosts");
+      const std::string host = name(item, "hosts", NameKind::kHost);
       if (host.empty()) continue;
       const auto dup = std::find_if(doc_.hosts.begin(), doc_.hosts.end(),
                                     [&](const auto& h) { return h.value == host; });
+      const auto where = at(item.Mark());
       if (dup != doc_.hosts.end()) {
-        diags_.error(
-            at(item.Mark()), "hosts", "host '" + host + "' is declared twice",
-            "first declared at " + dup->where.file + ":" + std::to_string(dup->where.line));
+        if (dup->where.file != where.file) continue;
+        diags_.error(where, "hosts", "host '" + host + "' is declared twice",
+                     "first declared at " + place(dup->where));
         continue;
       }
-      doc_.hosts.push_back({host, at(item.Mark())});
+      doc_.hosts.push_back({host, where});
     }
   }
 
@@ -394,16 +462,22 @@ class FileLoader {
           if (*v <= 0) {
             diags_.error(at(kv.second.Mark()), "lan.budget_mbps",
                          "the LAN budget must be more than 0 Mbit/s");
-          } else if (!doc_.lan_budget_mbps) {
-            doc_.lan_budget_mbps = Located<double>{*v, at(kv.second.Mark())};
+          } else if (agrees(doc_.lan_budget_mbps, *v, at(kv.second.Mark()), "lan.budget_mbps",
+                            kv.second.Scalar() + " Mbit/s",
+                            doc_.lan_budget_mbps
+                                ? number_text(doc_.lan_budget_mbps->value) + " Mbit/s"
+                                : "")) {
+            if (!doc_.lan_budget_mbps) {
+              doc_.lan_budget_mbps = Located<double>{*v, at(kv.second.Mark())};
+            }
           }
         }
       } else if (key == "forbid") {
         std::vector<Located<std::string>> types;
         for (const auto& item : list_or_single(kv.second, "lan.forbid")) {
-          types.push_back({scalar(item, "lan.forbid"), at(item.Mark())});
+          types.push_back({text(item, "lan.forbid"), at(item.Mark())});
         }
-        if (!doc_.lan_forbid) doc_.lan_forbid = std::move(types);
+        read_forbid(std::move(types), at(kv.second.Mark()));
       } else {
         diags_.error(at(kv.first.Mark()), "lan." + key, "unknown key",
                      suggestion(key, {"budget_mbps", "forbid"}));
@@ -411,20 +485,56 @@ class FileLoader {
     }
   }
 
+  void read_forbid(std::vector<Located<std::string>> types, const SourceLocation& where) {
+    const auto names = [](const std::vector<Located<std::string>>& list) {
+      std::set<std::string> set;
+      for (const auto& t : list) set.insert(t.value);
+      return set;
+    };
+    const auto shown = [&](const std::vector<Located<std::string>>& list) {
+      std::string out = "[";
+      for (const auto& n : names(list)) out += (out.size() > 1 ? ", " : "") + n;
+      return out + "]";
+    };
+    if (!doc_.lan_forbid) {
+      doc_.lan_forbid = std::move(types);
+      forbid_where_ = where;
+      return;
+    }
+    if (names(*doc_.lan_forbid) == names(types)) return;
+    diags_.error(where, "lan.forbid",
+                 "the graph's files disagree: " + shown(types) + " here, " +
+                     shown(*doc_.lan_forbid) + " at " + place(forbid_where_),
+                 "give lan.forbid in one file only, or the same in both");
+  }
+
+  static std::string number_text(double v) {
+    std::ostringstream out;
+    out << v;
+    return out.str();
+  }
+
   void read_frames(const YAML::Node& node, const fs::path& dir) {
     if (!expect_map(node, "frames", "frame settings (calibration:, topics:)")) return;
+    const auto add_once = [](std::vector<Located<std::string>>& list, Located<std::string> item) {
+      if (std::none_of(list.begin(), list.end(),
+                       [&](const auto& other) { return other.value == item.value; })) {
+        list.push_back(std::move(item));
+      }
+    };
     for (const auto& kv : node) {
       const std::string key = scalar_key(kv.first);
       if (key == "calibration") {
         for (const auto& item : list_or_single(kv.second, "frames.calibration")) {
-          const auto rel = scalar(item, "frames.calibration");
+          const auto rel = text(item, "frames.calibration");
           if (rel.empty()) continue;
-          doc_.calibration_files.push_back(
-              {(dir / rel).lexically_normal().string(), at(item.Mark())});
+          add_once(doc_.calibration_files,
+                   {(dir / rel).lexically_normal().string(), at(item.Mark())});
         }
       } else if (key == "topics") {
         for (const auto& item : list_or_single(kv.second, "frames.topics")) {
-          doc_.transform_topics.push_back({scalar(item, "frames.topics"), at(item.Mark())});
+          const auto topic = name(item, "frames.topics", NameKind::kTopic);
+          if (!topic.empty()) add_once(doc_.transform_topics, {topic, at(item.Mark())});
         }
       } else {
         diags_.error(at(kv.first.Mark()), "frames." + key, "unknown key",
@@ -492,25 +602,23 @@ class FileLoader {
       c.replica = replica;
       const std::string key = "components." + c.name;
       if (c.name.empty()) continue;
-      const auto dup = std::find_if(doc_.components.begin(), doc_.components.end(),
-                                    [&](const auto& other) { return other.name == c.name; });
-      if (dup != doc_.components.end()) {
-        diags_.error(c.where, key, "duplicate component name '" + c.name + "'",
-                     "first declared at " + dup->where.file + ":" +
-                         std::to_string(dup->where.line) + ":" + std::to_string(dup->where.column));
+      if ((replica && c.name.find('{') != std::string::npos) ||
+          !checked_name(c.name, c.where, key, NameKind::kComponent)) {
         continue;
       }
+      const auto copy = value_of(kv.first);
       if (!expect_map(kv.second, key, "type:, host:, params:, inputs:, outputs:")) continue;
       for (const auto& field : kv.second) {
         const std::string f = scalar_key(field.first);
         const YAML::Node& v = field.second;
         const std::string fkey = key + "." + f;
+        const auto field_copy = value_of(field.first);
         if (f == "type") {
-          c.type = {scalar(v, fkey, replica), at(v.Mark())};
+          c.type = {text(v, fkey, replica), at(v.Mark())};
         } else if (f == "host") {
-          c.host = Located<std::string>{scalar(v, fkey, replica), at(v.Mark())};
+          c.host = Located<std::string>{name(v, fkey, NameKind::kHost, replica), at(v.Mark())};
         } else if (f == "restart") {
-          c.restart = Located<std::string>{scalar(v, fkey, replica), at(v.Mark())};
+          c.restart = Located<std::string>{text(v, fkey, replica), at(v.Mark())};
         } else if (f == "params") {
           read_params(v, fkey, replica, c);
         } else if (f == "inputs" || f == "outputs") {
@@ -524,25 +632,50 @@ class FileLoader {
         diags_.error(c.where, key + ".type", "missing: every component needs a type",
                      "see `ptgraph components` for the registered types");
       }
-      doc_.components.push_back(std::move(c));
+      add_component(std::move(c), key);
     }
+  }
+
+  // The same component in two files (a rig file and the graph including it) is one component;
+  // declared differently, or twice in one file, it is an error naming both places.
+  void add_component(ComponentDecl c, const std::string& key) {
+    const auto dup = std::find_if(doc_.components.begin(), doc_.components.end(),
+                                  [&](const auto& other) { return other.name == c.name; });
+    if (dup == doc_.components.end()) {
+      doc_.components.push_back(std::move(c));
+      return;
+    }
+    if (dup->where.file == c.where.file) {
+      diags_.error(c.where, key, "duplicate component name '" + c.name + "'",
+                   "first declared at " + place(dup->where));
+      return;
+    }
+    const std::string difference = declaration_difference(*dup, c);
+    if (difference.empty()) return;
+    diags_.error(c.where, key,
+                 "component '" + c.name + "' is declared differently at " + place(dup->where) +
+                     ": " + difference,
+                 "declare it in one file only, or the same in both");
   }
 
   void read_params(const YAML::Node& node, const std::string& key, std::optional<int> replica,
                    ComponentDecl& c) {
     if (!expect_map(node, key, "param names to values")) return;
     for (const auto& kv : node) {
+      const auto copy = value_of(kv.first);
       ParamLiteral p;
       p.name = scalar_key(kv.first);
       p.name_where = at(kv.first.Mark());
       p.where = at(kv.second.Mark());
-      p.is_scalar = kv.second.IsScalar();
-      if (p.is_scalar) {
+      p.is_scalar = kv.second.IsScalar() || kv.second.IsNull();
+      if (kv.second.IsNull()) {
+        p.kind = files::ScalarKind::kNull;
+      } else if (kv.second.IsScalar()) {
         p.text = substitute(kv.second.Scalar(), replica, kv.second, key + "." + p.name);
-        // yaml-cpp tags quoted scalars "!" and plain ones "?". A value quoted only so that
-        // YAML accepts its {i} placeholder ("{i}", "cam{i}") is typed as if written plain.
+        // A value quoted only so that YAML accepts its {i} placeholder ("{i}", "cam{i}") is
+        // typed as if written plain.
         const bool placeholder = replica && kv.second.Scalar().find("{i}") != std::string::npos;
-        p.quoted = kv.second.Tag() == "!" && !placeholder;
+        p.kind = placeholder ? files::plain_scalar_kind(p.text) : files::scalar_kind(kv.second);
       }
       c.params.push_back(std::move(p));
     }
@@ -552,31 +685,29 @@ class FileLoader {
                   bool inputs, ComponentDecl& c) {
     if (!expect_map(node, key, "port names to topics")) return;
     for (const auto& kv : node) {
+      const auto copy = value_of(kv.first);
       PortBinding b;
       b.port = scalar_key(kv.first);
       b.port_where = at(kv.first.Mark());
       const std::string pkey = key + "." + b.port;
+      bool bad_topic = false;
       if (kv.second.IsMap()) {
         for (const auto& opt : kv.second) {
           const std::string o = scalar_key(opt.first);
           if (o == "topic") {
-            b.topic = scalar(opt.second, pkey + ".topic", replica);
+            b.topic = name(opt.second, pkey + ".topic", NameKind::kTopic, replica);
             b.topic_where = at(opt.second.Mark());
+            bad_topic = b.topic.empty();
           } else if ((o == "feedback" && inputs) || o == "external" || o == "reliable" ||
                      o == "transient_local") {
-            const std::string flag = scalar(opt.second, pkey + "." + o);
-            if (flag != "true" && flag != "false") {
-              diags_.error(at(opt.second.Mark()), pkey + "." + o,
-                           "expected true or false, got '" + flag + "'");
-              continue;
-            }
-            const bool value = flag == "true";
-            if (o == "feedback") b.feedback = value;
-            if (o == "external") b.external = value;
-            if (o == "reliable") b.reliable = value;
-            if (o == "transient_local") b.transient_local = value;
+            const auto value = flag(opt.second, pkey + "." + o);
+            if (!value) continue;
+            if (o == "feedback") b.feedback = *value;
+            if (o == "external") b.external = *value;
+            if (o == "reliable") b.reliable = *value;
+            if (o == "transient_local") b.transient_local = *value;
           } else if (o == "drop" && inputs) {
-            const std::string policy = scalar(opt.second, pkey + ".drop");
+            const std::string policy = text(opt.second, pkey + ".drop");
             if (policy != "oldest" && policy != "newest") {
               diags_.error(at(opt.second.Mark()), pkey + ".drop",
                            "expected oldest or newest (which message a full queue loses), got '" +
@@ -601,14 +732,18 @@ class FileLoader {
           }
         }
         if (b.topic.empty()) {
-          diags_.error(at(kv.second.Mark()), pkey, "missing topic:");
+          if (!bad_topic) diags_.error(at(kv.second.Mark()), pkey, "missing topic:");
+          c.refused_ports.push_back(b.port);
           continue;
         }
       } else {
-        b.topic = scalar(kv.second, pkey, replica);
+        b.topic = name(kv.second, pkey, NameKind::kTopic, replica);
         b.topic_where = at(kv.second.Mark());
       }
-      if (b.topic.empty()) continue;
+      if (b.topic.empty()) {
+        c.refused_ports.push_back(b.port);
+        continue;
+      }
       (inputs ? c.inputs : c.outputs).push_back(std::move(b));
     }
   }
@@ -616,8 +751,11 @@ class FileLoader {
   GraphDocument& doc_;
   Diagnostics& diags_;
   const LoadLimits& limits_;
-  std::vector<std::string> stack_;  // canonical paths of the files being loaded
-  std::string file_;                // the file whose nodes are being read
+  std::vector<std::string> stack_;             // canonical paths of the files being loaded
+  const files::YamlDocument* yaml_ = nullptr;  // the file whose nodes are being read
+  std::optional<Located<long>> domain_;        // dds.domain where a file gives it
+  SourceLocation forbid_where_;                // lan.forbid where a file gives it
+  std::optional<SourceLocation> copied_at_;    // inside a value written as an alias: the alias
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "components/files/scalar_kind.hpp"
 #include "graph/model/diagnostics.hpp"
 
 namespace ptg::graph {
@@ -22,7 +23,9 @@ struct ParamLiteral {
   SourceLocation name_where;
   std::string text;
   SourceLocation where;
-  bool quoted = false;    // "30" is a string, 30 a number
+  // "30" is a string, 30 an integer, `true` a boolean; a missing value is null. A value quoted
+  // only for YAML's sake in a replicate block ("{i}") is typed as written plain.
+  files::ScalarKind kind = files::ScalarKind::kString;
   bool is_scalar = true;  // false for a sequence or mapping, which no param accepts
 };
 
@@ -57,7 +60,9 @@ struct ComponentDecl {
   std::vector<PortBinding> inputs;
   std::vector<PortBinding> outputs;
   std::optional<Located<std::string>> restart;  // never | on-failure
-  std::optional<int> replica;                   // i of a replicate: block
+  // Ports whose binding the loader refused (a bad topic name, reported): not "unconnected".
+  std::vector<std::string> refused_ports;
+  std::optional<int> replica;  // i of a replicate: block
 };
 
 struct GraphDocument {

@@ -21,20 +21,30 @@ std::string mbps_text(double v) {
   return buf.data();
 }
 
-// Traffic of every output of every component, inputs first (Kahn order; what is left in a
-// reported cycle is computed with the rates known so far).
+// Traffic of every output of every component, writers before their readers (Kahn order), so
+// that a component passing its input on (traffic::forwarded) carries the input's size and rate.
+// An input closing a declared feedback loop counts, in a second pass, what its writers send
+// with every feedback input still empty: the loop's bound as the contracts declare it. What is
+// left in a reported cycle is computed with the traffic known so far.
 std::map<std::pair<std::size_t, std::string>, component::Traffic> output_traffic(
     const ResolvedGraph& g) {
   const std::size_t n = g.components.size();
   std::vector<std::size_t> pending(n, 0);
   std::vector<std::vector<std::size_t>> next(n);
-  // Each component's bindings, found once: (topic, port).
-  std::vector<std::vector<std::pair<std::string, std::string>>> reads(n);
+  // Each component's bindings, found once: (topic, port, feedback).
+  struct Read {
+    std::string topic;
+    std::string port;
+    bool feedback = false;
+  };
+  std::vector<std::vector<Read>> reads(n);
   std::vector<std::vector<std::pair<std::string, std::string>>> writes(n);
+  bool has_feedback = false;
   for (const auto& [name, topic] : g.topics) {
-    for (const auto& r : topic.readers) reads[r.component].emplace_back(name, r.port);
+    for (const auto& r : topic.readers) reads[r.component].push_back({name, r.port, r.feedback});
     for (const auto& w : topic.writers) writes[w.component].emplace_back(name, w.port);
     for (const auto& r : topic.readers) {
+      has_feedback = has_feedback || r.feedback;
       if (r.feedback) continue;
       for (const auto& w : topic.writers) {
         ++pending[r.component];
@@ -55,32 +65,118 @@ std::map<std::pair<std::size_t, std::string>, component::Traffic> output_traffic
     if (pending[i] != 0) order.push_back(i);
   }
 
+  // Bytes per second and messages per second written to each topic.
+  struct Flow {
+    double bytes_per_second = 0;
+    double messages_per_second = 0;
+  };
   std::map<std::pair<std::size_t, std::string>, component::Traffic> traffic;
-  std::map<std::string, double> topic_rate;
-  for (const auto i : order) {
-    const auto& c = g.components[i];
-    if (c.contract == nullptr) continue;
-    component::InputRates rates;
-    for (const auto& [topic, port] : reads[i]) rates[port] += topic_rate[topic];
-    for (const auto& port : c.contract->outputs()) {
-      component::Traffic t;
-      try {
-        if (port.traffic) t = port.traffic(c.params, rates);
-      } catch (const std::exception&) {
-        // A model reading a param that failed validation: already reported, count nothing.
+  const auto pass = [&](const std::map<std::string, Flow>& feedback_flow) {
+    std::map<std::string, Flow> flow;
+    for (const auto i : order) {
+      const auto& c = g.components[i];
+      if (c.contract == nullptr) continue;
+      std::map<std::string, Flow> arriving;
+      for (const auto& r : reads[i]) {
+        const auto& source = r.feedback ? feedback_flow : flow;
+        const auto it = source.find(r.topic);
+        if (it == source.end()) continue;
+        arriving[r.port].bytes_per_second += it->second.bytes_per_second;
+        arriving[r.port].messages_per_second += it->second.messages_per_second;
       }
-      traffic[{i, port.name}] = t;
-      for (const auto& [topic, written_port] : writes[i]) {
-        if (written_port == port.name) topic_rate[topic] += t.messages_per_second;
+      component::InputTraffic inputs;
+      for (const auto& [port, f] : arriving) {
+        inputs[port] = {f.messages_per_second > 0 ? f.bytes_per_second / f.messages_per_second : 0,
+                        f.messages_per_second};
+      }
+      for (const auto& port : c.contract->outputs()) {
+        component::Traffic t;
+        try {
+          if (port.traffic) t = port.traffic(c.params, inputs);
+        } catch (const std::exception&) {
+          // A model reading a param that failed validation: already reported, count nothing.
+        }
+        traffic[{i, port.name}] = t;
+        for (const auto& [topic, written_port] : writes[i]) {
+          if (written_port != port.name) continue;
+          flow[topic].bytes_per_second += t.bytes_per_message * t.messages_per_second;
+          flow[topic].messages_per_second += t.messages_per_second;
+        }
+      }
+    }
+    return flow;
+  };
+  const auto open_loop = pass({});
+  if (has_feedback) pass(open_loop);
+  return traffic;
+}
+
+// The budget error stands at the reader of the heaviest stream crossing the LAN, the edge to
+// move, and names where the budget comes from.
+void report_over_budget(
+    const ResolvedGraph& g, const Plan& plan,
+    const std::map<std::pair<std::size_t, std::string>, component::Traffic>& traffic,
+    const LanBudgetSource& budget, Diagnostics& diags) {
+  std::string table;
+  constexpr std::size_t kShown = 8;  // the heaviest links; the plan has them all
+  for (std::size_t i = 0; i < plan.links.size() && i < kShown; ++i) {
+    const auto& l = plan.links[i];
+    table += "\n    " + l.from + " -> " + l.to + ": " + mbps_text(l.mbit_per_second) + " Mbit/s (";
+    for (std::size_t k = 0; k < l.topics.size(); ++k) table += (k ? ", " : "") + l.topics[k];
+    table += ")";
+  }
+  if (plan.links.size() > kShown) {
+    table += "\n    ... " + std::to_string(plan.links.size() - kShown) +
+             " more host pairs (ptgraph plan lists them all)";
+  }
+  // The heaviest (writer, reader) pair on different hosts.
+  const Endpoint* heaviest = nullptr;
+  std::string heaviest_topic;
+  std::string heaviest_writer;
+  double heaviest_mbps = -1;
+  for (const auto& [name, topic] : g.topics) {
+    for (const auto& w : topic.writers) {
+      const auto it = traffic.find({w.component, w.port});
+      const double mbps = it == traffic.end() ? 0 : it->second.mbit_per_second();
+      for (const auto& r : topic.readers) {
+        const auto& writer = g.components[w.component];
+        const auto& reader = g.components[r.component];
+        if (writer.host.empty() || reader.host.empty() || writer.host == reader.host) continue;
+        if (mbps > heaviest_mbps) {
+          heaviest_mbps = mbps;
+          heaviest = &r;
+          heaviest_topic = name;
+          heaviest_writer = writer.name + " on " + writer.host;
+        }
       }
     }
   }
-  return traffic;
+  const std::string source =
+      budget.given
+          ? "lan.budget_mbps at " + budget.where.file + ":" + std::to_string(budget.where.line) +
+                ":" + std::to_string(budget.where.column)
+          : "the default; set lan.budget_mbps in " + budget.where.file +
+                (budget.where.line > 0 ? ":" + std::to_string(budget.where.line) : "");
+  const std::string message = "the LAN carries an estimated " +
+                              mbps_text(plan.lan_mbit_per_second) + " Mbit/s, over the budget of " +
+                              mbps_text(plan.budget_mbit_per_second) + " Mbit/s (" + source +
+                              "):" + table;
+  if (heaviest == nullptr) {
+    diags.error(budget.where, "lan.budget_mbps", message,
+                "move the heaviest readers next to their writers, or raise lan.budget_mbps");
+    return;
+  }
+  const auto& reader = g.components[heaviest->component];
+  diags.error(heaviest->where, "components." + reader.name + ".inputs." + heaviest->port, message,
+              "the heaviest crossing is this input: topic '" + heaviest_topic + "' (" +
+                  mbps_text(heaviest_mbps) + " Mbit/s) from " + heaviest_writer + " to " +
+                  reader.name + " on " + reader.host +
+                  "; run the reader next to its writer, or raise lan.budget_mbps");
 }
 
 }  // namespace
 
-Plan make_plan(const ResolvedGraph& g, Diagnostics& diags, const SourceLocation& budget_where) {
+Plan make_plan(const ResolvedGraph& g, Diagnostics& diags, const LanBudgetSource& budget) {
   Plan plan;
   plan.budget_mbit_per_second = g.lan_budget_mbps;
   for (const auto& h : g.hosts) {
@@ -161,24 +257,7 @@ Plan make_plan(const ResolvedGraph& g, Diagnostics& diags, const SourceLocation&
     return a.mbit_per_second > b.mbit_per_second;
   });
   if (plan.lan_mbit_per_second > plan.budget_mbit_per_second) {
-    std::string table;
-    constexpr std::size_t kShown = 8;  // the heaviest links; the plan has them all
-    for (std::size_t i = 0; i < plan.links.size() && i < kShown; ++i) {
-      const auto& l = plan.links[i];
-      table +=
-          "\n    " + l.from + " -> " + l.to + ": " + mbps_text(l.mbit_per_second) + " Mbit/s (";
-      for (std::size_t k = 0; k < l.topics.size(); ++k) table += (k ? ", " : "") + l.topics[k];
-      table += ")";
-    }
-    if (plan.links.size() > kShown) {
-      table += "\n    ... " + std::to_string(plan.links.size() - kShown) +
-               " more host pairs (ptgraph plan lists them all)";
-    }
-    diags.error(budget_where, "lan.budget_mbps",
-                "the LAN carries an estimated " + mbps_text(plan.lan_mbit_per_second) +
-                    " Mbit/s, over the budget of " + mbps_text(plan.budget_mbit_per_second) +
-                    " Mbit/s:" + table,
-                "move the heaviest readers next to their writers, or raise lan.budget_mbps");
+    report_over_budget(g, plan, traffic, budget, diags);
   }
   return plan;
 }

@@ -52,8 +52,18 @@ struct Plan {
   double budget_mbit_per_second = 0;
 };
 
+// Where the LAN budget comes from, for the over-budget error: lan.budget_mbps where a file
+// gives it, else the graph's file (and the line of its name) where the default applies.
+struct LanBudgetSource {
+  bool given = false;
+  SourceLocation where;
+};
+
+// The traffic of every output (each component's model, writers before readers, so a component
+// that passes its input on carries the input's traffic), what crosses the LAN, and an error at
+// the heaviest crossing reader when the LAN budget is exceeded.
 Plan make_plan(const ResolvedGraph& graph, Diagnostics& diagnostics,
-               const SourceLocation& budget_where = {});
+               const LanBudgetSource& budget = {});
 
 // Where a host's DDS endpoint of a topic reaches: nowhere (in process only), the LAN, or only
 // programs outside the graph on the same host (a forbidden type never leaves its host).

@@ -6,12 +6,20 @@
 
 #include "graph/model/json.hpp"
 #include "graph/model/message_kinds.hpp"
+#include "graph/model/names.hpp"
 
 namespace ptg::graph {
 
 namespace {
 
 using component::ParamKind;
+
+// {"type": "string", "pattern": ...} for a name of `kind` (names.hpp), before or after {i}.
+std::string name_schema(NameKind kind, bool in_template) {
+  return "{\"type\": \"string\", \"pattern\": " +
+         json::quote(std::string(in_template ? template_name_pattern(kind) : name_pattern(kind))) +
+         "}";
+}
 
 std::string param_schema(const component::ParamSpec& p, bool in_template) {
   std::string doc = p.doc + (p.unit.empty() ? "" : " [" + p.unit + "]");
@@ -73,8 +81,12 @@ std::string type_schema(const component::Contract& c, bool in_template) {
   }
   s += "}";
   if (!required_params.empty()) s += ", \"required\": " + json::list(required_params);
-  s += "}, \"inputs\": " + ports_schema(c.inputs(), "input_binding", true);
-  s += ", \"outputs\": " + ports_schema(c.outputs(), "output_binding", false) + "}";
+  s += "}, \"inputs\": " +
+       ports_schema(c.inputs(), in_template ? "input_binding_template" : "input_binding", true);
+  s +=
+      ", \"outputs\": " +
+      ports_schema(c.outputs(), in_template ? "output_binding_template" : "output_binding", false) +
+      "}";
   std::vector<std::string> required;
   if (!required_params.empty()) required.push_back("params");
   for (const auto& p : c.inputs()) {
@@ -94,7 +106,9 @@ std::string component_schema(const component::Registry& registry, bool in_templa
       "\"type\": {\"enum\": " +
       json::list(registry.types()) +
       ", \"description\": \"component type (ptgraph components)\"}, "
-      "\"host\": {\"type\": \"string\", \"description\": \"one of hosts:\"}, "
+      "\"host\": " +
+      name_schema(NameKind::kHost, in_template) +
+      ", "
       "\"restart\": {\"enum\": [\"never\", \"on-failure\"]}, "
       "\"params\": {\"type\": \"object\"}, \"inputs\": {\"type\": \"object\"}, "
       "\"outputs\": {\"type\": \"object\"}}, \"allOf\": [";
@@ -129,36 +143,46 @@ std::string graph_json_schema(const component::Registry& registry) {
        "{\"domain\": {\"type\": \"integer\", \"minimum\": 0, \"maximum\": 232}}},\n";
   s += "    \"include\": {\"anyOf\": [{\"type\": \"string\"}, {\"type\": \"array\", \"items\": "
        "{\"type\": \"string\"}}], \"description\": \"graph files merged into this one\"},\n";
-  s += "    \"hosts\": {\"anyOf\": [{\"type\": \"string\"}, {\"type\": \"array\", \"items\": "
-       "{\"type\": \"string\"}, \"uniqueItems\": true}]},\n";
+  const std::string host = name_schema(NameKind::kHost, false);
+  const std::string topic = name_schema(NameKind::kTopic, false);
+  s += "    \"hosts\": {\"anyOf\": [" + host + ", {\"type\": \"array\", \"items\": " + host +
+       ", \"uniqueItems\": true}]},\n";
   s += "    \"lan\": {\"type\": \"object\", \"additionalProperties\": false, \"properties\": {"
        "\"budget_mbps\": {\"type\": \"number\", \"exclusiveMinimum\": 0}, "
        "\"forbid\": {\"type\": \"array\", \"items\": {\"enum\": " +
        json::list(topic_message_types()) + "}}}},\n";
-  s += "    \"components\": {\"type\": \"object\", \"additionalProperties\": "
-       "{\"$ref\": \"#/$defs/component\"}},\n";
+  s += "    \"components\": {\"type\": \"object\", \"propertyNames\": " +
+       name_schema(NameKind::kComponent, false) +
+       ", \"additionalProperties\": {\"$ref\": \"#/$defs/component\"}},\n";
   s += "    \"replicate\": {\"type\": \"array\", \"items\": {\"type\": \"object\", "
        "\"additionalProperties\": false, \"required\": [\"count\", \"components\"], "
        "\"properties\": {\"count\": {\"type\": \"integer\", \"minimum\": 1, \"maximum\": 1024}, "
        "\"start\": {\"type\": \"integer\"}, \"components\": {\"type\": \"object\", "
-       "\"additionalProperties\": {\"$ref\": \"#/$defs/component_template\"}}}}},\n";
+       "\"propertyNames\": " +
+       name_schema(NameKind::kComponent, true) +
+       ", \"additionalProperties\": {\"$ref\": \"#/$defs/component_template\"}}}}},\n";
   s += "    \"frames\": {\"type\": \"object\", \"additionalProperties\": false, \"properties\": {"
        "\"calibration\": {\"anyOf\": [{\"type\": \"string\"}, {\"type\": \"array\", \"items\": "
        "{\"type\": \"string\"}}], \"description\": \"calibration files: static transforms\"}, "
-       "\"topics\": {\"anyOf\": [{\"type\": \"string\"}, {\"type\": \"array\", \"items\": "
-       "{\"type\": \"string\"}}], \"description\": \"Transform topics every host follows\"}}}\n";
+       "\"topics\": {\"anyOf\": [" +
+       topic + ", {\"type\": \"array\", \"items\": " + topic +
+       "}], \"description\": \"Transform topics every host follows\"}}}\n";
   s += "  },\n  \"$defs\": {\n";
-  s += "    \"input_binding\": {\"anyOf\": [{\"type\": \"string\", \"minLength\": 1}, "
-       "{\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"topic\"], "
-       "\"properties\": {\"topic\": {\"type\": \"string\", \"minLength\": 1}, "
-       "\"feedback\": {\"type\": \"boolean\"}, \"external\": {\"type\": \"boolean\"}, "
-       "\"drop\": {\"enum\": [\"oldest\", \"newest\"]}, " +
-       std::string(kQosProperties) + "}}]},\n";
-  s += "    \"output_binding\": {\"anyOf\": [{\"type\": \"string\", \"minLength\": 1}, "
-       "{\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"topic\"], "
-       "\"properties\": {\"topic\": {\"type\": \"string\", \"minLength\": 1}, "
-       "\"external\": {\"type\": \"boolean\"}, " +
-       std::string(kQosProperties) + "}}]},\n";
+  for (const bool in_template : {false, true}) {
+    const std::string t = name_schema(NameKind::kTopic, in_template);
+    const std::string suffix = in_template ? "_template" : "";
+    s += "    \"input_binding" + suffix + "\": {\"anyOf\": [" + t +
+         ", {\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"topic\"], "
+         "\"properties\": {\"topic\": " +
+         t +
+         ", \"feedback\": {\"type\": \"boolean\"}, \"external\": {\"type\": \"boolean\"}, "
+         "\"drop\": {\"enum\": [\"oldest\", \"newest\"]}, " +
+         std::string(kQosProperties) + "}}]},\n";
+    s += "    \"output_binding" + suffix + "\": {\"anyOf\": [" + t +
+         ", {\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"topic\"], "
+         "\"properties\": {\"topic\": " +
+         t + ", \"external\": {\"type\": \"boolean\"}, " + std::string(kQosProperties) + "}}]},\n";
+  }
   s += "    \"component\": " + component_schema(registry, false) + ",\n";
   s += "    \"component_template\": " + component_schema(registry, true) + "\n";
   s += "  }\n}\n";

@@ -38,13 +38,28 @@ std::optional<ParamValue> typed(const ParamLiteral& p, const ParamSpec& spec,
     return std::nullopt;
   }
   const std::string& t = p.text;
-  const std::string got = p.quoted ? "the string \"" + t + "\"" : "'" + t + "'";
+  using files::ScalarKind;
+  // A string that reads as a number or boolean was quoted: say so, that is the mistake.
+  const bool quoted =
+      p.kind == ScalarKind::kString && files::plain_scalar_kind(t) != ScalarKind::kString;
+  const std::string got = p.kind == ScalarKind::kNull ? "nothing (the value is missing)"
+                          : quoted                    ? "the string \"" + t + "\""
+                          : p.kind == ScalarKind::kString
+                              ? "'" + t + "'"
+                              : std::string(files::scalar_kind_name(p.kind)) + " '" + t + "'";
   switch (spec.kind) {
     case ParamKind::kBool:
-      if (!p.quoted && (t == "true" || t == "false")) return ParamValue(t == "true");
+      if (p.kind == ScalarKind::kBool) return ParamValue(files::plain_true(t));
       diags.error(p.where, key, "expected true or false, got " + got);
       return std::nullopt;
     case ParamKind::kString:
+      // `camera: 7` is an integer to YAML and to the schema: a name that looks like a number is
+      // quoted.
+      if (p.kind != ScalarKind::kString) {
+        diags.error(p.where, key, "expected a string, got " + got,
+                    p.kind == ScalarKind::kNull ? "" : "quote it to mean the text: \"" + t + "\"");
+        return std::nullopt;
+      }
       if (!spec.choices.empty() &&
           std::find(spec.choices.begin(), spec.choices.end(), t) == spec.choices.end()) {
         diags.error(p.where, key, "'" + t + "' is not among the choices",
@@ -55,10 +70,22 @@ std::optional<ParamValue> typed(const ParamLiteral& p, const ParamSpec& spec,
     case ParamKind::kInt:
     case ParamKind::kDouble: {
       double value = 0;
-      bool ok = !p.quoted && !t.empty();
+      bool ok = p.kind == ScalarKind::kInteger || p.kind == ScalarKind::kFloat;
       if (ok) {
-        const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
-        ok = ec == std::errc{} && ptr == t.data() + t.size() && std::isfinite(value);
+        const int base = t.starts_with("0x") ? 16 : t.starts_with("0o") ? 8 : 10;
+        std::string_view digits = t;
+        if (base != 10) digits.remove_prefix(2);
+        if (digits.starts_with('+')) digits.remove_prefix(1);
+        const char* end = digits.data() + digits.size();
+        if (base == 10) {
+          const auto [ptr, ec] = std::from_chars(digits.data(), end, value);
+          ok = ec == std::errc{} && ptr == end && std::isfinite(value);
+        } else {
+          std::int64_t whole = 0;
+          const auto [ptr, ec] = std::from_chars(digits.data(), end, whole, base);
+          ok = ec == std::errc{} && ptr == end;
+          value = static_cast<double>(whole);
+        }
       }
       if (ok && spec.kind == ParamKind::kInt && std::floor(value) != value) ok = false;
       if (!ok) {
@@ -99,6 +126,7 @@ class Validator {
     if (doc_.lan_budget_mbps) g_.lan_budget_mbps = doc_.lan_budget_mbps->value;
     read_forbidden();
     for (const auto& c : doc_.components) resolve_component(c);
+    warn_idle_hosts();
     check_topics();
     check_cycles();
     read_frames();
@@ -106,6 +134,24 @@ class Validator {
   }
 
  private:
+  // A host that runs nothing is likely a misspelt host: or a component forgotten. Where a
+  // component's host is itself wrong, that error explains the idle host.
+  void warn_idle_hosts() {
+    if (g_.components.empty() ||
+        std::any_of(g_.components.begin(), g_.components.end(),
+                    [](const ResolvedComponent& c) { return c.host.empty(); })) {
+      return;
+    }
+    for (const auto& h : doc_.hosts) {
+      if (std::any_of(doc_.components.begin(), doc_.components.end(),
+                      [&](const ComponentDecl& c) { return c.host && c.host->value == h.value; })) {
+        continue;
+      }
+      diags_.warning(h.where, "hosts", "host '" + h.value + "' runs no component",
+                     "place a component on it (host: " + h.value + ") or remove it from hosts:");
+    }
+  }
+
   void read_frames() {
     std::set<std::string> children;
     for (const auto& f : doc_.calibration_files) {
@@ -176,6 +222,8 @@ class Validator {
       diags_.error(
           c.where, key + ".host", "missing: every component runs on a host",
           g_.hosts.empty() ? "" : "add host: " + g_.hosts.front() + " (or another of hosts:)");
+    } else if (c.host->value.empty()) {
+      // Not a host name (`host: 7`): the loader reported it.
     } else if (std::find(g_.hosts.begin(), g_.hosts.end(), c.host->value) == g_.hosts.end()) {
       diags_.error(c.host->where, key + ".host",
                    "host '" + c.host->value + "' is not declared in hosts:",
@@ -258,7 +306,9 @@ class Validator {
     }
     for (const auto& port : contract.inputs()) {
       const bool bound = std::any_of(c.inputs.begin(), c.inputs.end(),
-                                     [&](const auto& b) { return b.port == port.name; });
+                                     [&](const auto& b) { return b.port == port.name; }) ||
+                         std::find(c.refused_ports.begin(), c.refused_ports.end(), port.name) !=
+                             c.refused_ports.end();
       if (port.required && !bound) {
         diags_.error(
             c.where, key + ".inputs." + port.name,

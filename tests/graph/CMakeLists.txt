@@ -38,3 +38,7 @@ ptg_test(graph_readme_tables_test SOURCES readme_tables_test.cpp
          DEPS ptg_graph ptg_test_support ptg_components
          LABELS "graph;sanitize")
 target_compile_definitions(graph_readme_tables_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Graph files as users write and combine them: includes that merge, pass-through traffic, names.
+ptg_test(graph_files_test SOURCES graph_files_test.cpp
+         DEPS ptg_graph ptg_components LABELS "graph;sanitize")
+target_compile_definitions(graph_files_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

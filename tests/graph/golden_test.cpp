@@ -76,7 +76,17 @@ TEST_F(Golden, EveryErrorClassHasAGoldenFile) {
                            "duplicate_key",
                            "tab_indentation",
                            "truncated",
-                           "qos_mismatch"}) {
+                           "qos_mismatch",
+                           "alias_bomb",
+                           "second_document",
+                           "text_after_end",
+                           "indented_first_line",
+                           "conflicting_include",
+                           "quoted_number",
+                           "number_as_name",
+                           "bad_topic_name",
+                           "relay_over_budget",
+                           "error_in_alias_copy"}) {
     EXPECT_TRUE(fs::exists(fs::path("configs/invalid") / (std::string(name) + ".yaml"))) << name;
   }
 }

@@ -63,7 +63,7 @@ TEST_F(InventoryTest, WrongShapesAndFiles) {
       << diagnostics_.format();
   Diagnostics d;
   load_inventory_file("/nonexistent/inventory.yaml", d);
-  EXPECT_EQ(d.format(), "/nonexistent/inventory.yaml: error: no such file\n");
+  EXPECT_EQ(d.format(), "/nonexistent/inventory.yaml: error: host inventory does not exist\n");
 }
 
 }  // namespace

@@ -53,8 +53,8 @@ TEST(Loader, ReadsEverySectionWithLocations) {
   EXPECT_EQ(c.type.where.line, 7);
   EXPECT_EQ(c.type.where.column, 11);
   ASSERT_EQ(c.params.size(), 2U);
-  EXPECT_FALSE(c.params[0].quoted);
-  EXPECT_TRUE(c.params[1].quoted);
+  EXPECT_EQ(c.params[0].kind, files::ScalarKind::kInteger);
+  EXPECT_EQ(c.params[1].kind, files::ScalarKind::kString);
   ASSERT_EQ(c.inputs.size(), 1U);
   EXPECT_EQ(c.inputs[0].topic, "dets");
   EXPECT_TRUE(c.inputs[0].feedback);
@@ -112,6 +112,56 @@ TEST(Loader, AnchorsAndAliasesShareSettings) {
   EXPECT_EQ(doc.components[1].params[0].text, "10");
 }
 
+// A "billion laughs": each alias repeats the anchor before it ten times. yaml-cpp shares the
+// nodes, but every reader walking the tree would meet 10^8 of them.
+TEST(Loader, AliasesThatMultiplyAreRefusedAtTheAlias) {
+  std::string text = "graph: g\nhosts: [a]\nl0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level <= 8; ++level) {
+    const std::string prev = "*l" + std::to_string(level - 1);
+    text += "l" + std::to_string(level) + ": &l" + std::to_string(level) + " [";
+    for (int k = 0; k < 10; ++k) text += (k ? ", " : "") + prev;
+    text += "]\n";
+  }
+  const auto errors = errors_of(text);
+  EXPECT_EQ(errors,
+            "test.yaml:7:45: error: alias *l3 (11111 nodes) expands the document past 100000 "
+            "nodes\n  hint: aliases of aliases multiply; write the values out\n");
+  // The same built inside one param's value.
+  const auto param = errors_of(
+      "graph: g\nhosts: [a]\ncomponents:\n  c:\n    type: t\n    host: a\n    params:\n"
+      "      v0: &v0 [[1, 2, 3, 4, 5, 6, 7, 8, 9, 10], [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]]\n"
+      "      v1: &v1 [*v0, *v0, *v0, *v0, *v0, *v0, *v0, *v0, *v0, *v0]\n"
+      "      v2: &v2 [*v1, *v1, *v1, *v1, *v1, *v1, *v1, *v1, *v1, *v1]\n"
+      "      v3: &v3 [*v2, *v2, *v2, *v2, *v2, *v2, *v2, *v2, *v2, *v2]\n"
+      "      v4: [*v3, *v3, *v3, *v3, *v3, *v3, *v3, *v3, *v3, *v3]\n");
+  EXPECT_NE(param.find("test.yaml:12:"), std::string::npos) << param;
+  EXPECT_NE(param.find("expands the document past 100000 nodes"), std::string::npos) << param;
+  // Nesting through aliases counts like nesting written out.
+  std::string deep = "graph: g\nd0: &d0 " + std::string(20, '[') + std::string(20, ']') + "\n";
+  deep += "d1: &d1 " + std::string(20, '[') + "*d0" + std::string(20, ']') + "\n";
+  EXPECT_NE(errors_of(deep).find("test.yaml:3:29: error: alias *d0 nests 41 levels deep, more "
+                                 "than the 32 a graph file may have"),
+            std::string::npos)
+      << errors_of(deep);
+}
+
+TEST(Loader, TextThatYamlWouldDropIsAnErrorAtItsLine) {
+  EXPECT_EQ(errors_of("graph: g\nhosts: [a]\n---\ngraph: h\n"),
+            "test.yaml:3:1: error: a second YAML document ('---'): a graph file is one YAML "
+            "document, the rest is ignored\n  hint: remove the '---' line, or put the second "
+            "document in a file of its own\n");
+  EXPECT_EQ(errors_of("graph: g\nhosts: [a]\n...\ncomponents: {}\n"),
+            "test.yaml:4:1: error: text after the end-of-document marker '...' at line 3: a graph "
+            "file is one YAML document, the rest is ignored\n  hint: remove the '...' line or "
+            "what follows it\n");
+  EXPECT_EQ(errors_of("  graph: g\nhosts: [a]\ncomponents: {}\n"),
+            "test.yaml:1:3: error: the first line is indented 2 columns, so the document ends at "
+            "line 2 (column 1) and everything from there on is ignored\n  hint: start the "
+            "top-level keys at column 1\n");
+  // An explicit start and end of the one document are fine.
+  EXPECT_EQ(errors_of("---\ngraph: g\nhosts: [a]\n...\n"), "");
+}
+
 TEST(Loader, ReplicateSubstitutesTheIndexEverywhere) {
   files::Diagnostics d;
   const auto doc = load(
@@ -133,7 +183,8 @@ TEST(Loader, ReplicateSubstitutesTheIndexEverywhere) {
   EXPECT_EQ(doc.components[1].host->value, "c4");
   EXPECT_EQ(doc.components[1].outputs[0].topic, "tof4/frame");
   EXPECT_EQ(doc.components[1].params[0].text, "4");
-  EXPECT_FALSE(doc.components[1].params[0].quoted) << "quoted only for YAML's sake";
+  EXPECT_EQ(doc.components[1].params[0].kind, files::ScalarKind::kInteger)
+      << "quoted only for YAML's sake";
   EXPECT_EQ(doc.components[1].params[1].text, "s4.yaml");
   EXPECT_EQ(doc.components[1].replica, 4);
 }
@@ -193,14 +244,14 @@ TEST_F(LoaderFiles, BadInputGivesOneClearErrorEach) {
       {"latin1.yaml", "graph: caf\xe9\n", "1:11: error: not UTF-8: byte 0xe9"},
       {"overlong.yaml", "graph: \xc0\xaf\n", "not UTF-8: byte 0xc0"},
       {"tabs.yaml", "graph: g\n\thosts: [a]\n", "2:1: error: tab in indentation"},
-      {"nested.yaml", std::string(100000, '['), "brackets nested deeper than 32 levels"},
+      {"nested.yaml", std::string(100000, '['), "nested 33 levels deep, more than the 32"},
       {"deep_block.yaml",
        [] {
          std::string s;
          for (int i = 0; i < 200; ++i) s += std::string(static_cast<std::size_t>(i), ' ') + "a:\n";
          return s;
        }(),
-       "nested deeper than 32 levels"},
+       "nested 33 levels deep, more than the 32"},
       {"truncated.yaml", "graph: g\ncomponents: {a: {type: x", "not valid YAML"},
       {"dupkey.yaml", "graph: a\ngraph: b\nhosts: [x]\n", "2:1: error: graph: duplicate key"},
       {"nul.yaml", std::string("graph: g\0\n", 10), "not valid YAML"},
@@ -219,8 +270,16 @@ TEST_F(LoaderFiles, HugeFileIsRefusedUnread) {
   const auto big = write("big.yaml", "graph: g\n# " + std::string(10U << 20U, 'x') + "\n");
   files::Diagnostics d;
   graph::load_graph_file(big, d);
-  EXPECT_NE(d.format().find("more than the 1048576 a graph file may have"), std::string::npos)
-      << d.format();
+  EXPECT_NE(d.format().find("graph file is longer than 1 MiB"), std::string::npos) << d.format();
+}
+
+// /dev/zero has no size and no end: the read stops one byte past the limit.
+TEST_F(LoaderFiles, EveryReadIsBoundedWhateverTheFileIs) {
+  files::Diagnostics d;
+  graph::load_graph_file("/dev/zero", d);
+  EXPECT_EQ(d.format(),
+            "/dev/zero: error: graph file is longer than 1 MiB: stopped reading there; is this the "
+            "right file?\n");
 }
 
 TEST_F(LoaderFiles, DirectoryAndMissingFile) {

@@ -27,7 +27,7 @@ TEST(ContractTables, AMarkedTableIsRegeneratedFromItsContract) {
             "| | name | type | default | unit | range / choices | doc |\n"
             "|---|---|---|---|---|---|---|\n"
             "| in | `in` | Probe | | | | any Probe stream |\n"
-            "| out | `out` | Probe | | | | the same messages |\n"
+            "| out | `out` | Probe | | | | the same messages, at their size and rate |\n"
             "<!-- end contract -->\n\nMore prose.\n");
   EXPECT_EQ(refresh_contract_tables(refreshed.text, component::builtin_registry()).text,
             refreshed.text)

@@ -37,10 +37,10 @@ TEST(Registry, PortsUseCatalogTypesAndModelsGiveSaneFigures) {
       EXPECT_FALSE(p.doc.empty()) << p.name;
     }
     const component::Params params(values);
-    component::InputRates rates;
+    component::InputTraffic rates;
     for (const auto& in : c.inputs()) {
       EXPECT_TRUE(graph::is_topic_message_type(in.message_type)) << in.name;
-      rates[in.name] = 30;
+      rates[in.name] = component::Traffic{1000, 30};
     }
     for (const auto& out : c.outputs()) {
       EXPECT_TRUE(graph::is_topic_message_type(out.message_type)) << out.name;

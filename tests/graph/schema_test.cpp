@@ -9,9 +9,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "components/api/registry.hpp"
+#include "graph/check.hpp"
 #include "graph/process/child_process.hpp"
 #include "graph/schema/schema.hpp"
 
@@ -66,6 +68,8 @@ const std::set<std::string> kBeyondJsonSchema = {
     "two_types_on_topic",      // two bindings compared
     "two_writers",             // two bindings compared
     "bad_calibration",         // other files
+    "conflicting_include",     // other files
+    "relay_over_budget",       // traffic summed over the graph
 };
 
 TEST_F(Schema, AcceptsEveryExampleGraph) {
@@ -89,6 +93,138 @@ TEST_F(Schema, RejectsEveryInvalidGraphWhoseFaultIsInOneValue) {
     }
   }
   EXPECT_GE(rejected, 12);
+}
+
+// One valid graph and single-value changes of it, each a rule of one value (a type, a range, a
+// choice, a name's pattern, a list's uniqueness): `ptgraph validate` and the schema give the
+// same verdict on each, whichever it is.
+TEST_F(Schema, ValidateAndTheSchemaAgreeOnEverySingleValueRule) {
+  const std::string base = R"(graph: agree
+dds: { domain: 3 }
+hosts: [master, client1]
+lan: { budget_mbps: 50, forbid: [PointCloud] }
+replicate:
+  - count: 2
+    start: 1
+    components:
+      source{i}:
+        type: util.probe_source
+        host: client1
+        params: { rate_hz: 5, payload_bytes: 10 }
+        outputs: { probes: "probes{i}" }
+components:
+  sink1:
+    type: util.probe_sink
+    host: master
+    params: { report: "" }
+    inputs: { probes: { topic: probes1, reliable: true, depth: 4, drop: oldest } }
+  sink2: { type: util.probe_sink, host: master, restart: on-failure, inputs: { probes: probes2 } }
+)";
+  struct Change {
+    std::string from;
+    std::string to;
+  };
+  const std::vector<Change> changes = {
+      {"", ""},  // the base itself
+      {"domain: 3", "domain: \"3\""},
+      {"domain: 3", "domain: 233"},
+      {"domain: 3", "domain: -1"},
+      {"domain: 3", "domain: 3.5"},
+      {"domain: 3", "domain: true"},
+      {"domain: 3", "domain: 3.0"},
+      {"count: 2", "count: \"2\""},
+      {"count: 2", "count: 0"},
+      {"count: 2", "count: 1025"},
+      {"count: 2", "count: +2"},
+      {"start: 1", "start: \"1\""},
+      {"rate_hz: 5", "rate_hz: \"5\""},
+      {"rate_hz: 5", "rate_hz: fast"},
+      {"rate_hz: 5", "rate_hz: 0"},
+      {"rate_hz: 5", "rate_hz: true"},
+      {"rate_hz: 5", "rate_hz: 5.5"},
+      {"rate_hz: 5", "rate_hz: 0x10"},
+      {"payload_bytes: 10", "payload_bytes: 10.5"},
+      {"report: \"\"", "report: 5"},
+      {"report: \"\"", "report: true"},
+      {"report: \"\"", "report: ~"},
+      {"report: \"\"", "report: out.yaml"},
+      {"host: master", "host: 7"},
+      {"host: master", "host: \"mas ter\""},
+      {"host: master", "host: \"\""},
+      {"host: client1", "host: \"client{i} \""},
+      {"hosts: [master, client1]", "hosts: [master, client1, client1]"},
+      {"hosts: [master, client1]", "hosts: [master, client1, 1]"},
+      {"probes: probes2 }", "probes: \"probes 2\" }"},
+      {"probes: probes2 }", "probes: /probes2 }"},
+      {"probes: probes2 }", "probes: probes2/ }"},
+      {"probes: probes2 }", "probes: a//b }"},
+      {"probes: probes2 }", "probes: \"\" }"},
+      {"probes: probes2 }", "probes: 7 }"},
+      {"probes: probes2 }", "probes: kinect-1.depth/raw_2 }"},
+      {"\"probes{i}\"", "\"probes {i}\""},
+      {"reliable: true", "reliable: \"true\""},
+      {"reliable: true", "reliable: yes"},
+      {"reliable: true", "reliable: True"},
+      {"depth: 4", "depth: 0"},
+      {"depth: 4", "depth: \"4\""},
+      {"depth: 4", "depth: 4.0"},
+      {"drop: oldest", "drop: latest"},
+      {"restart: on-failure", "restart: always"},
+      {"budget_mbps: 50", "budget_mbps: 0"},
+      {"budget_mbps: 50", "budget_mbps: \"50\""},
+      {"budget_mbps: 50", "budget_mbps: 1e2"},
+      {"forbid: [PointCloud]", "forbid: [Pointcloud]"},
+      {"graph: agree", "graph: 42"},
+      {"graph: agree", "graph: \"\""},
+      {"sink2:", "\"sink 2\":"},
+      {"sink2:", "sink/2:"},
+      {"sink2:", "sensor_süd:"},
+      {"source{i}:", "\"source {i}\":"},
+      {"type: util.probe_sink", "type: util.probe_sinc"},
+  };
+  const fs::path dir = dir_ / "agree";
+  fs::create_directories(dir);
+  std::map<std::string, std::pair<std::string, bool>> cases;  // file -> change, validate's verdict
+  for (std::size_t i = 0; i < changes.size(); ++i) {
+    std::string text = base;
+    if (!changes[i].from.empty()) {
+      const auto at = text.find(changes[i].from);
+      ASSERT_NE(at, std::string::npos) << changes[i].from;
+      text.replace(at, changes[i].from.size(), changes[i].to);
+    }
+    const auto file = dir / ("case" + std::to_string(i) + ".yaml");
+    std::ofstream(file) << text;
+    const auto checked = graph::check_graph_file(file, component::builtin_registry());
+    cases[file.string()] = {changes[i].from + " -> " + changes[i].to,
+                            !checked.diagnostics.has_errors()};
+  }
+  // One ajv run over every file: it prints "FILE valid" or "FILE invalid" for each.
+  graph::ChildProcess p(
+      {.executable = ajv_path().string(),
+       .args = {"validate", "--spec=draft2020", "--strict=false", "-s",
+                (dir_ / "graph.schema.json").string(), "-d", (dir / "*.yaml").string()},
+       .output = dir_ / "agree.log"});
+  ASSERT_TRUE(p.wait_for(std::chrono::seconds(120)).has_value());
+  std::ifstream log(dir_ / "agree.log");
+  std::map<std::string, bool> schema;
+  for (std::string line; std::getline(log, line);) {
+    for (const std::string verdict : {" valid", " invalid"}) {
+      if (line.size() > verdict.size() && line.ends_with(verdict)) {
+        schema[line.substr(0, line.size() - verdict.size())] = verdict == " valid";
+      }
+    }
+  }
+  int valid = 0;
+  for (const auto& [file, c] : cases) {
+    ASSERT_TRUE(schema.contains(file)) << "ajv said nothing of " << file;
+    EXPECT_EQ(c.second, schema[file])
+        << c.first << ": validate says " << (c.second ? "valid" : "invalid") << ", the schema "
+        << (schema[file] ? "valid" : "invalid");
+    valid += c.second ? 1 : 0;
+  }
+  // Both verdicts occur: the base and the harmless spellings pass, the mistakes do not.
+  EXPECT_GE(valid, 8);
+  EXPECT_GE(static_cast<int>(cases.size()) - valid, 30);
 }
 
 }  // namespace

@@ -1,0 +1,4 @@
+  graph: bad
+hosts: [master]
+components:
+  tracker: { type: tracker.people, host: master, inputs: { detections: detections } }
