@@ -67,10 +67,10 @@ class Recorder final : public Component {
  public:
   explicit Recorder(Setup& setup) : Recorder(setup, recorder_params().from(setup.params())) {}
   Recorder(Setup& setup, const RecorderParams& p)
-      : file_(checked_path(p.file, p.overwrite)),
+      : file_(with_parent(p.file)),
         writer_(std::make_unique<record::McapWriter>(
             file_, record::McapWriterOptions{static_cast<std::size_t>(p.chunk_kib) * 1024, "",
-                                             "ptgraph"})) {
+                                             "ptgraph", p.overwrite})) {
     flush_ns_ = static_cast<std::int64_t>(p.flush_s * 1e9);
     register_all(setup, static_cast<msgs::reflect::TopicTypes*>(nullptr));
   }
@@ -85,12 +85,8 @@ class Recorder final : public Component {
   }
 
  private:
-  static std::filesystem::path checked_path(const std::string& file, bool overwrite) {
+  static std::filesystem::path with_parent(const std::string& file) {
     std::error_code ec;
-    if (!overwrite && std::filesystem::exists(file, ec)) {
-      throw std::runtime_error("recording " + file +
-                               " exists: refusing to overwrite it (set overwrite: true)");
-    }
     const auto parent = std::filesystem::path(file).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);
     return file;
@@ -315,7 +311,7 @@ template <class... T>
 void add_outputs(Contract& c, std::tuple<T...>* /*types*/) {
   (c.output(
        played_output<T>(),
-       [](const Params& params, const InputRates&) {
+       [](const Params& params, const InputTraffic&) {
          return Traffic{1000, player_params().from(params).rate_hz};
        },
        "the recording's topic of this type"),

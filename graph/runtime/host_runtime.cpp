@@ -5,6 +5,8 @@
 #include <ctime>
 #include <iostream>
 
+#include <unistd.h>
+
 #include "graph/runtime/edge_policy.hpp"
 #include "graph/runtime/host_runtime_impl.hpp"
 
@@ -15,7 +17,11 @@ HostRuntime::Impl::Impl(const graph::ResolvedGraph& g, graph::Plan p, HostOption
       plan(std::move(p)),
       options(std::move(o)),
       run_origin_ns(options.clock.origin_wall_ns() != 0 ? options.clock.origin_wall_ns()
-                                                        : options.clock.now_ns()) {
+                                                        : options.clock.now_ns()),
+      self{host_detail::machine_name(), static_cast<std::uint32_t>(getpid()), wall_now_ns()},
+      origin_source(options.clock.origin_wall_ns() != 0 && !options.adopt_origin
+                        ? "given"
+                        : "this process's start") {
   if (!options.log) {
     options.log = [](const std::string& line) { std::cerr << line + "\n" << std::flush; };
   }
@@ -38,10 +44,6 @@ HostRuntime::Impl::Impl(const graph::ResolvedGraph& g, graph::Plan p, HostOption
   config.name = "ptgraph/" + graph.name + "/" + options.host;
   config.forbidden_types.assign(graph.forbidden_types.begin(), graph.forbidden_types.end());
   lan = std::make_unique<dds::Participant>(config);
-  pool = std::make_unique<ThreadPool>(options.threads);
-  build_slots();
-  bind_topics();
-  set_static_transforms(transforms, graph);
   heartbeat_writer.emplace(lan->make_writer<msg::Heartbeat>(
       heartbeat_topic_name(graph.name), to_dds(graph::default_qos("Heartbeat"))));
   status_writer.emplace(
@@ -49,6 +51,11 @@ HostRuntime::Impl::Impl(const graph::ResolvedGraph& g, graph::Plan p, HostOption
   monitor = std::make_unique<StatusMonitor>(
       *lan, graph.name, options.host, options.lost_after,
       [this](const msg::Heartbeat& h, std::int64_t received) { on_heartbeat(h, received); });
+  join();
+  pool = std::make_unique<ThreadPool>(options.threads);
+  build_slots();
+  bind_topics();
+  set_static_transforms(transforms, graph);
 }
 
 void HostRuntime::Impl::build_slots() {
@@ -97,7 +104,8 @@ void HostRuntime::Impl::start() {
       std::to_string(pool->threads()) + " thread(s)" +
       (options.clock.is_simulated()
            ? ", simulated clock at " + std::to_string(options.clock.speed()) + "x"
-           : ""));
+           : "") +
+      ", origin " + std::to_string(run_origin_ns) + " (" + origin_source + ")");
   timer_thread = std::thread([this] { timer_loop(); });
 }
 

@@ -39,6 +39,16 @@ struct HostOptions {
   std::function<std::int64_t()> wall_clock = wall_now_ns;
   // Where log lines go (one line each, without newline); default: stderr.
   std::function<void(const std::string&)> log;
+  // Before anything is built the host listens to the graph's heartbeats, until it hears the
+  // master (the master: any other host), at most this long (the first host up waits it all).
+  // A process already running this host refuses this one: RuntimeError naming it (pid,
+  // machine, since when). The run's clock of the hosts already up (the master's first) must
+  // match this one's kind and speed, and with adopt_origin its origin becomes this host's, so
+  // that a host started or restarted late joins the scenario where it is. 0: no listening.
+  std::chrono::milliseconds join_window{3000};
+  // The clock's origin is only this process's start (`ptgraph run --host` without
+  // --clock-origin): take the run's from the hosts already up when one is heard.
+  bool adopt_origin = false;
 };
 
 class RuntimeError : public std::runtime_error {
@@ -48,8 +58,10 @@ class RuntimeError : public std::runtime_error {
 
 class HostRuntime {
  public:
-  // Builds and binds everything; throws RuntimeError naming the component, port or topic that
-  // cannot run (an unknown host, a contract-only type, a forbidden type that would cross hosts).
+  // Joins the graph's hosts (HostOptions::join_window), then builds and binds everything;
+  // throws RuntimeError naming the component, port or topic that cannot run (an unknown host, a
+  // contract-only type, a forbidden type that would cross hosts), or the process that already
+  // runs this host.
   HostRuntime(const graph::ResolvedGraph& graph, HostOptions options);
   // With the graph's plan (graph::check_graph_file gives it): each topic is bound as the plan's
   // host_bindings say. The constructor above plans the graph itself.

@@ -39,6 +39,8 @@ using component::TickHandler;
 
 // CPU time of the calling thread.
 std::int64_t thread_cpu_ns();
+// The operating system's host name ("" when it cannot tell).
+std::string machine_name();
 
 struct Delivery {
   SharedAny message;
@@ -216,8 +218,9 @@ struct HostRuntime::Impl {
   void handle_restarts(SteadyClock::time_point now, SteadyClock::time_point& wake);
 
   // Health (runtime_health.cpp).
+  void join();
   void on_heartbeat(const msg::Heartbeat& h, std::int64_t monitor_received_ns);
-  void send_heartbeat();
+  void send_heartbeat(bool joining = false);
   double clock_offset_ms();
   msg::HostStatus status();
   void publish_status();
@@ -225,7 +228,7 @@ struct HostRuntime::Impl {
   const graph::ResolvedGraph graph;
   const graph::Plan plan;
   HostOptions options;
-  const std::int64_t run_origin_ns;
+  std::int64_t run_origin_ns;  // set before anything reads it: in the constructor's join()
   std::string master;
   std::unique_ptr<dds::Participant> lan;
   std::unique_ptr<dds::Participant> host_local;
@@ -235,8 +238,24 @@ struct HostRuntime::Impl {
   TransformBuffer transforms;
   std::atomic<std::uint64_t> transform_errors{0};
 
+  // This process, as its heartbeats tell it apart from another claiming the same host.
+  const Claimant self;
+  std::string origin_source;  // where run_origin_ns came from, for the start line
+
   std::mutex clock_mutex;
-  std::map<std::string, std::pair<std::int64_t, std::int64_t>> echoes;  // host -> sent, received
+  struct Echo {
+    std::int64_t sent_ns = 0;      // the heartbeat's send time, its sender's clock
+    std::int64_t received_ns = 0;  // when it arrived, this host's clock
+    Claimant from;
+  };
+  std::map<std::string, Echo> echoes;  // the last heartbeat of each other host
+  struct HeardClock {
+    std::int64_t origin_ns = 0;
+    double speed = 0;      // 0: wall time
+    bool joining = false;  // its sender has not started yet: its origin may still change
+  };
+  std::map<std::string, HeardClock> heard_clocks;  // the clocks of the other hosts
+  std::optional<Claimant> other_claimant;          // another process sending as this host
   ClockOffsetEstimator clock;
   std::uint64_t heartbeat_counter = 0;
 

@@ -6,7 +6,11 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <array>
+#include <cmath>
 #include <fstream>
+#include <sstream>
+#include <thread>
 
 namespace ptg::runtime {
 
@@ -16,6 +20,12 @@ std::int64_t thread_cpu_ns() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+std::string machine_name() {
+  std::array<char, 256> name{};
+  if (gethostname(name.data(), name.size() - 1) != 0) return "";
+  return name.data();
 }
 
 namespace {
@@ -55,19 +65,122 @@ msg::ComponentState to_msg(State s) {
 
 }  // namespace host_detail
 
+namespace {
+
+std::string clock_text(double speed) {
+  if (speed == 0) return "wall time";
+  std::ostringstream out;
+  out << "simulated time at " << speed << "x";
+  return out.str();
+}
+
+}  // namespace
+
+// Listens to the graph's heartbeats for the join window before anything is built: another
+// process of this host refuses this one; the run's clock comes from the hosts already up.
+void HostRuntime::Impl::join() {
+  if (options.join_window.count() <= 0) return;
+  // Until a running master is heard (the master: any running host), at most the window; the
+  // first host up waits it all. One heartbeat of it is enough: it echoes the process behind
+  // every running host it hears, this one's included. Meanwhile this process sends joining
+  // heartbeats, so that hosts started with it learn its clock before it runs.
+  const auto running = [this](const std::string& host) {
+    const auto it = heard_clocks.find(host);
+    return it != heard_clocks.end() && !it->second.joining;
+  };
+  const auto until = SteadyClock::now() + options.join_window;
+  auto next_heartbeat = SteadyClock::now();
+  while (SteadyClock::now() < until) {
+    if (SteadyClock::now() >= next_heartbeat) {
+      send_heartbeat(true);
+      next_heartbeat += options.heartbeat_period;
+    }
+    {
+      const std::lock_guard lock(clock_mutex);
+      const bool heard = options.host == master
+                             ? std::any_of(heard_clocks.begin(), heard_clocks.end(),
+                                           [](const auto& h) { return !h.second.joining; })
+                             : running(master);
+      if (other_claimant || heard) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const std::lock_guard lock(clock_mutex);
+  if (other_claimant) {
+    throw RuntimeError("host " + options.host +
+                       " is already running: " + describe(*other_claimant) +
+                       "; stop that process first, or run this one as another host");
+  }
+  // The run's clock: a running master's, else a running host's, else (hosts started together)
+  // a joining master's. With none, this host is the first: its own clock is the run's.
+  auto heard = running(master) ? heard_clocks.find(master) : heard_clocks.end();
+  if (heard == heard_clocks.end()) {
+    heard = std::find_if(heard_clocks.begin(), heard_clocks.end(),
+                         [](const auto& h) { return !h.second.joining; });
+  }
+  if (heard == heard_clocks.end() && options.host != master) heard = heard_clocks.find(master);
+  if (heard == heard_clocks.end()) return;
+  const auto& [host, run] = *heard;
+  const double own_speed = options.clock.is_simulated() ? options.clock.speed() : 0;
+  if (std::abs(run.speed - own_speed) > 1e-9) {
+    throw RuntimeError("host " + host + " runs " + clock_text(run.speed) + ", this host " +
+                       clock_text(own_speed) +
+                       ": start every host of a run with the same --clock and --speed");
+  }
+  if (options.adopt_origin) {
+    options.clock = own_speed == 0 ? GraphClock::wall(run.origin_ns)
+                                   : GraphClock::simulated(own_speed, run.origin_ns);
+    run_origin_ns = run.origin_ns;
+    origin_source = "the run's, from " + host;
+  } else if (std::abs(run.origin_ns - run_origin_ns) > 1'000'000) {
+    log("this host's origin is " + std::to_string((run_origin_ns - run.origin_ns) / 1'000'000) +
+        " ms off " + host +
+        "'s: their scenario times disagree (give every host the same "
+        "--clock-origin, or none)");
+  }
+}
+
 void HostRuntime::Impl::on_heartbeat(const msg::Heartbeat& h,
                                      std::int64_t /*monitor_received_ns*/) {
   const std::int64_t received_ns = options.wall_clock();
   const std::lock_guard lock(clock_mutex);
-  echoes[h.host().to_string()] = {h.send_time_ns(), received_ns};
-  if (h.host() != master) return;
+  // Another process running this host: heard directly, or (where discovery goes through the
+  // master alone, as with unicast peers) in the master's echo of this host, fresh.
+  const auto claimed = [&](const Claimant& from) {
+    if (from == self || other_claimant) return;
+    other_claimant = from;
+    // Before the start the join refuses this process; after it, both run: say so once.
+    if (started.load()) {
+      log("another process also runs host " + options.host + ": " + describe(from) +
+          "; this one is " + describe(self) + ". Stop one of them");
+    }
+  };
+  if (h.host() == options.host) {
+    if (!h.joining()) claimed({h.machine().to_string(), h.pid(), h.started_ns()});
+    return;
+  }
+  if (h.joining()) {
+    // Not running yet: its clock may still change, and it is echoed to nobody (a process
+    // refused at its join must not look like a second claimant of its host).
+    heard_clocks[h.host().to_string()] = {h.origin_ns(), h.clock_speed(), true};
+    return;
+  }
+  echoes[h.host().to_string()] = {
+      h.send_time_ns(), received_ns, {h.machine().to_string(), h.pid(), h.started_ns()}};
+  constexpr std::int64_t kFresh = 1'000'000'000;  // four heartbeat periods
   for (const auto& e : h.echoes()) {
     if (e.host() != options.host) continue;
+    if (h.send_time_ns() - e.received_ns() < kFresh) {
+      claimed({e.machine().to_string(), e.pid(), e.started_ns()});
+    }
+    if (h.host() != master || e.pid() != self.pid || e.started_ns() != self.started_ns) continue;
     clock.add(e.sent_ns(), e.received_ns(), h.send_time_ns(), received_ns);
   }
+  // Last: the join stops once a clock is heard, with the echoes above already read.
+  heard_clocks[h.host().to_string()] = {h.origin_ns(), h.clock_speed(), false};
 }
 
-void HostRuntime::Impl::send_heartbeat() {
+void HostRuntime::Impl::send_heartbeat(bool joining) {
   msg::Heartbeat h;
   h.header().stamp_ns(wall_now_ns());
   h.header().seq(heartbeat_counter);
@@ -80,11 +193,19 @@ void HostRuntime::Impl::send_heartbeat() {
       if (h.echoes().size() >= 64) break;
       msg::HeartbeatEcho e;
       e.host(host);
-      e.sent_ns(echo.first);
-      e.received_ns(echo.second);
+      e.sent_ns(echo.sent_ns);
+      e.received_ns(echo.received_ns);
+      e.machine(echo.from.machine.substr(0, 64));
+      e.pid(echo.from.pid);
+      e.started_ns(echo.from.started_ns);
       h.echoes().push_back(e);
     }
   }
+  h.machine(self.machine.substr(0, 64));
+  h.started_ns(self.started_ns);
+  h.origin_ns(run_origin_ns);
+  h.clock_speed(options.clock.is_simulated() ? options.clock.speed() : 0);
+  h.joining(joining);
   h.send_time_ns(options.wall_clock());
   heartbeat_writer->write(h);
 }

@@ -99,7 +99,8 @@ void HostRuntime::Impl::timer_loop() {
       log(std::string("host ") + e.host + " " + kind_name(e.kind) +
           (e.kind == LivenessEvent::Kind::kLost
                ? " (no heartbeat for " + std::to_string(options.lost_after.count()) + " ms)"
-               : ""));
+               : "") +
+          (e.detail.empty() ? "" : ": " + e.detail));
     }
     wake = std::min({wake, next_heartbeat, next_status});
     lock.lock();

@@ -27,11 +27,14 @@ StatusMonitor::StatusMonitor(dds::Participant& participant, const std::string& g
       heartbeat_reader_(participant.make_reader<msg::Heartbeat>(
           heartbeat_topic_name(graph), to_dds(graph::default_qos("Heartbeat")),
           [this](const msg::Heartbeat& h, const dds::SampleMeta&) {
-            if (h.host() == self_) return;
             const std::int64_t now = wall_now_ns();
-            {
+            // Heartbeats sent as this host come from this process, or from another that
+            // claims the same host: only the hook tells them apart.
+            // A process still joining is not running yet: no "joined" before it is.
+            if (h.host() != self_ && !h.joining()) {
               const std::lock_guard lock(mutex_);
-              liveness_.heartbeat(h.host().to_string(), h.pid(), now);
+              liveness_.heartbeat(h.host().to_string(),
+                                  {h.machine().to_string(), h.pid(), h.started_ns()}, now);
             }
             if (hook_) hook_(h, now);
           })) {}

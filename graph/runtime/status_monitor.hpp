@@ -26,10 +26,12 @@ dds::TopicQos status_qos();
 
 class StatusMonitor {
  public:
-  // Called on a DDS thread for each heartbeat of another host, with the local wall receive time.
+  // Called on a DDS thread for each heartbeat, with the local wall receive time: those of the
+  // other hosts, and those sent as `self` (this process's own, or another process's claiming
+  // the same host).
   using HeartbeatHook = std::function<void(const msg::Heartbeat&, std::int64_t received_ns)>;
 
-  // `self`: this process's host, whose own heartbeats are ignored ("" for an observer).
+  // `self`: this process's host, left out of the liveness ("" for an observer).
   StatusMonitor(dds::Participant& participant, const std::string& graph, std::string self,
                 std::chrono::milliseconds lost_after, HeartbeatHook hook = {});
 

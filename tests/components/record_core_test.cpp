@@ -3,7 +3,11 @@
 // cursor a player replays with.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -456,6 +460,82 @@ TEST(McapWriter, NamesThePathAndTheSystemErrorWhenItCannotOpen) {
     EXPECT_NE(std::string(error.what()).find("No such file or directory"), std::string::npos)
         << error.what();
   }
+}
+
+// A second writer of a path being written is refused, in this process or another, before it
+// touches the file: the first writer's data stays whole. Once the first closes, the path is free.
+TEST(McapWriter, ASecondWriterOfThePathIsRefusedNamingTheHolder) {
+  const TempDir dir;
+  const fs::path path = dir.file("one.mcap");
+  std::optional<McapWriter> first(std::in_place, path);
+  const std::uint16_t channel = first->add_channel(0, "/a", "text");
+  first->write(channel, 1, 1, bytes_of("kept"));
+  first->flush();
+  const auto written = fs::file_size(path);
+  try {
+    const McapWriter second(path);
+    FAIL() << "a second writer opened " << path;
+  } catch (const std::runtime_error& error) {
+    EXPECT_EQ(std::string(error.what())
+                  .find(path.string() + " is being written by another recorder (pid " +
+                        std::to_string(getpid()) + ", this process"),
+              0U)
+        << error.what();
+  }
+  EXPECT_EQ(fs::file_size(path), written) << "the refused writer truncated the file";
+
+  // Another process: a child holds the second path open for writing until told to stop.
+  const fs::path other = dir.file("two.mcap");
+  std::array<int, 2> ready{};
+  std::array<int, 2> stop{};
+  ASSERT_EQ(pipe(ready.data()), 0);
+  ASSERT_EQ(pipe(stop.data()), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    {
+      const McapWriter holder(other);
+      char c = 1;
+      static_cast<void>(write(ready[1], &c, 1));
+      static_cast<void>(read(stop[0], &c, 1));
+    }
+    _exit(0);
+  }
+  char c = 0;
+  ASSERT_EQ(read(ready[0], &c, 1), 1);
+  try {
+    const McapWriter second(other);
+    ADD_FAILURE() << "a second writer opened " << other;
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("(pid " + std::to_string(child) + ": "),
+              std::string::npos)
+        << error.what();
+  }
+  static_cast<void>(write(stop[1], &c, 1));
+  int status = 0;
+  waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  for (const int fd : {ready[0], ready[1], stop[0], stop[1]}) close(fd);
+
+  first.reset();
+  EXPECT_EQ(McapReader().read_all(path).messages.size(), 1U);
+  EXPECT_NO_THROW(McapWriter{path}) << "the path stays locked after its writer closed";
+  EXPECT_NO_THROW(McapWriter{other}) << "the path stays locked after its writer's process ended";
+}
+
+TEST(McapWriter, WithoutOverwriteAnExistingFileIsRefusedUntouched) {
+  const TempDir dir;
+  const fs::path path = dir.file("old.mcap");
+  {
+    McapWriter writer(path);
+    writer.write(writer.add_channel(0, "/a", "text"), 1, 1, bytes_of("old"));
+  }
+  const auto size = fs::file_size(path);
+  McapWriterOptions keep;
+  keep.overwrite = false;
+  EXPECT_THROW((McapWriter{path, keep}), std::runtime_error);
+  EXPECT_EQ(fs::file_size(path), size);
+  EXPECT_EQ(McapReader().read_all(path).messages.size(), 1U);
 }
 
 TEST(McapWriter, FlushMakesEveryMessageReadableBeforeClose) {

@@ -195,5 +195,29 @@ TEST_F(RecordReplay, AnExistingRecordingIsNeverOverwritten) {
   EXPECT_EQ(record::McapReader().read_all(file).messages.size(), 20U);
 }
 
+// Two recorders given one file (overwrite: true, as the demo sets): the first records, the
+// second refuses with the path and the holder, and what the first wrote stays whole.
+TEST_F(RecordReplay, TwoRecordersNeverShareAFile) {
+  const auto file = dir_ / "shared.mcap";
+  const auto g = load(
+      "  src: { type: util.probe_source, host: h, params: { rate_hz: 100, count: 30 }, "
+      "outputs: { probes: p } }\n"
+      "  rec_a: { type: sink.record, host: h, params: { file: " +
+      file.string() +
+      ", overwrite: true }, inputs: { probe: p } }\n"
+      "  rec_b: { type: sink.record, host: h, params: { file: " +
+      file.string() + ", overwrite: true }, inputs: { probe: p } }\n");
+  const auto log = run(g, std::chrono::milliseconds(2000), [](const std::string& so_far) {
+    return so_far.find("sent all 30 probes") != std::string::npos;
+  });
+  EXPECT_NE(log.find(file.string() + " is being written by another recorder (pid " +
+                     std::to_string(getpid()) + ", this process"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("recorded 30 messages on 1 topics to " + file.string()), std::string::npos)
+      << log;
+  EXPECT_EQ(record::McapReader().read_all(file).messages.size(), 30U);
+}
+
 }  // namespace
 }  // namespace ptg

@@ -20,6 +20,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// `text` (diagnostics) holds `part`; on failure both are shown.
+void expect_in(const std::string& text, const std::string& part) {
+  EXPECT_NE(text.find(part), std::string::npos) << "no\n  " << part << "\nin\n" << text;
+}
+
 class GraphFiles : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -95,16 +100,12 @@ components:
     outputs: { depth: kinect1/depth }
 )");
   const auto text = both.diagnostics.format();
-  EXPECT_NE(text.find(at("top.yaml", 3, 16) +
+  expect_in(text, at("top.yaml", 3, 16) +
                       ": error: dds.domain: the graph's files disagree: 6 here, 5 at " +
-                      at("rig.yaml", 3, 16)),
-            std::string::npos)
-      << text;
-  EXPECT_NE(text.find(at("top.yaml", 5, 3) + ": error: components.cam1: component 'cam1' is " +
+                      at("rig.yaml", 3, 16));
+  expect_in(text, at("top.yaml", 5, 3) + ": error: components.cam1: component 'cam1' is " +
                       "declared differently at " + at("rig.yaml", 5, 3) +
-                      ": host client1 there, master here"),
-            std::string::npos)
-      << text;
+                      ": host client1 there, master here");
   EXPECT_EQ(both.diagnostics.errors(), 2U) << text;
 }
 
@@ -141,25 +142,19 @@ TEST_F(GraphFiles, AStreamThroughPassThroughComponentsKeepsItsTraffic) {
   ASSERT_TRUE(relayed.diagnostics.has_errors()) << "8 Gbit/s over a 100 Mbit/s LAN validated";
   // The error stands at the reader of the crossing stream, and names the default budget.
   const auto text = relayed.diagnostics.format();
-  EXPECT_NE(text.find(at("relayed.yaml", 14, 23) +
+  expect_in(text, at("relayed.yaml", 14, 23) +
                       ": error: components.sink.inputs.probes: the "
                       "LAN carries an estimated 8002 Mbit/s, over "
                       "the budget of 100 Mbit/s (the default; set "
                       "lan.budget_mbps in " +
-                      (dir_ / "relayed.yaml").string() + ":1)"),
-            std::string::npos)
-      << text;
-  EXPECT_NE(text.find("topic 'r2' (8002 Mbit/s) from relay2 on client1 to sink on master"),
-            std::string::npos)
-      << text;
+                      (dir_ / "relayed.yaml").string() + ":1)");
+  expect_in(text, "topic 'r2' (8002 Mbit/s) from relay2 on client1 to sink on master");
 }
 
 TEST_F(GraphFiles, AGivenBudgetIsNamedWhereItIsGiven) {
   const auto g = check("budget.yaml", probe_graph(true, "lan: { budget_mbps: 900 }\n"));
-  EXPECT_NE(g.diagnostics.format().find("over the budget of 900 Mbit/s (lan.budget_mbps at " +
-                                        at("budget.yaml", 3, 21) + ")"),
-            std::string::npos)
-      << g.diagnostics.format();
+  expect_in(g.diagnostics.format(),
+            "over the budget of 900 Mbit/s (lan.budget_mbps at " + at("budget.yaml", 3, 21) + ")");
 }
 
 // A loop through two inputs, one declared feedback: the planner counts the feedback input with
@@ -237,27 +232,20 @@ TEST_F(GraphFiles, NamesAndSingleValuesFollowTheSchemasRules) {
                          "outputs: { probes: probes } }\n"
                          "  sink: { type: util.probe_sink, host: master, " +
                              c.line + " }\n");
-    EXPECT_NE(g.diagnostics.format().find(c.expected), std::string::npos) << g.diagnostics.format();
+    expect_in(g.diagnostics.format(), c.expected);
   }
   const auto g = check("hosts.yaml",
                        "graph: values\nhosts: [master, 7, idle]\ndds: { domain: \"42\" }\n"
                        "replicate:\n  - { count: \"2\", components: {} }\ncomponents:\n"
                        "  s: { type: util.probe_source, host: master, outputs: { probes: p } }\n");
   const auto text = g.diagnostics.format();
-  EXPECT_NE(text.find(at("hosts.yaml", 2, 17) + ": error: hosts: expected a name, got an integer "
-                                                "'7'"),
-            std::string::npos)
-      << text;
-  EXPECT_NE(text.find(at("hosts.yaml", 2, 20) + ": warning: hosts: host 'idle' runs no component"),
-            std::string::npos)
-      << text;
-  EXPECT_NE(text.find(at("hosts.yaml", 3, 16) +
-                      ": error: dds.domain: expected an integer, got the string \"42\""),
-            std::string::npos)
-      << text;
-  EXPECT_NE(text.find("replicate[0].count: expected an integer, got the string \"2\""),
-            std::string::npos)
-      << text;
+  expect_in(text, at("hosts.yaml", 2, 17) +
+                      ": error: hosts: expected a name, got an integer "
+                      "'7'");
+  expect_in(text, at("hosts.yaml", 2, 20) + ": warning: hosts: host 'idle' runs no component");
+  expect_in(text, at("hosts.yaml", 3, 16) +
+                      ": error: dds.domain: expected an integer, got the string \"42\"");
+  expect_in(text, "replicate[0].count: expected an integer, got the string \"2\"");
 }
 
 TEST_F(GraphFiles, PositionsCountCharactersAndAliasesPointAtTheCopy) {
@@ -270,17 +258,12 @@ components:
 )");
   const auto text = g.diagnostics.format();
   // The original's error at its own line; the copy's at the alias, not at the original's.
-  EXPECT_NE(text.find(at("places.yaml", 4, 82) + ": error: components.kämera_süd.params.rate_hz"),
-            std::string::npos)
-      << text;
-  EXPECT_NE(text.find(at("places.yaml", 5, 10) + ": error: components.kopie.params.rate_hz"),
-            std::string::npos)
-      << text;
+  expect_in(text, at("places.yaml", 4, 82) + ": error: components.kämera_süd.params.rate_hz");
+  expect_in(text, at("places.yaml", 5, 10) + ": error: components.kopie.params.rate_hz");
   // "größe" is 5 characters, 7 bytes: the topic starts at character 67.
-  EXPECT_NE(text.find(at("places.yaml", 6, 67) + ": error: components.größe.inputs.probes: topic "
-                                                 "name 'a b'"),
-            std::string::npos)
-      << text;
+  expect_in(text, at("places.yaml", 6, 67) +
+                      ": error: components.größe.inputs.probes: topic "
+                      "name 'a b'");
 }
 
 }  // namespace

@@ -254,6 +254,7 @@ class HostRuntimeTest : public ::testing::Test {
     o.host = host;
     o.participant = dds::loopback_config(0, "test");
     o.restart_backoff = std::chrono::milliseconds(50);
+    o.join_window = std::chrono::milliseconds(0);  // the join has its own tests
     o.log = [this](const std::string& line) {
       const std::lock_guard lock(log_mutex_);
       log_ += line + "\n";
@@ -626,6 +627,80 @@ TEST_F(HostRuntimeTest, AHostMeasuresItsClockOffsetToTheMasterFromHeartbeats) {
     return format_status_table(master.hosts(), wall_now_ns()).find("(over 33 ms!)") !=
            std::string::npos;
   }));
+  client.stop();
+  master.stop();
+}
+
+// A host joins the run: it takes the run's origin from the master's heartbeats (a client
+// started late sees the scenario where the master is), a second process for a host that runs
+// is refused by name, a host on another kind of clock is refused. Should two processes run for
+// one host anyway (started at the same moment), the master reports two claimants, once.
+TEST_F(HostRuntimeTest, AHostJoinsTheRunsOriginAndASecondProcessOfAHostIsRefused) {
+  const auto c = load("[m, c, d]", R"(
+  source: { type: util.probe_source, host: c, params: { rate_hz: 20 }, outputs: { probes: p } }
+  sink: { type: util.probe_sink, host: m, inputs: { probes: p } }
+  other: { type: util.probe_source, host: d, params: { rate_hz: 1 }, outputs: { probes: q } }
+  other_sink: { type: util.probe_sink, host: m, inputs: { probes: q } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  const std::int64_t origin = wall_now_ns() - 5'000'000'000;  // the run began 5 s ago
+  auto mo = options("m");
+  mo.clock = GraphClock::wall(origin);
+  HostRuntime master(c.graph, mo);
+  master.start();
+
+  auto co = options("c");
+  co.join_window = std::chrono::milliseconds(5000);
+  co.adopt_origin = true;
+  HostRuntime client(c.graph, co);
+  client.start();
+  EXPECT_NE(log().find("c: started 1 component(s) on"), std::string::npos) << log();
+  EXPECT_NE(log().find("origin " + std::to_string(origin) + " (the run's, from m)"),
+            std::string::npos)
+      << log();
+
+  auto again = options("c");
+  again.join_window = std::chrono::milliseconds(5000);
+  try {
+    HostRuntime second(c.graph, again);
+    ADD_FAILURE() << "a second process of host c started";
+  } catch (const RuntimeError& e) {
+    EXPECT_EQ(std::string(e.what()).find("host c is already running: pid " +
+                                         std::to_string(getpid()) + " on "),
+              0U)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(" since "), std::string::npos) << e.what();
+  }
+
+  auto simulated = options("d");
+  simulated.join_window = std::chrono::milliseconds(5000);
+  simulated.clock = GraphClock::simulated(2, wall_now_ns());
+  try {
+    HostRuntime d(c.graph, simulated);
+    ADD_FAILURE() << "a host on a simulated clock joined a wall-clock run";
+  } catch (const RuntimeError& e) {
+    EXPECT_NE(std::string(e.what()).find("runs wall time, this host simulated time at 2x"),
+              std::string::npos)
+        << e.what();
+  }
+
+  // Started without listening (as two processes started at once would): both run.
+  auto racing = options("c");
+  HostRuntime twin(c.graph, racing);
+  twin.start();
+  ASSERT_TRUE(eventually([&] {
+    return log().find("m: host c claimed by two processes: pid ") != std::string::npos;
+  })) << log();
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // heartbeats go on alternating
+  const auto text = log();
+  std::size_t restarts = 0;
+  for (auto at = text.find("m: host c restarted"); at != std::string::npos;
+       at = text.find("m: host c restarted", at + 1)) {
+    ++restarts;
+  }
+  EXPECT_LE(restarts, 1U) << text;
+  EXPECT_NE(text.find("another process also runs host c: pid "), std::string::npos) << text;
+  twin.stop();
   client.stop();
   master.stop();
 }

@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -222,6 +223,8 @@ components:
         << (schema[file] ? "valid" : "invalid");
     valid += c.second ? 1 : 0;
   }
+  std::printf("validate and the schema on %zu single-value variants: %d valid, %zu invalid\n",
+              cases.size(), valid, cases.size() - static_cast<std::size_t>(valid));
   // Both verdicts occur: the base and the harmless spellings pass, the mistakes do not.
   EXPECT_GE(valid, 8);
   EXPECT_GE(static_cast<int>(cases.size()) - valid, 30);

@@ -36,6 +36,7 @@ inline std::string run_host_for(const graph::ResolvedGraph& graph, const std::st
     o.clock = runtime::GraphClock::simulated(speed, origin.value_or(runtime::wall_now_ns()));
   }
   o.participant = dds::loopback_config(0, "test/" + host);
+  o.join_window = std::chrono::milliseconds(0);  // one host: nobody to join
   auto log = std::make_shared<std::string>();
   auto mutex = std::make_shared<std::mutex>();
   o.log = [log, mutex](const std::string& line) {

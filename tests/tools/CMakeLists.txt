@@ -105,3 +105,11 @@ add_test(NAME pteval_tof_below_goal COMMAND pteval tof ${PTG_TOF_LAB} --camera t
                                             --duration 3 --min-recall 0.999)
 set_tests_properties(pteval_tof_below_goal PROPERTIES LABELS "tools"
                      PASS_REGULAR_EXPRESSION "below the goal at delay 1 s: subset 2 recall")
+# Hosts joining a run in network namespaces (root only; skipped otherwise): a late client takes
+# the master's origin, a second process of a host is refused by name, a killed host rejoins.
+add_test(NAME runtime_host_join_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/host_join_test.sh $<TARGET_FILE:ptgraph>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(runtime_host_join_test PROPERTIES LABELS "tools;runtime;multihost"
+                     TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+ptg_test_environment(runtime_host_join_test FASTDDS)

@@ -145,6 +145,7 @@ ptg::runtime::HostOptions quiet_options(const std::string& host) {
   ptg::runtime::HostOptions o;
   o.host = host;
   o.participant = ptg::dds::loopback_config(0, "bench");
+  o.join_window = std::chrono::milliseconds(0);  // the runtime's speed, not its start
   o.log = [](const std::string&) {};
   return o;
 }

@@ -60,16 +60,23 @@ constexpr const char* kRun =
 strand (never two of its callbacks at once) over a thread pool sized to the cores;
 readers on this host get each message in process, readers on other hosts over Fast
 DDS (UDP). A heavy type (lan.forbid) is never bound to a participant that reaches the
-LAN, even when validation was skipped. Publishes this host's status at 1 Hz and
-heartbeats at 4 Hz, logs every other host's joining, loss (within 2 s), return and
-restart, and prints the live table of all hosts: in place on a terminal, every 5 s
-otherwise. A component that throws is marked failed and isolated; with restart:
-on-failure it is rebuilt after a backoff (0.5 s, doubling, at most 30 s). SIGINT or
-SIGTERM stops within about 2 s: queued messages are handled, components' stop() runs
-(sinks flush), then DDS closes.
+LAN, even when validation was skipped. Before it builds anything the host listens to
+the graph's heartbeats until it hears the master (at most 3 s): a process already
+running NAME refuses this one (exit 3, naming its pid, machine and start), a host on
+another kind or speed of clock is refused, and without --clock-origin the run's
+origin is taken from the hosts already up (the master's first), so that a host
+started late or restarted joins the scenario where it is; the first host up takes
+its own start. Publishes this host's status at 1 Hz and heartbeats at 4 Hz, logs
+every other host's joining, loss (within 2 s), return and restart (and two processes
+claiming one host, once), and prints the live table of all hosts: in place on a
+terminal, every 5 s otherwise. A component that throws is marked failed and
+isolated; with restart: on-failure it is rebuilt after a backoff (0.5 s, doubling, at
+most 30 s). SIGINT or SIGTERM stops within about 2 s: queued messages are handled,
+components' stop() runs (sinks flush), then DDS closes.
 --local starts every host of FILE as a child process of this machine (on loopback),
-prints their table, and stops them all on SIGINT, SIGTERM, --duration, or when one
-exits.)";
+all with one origin, the moment they are up (about 3.5 s after the launch; --duration
+counts from there), prints their table, and stops them all on SIGINT, SIGTERM,
+--duration, or when one exits.)";
 
 constexpr const char* kStatus =
     R"(Listens on FILE's DDS domain for --wait seconds (default 2.5) and prints the status of
@@ -198,10 +205,10 @@ RunOptions::RunOptions()
                               "on stderr) instead of refusing to start; their topics keep only "
                               "the endpoints that run")),
       clock_origin(table.integer("--clock-origin", "NS", {})
-                       .help("when the run started, in ns since the epoch: give every host of a "
-                             "rig the same value so that their simulated cameras render the same "
-                             "scenario instants and sim clocks agree (--local does this)")
-                       .default_text("now")),
+                       .help("when the run started, in ns since the epoch, the same on every "
+                             "host of the run (simulated cameras render the same scenario "
+                             "instants, sim clocks agree); --local gives every host one")
+                       .default_text("the run's, from the hosts up; else now")),
       network(table,
               "the rig's host inventory (deploy/inventory.yaml, hosts: NAME: {address: IPv4}): "
               "this host's address as the interface, the others' as unicast discovery peers; a "

@@ -256,6 +256,7 @@ int run_host(const RunArgs& a, const graph::ResolvedGraph& g) {
   runtime::HostOptions options;
   options.host = a.host;
   options.clock = clock_of(a);
+  options.adopt_origin = !a.clock_origin;
   options.participant.interfaces = a.interfaces;
   options.participant.peers = a.peers;
   options.threads = a.threads;
@@ -301,8 +302,13 @@ int run_host(const RunArgs& a, const graph::ResolvedGraph& g) {
 int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
   const StopSignals signals;  // before any thread; children get the default mask back below
   Console console(a.table);
-  const std::int64_t origin = a.clock_origin.value_or(runtime::wall_now_ns());
-  // Every host gets the same origin, so that simulated cameras render the same instants.
+  // Every host gets the same origin, so that simulated cameras render the same instants: by
+  // default the moment they are all up (each first listens for the hosts already running), so
+  // that the run's first seconds of scenario are seen and --duration counts from there.
+  const auto lead = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      runtime::HostOptions{}.join_window + std::chrono::milliseconds(500));
+  const std::int64_t origin =
+      a.clock_origin.value_or(runtime::wall_now_ns() + static_cast<std::int64_t>(lead.count()));
   std::vector<std::string> common = {"--loopback", "--no-table", "--clock-origin",
                                      std::to_string(origin)};
   if (a.simulated) {
@@ -325,7 +331,7 @@ int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
                                                        "ptgraph/" + g.name + "/local-supervisor");
   dds::Participant participant(config);
   runtime::StatusMonitor monitor(participant, g.name, "", std::chrono::milliseconds(1500));
-  const auto start = Clock::now();
+  const auto start = Clock::now() + (a.clock_origin ? std::chrono::nanoseconds(0) : lead);
   int signal = 0;
   int failed = 0;
   while (signal == 0 && !past(a.duration_s, start)) {

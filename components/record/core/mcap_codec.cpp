@@ -1,8 +1,14 @@
 #include "components/record/core/mcap_codec.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <system_error>
@@ -67,6 +73,79 @@ FilePtr open_file(const std::filesystem::path& path, const char* mode, std::stri
     throw std::runtime_error(path.string() + ": cannot open for " + std::string(purpose) + ": " +
                              system_error_text(errno));
   }
+  return file;
+}
+
+namespace {
+
+// The process holding an open file description lock on (device, inode): the kernel lists each
+// fd's locks in /proc/PID/fdinfo/FD. Empty when it cannot be found (another user's process).
+std::string lock_holder(dev_t device, ino_t inode) {
+  char id[64];
+  std::snprintf(id, sizeof id, " %02x:%02x:%llu ", major(device), minor(device),
+                static_cast<unsigned long long>(inode));
+  std::error_code ec;
+  for (const auto& process : std::filesystem::directory_iterator("/proc", ec)) {
+    const auto pid = process.path().filename().string();
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::error_code fd_ec;
+    for (const auto& info : std::filesystem::directory_iterator(process.path() / "fdinfo", fd_ec)) {
+      std::ifstream in(info.path());
+      for (std::string line; std::getline(in, line);) {
+        if (!line.starts_with("lock:") || line.find(id) == std::string::npos) continue;
+        std::ifstream cmdline(process.path() / "cmdline");
+        std::string command;
+        for (std::string arg; std::getline(cmdline, arg, '\0');) {
+          command += (command.empty() ? "" : " ") + arg;
+        }
+        const bool self = std::stol(pid) == static_cast<long>(getpid());
+        return "pid " + pid + (self ? ", this process" : "") +
+               (command.empty() ? "" : ": " + command.substr(0, 160));
+      }
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+FilePtr open_exclusive_for_writing(const std::filesystem::path& path, bool replace) {
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(path, ec);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw std::runtime_error(path.string() +
+                             ": cannot open for writing: " + system_error_text(errno));
+  }
+  const auto fail = [&](const std::string& message) {
+    ::close(fd);
+    throw std::runtime_error(message);
+  };
+  flock lock{};
+  lock.l_type = F_WRLCK;
+  lock.l_whence = SEEK_SET;
+  if (::fcntl(fd, F_OFD_SETLK, &lock) != 0) {
+    const int error = errno;
+    if (error != EAGAIN && error != EACCES) {
+      fail(path.string() + ": cannot lock for writing: " + system_error_text(error));
+    }
+    struct stat st {};
+    const std::string holder =
+        ::fstat(fd, &st) == 0 ? lock_holder(st.st_dev, st.st_ino) : std::string();
+    fail(path.string() + " is being written by another recorder (" +
+         (holder.empty() ? "a process this user cannot see" : holder) +
+         "): two recorders never share a file; give this one another file");
+  }
+  if (existed && !replace) {
+    fail(path.string() + " exists: refusing to overwrite it (set overwrite: true)");
+  }
+  if (::ftruncate(fd, 0) != 0) {
+    fail(path.string() + ": cannot empty it for writing: " + system_error_text(errno));
+  }
+  // NOLINTNEXTLINE(cppcoreguidelines-owning-memory): the unique_ptr is the owner
+  FilePtr file(::fdopen(fd, "wb"));
+  if (file == nullptr)
+    fail(path.string() + ": cannot open for writing: " + system_error_text(errno));
   return file;
 }
 

@@ -45,6 +45,11 @@ bool is_known_opcode(std::uint8_t opcode);
 // The one place a std::FILE is opened: it goes straight into its owning unique_ptr.
 // `purpose` completes "cannot open for ..." in the error.
 FilePtr open_file(const std::filesystem::path& path, const char* mode, std::string_view purpose);
+// Opens `path` for writing under an exclusive lock that lasts as long as the file stays open
+// (an open file description lock: another writer, in this process or another, is refused),
+// then empties it; with `replace` false an existing file is refused instead, untouched. The
+// errors name the path, and for a locked file the process holding the lock.
+FilePtr open_exclusive_for_writing(const std::filesystem::path& path, bool replace);
 
 // ----- Little-endian encoding --------------------------------------------------------------
 

@@ -17,7 +17,9 @@ using detail::put_u32;
 using detail::put_u64;
 
 McapWriter::McapWriter(const std::filesystem::path& path, McapWriterOptions options)
-    : path_(path), options_(std::move(options)), file_(detail::open_file(path, "wb", "writing")) {
+    : path_(path),
+      options_(std::move(options)),
+      file_(detail::open_exclusive_for_writing(path, options_.overwrite)) {
   emit(detail::kMagic);
   emit(detail::header_record(options_.profile, options_.library));
   flush_file();

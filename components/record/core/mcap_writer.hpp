@@ -30,13 +30,17 @@ struct McapWriterOptions {
   std::size_t chunk_size_bytes = std::size_t{1} << 20U;
   std::string profile;  // "" or an "x-" custom profile
   std::string library = "ptgraph";
+  // An existing file is emptied and written; false: refused, untouched.
+  bool overwrite = true;
 };
 
 // Writes one MCAP file. Not thread-safe: one recorder thread owns it. Not movable, because the
 // destructor finishes the file; hold it in a unique_ptr or optional to pass it around.
 class McapWriter {
  public:
-  // Creates (truncates) `path` and writes the magic and Header record.
+  // Creates (empties) `path` and writes the magic and Header record. The file stays locked
+  // while the writer lives: a second writer of the same path, in this process or another, is
+  // refused with the holder's pid and command, before anything of the file is touched.
   // Throws std::runtime_error naming the path and the system error when it cannot.
   explicit McapWriter(const std::filesystem::path& path, McapWriterOptions options = {});
   // Finishes the file like close(), but never throws: an error there is lost, so call close()
