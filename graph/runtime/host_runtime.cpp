@@ -18,7 +18,8 @@ HostRuntime::Impl::Impl(const graph::ResolvedGraph& g, graph::Plan p, HostOption
       options(std::move(o)),
       run_origin_ns(options.clock.origin_wall_ns() != 0 ? options.clock.origin_wall_ns()
                                                         : options.clock.now_ns()),
-      self{host_detail::machine_name(), static_cast<std::uint32_t>(getpid()), wall_now_ns()},
+      self{host_detail::machine_name(options.participant.interfaces),
+           static_cast<std::uint32_t>(getpid()), wall_now_ns()},
       origin_source(options.clock.origin_wall_ns() != 0 && !options.adopt_origin
                         ? "given"
                         : "this process's start") {

@@ -39,8 +39,9 @@ using component::TickHandler;
 
 // CPU time of the calling thread.
 std::int64_t thread_cpu_ns();
-// The operating system's host name ("" when it cannot tell).
-std::string machine_name();
+// The operating system's host name and the addresses of the interfaces used, as a heartbeat
+// names its machine: "rig-pc-2 (10.231.0.2)"; the host name alone on every interface.
+std::string machine_name(const std::vector<std::string>& interfaces);
 
 struct Delivery {
   SharedAny message;

@@ -22,10 +22,13 @@ std::int64_t thread_cpu_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-std::string machine_name() {
+std::string machine_name(const std::vector<std::string>& interfaces) {
   std::array<char, 256> name{};
-  if (gethostname(name.data(), name.size() - 1) != 0) return "";
-  return name.data();
+  std::string machine = gethostname(name.data(), name.size() - 1) == 0 ? name.data() : "?";
+  std::string addresses;
+  for (const auto& a : interfaces) addresses += (addresses.empty() ? "" : ", ") + a;
+  if (!addresses.empty()) machine += " (" + addresses + ")";
+  return machine.substr(0, 64);  // the Heartbeat's bound
 }
 
 namespace {

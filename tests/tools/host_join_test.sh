@@ -61,10 +61,10 @@ timeout 30 ip netns exec "$NS_CLIENT" "$ptgraph" run "$work/graph.yaml" --host c
 second=$?
 set -e
 [ "$second" -eq 3 ] || fail "a second client1 exited $second, expected 3 (refused)"
-grep -q "host client1 is already running: pid $client_a on " "$work/second.log" ||
-  fail "the second client1 did not name the first (pid $client_a)"
+grep -q "host client1 is already running: pid $client_a on [^ ]* ($CLIENT_IP) since " \
+  "$work/second.log" || fail "the second client1 did not name the first (pid $client_a, $CLIENT_IP)"
 grep -q "started [0-9]* component" "$work/second.log" && fail "the second client1 started"
-echo "host_join_test: a second client1 is refused: $(grep -o 'already running: pid [0-9]* on [^ ]* since [0-9:]*' "$work/second.log")"
+echo "host_join_test: a second client1 is refused: $(grep -o 'already running: pid [0-9]* on .* since [0-9:]*' "$work/second.log")"
 
 kill -KILL "$client_a"
 wait_for_line "$work/master.log" "host client1 lost" || fail "the master did not notice client1's end"

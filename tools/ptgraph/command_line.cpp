@@ -62,9 +62,9 @@ readers on this host get each message in process, readers on other hosts over Fa
 DDS (UDP). A heavy type (lan.forbid) is never bound to a participant that reaches the
 LAN, even when validation was skipped. Before it builds anything the host listens to
 the graph's heartbeats until it hears the master (at most 3 s): a process already
-running NAME refuses this one (exit 3, naming its pid, machine and start), a host on
-another kind or speed of clock is refused, and without --clock-origin the run's
-origin is taken from the hosts already up (the master's first), so that a host
+running NAME refuses this one (exit 3, naming its pid, machine, address and start),
+a host on another kind or speed of clock is refused, and without --clock-origin the
+run's origin is taken from the hosts already up (the master's first), so that a host
 started late or restarted joins the scenario where it is; the first host up takes
 its own start. Publishes this host's status at 1 Hz and heartbeats at 4 Hz, logs
 every other host's joining, loss (within 2 s), return and restart (and two processes
