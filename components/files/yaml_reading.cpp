@@ -311,7 +311,7 @@ std::optional<YamlDocument> parse_yaml(std::string file, std::string text, std::
     return std::nullopt;
   }
   auto aliases = census.take_value_aliases();
-  return YamlDocument(std::move(file), std::move(text), std::move(root), std::move(aliases));
+  return YamlDocument(std::move(file), std::move(text), root, std::move(aliases));
 }
 
 std::optional<YamlDocument> read_yaml_file(const std::filesystem::path& file, std::string_view what,

@@ -28,11 +28,11 @@ struct YamlLimits {
 // One YAML document and the text it came from.
 class YamlDocument {
  public:
-  YamlDocument(std::string file, std::string text, YAML::Node root,
+  YamlDocument(std::string file, std::string text, const YAML::Node& root,
                std::map<std::size_t, SourceLocation> value_aliases)
       : file_(std::move(file)),
         text_(std::move(text)),
-        root_(std::move(root)),
+        root_(root),
         value_aliases_(std::move(value_aliases)) {}
 
   const std::string& file() const { return file_; }

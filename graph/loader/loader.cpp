@@ -260,7 +260,7 @@ class FileLoader {
   // A scalar meant as a string: `host: 7` is an integer to YAML (and to the schema).
   std::string text(const YAML::Node& node, const std::string& key,
                    const std::optional<int>& replica = std::nullopt) {
-    const std::string value = scalar(node, key, replica);
+    std::string value = scalar(node, key, replica);
     if (!node.IsScalar()) return value;
     if (const auto kind = files::scalar_kind(node); kind != files::ScalarKind::kString) {
       diags_.error(at(node.Mark()), key,
@@ -275,7 +275,7 @@ class FileLoader {
   // A topic, host or component name: text, and one that fits names.hpp's pattern.
   std::string name(const YAML::Node& node, const std::string& key, NameKind kind,
                    const std::optional<int>& replica = std::nullopt) {
-    const std::string value = text(node, key, replica);
+    std::string value = text(node, key, replica);
     if (!node.IsScalar() || files::scalar_kind(node) != files::ScalarKind::kString) return value;
     // substitute() leaves a '{' only where it reported an unknown placeholder.
     if (replica && value.find('{') != std::string::npos) return "";
