@@ -206,6 +206,10 @@ msg::HostStatus HostRuntime::status() {
   const std::lock_guard lock(impl_->status_mutex);
   return impl_->status();
 }
+std::optional<std::string> HostRuntime::displaced() const {
+  const std::lock_guard lock(impl_->clock_mutex);
+  return impl_->displaced_by;
+}
 std::vector<HostSnapshot> HostRuntime::hosts() const {
   if (!impl_->monitor) return {};
   return impl_->monitor->snapshots();

@@ -83,6 +83,9 @@ class HostRuntime {
   msg::HostStatus status();
   // The last status of every host heard from, this one included.
   std::vector<HostSnapshot> hosts() const;
+  // Set once another process runs this host too and this one is the younger: why it should
+  // stop (`ptgraph run` then stops, exit 3). The older one goes on.
+  std::optional<std::string> displaced() const;
 
   struct Impl;
 

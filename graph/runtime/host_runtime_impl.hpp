@@ -249,7 +249,8 @@ struct HostRuntime::Impl {
     std::int64_t received_ns = 0;  // when it arrived, this host's clock
     Claimant from;
   };
-  std::map<std::string, Echo> echoes;  // the last heartbeat of each other host
+  // The last heartbeat of each process of each other host (one a host, but for two claimants).
+  std::map<std::pair<std::string, Claimant>, Echo> echoes;
   struct HeardClock {
     std::int64_t origin_ns = 0;
     double speed = 0;      // 0: wall time
@@ -257,6 +258,7 @@ struct HostRuntime::Impl {
   };
   std::map<std::string, HeardClock> heard_clocks;  // the clocks of the other hosts
   std::optional<Claimant> other_claimant;          // another process sending as this host
+  std::optional<std::string> displaced_by;         // set when this process is to give way
   ClockOffsetEstimator clock;
   std::uint64_t heartbeat_counter = 0;
 

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 namespace ptg::runtime {
 
@@ -152,10 +153,20 @@ void HostRuntime::Impl::on_heartbeat(const msg::Heartbeat& h,
   const auto claimed = [&](const Claimant& from) {
     if (from == self || other_claimant) return;
     other_claimant = from;
-    // Before the start the join refuses this process; after it, both run: say so once.
-    if (started.load()) {
+    // Before the start the join refuses this process. After it (both joined in one window, or
+    // a partition healed) the younger of the two gives way: it is told to stop, the older goes
+    // on; each says so once.
+    if (!started.load()) return;
+    const bool younger = std::tie(self.started_ns, self.pid, self.machine) >
+                         std::tie(from.started_ns, from.pid, from.machine);
+    if (younger) {
+      displaced_by = "host " + options.host +
+                     " is also run by an older process: " + describe(from) + "; this one (" +
+                     describe(self) + ") stops";
+      log(*displaced_by);
+    } else {
       log("another process also runs host " + options.host + ": " + describe(from) +
-          "; this one is " + describe(self) + ". Stop one of them");
+          ", started later; it stops, this one goes on");
     }
   };
   if (h.host() == options.host) {
@@ -168,8 +179,8 @@ void HostRuntime::Impl::on_heartbeat(const msg::Heartbeat& h,
     heard_clocks[h.host().to_string()] = {h.origin_ns(), h.clock_speed(), true};
     return;
   }
-  echoes[h.host().to_string()] = {
-      h.send_time_ns(), received_ns, {h.machine().to_string(), h.pid(), h.started_ns()}};
+  const Claimant from{h.machine().to_string(), h.pid(), h.started_ns()};
+  echoes[{h.host().to_string(), from}] = {h.send_time_ns(), received_ns, from};
   constexpr std::int64_t kFresh = 1'000'000'000;  // four heartbeat periods
   for (const auto& e : h.echoes()) {
     if (e.host() != options.host) continue;
@@ -192,10 +203,16 @@ void HostRuntime::Impl::send_heartbeat(bool joining) {
   h.counter(heartbeat_counter++);
   {
     const std::lock_guard lock(clock_mutex);
-    for (const auto& [host, echo] : echoes) {
+    // Processes gone quiet are forgotten; two running one host are both echoed, so that each
+    // learns of the other.
+    const std::int64_t now = options.wall_clock();
+    const std::int64_t forget_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(options.lost_after).count();
+    std::erase_if(echoes, [&](const auto& e) { return now - e.second.received_ns > forget_ns; });
+    for (const auto& [key, echo] : echoes) {
       if (h.echoes().size() >= 64) break;
       msg::HeartbeatEcho e;
-      e.host(host);
+      e.host(key.first);
       e.sent_ns(echo.sent_ns);
       e.received_ns(echo.received_ns);
       e.machine(echo.from.machine.substr(0, 64));

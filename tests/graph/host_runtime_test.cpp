@@ -699,8 +699,16 @@ TEST_F(HostRuntimeTest, AHostJoinsTheRunsOriginAndASecondProcessOfAHostIsRefused
     ++restarts;
   }
   EXPECT_LE(restarts, 1U) << text;
-  EXPECT_NE(text.find("another process also runs host c: pid "), std::string::npos) << text;
+  // The twin started later: it is told to give way; the first goes on.
+  ASSERT_TRUE(eventually([&] { return twin.displaced().has_value(); })) << log();
+  EXPECT_EQ(twin.displaced()->find("host c is also run by an older process: pid "), 0U)
+      << *twin.displaced();
+  EXPECT_FALSE(client.displaced().has_value());
+  EXPECT_NE(log().find("another process also runs host c: pid "), std::string::npos) << log();
   twin.stop();
+  ASSERT_TRUE(eventually([&] {
+    return log().find("m: host c claimed by one process again") != std::string::npos;
+  })) << log();
   client.stop();
   master.stop();
 }

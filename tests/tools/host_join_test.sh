@@ -3,7 +3,8 @@
 # client1 starts 2 s later and takes the run's origin from the master's heartbeats; a second
 # `ptgraph run --host client1` is refused, naming the process that runs client1; client1 is
 # killed (SIGKILL) and started again, and joins the run at the same origin, where the scenario
-# is, instead of replaying it from its start.
+# is, instead of replaying it from its start. Two client1 started together: one gives way (at
+# its join, or after its start when both passed theirs), the other runs.
 #
 #   host_join_test.sh PTGRAPH SOURCE_DIR
 #
@@ -34,7 +35,7 @@ run() {
 }
 fail() {
   echo "host_join_test: FAILED: $1" >&2
-  for f in "$work"/*.log; do echo "--- $f" >&2; cat "$f" >&2; done
+  for f in "$work"/*.log; do echo "--- $f" >&2; tail -8 "$f" >&2; done
   exit 1
 }
 origin_of() { sed -n 's/.*started [0-9]* component.*, origin \([0-9]*\) .*/\1/p' "$1" | head -1; }
@@ -76,4 +77,29 @@ wait_for_line "$work/master.log" "host client1 restarted" || fail "the master di
 grep -q "claimed by two processes" "$work/master.log" &&
   fail "the master saw two claimants, but the refused process never ran"
 echo "host_join_test: client1 killed and started again joins at the run's origin; the master logs one restart"
+
+# Two client1 started together, while none runs: both pass their join; the younger gives way.
+client_b=$!
+kill -KILL "$client_b"
+wait_for_line "$work/master.log" "host client1 lost" || true
+sleep 2.5
+run "$NS_CLIENT" client1 $CLIENT_IP $MASTER_IP "$work/race_1.log"
+race_1=$!
+run "$NS_CLIENT" client1 $CLIENT_IP $MASTER_IP "$work/race_2.log"
+race_2=$!
+for _ in $(seq 1 150); do
+  kill -0 "$race_1" 2>/dev/null && kill -0 "$race_2" 2>/dev/null || break
+  sleep 0.1
+done
+if kill -0 "$race_1" 2>/dev/null; then left=$race_1 gone=$race_2 log=race_2; else left=$race_2 gone=$race_1 log=race_1; fi
+kill -0 "$gone" 2>/dev/null && fail "two client1 started together both still run after 15 s"
+kill -0 "$left" 2>/dev/null || fail "both client1 started together stopped"
+set +e
+wait "$gone"
+gone_status=$?
+set -e
+[ "$gone_status" -eq 3 ] || fail "the client1 that gave way exited $gone_status, expected 3"
+grep -q "is also run by an older process\|is already running" "$work/$log.log" ||
+  fail "the client1 that gave way did not say why"
+echo "host_join_test: two client1 started together: one gives way (exit 3: $(grep -o 'is also run by an older process\|is already running' "$work/$log.log" | head -1)), the other runs"
 exit 0

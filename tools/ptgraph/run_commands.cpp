@@ -271,17 +271,21 @@ int run_host(const RunArgs& a, const graph::ResolvedGraph& g) {
   }
   const auto start = Clock::now();
   int signal = 0;
-  while (signal == 0 && !past(a.duration_s, start)) {
+  std::optional<std::string> displaced;
+  while (signal == 0 && !past(a.duration_s, start) && !displaced) {
     signal = signals.wait(std::chrono::milliseconds(250));
     console.table(runtime::format_status_table(host->hosts(), runtime::wall_now_ns(),
                                                options.lost_after.count() * 1'000'000));
+    displaced = host->displaced();
   }
   console.table(runtime::format_status_table(host->hosts(), runtime::wall_now_ns(),
                                              options.lost_after.count() * 1'000'000),
                 /*last=*/true);
   console.log(runtime::log_line(
-      a.host, signal != 0 ? std::string("stopping on ") + (signal == SIGINT ? "SIGINT" : "SIGTERM")
-                          : "stopping: --duration reached"));
+      a.host, displaced ? "stopping: another process runs this host"
+              : signal != 0
+                  ? std::string("stopping on ") + (signal == SIGINT ? "SIGINT" : "SIGTERM")
+                  : "stopping: --duration reached"));
   // A component that ended failed (it could not start, or failed past its restarts) makes the
   // run a failure, so that scripts notice: exit 3, with the names.
   std::string failed;
@@ -291,6 +295,10 @@ int run_host(const RunArgs& a, const graph::ResolvedGraph& g) {
   }
   host->stop();
   console.log(runtime::log_line(a.host, "stopped"));
+  if (displaced) {
+    std::cerr << "ptgraph run: " << *displaced << "\n";
+    return exit_status::ptgraph::kRunFailed;
+  }
   if (!failed.empty()) {
     console.log(runtime::log_line(a.host, "failed: " + failed));
     return exit_status::ptgraph::kRunFailed;
