@@ -17,6 +17,7 @@
 #include "graph/check.hpp"
 #include "graph/process/child_process.hpp"
 #include "graph/schema/schema.hpp"
+#include "tests/support/files.hpp"
 
 namespace ptg {
 namespace {
@@ -54,6 +55,26 @@ class Schema : public ::testing::Test {
     return p.wait_for(std::chrono::seconds(60)).value_or(-1);
   }
 
+  // One ajv run over every file `glob` matches: "FILE valid" or "FILE invalid" for each, by
+  // FILE as ajv prints it (the glob's own spelling).
+  std::map<std::string, bool> ajv_all(const std::string& glob) {
+    graph::ChildProcess p({.executable = ajv_path().string(),
+                           .args = {"validate", "--spec=draft2020", "--strict=false", "-s",
+                                    (dir_ / "graph.schema.json").string(), "-d", glob},
+                           .output = dir_ / "ajv_all.log"});
+    static_cast<void>(p.wait_for(std::chrono::seconds(120)));
+    std::ifstream log(dir_ / "ajv_all.log");
+    std::map<std::string, bool> verdicts;
+    for (std::string line; std::getline(log, line);) {
+      for (const std::string verdict : {" valid", " invalid"}) {
+        if (line.size() > verdict.size() && line.ends_with(verdict)) {
+          verdicts[line.substr(0, line.size() - verdict.size())] = verdict == " valid";
+        }
+      }
+    }
+    return verdicts;
+  }
+
   fs::path dir_;
 };
 
@@ -73,11 +94,19 @@ const std::set<std::string> kBeyondJsonSchema = {
     "relay_over_budget",       // traffic summed over the graph
 };
 
+// One ajv run over every example (a file ajv cannot read ends the run: the file says it).
 TEST_F(Schema, AcceptsEveryExampleGraph) {
+  const auto verdicts = ajv_all("configs/graphs/*.yaml");
+  int examples = 0;
   for (const auto& e : fs::directory_iterator("configs/graphs")) {
     if (e.path().extension() != ".yaml") continue;
-    EXPECT_EQ(ajv(e.path()), 0) << e.path();
+    ++examples;
+    const auto it = verdicts.find(e.path().string());
+    ASSERT_NE(it, verdicts.end()) << "ajv gave no verdict on " << e.path() << ":\n"
+                                  << testing::read_text(dir_ / "ajv_all.log");
+    EXPECT_TRUE(it->second) << e.path() << ":\n" << testing::read_text(dir_ / "ajv_all.log");
   }
+  EXPECT_GE(examples, 10);
 }
 
 TEST_F(Schema, RejectsEveryInvalidGraphWhoseFaultIsInOneValue) {
@@ -199,28 +228,13 @@ components:
     cases[file.string()] = {changes[i].from + " -> " + changes[i].to,
                             !checked.diagnostics.has_errors()};
   }
-  // One ajv run over every file: it prints "FILE valid" or "FILE invalid" for each.
-  graph::ChildProcess p(
-      {.executable = ajv_path().string(),
-       .args = {"validate", "--spec=draft2020", "--strict=false", "-s",
-                (dir_ / "graph.schema.json").string(), "-d", (dir / "*.yaml").string()},
-       .output = dir_ / "agree.log"});
-  ASSERT_TRUE(p.wait_for(std::chrono::seconds(120)).has_value());
-  std::ifstream log(dir_ / "agree.log");
-  std::map<std::string, bool> schema;
-  for (std::string line; std::getline(log, line);) {
-    for (const std::string verdict : {" valid", " invalid"}) {
-      if (line.size() > verdict.size() && line.ends_with(verdict)) {
-        schema[line.substr(0, line.size() - verdict.size())] = verdict == " valid";
-      }
-    }
-  }
+  const auto schema = ajv_all((dir / "*.yaml").string());
   int valid = 0;
   for (const auto& [file, c] : cases) {
     ASSERT_TRUE(schema.contains(file)) << "ajv said nothing of " << file;
-    EXPECT_EQ(c.second, schema[file])
+    EXPECT_EQ(c.second, schema.at(file))
         << c.first << ": validate says " << (c.second ? "valid" : "invalid") << ", the schema "
-        << (schema[file] ? "valid" : "invalid");
+        << (schema.at(file) ? "valid" : "invalid");
     valid += c.second ? 1 : 0;
   }
   std::printf("validate and the schema on %zu single-value variants: %d valid, %zu invalid\n",
