@@ -65,16 +65,16 @@ bool check_text(const std::string& text, const std::string& file, Diagnostics& d
   return true;
 }
 
-// The text of `line` (1-based), without its line break; empty past the end.
-std::string_view line_text(const std::string& text, int line) {
-  std::size_t start = 0;
-  for (int l = 1; l < line && start != std::string::npos; ++l) {
-    start = text.find('\n', start);
-    if (start != std::string::npos) ++start;
+// The lines of `text` up to and including the one holding byte `pos`, without line breaks.
+std::vector<std::string_view> lines_through(const std::string& text, std::size_t pos) {
+  std::vector<std::string_view> lines;
+  for (std::size_t start = 0; start <= text.size();) {
+    const auto end = std::min(text.find('\n', start), text.size());
+    lines.push_back(std::string_view(text).substr(start, end - start));
+    if (end >= pos || end == text.size()) break;
+    start = end + 1;
   }
-  if (start == std::string::npos || start > text.size()) return {};
-  const auto end = text.find('\n', start);
-  return std::string_view(text).substr(start, end == std::string::npos ? end : end - start);
+  return lines;
 }
 
 bool starts_with_marker(std::string_view line, std::string_view marker) {
@@ -192,6 +192,7 @@ class Census final : public YAML::EventHandler {
   void count(const YAML::Mark& mark, std::size_t nodes, int depth, bool alias,
              const std::string& alias_name) {
     total_ += nodes;
+    if (depth <= limits_.max_nesting && total_ <= limits_.max_nodes) return;
     const std::string what_alias = "alias *" + alias_name;
     if (depth > limits_.max_nesting) {
       diags_.error(
@@ -218,13 +219,14 @@ class Census final : public YAML::EventHandler {
   void report_second_document(const YAML::Mark& mark) {
     const auto where = positions_.at(mark);
     const std::string one = "a " + std::string(what_) + " is one YAML document";
-    if (starts_with_marker(line_text(text_, where.line), "---")) {
+    const auto lines = lines_through(text_, static_cast<std::size_t>(std::max(mark.pos, 0)));
+    if (starts_with_marker(lines.back(), "---")) {
       diags_.error(where, "", "a second YAML document ('---'): " + one + ", the rest is ignored",
                    "remove the '---' line, or put the second document in a file of its own");
       throw Refused{};
     }
-    for (int line = where.line - 1; line >= 1; --line) {
-      if (starts_with_marker(line_text(text_, line), "...")) {
+    for (auto line = lines.size() - 1; line >= 1; --line) {
+      if (starts_with_marker(lines[line - 1], "...")) {
         diags_.error(where, "",
                      "text after the end-of-document marker '...' at line " + std::to_string(line) +
                          ": " + one + ", the rest is ignored",

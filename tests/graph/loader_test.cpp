@@ -145,6 +145,30 @@ TEST(Loader, AliasesThatMultiplyAreRefusedAtTheAlias) {
       << errors_of(deep);
 }
 
+// YAML 1.2's core schema, as JSON Schema validators resolve plain scalars.
+TEST(Loader, PlainScalarsAreTypedAsTheCoreSchemaTypesThem) {
+  using files::ScalarKind;
+  const std::vector<std::pair<std::string, ScalarKind>> cases = {
+      {"", ScalarKind::kNull},          {"~", ScalarKind::kNull},
+      {"Null", ScalarKind::kNull},      {"true", ScalarKind::kBool},
+      {"FALSE", ScalarKind::kBool},     {"yes", ScalarKind::kString},
+      {"7", ScalarKind::kInteger},      {"-7", ScalarKind::kInteger},
+      {"+7", ScalarKind::kInteger},     {"0x1F", ScalarKind::kInteger},
+      {"0o17", ScalarKind::kInteger},   {"0o8", ScalarKind::kString},
+      {"0x", ScalarKind::kString},      {"7.5", ScalarKind::kFloat},
+      {"7.", ScalarKind::kFloat},       {".5", ScalarKind::kFloat},
+      {"1e3", ScalarKind::kFloat},      {"-2.5E-3", ScalarKind::kFloat},
+      {"1e", ScalarKind::kString},      {"e3", ScalarKind::kString},
+      {".", ScalarKind::kString},       {"-.inf", ScalarKind::kFloat},
+      {".NaN", ScalarKind::kFloat},     {"-.nan", ScalarKind::kString},
+      {"1.2.3", ScalarKind::kString},   {"7 7", ScalarKind::kString},
+      {"kinect1", ScalarKind::kString},
+  };
+  for (const auto& [text, kind] : cases) {
+    EXPECT_EQ(files::plain_scalar_kind(text), kind) << "'" << text << "'";
+  }
+}
+
 TEST(Loader, TextThatYamlWouldDropIsAnErrorAtItsLine) {
   EXPECT_EQ(errors_of("graph: g\nhosts: [a]\n---\ngraph: h\n"),
             "test.yaml:3:1: error: a second YAML document ('---'): a graph file is one YAML "

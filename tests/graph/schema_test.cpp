@@ -46,22 +46,24 @@ class Schema : public ::testing::Test {
     if (!dir_.empty()) fs::remove_all(dir_);
   }
 
+  // ajv validating `data` (a file, or a glob ajv expands) against the schema, output to `log`.
+  graph::ChildProcess start_ajv(const std::string& data, const fs::path& log) {
+    return graph::ChildProcess({.executable = ajv_path().string(),
+                                .args = {"validate", "--spec=draft2020", "--strict=false", "-s",
+                                         (dir_ / "graph.schema.json").string(), "-d", data},
+                                .output = log});
+  }
+
   // ajv's exit status: 0 valid, else invalid (or unreadable YAML).
   int ajv(const fs::path& graph) {
-    graph::ChildProcess p({.executable = ajv_path().string(),
-                           .args = {"validate", "--spec=draft2020", "--strict=false", "-s",
-                                    (dir_ / "graph.schema.json").string(), "-d", graph.string()},
-                           .output = dir_ / "ajv.log"});
+    auto p = start_ajv(graph.string(), dir_ / "ajv.log");
     return p.wait_for(std::chrono::seconds(60)).value_or(-1);
   }
 
   // One ajv run over every file `glob` matches: "FILE valid" or "FILE invalid" for each, by
   // FILE as ajv prints it (the glob's own spelling).
   std::map<std::string, bool> ajv_all(const std::string& glob) {
-    graph::ChildProcess p({.executable = ajv_path().string(),
-                           .args = {"validate", "--spec=draft2020", "--strict=false", "-s",
-                                    (dir_ / "graph.schema.json").string(), "-d", glob},
-                           .output = dir_ / "ajv_all.log"});
+    auto p = start_ajv(glob, dir_ / "ajv_all.log");
     static_cast<void>(p.wait_for(std::chrono::seconds(120)));
     std::ifstream log(dir_ / "ajv_all.log");
     std::map<std::string, bool> verdicts;
