@@ -13,7 +13,7 @@ ptg_library(ptg_process SOURCES process/child_process.cpp)
 # diagnostics are every file reader's (components/files).
 
 ptg_library(ptg_graph
-  SOURCES model/json.cpp model/message_kinds.cpp model/names.cpp loader/loader.cpp loader/calibration.cpp loader/inventory.cpp
+  SOURCES model/json.cpp model/message_kinds.cpp model/names.cpp model/wire_names.cpp loader/loader.cpp loader/calibration.cpp loader/inventory.cpp
           validate/validator.cpp plan/planner.cpp plan/dot.cpp schema/schema.cpp docs/contract_tables.cpp check.cpp
   HEADERS model/diagnostics.hpp model/graph_document.hpp model/resolved_graph.hpp
   DEPS ptg_component_api ptg_files
@@ -39,3 +39,9 @@ ptg_library(ptg_runtime SOURCES runtime/executor.cpp runtime/edge_policy.cpp
 # The deterministic harness of component tests: a graph's components on one thread, a manual
 # clock, topics in memory. No DDS.
 ptg_library(ptg_harness SOURCES harness/graph_harness.cpp DEPS ptg_runtime_core)
+
+# The spy (`ptgraph spy`): Cyclone DDS's C API through the catalog's idlc types, the rig view and
+# the reports its commands print.
+ptg_library(ptg_spy SOURCES spy/rig_view.cpp spy/domain_watch.cpp spy/reports.cpp spy/echo.cpp
+            DEPS ptg_graph ptg_msgs
+            PRIVATE_DEPS ptg_msgs_cyclone ptg::dep::cyclonedds)

@@ -46,6 +46,7 @@ endforeach()
 ptg_executable(ptg_reflect_gen SOURCES codegen/ptg_reflect_gen.cpp)
 add_custom_command(
   OUTPUT ${PTG_GENERATED_DIR}/idl/reflect.hpp ${PTG_GENERATED_DIR}/idl/pubsub_traits.hpp
+         ${PTG_GENERATED_DIR}/idl/cyclone_catalog.c
   COMMAND ptg_reflect_gen ${PTG_GENERATED_DIR}/idl "idl/fastdds/" ${idl_files}
   DEPENDS ptg_reflect_gen ${idl_files}
   COMMENT "ptg_reflect_gen: field lists of the catalog"
@@ -64,7 +65,7 @@ add_custom_command(
   DEPENDS ${idl_files} ${CMAKE_CURRENT_SOURCE_DIR}/codegen/embed_idl.cmake
   COMMENT "embedding the catalog's IDL text"
   VERBATIM)
-ptg_library(ptg_msgs SOURCES msgs/print.cpp msgs/serialize.cpp msgs/schema.cpp
+ptg_library(ptg_msgs SOURCES msgs/print.cpp msgs/serialize.cpp msgs/schema.cpp msgs/value.cpp
             ${PTG_GENERATED_DIR}/idl/catalog_idl.cpp
             HEADERS msgs/bounds.hpp msgs/geometry.hpp msgs/header.hpp msgs/traits.hpp
             DEPS ptg_msgs_types ptg::dep::eigen)
@@ -78,7 +79,10 @@ ptg_library(ptg_msgs_cv SOURCES msgs/cv.cpp DEPS ptg_msgs ptg::dep::opencv)
 ptg_library(ptg_msgs_pcl SOURCES msgs/pcl.cpp DEPS ptg_msgs ptg::dep::eigen
             PRIVATE_DEPS ptg::dep::pcl)
 
-# C types for Cyclone DDS (interop tests, Cyclone-based tools).
-add_library(ptg_msgs_cyclone STATIC ${cyclone_src})
+# C types for Cyclone DDS (interop tests, the spy), and every type's descriptor by name.
+add_library(ptg_msgs_cyclone STATIC ${cyclone_src} ${PTG_GENERATED_DIR}/idl/cyclone_catalog.c)
+set_source_files_properties(${PTG_GENERATED_DIR}/idl/cyclone_catalog.c PROPERTIES
+                            OBJECT_DEPENDS "${cyclone_outputs}")
 target_include_directories(ptg_msgs_cyclone SYSTEM PUBLIC ${PTG_GENERATED_DIR})
+target_include_directories(ptg_msgs_cyclone PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ptg_msgs_cyclone PUBLIC ptg::dep::cyclonedds)

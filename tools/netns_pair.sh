@@ -8,7 +8,7 @@
 #                             EXIT trap that kills the processes in $pids, deletes the
 #                             namespaces and the folder
 #   netns_client_bytes        tx + rx bytes of the client's veth end so far
-# Sets NS_MASTER, NS_CLIENT, VETH_CLIENT, MASTER_IP, CLIENT_IP.
+# Sets NS_MASTER, NS_CLIENT, VETH_CLIENT, MASTER_IP, CLIENT_IP. Three hosts: netns_mesh_up, below.
 
 MASTER_IP=10.231.0.1
 CLIENT_IP=10.231.0.2
@@ -79,4 +79,84 @@ wait_for_line() {
     sleep 0.1
   done
   return 1
+}
+
+# Three hosts in a full mesh (the spy test): namespaces ptg_0_TAG (master), ptg_1_TAG (client1),
+# ptg_2_TAG (client2); each pair of hosts on a veth pair of its own, 10.233.K.0/24 (K = 1 for
+# 0-1, 2 for 0-2, 3 for 1-2; the lower host .1), and /32 routes so that every address of a host
+# is reached over the link to it: each veth's counters are exactly one host pair's traffic.
+#
+#   netns_mesh_up TAG      creates them; MESH_NS[i], MESH_ADDRS[i] (space-separated),
+#                          MESH_PEERS[i] (the others' addresses on shared links)
+#   mesh_tx_bytes I J      bytes host I sent to host J so far
+#   netns_mesh_down        deletes them
+MESH_NS=()
+MESH_ADDRS=()
+MESH_PEERS=()
+mesh_link() { # I J -> K
+  case "$1$2" in 01 | 10) echo 1 ;; 02 | 20) echo 2 ;; *) echo 3 ;; esac
+}
+mesh_addr() { # I J -> I's address on the link to J
+  local k
+  k=$(mesh_link "$1" "$2")
+  if [ "$1" -lt "$2" ]; then echo "10.233.$k.1"; else echo "10.233.$k.2"; fi
+}
+mesh_dev() { echo "pt$MESH_TAG$1$2"; }
+
+netns_mesh_up() {
+  MESH_TAG=$1
+  local i j
+  for i in 0 1 2; do
+    MESH_NS[i]=ptg_${i}_$1
+    if ! ip netns add "${MESH_NS[i]}" 2>/tmp/ptg_mesh_$1.err; then
+      echo "$0: SKIPPED: cannot create a network namespace: $(cat /tmp/ptg_mesh_$1.err)" >&2
+      rm -f /tmp/ptg_mesh_$1.err
+      exit 77
+    fi
+    rm -f /tmp/ptg_mesh_$1.err
+    ip -n "${MESH_NS[i]}" link set lo up
+  done
+  for i in 0 1 2; do
+    for j in 0 1 2; do
+      [ "$i" -lt "$j" ] || continue
+      ip link add "$(mesh_dev "$i" "$j")" type veth peer name "$(mesh_dev "$j" "$i")"
+      ip link set "$(mesh_dev "$i" "$j")" netns "${MESH_NS[i]}"
+      ip link set "$(mesh_dev "$j" "$i")" netns "${MESH_NS[j]}"
+      ip -n "${MESH_NS[i]}" addr add "$(mesh_addr "$i" "$j")/24" dev "$(mesh_dev "$i" "$j")"
+      ip -n "${MESH_NS[j]}" addr add "$(mesh_addr "$j" "$i")/24" dev "$(mesh_dev "$j" "$i")"
+      ip -n "${MESH_NS[i]}" link set "$(mesh_dev "$i" "$j")" multicast on up
+      ip -n "${MESH_NS[j]}" link set "$(mesh_dev "$j" "$i")" multicast on up
+    done
+  done
+  local o x
+  for i in 0 1 2; do
+    MESH_ADDRS[i]=""
+    MESH_PEERS[i]=""
+    for j in 0 1 2; do
+      [ "$i" -ne "$j" ] || continue
+      MESH_ADDRS[i]="${MESH_ADDRS[i]} $(mesh_addr "$i" "$j")"
+      MESH_PEERS[i]="${MESH_PEERS[i]} $(mesh_addr "$j" "$i")"
+    done
+  done
+  # Host i reaches host o's address on o's link to x (x not i) over the i-o link.
+  for i in 0 1 2; do
+    for o in 0 1 2; do
+      [ "$i" -ne "$o" ] || continue
+      for x in 0 1 2; do
+        [ "$x" -ne "$o" ] && [ "$x" -ne "$i" ] || continue
+        ip -n "${MESH_NS[i]}" route add "$(mesh_addr "$o" "$x")/32" via "$(mesh_addr "$o" "$i")" \
+          dev "$(mesh_dev "$i" "$o")"
+      done
+    done
+  done
+}
+
+mesh_tx_bytes() {
+  ip netns exec "${MESH_NS[$1]}" cat "/sys/class/net/$(mesh_dev "$1" "$2")/statistics/tx_bytes"
+}
+
+netns_mesh_down() {
+  local ns
+  for ns in "${MESH_NS[@]}"; do ip netns del "$ns" 2>/dev/null || true; done
+  return 0
 }

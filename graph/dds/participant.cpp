@@ -37,6 +37,10 @@ std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
 fdds::DomainParticipantQos participant_qos(const ParticipantConfig& config) {
   fdds::DomainParticipantQos qos;
   qos.name(config.name);
+  if (!config.user_data.empty()) {
+    qos.user_data().data_vec(
+        std::vector<rtps::octet>(config.user_data.begin(), config.user_data.end()));
+  }
   auto& transport = qos.transport();
   transport.use_builtin_transports = false;
   transport.send_socket_buffer_size = config.socket_buffer_bytes;
@@ -280,6 +284,17 @@ Participant::~Participant() = default;
 
 const ParticipantConfig& Participant::config() const {
   return impl_->config;
+}
+
+std::string Participant::guid_prefix() const {
+  const auto& prefix = impl_->participant->guid().guidPrefix;
+  std::string hex;
+  constexpr const char* kDigits = "0123456789abcdef";
+  for (const auto b : prefix.value) {
+    hex += kDigits[(b >> 4U) & 0xFU];
+    hex += kDigits[b & 0xFU];
+  }
+  return hex;
 }
 
 std::uint64_t Participant::malformed_samples() const {

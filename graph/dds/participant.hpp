@@ -41,6 +41,10 @@ struct ParticipantConfig {
   // that heavy data cannot leave its host even when the graph was never validated.
   std::vector<std::string> forbidden_types;
   std::string host;  // this participant's host, for the refusal's message
+  // The participant's USER_DATA QoS, sent with its discovery announcements: the runtime puts
+  // its identity there ("ptgraph graph=G host=H pid=P"), so that a spy names the host of every
+  // participant from discovery alone.
+  std::string user_data;
 };
 
 // Loopback only, unicast discovery: for tests and the self-check, which must not send anything
@@ -214,6 +218,8 @@ class Participant {
   }
 
   const ParticipantConfig& config() const;
+  // The participant's GUID prefix, 24 hex digits: what discovery calls it on the wire.
+  std::string guid_prefix() const;
   // Samples refused by this participant's readers because they were malformed.
   std::uint64_t malformed_samples() const;
 

@@ -1,6 +1,7 @@
 #include "graph/runtime/clock_offset.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 namespace ptg::runtime {
@@ -25,7 +26,17 @@ std::optional<ClockEstimate> ClockOffsetEstimator::estimate() const {
   const auto best = std::min_element(
       exchanges_.begin(), exchanges_.end(),
       [](const Exchange& a, const Exchange& b) { return a.delay_ns < b.delay_ns; });
-  return ClockEstimate{best->offset_ns, best->delay_ns, exchanges_.size()};
+  double mean = 0;
+  for (const auto& e : exchanges_) mean += static_cast<double>(e.offset_ns);
+  mean /= static_cast<double>(exchanges_.size());
+  double variance = 0;
+  for (const auto& e : exchanges_) {
+    const double d = static_cast<double>(e.offset_ns) - mean;
+    variance += d * d;
+  }
+  variance /= static_cast<double>(exchanges_.size());
+  return ClockEstimate{best->offset_ns, best->delay_ns, exchanges_.size(),
+                       static_cast<std::int64_t>(std::sqrt(variance))};
 }
 
 bool ClockOffsetEstimator::warning() const {

@@ -17,6 +17,7 @@ struct ClockEstimate {
   std::int64_t offset_ns = 0;  // host clock - master clock
   std::int64_t delay_ns = 0;   // round trip of the exchange it rests on
   std::size_t samples = 0;
+  std::int64_t jitter_ns = 0;  // standard deviation of the offsets in the window
 };
 
 class ClockOffsetEstimator {

@@ -14,18 +14,4 @@ dds::TopicQos to_dds(const EdgeQos& qos) {
   return {.reliable = qos.reliable, .depth = qos.depth, .transient_local = qos.transient_local};
 }
 
-std::string dds_topic_name(const std::string& graph, const std::string& topic,
-                           const std::string& host_if_local) {
-  std::string name = "ptg/" + graph + "/";
-  if (!host_if_local.empty()) name += host_if_local + "/";
-  return name + topic;
-}
-
-std::string status_topic_name(const std::string& graph) {
-  return "ptgraph/" + graph + "/status";
-}
-std::string heartbeat_topic_name(const std::string& graph) {
-  return "ptgraph/" + graph + "/heartbeat";
-}
-
 }  // namespace ptg::runtime

@@ -6,6 +6,7 @@
 #include "graph/dds/participant.hpp"
 #include "graph/model/message_kinds.hpp"
 #include "graph/model/resolved_graph.hpp"
+#include "graph/model/wire_names.hpp"
 
 namespace ptg::runtime {
 
@@ -16,15 +17,10 @@ EdgeQos qos_for(const std::string& message_type, const graph::Endpoint& binding)
 // The same as graph/dds takes it.
 dds::TopicQos to_dds(const EdgeQos& qos);
 
-// The DDS topic of a graph topic: "ptg/GRAPH/TOPIC" for a topic that may cross hosts, and
-// "ptg/GRAPH/HOST/TOPIC" for a host-local one (a forbidden type), so that two rigs on one
-// network, or two hosts with a camera of the same name, never cross-talk.
-std::string dds_topic_name(const std::string& graph, const std::string& topic,
-                           const std::string& host_if_local = {});
-
-// The runtime's own topics, apart from every graph topic ("ptg/..."): each host's 1 Hz
-// HostStatus and its heartbeats.
-std::string status_topic_name(const std::string& graph);     // "ptgraph/GRAPH/status"
-std::string heartbeat_topic_name(const std::string& graph);  // "ptgraph/GRAPH/heartbeat"
+// Names on the wire (graph/model/wire_names.hpp), where the runtime uses them.
+using graph::dds_topic_name;
+using graph::heartbeat_topic_name;
+using graph::participant_user_data;
+using graph::status_topic_name;
 
 }  // namespace ptg::runtime

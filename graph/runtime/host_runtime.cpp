@@ -44,7 +44,9 @@ HostRuntime::Impl::Impl(const graph::ResolvedGraph& g, graph::Plan p, HostOption
   config.host = options.host;
   config.name = "ptgraph/" + graph.name + "/" + options.host;
   config.forbidden_types.assign(graph.forbidden_types.begin(), graph.forbidden_types.end());
+  config.user_data = participant_user_data({graph.name, options.host, self.pid});
   lan = std::make_unique<dds::Participant>(config);
+  participant_guid = lan->guid_prefix();
   heartbeat_writer.emplace(lan->make_writer<msg::Heartbeat>(
       heartbeat_topic_name(graph.name), to_dds(graph::default_qos("Heartbeat"))));
   status_writer.emplace(

@@ -49,6 +49,10 @@ struct HostOptions {
   // The clock's origin is only this process's start (`ptgraph run --host` without
   // --clock-origin): take the run's from the hosts already up when one is heard.
   bool adopt_origin = false;
+  // What this process runs, reported in its status and its participant's discovery data so
+  // that a spy flags hosts that differ: ptgraph's version and graph::graph_files_hash.
+  std::string version;
+  std::string graph_hash;
 };
 
 class RuntimeError : public std::runtime_error {

@@ -48,7 +48,27 @@ struct Delivery {
 };
 
 // Counters of one port for the status: totals, and the latency of the current period.
+// Intervals between messages of one port over a status period (steady clock).
+struct IntervalStats {
+  std::mutex mutex;
+  std::int64_t last_ns = 0;
+  std::int64_t min_ns = 0;
+  std::int64_t max_ns = 0;
+  double sum_ns = 0;
+  double sum_sq_ns = 0;
+  std::uint64_t count = 0;
+  void record(std::int64_t now_ns);
+  struct Summary {
+    double min_ms = 0;
+    double max_ms = 0;
+    double jitter_ms = 0;
+  };
+  Summary take();  // and starts the next period
+};
+std::int64_t steady_now_ns();
+
 struct PortStats {
+  IntervalStats intervals;
   std::atomic<std::uint64_t> messages{0};
   std::atomic<std::uint64_t> bytes{0};
   std::atomic<std::uint64_t> discarded{0};  // arrived while the component was failed or stopping
@@ -60,6 +80,7 @@ struct PortStats {
 };
 
 struct OutputBinding {
+  bool observable = false;  // TopicBinding::observable: write to DDS only while matched
   std::string port;
   std::string topic;
   const TypeOps* ops = nullptr;
@@ -223,6 +244,7 @@ struct HostRuntime::Impl {
   void on_heartbeat(const msg::Heartbeat& h, std::int64_t monitor_received_ns);
   void send_heartbeat(bool joining = false);
   double clock_offset_ms();
+  double clock_jitter_ms();
   msg::HostStatus status();
   void publish_status();
 
@@ -232,6 +254,7 @@ struct HostRuntime::Impl {
   std::int64_t run_origin_ns;  // set before anything reads it: in the constructor's join()
   std::string master;
   std::unique_ptr<dds::Participant> lan;
+  std::string participant_guid;  // lan's GUID prefix, for the status
   std::unique_ptr<dds::Participant> host_local;
   LocalBus bus;
   std::unique_ptr<ThreadPool> pool;

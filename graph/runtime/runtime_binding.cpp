@@ -5,6 +5,7 @@
 #include "graph/runtime/host_runtime_impl.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "graph/runtime/edge_policy.hpp"
 
@@ -17,6 +18,8 @@ dds::Participant& HostRuntime::Impl::host_participant() {
     config.reach = dds::Reach::kHost;
     config.host = options.host;
     config.name = "ptgraph/" + graph.name + "/" + options.host + "/local";
+    config.user_data =
+        participant_user_data({graph.name, options.host, self.pid, graph::ParticipantRole::kLocal});
     host_local = std::make_unique<dds::Participant>(config);
   }
   return *host_local;
@@ -76,6 +79,7 @@ void HostRuntime::Impl::bind_topics() {
       out->topic = b.topic;
       out->ops = ops;
       out->local_readers = !b.readers.empty() || b.feeds_transforms;
+      out->observable = b.observable;
       out->inline_readers = std::any_of(b.readers.begin(), b.readers.end(), [&](const auto& r) {
         return graph.components[r.component].contract->runs_inline();
       });
@@ -108,6 +112,7 @@ void HostRuntime::Impl::bind_input(const graph::Endpoint& binding, const std::st
   bus.subscribe(topic, ops.type, [this, raw](const SharedAny& m) {
     raw->stats.messages.fetch_add(1, std::memory_order_relaxed);
     raw->stats.bytes.fetch_add(raw->ops->serialized_size(m.get()), std::memory_order_relaxed);
+    raw->stats.intervals.record(host_detail::steady_now_ns());
     const std::int64_t latency = options.clock.now_ns() - raw->ops->stamp_ns(m.get());
     {
       const std::lock_guard lock(raw->stats.latency_mutex);
@@ -122,9 +127,45 @@ void HostRuntime::Impl::bind_input(const graph::Endpoint& binding, const std::st
   slot->inputs.push_back(std::move(in));
 }
 
+std::int64_t host_detail::steady_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+void host_detail::IntervalStats::record(std::int64_t now_ns) {
+  const std::lock_guard lock(mutex);
+  if (last_ns != 0) {
+    const std::int64_t d = now_ns - last_ns;
+    min_ns = count == 0 ? d : std::min(min_ns, d);
+    max_ns = count == 0 ? d : std::max(max_ns, d);
+    sum_ns += static_cast<double>(d);
+    sum_sq_ns += static_cast<double>(d) * static_cast<double>(d);
+    ++count;
+  }
+  last_ns = now_ns;
+}
+
+host_detail::IntervalStats::Summary host_detail::IntervalStats::take() {
+  const std::lock_guard lock(mutex);
+  Summary s;
+  if (count > 0) {
+    const double n = static_cast<double>(count);
+    const double mean = sum_ns / n;
+    s.min_ms = static_cast<double>(min_ns) / 1e6;
+    s.max_ms = static_cast<double>(max_ns) / 1e6;
+    s.jitter_ms = std::sqrt(std::max(0.0, sum_sq_ns / n - mean * mean)) / 1e6;
+  }
+  min_ns = max_ns = 0;
+  sum_ns = sum_sq_ns = 0;
+  count = 0;
+  return s;
+}
+
 void HostRuntime::Impl::publish(Slot& from, OutputBinding& out, const SharedAny& message) {
   out.stats.messages.fetch_add(1, std::memory_order_relaxed);
   out.stats.bytes.fetch_add(out.ops->serialized_size(message.get()), std::memory_order_relaxed);
+  out.stats.intervals.record(host_detail::steady_now_ns());
   if (out.inline_readers) {
     // Their time is theirs: taken out of the emitter's (guarded). Two clock reads, so only
     // where an inline reader may run here.
@@ -137,7 +178,8 @@ void HostRuntime::Impl::publish(Slot& from, OutputBinding& out, const SharedAny&
   } else if (out.local_readers) {
     bus.publish(out.topic, out.ops->type, message);
   }
-  if (out.dds && !out.dds->write(message)) {
+  if (out.dds && (!out.observable || out.dds->matched_readers() > 0) &&
+      !out.dds->write(message)) {
     if (out.write_failures.fetch_add(1) == 0) {
       log("topic '" + out.topic + "': DDS refused a sample (further refusals are counted)");
     }

@@ -238,6 +238,13 @@ double HostRuntime::Impl::clock_offset_ms() {
   return e ? -static_cast<double>(e->offset_ns) / 1e6 : 0;
 }
 
+double HostRuntime::Impl::clock_jitter_ms() {
+  if (options.host == master) return 0;
+  const std::lock_guard lock(clock_mutex);
+  const auto e = clock.estimate();
+  return e ? static_cast<double>(e->jitter_ns) / 1e6 : 0;
+}
+
 msg::HostStatus HostRuntime::Impl::status() {
   const std::int64_t now = wall_now_ns();
   const auto steady = SteadyClock::now();
@@ -249,6 +256,13 @@ msg::HostStatus HostRuntime::Impl::status() {
   s.host(options.host);
   s.graph(graph.name);
   s.clock_offset_ms(clock_offset_ms());
+  s.clock_jitter_ms(clock_jitter_ms());
+  s.machine(self.machine.substr(0, 128));
+  s.pid(self.pid);
+  s.started_ns(self.started_ns);
+  s.version(options.version.substr(0, 32));
+  s.graph_hash(options.graph_hash.substr(0, 16));
+  s.participant(participant_guid);
   const std::int64_t cpu = host_detail::process_cpu_ns();
   if (dt_s > 0) s.cpu_percent(100.0 * static_cast<double>(cpu - last_process_cpu_ns) / 1e9 / dt_s);
   last_process_cpu_ns = cpu;
@@ -289,6 +303,10 @@ msg::HostStatus HostRuntime::Impl::status() {
       st.reported_messages = m;
       st.reported_bytes = b;
       p.drops(drops);
+      const auto intervals = st.intervals.take();
+      p.interval_min_ms(intervals.min_ms);
+      p.interval_max_ms(intervals.max_ms);
+      p.interval_jitter_ms(intervals.jitter_ms);
       {
         const std::lock_guard lock(st.latency_mutex);
         p.latency_p50_ms(static_cast<double>(st.latency.quantile_ns(0.5)) / 1e6);

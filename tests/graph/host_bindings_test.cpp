@@ -73,11 +73,15 @@ TEST_F(HostBindings, EachHostBindsWhatItWritesAndReadsAsThePlanPlacesIt) {
   EXPECT_EQ(relayed->dds_reader, DdsReach::kNone);
   EXPECT_EQ(relayed->other_reader_hosts, std::vector<std::string>{"master"});
 
-  // The checked frames stay on cam: in process only.
+  // Nobody elsewhere reads the checked frames, a small type: a LAN writer that writes only
+  // while a spy is matched; the relayed probes have a reader on master, the images are heavy.
   const auto* checked = find(cam, "checked");
   ASSERT_NE(checked, nullptr);
   EXPECT_EQ(checked->dds_reader, DdsReach::kNone);
-  EXPECT_EQ(checked->dds_writer, DdsReach::kNone);
+  EXPECT_EQ(checked->dds_writer, DdsReach::kLan);
+  EXPECT_TRUE(checked->observable);
+  EXPECT_FALSE(relayed->observable);
+  EXPECT_FALSE(find(cam, "hd")->observable);
 
   // tf: written on master, followed by every host's transform buffer.
   const auto* tf = find(cam, "tf");

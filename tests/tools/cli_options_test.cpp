@@ -243,9 +243,10 @@ TEST(CommandPages, EveryPtgraphCommandShowsEveryOption) {
   const auto manual = testing::run_program(PTG_PTGRAPH, {"--help"});
   ASSERT_EQ(manual.status, 0);
   EXPECT_EQ(manual.output, tools::manual(cli));
-  ASSERT_EQ(cli.commands().size(), 8U);
+  ASSERT_EQ(cli.commands().size(), 14U);
   for (const auto* table : cli.commands()) {
-    expect_every_option_shown(PTG_PTGRAPH, {table->info().command}, *table, manual.output);
+    expect_every_option_shown(PTG_PTGRAPH, cli::split_words(table->info().command), *table,
+                              manual.output);
   }
 }
 
@@ -279,7 +280,9 @@ TEST(CommandPages, NoLineIsWiderThanThePage) {
                                                                      {PTG_PTSIM, {"--help"}},
                                                                      {PTG_PTFLOOR, {"--help"}}};
   for (const auto* t : tools::CommandLine().commands()) {
-    runs.push_back({PTG_PTGRAPH, {t->info().command, "--help"}});
+    auto args = cli::split_words(t->info().command);
+    args.emplace_back("--help");
+    runs.push_back({PTG_PTGRAPH, args});
   }
   for (const auto* t : pteval::CommandLine().commands()) {
     runs.push_back({PTG_PTEVAL, {t->info().command, "--help"}});

@@ -37,8 +37,14 @@ inline constexpr int kRunFailed = 3;
 inline constexpr int kHostSilent = 3;
 // components --readme --check: a README's contract table differs from its contract.
 inline constexpr int kReadmeDiffers = 2;
+// spy: nobody writes the topic asked for, it is a heavy type of another machine, or its type
+// is not in the catalog (the reason on stderr).
+inline constexpr int kSpyRefused = 2;
+// spy check: something runs degraded (3) or broken (4); spy echo --timeout: no sample came (3).
+inline constexpr int kRigDegraded = 3;
+inline constexpr int kRigBroken = 4;
 
-inline constexpr std::array<Meaning, 4> kManual{{
+inline constexpr std::array<Meaning, 5> kManual{{
     {kSuccess, "success; for validate and plan: the graph is valid (warnings allowed)"},
     {kUsage,
      "usage error (unknown option, malformed or missing value, missing or unreadable FILE), a "
@@ -46,11 +52,16 @@ inline constexpr std::array<Meaning, 4> kManual{{
     {kInvalidGraph,
      "the graph (or the --inventory) is invalid: the errors are on stderr; for run also: a "
      "component of the hosts to start is not runnable in this build (named on stderr); for "
-     "components --readme --check: a README's table differs from its contract"},
+     "components --readme --check: a README's table differs from its contract; spy: nobody "
+     "writes the topic, it is a heavy type of another machine, or its type is not in the "
+     "catalog"},
     {kRunFailed,
      "run: a host could not start (the reason on stderr), a component ended failed (could not "
      "start, or failed past its restarts; named on stderr), or a --local host failed; status: a "
-     "host of the graph sent no status"},
+     "host of the graph sent no status; spy check: the rig is degraded; spy echo: --timeout "
+     "passed without a sample"},
+    {kRigBroken, "spy check: the rig is broken (a host silent or lost, a component missing or "
+                 "failed, a heavy type on the LAN)"},
 }};
 }  // namespace ptgraph
 

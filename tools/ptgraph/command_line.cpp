@@ -101,6 +101,74 @@ transport, as between two processes of one host), and checks that each echo come
 with the same counter and send time, from the other process. Prints the round-trip
 time. Touches no network interface.)";
 
+constexpr const char* kSpyCommon =
+    R"(
+
+The spy is Cyclone DDS watching the rig that Fast DDS runs: it reads discovery, the
+runtime's heartbeats and 1 Hz status, and subscribes to nothing heavy. It listens --wait
+seconds, then prints a table, or with --json one JSON object a line. Without a graph it
+watches --domain and every ptgraph graph it discovers; with one, its domain, and it
+knows what should run. Takes --inventory, --interface, --peer and --loopback like
+run.)";
+
+constexpr const char* kSpyHosts =
+    R"(Every participant of the domain: its host, graph and role (host; local: the host's
+participant for heavy topics; status; spy), machine (host name and addresses), process
+and pid, vendor (ptgraph on Fast DDS, other Fast DDS, Cyclone DDS, RTI, ...), ptgraph
+version and graph-files hash (* when unlike the graph's other hosts), clock offset to
+the master with its jitter (! above --max-offset-ms), when it was last heard, and its
+state: up, joining, lost since T, returned T, replaced by pid P, or not seen (a host of
+GRAPH nobody runs). JSON fields: host, graph, role, machine, process, pid, vendor,
+version, graph_hash, differs, clock_offset_ms, clock_jitter_ms, clock_over_limit,
+heard_s_ago, state, up, guid_prefix.)";
+
+constexpr const char* kSpyTopics =
+    R"(Every topic of the domain: its DDS name and type, each writer and reader with its host,
+process, component (from the host's status) and QoS; and, marked !, readers that match
+no writer with the policy that refuses (reliability, durability, deadline, ownership,
+liveliness, partition, data representation, or the type) and both sides' hosts and
+processes, and writers nobody reads. Topics of other programs are listed with their
+types. JSON fields: topic, type, graph_topic, ptgraph, writers and readers (host,
+process, component, qos, foreign), problems.)";
+
+constexpr const char* kSpyEcho =
+    R"(Prints the samples of TOPIC (a graph topic, "tracks", or a DDS name, "ptg/demo/tracks")
+decoded as YAML documents, or JSON lines with --json. --field PATH prints one field
+("header.stamp_ns", "items[0].centroid", "items[*].confidence"); --filter EXPR prints
+only samples where it holds: PATH OP VALUE conditions joined by &&, OP one of == != <
+<= > >=, true when any element of a [*] path matches. Stops after -n samples, or one
+with --once, or at SIGINT. A heavy type (GRAPH's lan.forbid; without a graph Image,
+DepthImage, PointCloud, ToFFrame) is never subscribed across the LAN: echo prints its
+rate and size from the writer's status, names the host to run on, and exits 2. A type
+that is not in ptgraph's catalog is named with its writers, exit 2.)";
+
+constexpr const char* kSpyHz =
+    R"(The rate of TOPIC (every topic without one) measured where it is written: messages/s,
+minimum and maximum interval and jitter over the last second, bytes/s, drops, from each
+writer's status, without subscribing to the data; then each reader's figures (receive
+latency p50), so a difference shows loss on the way. With --graph, the plan's estimate
+beside it, marked ! when the writer is 50% above it. JSON fields: topic, host,
+component, port, side, messages_per_s, bytes_per_s, interval_min_ms, interval_max_ms,
+interval_jitter_ms, drops, latency_p50_ms, plan_messages_per_s, over_estimate.)";
+
+constexpr const char* kSpyBw =
+    R"(LAN bandwidth per host pair: what each host's writers sent to readers on another host,
+measured at the writers (their status, not subscribing), as payload and as an estimate
+on the wire (RTPS, UDP, IP and Ethernet headers, reliability traffic, the runtime's own
+status and heartbeats); what the readers got; and with GRAPH the plan's estimate (!
+when 50% above it) and the LAN total against lan.budget_mbps. In-host traffic never
+reaches the LAN and is left out. JSON fields: from, to, payload_mbps, wire_mbps,
+received_mbps, plan_mbps, over_estimate, topics; then a total line.)";
+
+constexpr const char* kSpyCheck =
+    R"(What runs against what GRAPH says, one finding a line: hosts silent or lost (2 s after
+a host dies: heartbeats every 250 ms, lost after 1.5 s), components missing, failed,
+starting or restarted, writers the graph does not have, participants that are not
+ptgraph's, version or graph-file mismatches, clock offsets over --max-offset-ms,
+readers matching no writer, and any heavy type on the LAN. Exit 0 healthy, 3 degraded,
+4 broken, so that monitoring can call it; --watch prints the verdict every second with
+its time. JSON fields: severity (degraded, broken), subject, what.)";
+
 constexpr const char* kEnvironment =
     R"(FASTRTPS_DEFAULT_PROFILES_FILE   Fast DDS XML profiles; ptgraph sets every QoS it relies on
                                  in code, so profiles are not needed.)";
@@ -256,9 +324,79 @@ SelfcheckOptions::SelfcheckOptions()
                 .help("with --echo: the topic the Heartbeats come on")
                 .not_in_synopsis()) {}
 
+SpyCommonOptions::SpyCommonOptions(cli::OptionTable& table, bool graph_option)
+    : network(table,
+              "the rig's host inventory (deploy/inventory.yaml): every host's address as a "
+              "unicast discovery peer"),
+      domain(table.integer("--domain", "D", {0, 232})
+                 .help("DDS domain id when no graph is given")
+                 .default_value(0)),
+      wait(table.number("--wait", "S", cli::NumberRange::above_up_to(0, 600), "s")
+               .help("listen this long before printing")
+               .default_value(2.5)),
+      json(table.flag("--json").help("one JSON object a line, for scripts")) {
+  if (graph_option) {
+    graph = table.path("--graph", "FILE").help("the graph that runs: its domain, topics, plan");
+  }
+}
+
+SpyOptions::SpyOptions(const char* verb, const char* operands, const char* summary,
+                       const char* description, bool graph_option)
+    : table({.program = kProgram,
+             .command = std::string("spy ") + verb,
+             .operands = operands,
+             .summary = summary,
+             .description = std::string(description) + kSpyCommon}),
+      common(table, graph_option) {}
+
+SpyHostsOptions::SpyHostsOptions()
+    : SpyOptions("hosts", "[GRAPH]", "every participant of a running rig, its host and state",
+                 kSpyHosts, false),
+      max_offset(table.number("--max-offset-ms", "MS", cli::NumberRange::above_up_to(0, 60000),
+                              "ms")
+                     .help("clock offset to the master above which a host is flagged")
+                     .default_value(33)),
+      watch(table.flag("--watch").help("keep printing every second until SIGINT")) {}
+
+SpyTopicsOptions::SpyTopicsOptions()
+    : SpyOptions("topics", "[GRAPH]", "every topic, its writers and readers and why they match",
+                 kSpyTopics, false) {}
+
+SpyEchoOptions::SpyEchoOptions()
+    : SpyOptions("echo", "TOPIC", "print the samples of a topic, decoded", kSpyEcho, true),
+      field(table.text("--field", "PATH").help("print only this field of each sample")),
+      filter(table.text("--filter", "EXPR").help("print only samples where EXPR holds")),
+      count(table.integer("-n", "N", {1, 100000000}).help("stop after N samples")),
+      once(table.flag("--once").help("stop after one sample (-n 1)")),
+      yaml(table.flag("--yaml").help("YAML documents (the default)")),
+      timeout(table.number("--timeout", "S", cli::NumberRange::above_up_to(0, 86400), "s")
+                  .help("give up when no sample came for this long (exit 3)")
+                  .default_text("wait until SIGINT")) {}
+
+SpyHzOptions::SpyHzOptions()
+    : SpyOptions("hz", "[TOPIC]", "rate, intervals and jitter of topics, measured at the writer",
+                 kSpyHz, true),
+      watch(table.flag("--watch").help("keep printing every second until SIGINT")) {}
+
+SpyBwOptions::SpyBwOptions()
+    : SpyOptions("bw", "[GRAPH]", "LAN bandwidth per host pair against the plan and budget",
+                 kSpyBw, false),
+      watch(table.flag("--watch").help("keep printing every second until SIGINT")) {}
+
+SpyCheckOptions::SpyCheckOptions()
+    : SpyOptions("check", "[GRAPH]", "what runs against what the graph says; exit 0, 3 or 4",
+                 kSpyCheck, false),
+      max_offset(table.number("--max-offset-ms", "MS", cli::NumberRange::above_up_to(0, 60000),
+                              "ms")
+                     .help("clock offset to the master above which a host is degraded")
+                     .default_value(33)),
+      watch(table.flag("--watch").help("print the verdict every second until SIGINT")) {}
+
 std::vector<const cli::OptionTable*> CommandLine::commands() const {
-  return {&validate.table, &plan.table,   &dot.table,        &schema.table,
-          &run.table,      &status.table, &components.table, &selfcheck.table};
+  return {&validate.table,   &plan.table,       &dot.table,        &schema.table,
+          &run.table,        &status.table,     &components.table, &selfcheck.table,
+          &spy_hosts.table,  &spy_topics.table, &spy_echo.table,   &spy_hz.table,
+          &spy_bw.table,     &spy_check.table};
 }
 
 std::string manual(const CommandLine& command_line) {

@@ -2,6 +2,7 @@
 // its code reads the parsed values with; the manual and the command pages are written from them.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,55 @@ struct SelfcheckOptions {
   cli::TextOption topic;
 };
 
+// What every `spy` verb takes: where the rig is, how long to listen, how to print.
+struct SpyCommonOptions {
+  SpyCommonOptions(cli::OptionTable& table, bool graph_option);
+  NetworkOptions network;
+  cli::IntegerOption domain;
+  cli::NumberOption wait;
+  cli::FlagOption json;
+  std::optional<cli::PathOption> graph;  // verbs whose operand is not the graph
+};
+
+// One table per spy verb: `spy hosts`, `spy topics`, `spy echo`, `spy hz`, `spy bw`, `spy check`.
+struct SpyOptions {
+  SpyOptions(const char* verb, const char* operands, const char* summary, const char* description,
+             bool graph_option);
+  cli::OptionTable table;
+  SpyCommonOptions common;
+};
+
+struct SpyHostsOptions : SpyOptions {
+  SpyHostsOptions();
+  cli::NumberOption max_offset;
+  cli::FlagOption watch;
+};
+struct SpyTopicsOptions : SpyOptions {
+  SpyTopicsOptions();
+};
+struct SpyEchoOptions : SpyOptions {
+  SpyEchoOptions();
+  cli::TextOption field;
+  cli::TextOption filter;
+  cli::IntegerOption count;
+  cli::FlagOption once;
+  cli::FlagOption yaml;
+  cli::NumberOption timeout;
+};
+struct SpyHzOptions : SpyOptions {
+  SpyHzOptions();
+  cli::FlagOption watch;
+};
+struct SpyBwOptions : SpyOptions {
+  SpyBwOptions();
+  cli::FlagOption watch;
+};
+struct SpyCheckOptions : SpyOptions {
+  SpyCheckOptions();
+  cli::NumberOption max_offset;
+  cli::FlagOption watch;
+};
+
 // Every table of ptgraph.
 struct CommandLine {
   ProgramOptions program;
@@ -102,6 +152,12 @@ struct CommandLine {
   StatusOptions status;
   ComponentsOptions components;
   SelfcheckOptions selfcheck;
+  SpyHostsOptions spy_hosts;
+  SpyTopicsOptions spy_topics;
+  SpyEchoOptions spy_echo;
+  SpyHzOptions spy_hz;
+  SpyBwOptions spy_bw;
+  SpyCheckOptions spy_check;
 
   // The commands' tables in the manual's order.
   std::vector<const cli::OptionTable*> commands() const;

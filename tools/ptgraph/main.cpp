@@ -14,6 +14,7 @@
 #include "tools/cli/options.hpp"
 #include "tools/ptgraph/command_line.hpp"
 #include "tools/ptgraph/graph_commands.hpp"
+#include "tools/ptgraph/spy_commands.hpp"
 #include "tools/ptgraph/version.hpp"
 
 namespace {
@@ -97,6 +98,19 @@ int main(int argc, char** argv) {
     if (command == "schema") return dispatch(cli.schema, rest, schema_command);
     if (command == "run") return dispatch(cli.run, rest, run_command);
     if (command == "status") return dispatch(cli.status, rest, status_command);
+    if (command == "spy") {
+      if (rest.empty()) return usage_error("spy: missing verb (hosts, topics, echo, hz, bw, check)", "");
+      const std::string verb(rest.front());
+      const std::span<const std::string_view> spy_args(rest.begin() + 1, rest.end());
+      if (verb == "hosts") return dispatch(cli.spy_hosts, spy_args, spy_hosts_command);
+      if (verb == "topics") return dispatch(cli.spy_topics, spy_args, spy_topics_command);
+      if (verb == "echo") return dispatch(cli.spy_echo, spy_args, spy_echo_command);
+      if (verb == "hz") return dispatch(cli.spy_hz, spy_args, spy_hz_command);
+      if (verb == "bw") return dispatch(cli.spy_bw, spy_args, spy_bw_command);
+      if (verb == "check") return dispatch(cli.spy_check, spy_args, spy_check_command);
+      return usage_error("spy: unknown verb '" + verb + "' (hosts, topics, echo, hz, bw, check)",
+                         "");
+    }
   } catch (const ptg::cli::UsageError& e) {
     return usage_error(e.what(), command.starts_with("-") ? "" : command);
   } catch (const std::exception& e) {

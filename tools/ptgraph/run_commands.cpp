@@ -17,11 +17,14 @@
 #include "components/api/registry.hpp"
 #include "graph/check.hpp"
 #include "graph/loader/inventory.hpp"
+#include "graph/model/wire_names.hpp"
 #include "graph/process/child_process.hpp"
 #include "graph/runtime/host_runtime.hpp"
 #include "graph/runtime/status_monitor.hpp"
 #include "tools/cli/exit_codes.hpp"
 #include "tools/ptgraph/graph_commands.hpp"
+#include "tools/ptgraph/rig_access.hpp"
+#include "tools/ptgraph/version.hpp"
 
 namespace ptg::tools {
 
@@ -30,34 +33,6 @@ namespace {
 namespace exit_status = cli::exit_status;
 
 using Clock = std::chrono::steady_clock;
-
-// SIGINT and SIGTERM are blocked in every thread and taken synchronously with sigtimedwait, so
-// that no handler and no global flag is needed. Must run before any thread is started.
-class StopSignals {
- public:
-  StopSignals() {
-    sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    sigaddset(&set_, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &set_, &previous_);
-  }
-  ~StopSignals() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
-  // The signal that arrived within `timeout`, or 0.
-  int wait(std::chrono::milliseconds timeout) const {
-    timespec ts{};
-    ts.tv_sec = static_cast<time_t>(timeout.count() / 1000);
-    ts.tv_nsec = static_cast<long>((timeout.count() % 1000) * 1'000'000);
-    const int s = sigtimedwait(&set_, nullptr, &ts);
-    return s > 0 ? s : 0;
-  }
-
- private:
-  sigset_t set_{};
-  sigset_t previous_{};
-};
 
 // Log lines and the live table on one terminal: on a TTY the table is redrawn in place below
 // the log; otherwise log lines go to stderr and the table to stdout every `plain_every`.
@@ -123,7 +98,10 @@ struct RunArgs {
   std::filesystem::path inventory;
   bool runnable_only = false;
   std::filesystem::path report;  // --local: the last status of every host goes here
+  std::string graph_hash;        // graph::graph_files_hash of the file run
 };
+
+}  // namespace
 
 // --inventory: this host's address as the DDS interface, the other hosts' as unicast peers
 // (`self` empty: an observer, every host a peer). False, with the errors printed, when the
@@ -181,6 +159,8 @@ std::optional<graph::CheckedGraph> checked_graph(const std::filesystem::path& fi
   }
   return c;
 }
+
+namespace {
 
 // Every contract-only component of the hosts to start, by name.
 int refuse_not_runnable(const graph::ResolvedGraph& g, const std::string& host) {
@@ -260,6 +240,8 @@ int run_host(const RunArgs& a, const graph::ResolvedGraph& g) {
   options.participant.interfaces = a.interfaces;
   options.participant.peers = a.peers;
   options.threads = a.threads;
+  options.version = kGitDescribe;
+  options.graph_hash = a.graph_hash;
   options.log = [&console](const std::string& line) { console.log(line); };
   std::optional<runtime::HostRuntime> host;
   try {
@@ -337,6 +319,8 @@ int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
   }
   dds::ParticipantConfig config = dds::loopback_config(static_cast<std::uint32_t>(g.domain),
                                                        "ptgraph/" + g.name + "/local-supervisor");
+  config.user_data = graph::participant_user_data(
+      {g.name, "", static_cast<std::uint32_t>(getpid()), graph::ParticipantRole::kStatus});
   dds::Participant participant(config);
   runtime::StatusMonitor monitor(participant, g.name, "", std::chrono::milliseconds(1500));
   const auto start = Clock::now() + (a.clock_origin ? std::chrono::nanoseconds(0) : lead);
@@ -410,6 +394,7 @@ int run_command(const RunOptions& options, const cli::ParsedArgs& args) {
   int status = exit_status::kSuccess;
   const auto c = checked_graph(a.file, "run", status);
   if (!c) return status;
+  a.graph_hash = c->files_hash;
   if (!a.host.empty() &&
       std::find(c->graph.hosts.begin(), c->graph.hosts.end(), a.host) == c->graph.hosts.end()) {
     std::string hosts;
@@ -448,6 +433,8 @@ int status_command(const StatusOptions& options, const cli::ParsedArgs& args) {
   dds::ParticipantConfig config;
   config.domain = static_cast<std::uint32_t>(c->graph.domain);
   config.name = "ptgraph/" + c->graph.name + "/status";
+  config.user_data = graph::participant_user_data(
+      {c->graph.name, "", static_cast<std::uint32_t>(getpid()), graph::ParticipantRole::kStatus});
   config.interfaces = interfaces;
   config.peers = peers;
   dds::Participant participant(config);

@@ -1,0 +1,332 @@
+// `ptgraph spy VERB`: the rig as the spy sees it (graph/spy), printed.
+#include "tools/ptgraph/spy_commands.hpp"
+
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <iostream>
+#include <span>
+#include <thread>
+
+#include "graph/model/wire_names.hpp"
+#include "graph/runtime/clock.hpp"
+#include "graph/spy/domain_watch.hpp"
+#include "graph/spy/echo.hpp"
+#include "graph/spy/reports.hpp"
+#include "idl/msgs/serialize.hpp"
+#include "tools/cli/exit_codes.hpp"
+#include "tools/ptgraph/graph_commands.hpp"
+#include "tools/ptgraph/rig_access.hpp"
+
+namespace ptg::tools {
+
+namespace {
+
+namespace exit_status = cli::exit_status;
+using Clock = std::chrono::steady_clock;
+
+std::string this_machine() {
+  std::array<char, 256> name{};
+  if (gethostname(name.data(), name.size() - 1) != 0) return "";
+  return name.data();
+}
+
+// A spy attached to the domain, with the graph when one was given.
+struct Session {
+  std::optional<graph::CheckedGraph> checked;
+  spy::RigView view;
+  std::unique_ptr<spy::DomainWatch> watch;
+  double max_offset_ms = 33;
+  std::vector<std::string> interfaces;  // the spy's own, as given
+
+  spy::SpyContext context() const {
+    spy::SpyContext c;
+    c.view = &view;
+    if (checked) {
+      c.graph = &checked->graph;
+      c.plan = &checked->plan;
+    }
+    c.now_ns = runtime::wall_now_ns();
+    c.max_clock_offset_ms = max_offset_ms;
+    // The host whose machine has the spy's interface address.
+    for (const auto& [key, rec] : view.hosts()) {
+      if (!rec.status || interfaces.empty()) continue;
+      const std::string machine = rec.status->machine().to_string();
+      const auto open = machine.find('(');
+      if (open == std::string::npos) continue;
+      const std::string addresses = machine.substr(open + 1, machine.find(')') - open - 1);
+      std::size_t at = 0;
+      while (at <= addresses.size()) {
+        const auto comma = addresses.find(", ", at);
+        const std::string a = addresses.substr(at, comma == std::string::npos ? comma : comma - at);
+        if (a == interfaces.front()) c.spy_host = rec.host;
+        if (comma == std::string::npos) break;
+        at = comma + 2;
+      }
+    }
+    return c;
+  }
+  void poll() { watch->poll(view, runtime::wall_now_ns()); }
+  // Polls every 100 ms for `seconds`; false when a stop signal came.
+  bool listen(double seconds, const StopSignals& signals) {
+    const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+    do {
+      poll();
+      if (signals.wait(std::chrono::milliseconds(100)) != 0) return false;
+    } while (Clock::now() < until);
+    poll();
+    return true;
+  }
+};
+
+// Opens the session: the graph (operand or --graph), the domain and network, then listens.
+// nullopt with the exit status set when something is wrong.
+std::optional<int> open_session(const SpyOptions& o, const cli::ParsedArgs& args,
+                                const std::optional<std::filesystem::path>& graph_file,
+                                Session& s) {
+  const std::string command = o.table.info().command;
+  std::vector<std::string> interfaces;
+  std::vector<std::string> peers;
+  network_of(o.common.network, args, interfaces, peers);
+  std::uint32_t domain = static_cast<std::uint32_t>(args.value(o.common.domain));
+  if (graph_file) {
+    int status = exit_status::kSuccess;
+    s.checked = checked_graph(*graph_file, command.c_str(), status);
+    if (!s.checked) return status;
+    domain = static_cast<std::uint32_t>(s.checked->graph.domain);
+    s.view = spy::RigView();
+  }
+  if (const auto inventory = args.get(o.common.network.inventory)) {
+    if (!s.checked) return usage_error("--inventory needs the graph", command);
+    if (!apply_inventory(*inventory, s.checked->graph, "", interfaces, peers)) {
+      return exit_status::ptgraph::kInvalidGraph;
+    }
+  }
+  s.interfaces = interfaces;
+  spy::WatchConfig config;
+  config.domain = domain;
+  config.interfaces = interfaces;
+  config.peers = peers;
+  config.user_data = graph::participant_user_data(
+      {s.checked ? s.checked->graph.name : "-", "", static_cast<std::uint32_t>(getpid()),
+       graph::ParticipantRole::kSpy});
+  try {
+    s.watch = std::make_unique<spy::DomainWatch>(config);
+    if (s.checked) s.watch->follow_graph(s.checked->graph.name);
+  } catch (const spy::SpyError& e) {
+    std::cerr << "ptgraph " << command << ": " << e.what() << "\n";
+    return exit_status::ptgraph::kUnexpectedError;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::filesystem::path> graph_operand(const cli::ParsedArgs& args,
+                                                   const std::string& command, int& error) {
+  const auto& ops = args.operands();
+  if (ops.size() > 1) error = usage_error("unexpected argument '" + ops[1] + "'", command);
+  if (ops.empty()) return std::nullopt;
+  return std::filesystem::path(ops[0]);
+}
+
+// Prints what `report` makes once after --wait, or every second with --watch.
+template <class Report>
+int listen_and_print(Session& s, const SpyOptions& o, const cli::ParsedArgs& args, bool watch,
+                     Report report) {
+  const StopSignals signals;
+  if (!s.listen(args.value(o.common.wait), signals)) return exit_status::kSuccess;
+  int status = report();
+  while (watch) {
+    if (!s.listen(1.0, signals)) break;
+    if (!args.has(o.common.json)) std::cout << "\n";
+    status = report();
+  }
+  return status;
+}
+
+}  // namespace
+
+int spy_hosts_command(const SpyHostsOptions& o, const cli::ParsedArgs& args) {
+  int error = 0;
+  const auto file = graph_operand(args, o.table.info().command, error);
+  if (error != 0) return error;
+  Session s;
+  if (const auto status = open_session(o, args, file, s)) return *status;
+  s.max_offset_ms = args.value(o.max_offset);
+  return listen_and_print(s, o, args, args.has(o.watch), [&] {
+    const auto rows = spy::host_rows(s.context());
+    std::cout << spy::format_hosts(rows, args.has(o.common.json)) << std::flush;
+    if (rows.empty() && !args.has(o.common.json)) {
+      std::cout << "nothing on DDS domain " << args.value(o.common.domain)
+                << " (no participant discovered)\n";
+    }
+    return exit_status::kSuccess;
+  });
+}
+
+int spy_topics_command(const SpyTopicsOptions& o, const cli::ParsedArgs& args) {
+  int error = 0;
+  const auto file = graph_operand(args, o.table.info().command, error);
+  if (error != 0) return error;
+  Session s;
+  if (const auto status = open_session(o, args, file, s)) return *status;
+  return listen_and_print(s, o, args, false, [&] {
+    const auto rows = spy::topic_rows(s.context());
+    std::cout << spy::format_topics(rows, args.has(o.common.json)) << std::flush;
+    if (rows.empty() && !args.has(o.common.json)) std::cout << "no topic discovered\n";
+    return exit_status::kSuccess;
+  });
+}
+
+int spy_hz_command(const SpyHzOptions& o, const cli::ParsedArgs& args) {
+  const auto& ops = args.operands();
+  if (ops.size() > 1) return usage_error("unexpected argument '" + ops[1] + "'", "spy hz");
+  Session s;
+  if (const auto status = open_session(o, args, args.get(*o.common.graph), s)) return *status;
+  const std::string topic = ops.empty() ? "" : ops[0];
+  return listen_and_print(s, o, args, args.has(o.watch), [&] {
+    const auto rows = spy::rate_rows(s.context(), topic);
+    if (rows.empty()) {
+      std::cerr << "ptgraph spy hz: no host's status reports "
+                << (topic.empty() ? "any topic" : "topic '" + topic + "'") << "\n";
+      return exit_status::ptgraph::kSpyRefused;
+    }
+    std::cout << spy::format_rates(rows, args.has(o.common.json)) << std::flush;
+    return exit_status::kSuccess;
+  });
+}
+
+int spy_bw_command(const SpyBwOptions& o, const cli::ParsedArgs& args) {
+  int error = 0;
+  const auto file = graph_operand(args, o.table.info().command, error);
+  if (error != 0) return error;
+  Session s;
+  if (const auto status = open_session(o, args, file, s)) return *status;
+  return listen_and_print(s, o, args, args.has(o.watch), [&] {
+    std::cout << spy::format_bandwidth(spy::bandwidth(s.context()), args.has(o.common.json))
+              << std::flush;
+    return exit_status::kSuccess;
+  });
+}
+
+int spy_check_command(const SpyCheckOptions& o, const cli::ParsedArgs& args) {
+  int error = 0;
+  const auto file = graph_operand(args, o.table.info().command, error);
+  if (error != 0) return error;
+  Session s;
+  if (const auto status = open_session(o, args, file, s)) return *status;
+  s.max_offset_ms = args.value(o.max_offset);
+  const bool watch = args.has(o.watch);
+  return listen_and_print(s, o, args, watch, [&] {
+    const auto c = s.context();
+    const auto findings = spy::check_rig(c);
+    if (watch && !args.has(o.common.json)) std::cout << spy::clock_time(c.now_ns) << " ";
+    if (findings.empty() && c.view->participants().size() <= 1 && c.graph == nullptr) {
+      std::cout << "nothing on the domain\n" << std::flush;
+      return exit_status::kSuccess;
+    }
+    std::cout << spy::format_findings(findings, args.has(o.common.json)) << std::flush;
+    return spy::check_exit_status(findings);
+  });
+}
+
+int spy_echo_command(const SpyEchoOptions& o, const cli::ParsedArgs& args) {
+  const auto& ops = args.operands();
+  const std::string command = "spy echo";
+  if (ops.size() != 1) return usage_error("expected one TOPIC", command);
+  const std::string topic = ops[0];
+  std::optional<spy::SampleFilter> filter;
+  if (const auto expr = args.get(o.filter)) {
+    std::string why;
+    filter = spy::SampleFilter::parse(*expr, why);
+    if (!filter) return usage_error("--filter: " + why, command);
+  }
+  const std::int64_t limit = args.has(o.once) ? 1 : args.get(o.count).value_or(0);
+  const bool json = args.has(o.common.json);
+  if (json && args.has(o.yaml)) return usage_error("give --json or --yaml, not both", command);
+  Session s;
+  if (const auto status = open_session(o, args, args.get(*o.common.graph), s)) return *status;
+  const StopSignals signals;
+  if (!s.listen(args.value(o.common.wait), signals)) return exit_status::kSuccess;
+  std::string why;
+  const auto target = spy::echo_target(s.context(), topic, this_machine(), why);
+  if (!target) {
+    std::cerr << "ptgraph spy echo: " << why << "\n";
+    return exit_status::ptgraph::kSpyRefused;
+  }
+  if (!target->refusal.empty()) {
+    std::cerr << "ptgraph spy echo: " << target->refusal << "\n";
+    std::cout << "topic: " << target->dds_topic << "\ntype: " << target->type << "\n"
+              << target->metadata << std::flush;
+    return exit_status::ptgraph::kSpyRefused;
+  }
+  if (!spy::in_catalog(target->type)) {
+    std::string hosts;
+    for (const auto& h : target->writer_hosts) hosts += (hosts.empty() ? "" : ", ") + h;
+    std::cerr << "ptgraph spy echo: topic '" << target->dds_topic << "' has type "
+              << target->type << ", which is not in ptgraph's catalog: cannot decode it"
+              << " (written on " << hosts << ")\n";
+    return exit_status::ptgraph::kSpyRefused;
+  }
+  std::unique_ptr<spy::TopicReader> reader;
+  try {
+    reader = s.watch->open_reader(target->dds_topic, target->type, target->qos);
+  } catch (const spy::SpyError& e) {
+    std::cerr << "ptgraph spy echo: " << e.what() << "\n";
+    return exit_status::ptgraph::kSpyRefused;
+  }
+  const std::optional<double> timeout_s = args.get(o.timeout);
+  auto last_sample = Clock::now();
+  std::int64_t printed = 0;
+  std::uint64_t malformed = 0;
+  while (limit == 0 || printed < limit) {
+    if (signals.wait(std::chrono::milliseconds(0)) != 0) break;
+    const auto samples = reader->take(64, std::chrono::milliseconds(100));
+    if (!samples.empty()) last_sample = Clock::now();
+    for (const auto& sample : samples) {
+      std::optional<msgs::Value> value;
+      try {
+        value = spy::decode_catalog(target->type, sample.cdr);
+      } catch (const msgs::MalformedMessage& e) {
+        if (malformed++ == 0) std::cerr << "ptgraph spy echo: refused a sample: " << e.what() << "\n";
+        continue;
+      }
+      if (!value) continue;
+      std::string error;
+      if (filter && !filter->matches(*value, error)) {
+        if (!error.empty()) return usage_error("--filter: " + error, command);
+        continue;
+      }
+      const msgs::Value* shown = &*value;
+      std::vector<const msgs::Value*> fields;
+      if (const auto path = args.get(o.field)) {
+        fields = msgs::select(*value, *path, error);
+        if (!error.empty()) return usage_error("--field: " + error, command);
+      }
+      if (json) {
+        if (fields.empty()) {
+          std::cout << msgs::to_json(*shown) << "\n";
+        } else {
+          for (const auto* f : fields) std::cout << msgs::to_json(*f) << "\n";
+        }
+      } else {
+        std::cout << "---\n";
+        if (fields.empty()) {
+          std::cout << msgs::to_yaml(*shown);
+        } else {
+          for (const auto* f : fields) std::cout << msgs::to_yaml(*f);
+        }
+      }
+      std::cout << std::flush;
+      if (limit != 0 && ++printed >= limit) break;
+    }
+    if (timeout_s && std::chrono::duration<double>(Clock::now() - last_sample).count() > *timeout_s) {
+      std::cerr << "ptgraph spy echo: no sample of '" << target->dds_topic << "' for " << *timeout_s
+                << " s (" << reader->matched_writers() << " writer(s) matched)\n";
+      return exit_status::ptgraph::kRigDegraded;
+    }
+  }
+  return exit_status::kSuccess;
+}
+
+}  // namespace ptg::tools
