@@ -178,8 +178,7 @@ void HostRuntime::Impl::publish(Slot& from, OutputBinding& out, const SharedAny&
   } else if (out.local_readers) {
     bus.publish(out.topic, out.ops->type, message);
   }
-  if (out.dds && (!out.observable || out.dds->matched_readers() > 0) &&
-      !out.dds->write(message)) {
+  if (out.dds && (!out.observable || out.dds->matched_readers() > 0) && !out.dds->write(message)) {
     if (out.write_failures.fetch_add(1) == 0) {
       log("topic '" + out.topic + "': DDS refused a sample (further refusals are counted)");
     }

@@ -37,8 +37,9 @@ std::string config_xml(const WatchConfig& c) {
   if (!c.peers.empty()) {
     // Fast DDS numbers the participants of each process from 0; probing 32 indices per peer
     // reaches every participant of several processes on one machine.
-    xml += "<ParticipantIndex>auto</ParticipantIndex>"
-           "<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex><Peers>";
+    xml +=
+        "<ParticipantIndex>auto</ParticipantIndex>"
+        "<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex><Peers>";
     for (const auto& p : c.peers) xml += "<Peer address=\"" + p + "\"/>";
     xml += "</Peers>";
   }
@@ -138,8 +139,8 @@ struct DomainWatch::Impl {
     if (d > 0) {
       domain = d;
     } else if (d != DDS_RETCODE_PRECONDITION_NOT_MET) {  // not: the domain exists already
-      throw SpyError("cannot start Cyclone DDS on domain " + std::to_string(config.domain) +
-                     ": " + return_text(d) + " (interfaces and peers must be IPv4 addresses " +
+      throw SpyError("cannot start Cyclone DDS on domain " + std::to_string(config.domain) + ": " +
+                     return_text(d) + " (interfaces and peers must be IPv4 addresses " +
                      "of this machine and of the rig)");
     }
     dds_qos_t* qos = dds_create_qos();
@@ -153,12 +154,12 @@ struct DomainWatch::Impl {
     dds_guid_t g{};
     dds_get_guid(participant, &g);
     self = to_guid(g);
-    participants = dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr,
-                                     nullptr);
-    publications = dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr,
-                                     nullptr);
-    subscriptions = dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr,
-                                      nullptr);
+    participants =
+        dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr);
+    publications =
+        dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+    subscriptions =
+        dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
     if (participants < 0 || publications < 0 || subscriptions < 0) {
       throw SpyError("cannot read Cyclone DDS's discovery topics");
     }
@@ -174,10 +175,11 @@ struct DomainWatch::Impl {
   Impl& operator=(const Impl&) = delete;
 
   dds_entity_t make_topic(const std::string& name, const dds_topic_descriptor_t* descriptor) {
-    const dds_entity_t t = dds_create_topic(participant, descriptor, name.c_str(), nullptr, nullptr);
+    const dds_entity_t t =
+        dds_create_topic(participant, descriptor, name.c_str(), nullptr, nullptr);
     if (t < 0) {
-      throw SpyError("cannot create topic '" + name + "' of type " + descriptor->m_typename +
-                     ": " + return_text(t) + " (another type on that name?)");
+      throw SpyError("cannot create topic '" + name + "' of type " + descriptor->m_typename + ": " +
+                     return_text(t) + " (another type on that name?)");
     }
     return t;
   }
@@ -304,7 +306,8 @@ void DomainWatch::poll(RigView& view, std::int64_t now_ns) {
         p.process = take_property(s.qos, "__ProcessName");
         p.addresses = take_property(s.qos, "__NetworkAddresses");
         const std::string pid = take_property(s.qos, "__Pid");
-        p.pid = pid.empty() ? 0 : static_cast<std::uint32_t>(std::strtoul(pid.c_str(), nullptr, 10));
+        p.pid =
+            pid.empty() ? 0 : static_cast<std::uint32_t>(std::strtoul(pid.c_str(), nullptr, 10));
         if (p.process.empty() && s.qos != nullptr) {
           char* name = nullptr;
           if (dds_qget_entity_name(s.qos, &name) && name != nullptr) {
@@ -341,9 +344,8 @@ void DomainWatch::poll(RigView& view, std::int64_t now_ns) {
   for (const auto& f : m.followed) {
     m.take_messages<msg::HostStatus>(
         f.status, [&](const msg::HostStatus& s) { view.status_received(s, now_ns); });
-    m.take_messages<msg::Heartbeat>(f.heartbeat, [&](const msg::Heartbeat& h) {
-      view.heartbeat_received(f.graph, h, now_ns);
-    });
+    m.take_messages<msg::Heartbeat>(
+        f.heartbeat, [&](const msg::Heartbeat& h) { view.heartbeat_received(f.graph, h, now_ns); });
   }
   view.advance(now_ns);
 }

@@ -56,7 +56,8 @@ std::optional<SampleFilter> SampleFilter::parse(std::string_view expression, std
   while (!expression.empty()) {
     const auto and_at = expression.find("&&");
     const std::string_view part = trim(expression.substr(0, and_at));
-    expression = and_at == std::string_view::npos ? std::string_view{} : expression.substr(and_at + 2);
+    expression =
+        and_at == std::string_view::npos ? std::string_view{} : expression.substr(and_at + 2);
     static constexpr std::array<std::pair<std::string_view, Op>, 6> kOps{{{"==", Op::kEq},
                                                                           {"!=", Op::kNe},
                                                                           {"<=", Op::kLe},
@@ -106,7 +107,8 @@ bool SampleFilter::matches(const msgs::Value& sample, std::string& error) const 
       bool comparable = true;
       if (v->as_number(a) && number_of(c.literal, b)) {
         order = a < b ? -1 : a > b ? 1 : 0;
-      } else if (v->kind == msgs::Value::Kind::kBool && (c.literal == "true" || c.literal == "false")) {
+      } else if (v->kind == msgs::Value::Kind::kBool &&
+                 (c.literal == "true" || c.literal == "false")) {
         order = v->flag == (c.literal == "true") ? 0 : 1;
       } else if (v->kind == msgs::Value::Kind::kText) {
         order = v->text < c.literal ? -1 : v->text > c.literal ? 1 : 0;

@@ -65,9 +65,7 @@ class Table {
 // One JSON object built field by field.
 class JsonLine {
  public:
-  JsonLine& text(const std::string& key, const std::string& v) {
-    return raw(key, json::quote(v));
-  }
+  JsonLine& text(const std::string& key, const std::string& v) { return raw(key, json::quote(v)); }
   JsonLine& number(const std::string& key, double v) {
     return raw(key, std::isfinite(v) ? json::number(v) : "null");
   }
@@ -380,8 +378,8 @@ std::string format_hosts(const std::vector<HostRow>& rows, bool as_json) {
       clock += " ms";
       if (r.clock_over_limit) clock += " !";
     }
-    t.add({host, r.graph.empty() ? "-" : r.graph, r.machine.empty() ? "?" : r.machine,
-           r.process, r.vendor, r.version, r.graph_hash + (r.differs ? " *" : ""), clock,
+    t.add({host, r.graph.empty() ? "-" : r.graph, r.machine.empty() ? "?" : r.machine, r.process,
+           r.vendor, r.version, r.graph_hash + (r.differs ? " *" : ""), clock,
            r.heard_s_ago ? fixed(*r.heard_s_ago, 1) + " s" : "", r.state});
   }
   out = rows.empty() ? "" : t.format();
@@ -622,9 +620,11 @@ Bandwidth bandwidth(const SpyContext& c) {
         l.to = to;
         l.payload_mbps += mbps(bytes_per_s);
         const double each = messages_per_s > 0 ? bytes_per_s / messages_per_s : 0;
-        l.wire_mbps += mbps(messages_per_s * wire_bytes(each) +
-                            (reliable_reader_hosts[dds].contains(to) ? kReliableBytesPerSecond : 0));
-        if (!label.empty() && std::find(l.topics.begin(), l.topics.end(), label) == l.topics.end()) {
+        l.wire_mbps +=
+            mbps(messages_per_s * wire_bytes(each) +
+                 (reliable_reader_hosts[dds].contains(to) ? kReliableBytesPerSecond : 0));
+        if (!label.empty() &&
+            std::find(l.topics.begin(), l.topics.end(), label) == l.topics.end()) {
           l.topics.push_back(label);
         }
       }
@@ -632,8 +632,8 @@ Bandwidth bandwidth(const SpyContext& c) {
     for (const auto& comp : rec.status->components()) {
       for (const auto& port : comp.ports()) {
         if (port.is_input()) continue;
-        send(graph::dds_topic_name(graph_name, port.topic().to_string()), port.topic().to_string(), port.bytes_per_s(),
-             port.messages_per_s());
+        send(graph::dds_topic_name(graph_name, port.topic().to_string()), port.topic().to_string(),
+             port.bytes_per_s(), port.messages_per_s());
       }
     }
     // The runtime's own topics: this host's status and heartbeats to every other host.
@@ -647,10 +647,11 @@ Bandwidth bandwidth(const SpyContext& c) {
       auto& l = links[{from, c.spy_host}];
       l.from = from;
       l.to = c.spy_host;
-      l.payload_mbps += mbps(status_bytes * kStatusPerSecond + heartbeat_bytes * kHeartbeatPerSecond);
-      l.wire_mbps += mbps(kStatusPerSecond * wire_bytes(status_bytes) +
-                          kHeartbeatPerSecond * wire_bytes(heartbeat_bytes) +
-                          kReliableBytesPerSecond);
+      l.payload_mbps +=
+          mbps(status_bytes * kStatusPerSecond + heartbeat_bytes * kHeartbeatPerSecond);
+      l.wire_mbps +=
+          mbps(kStatusPerSecond * wire_bytes(status_bytes) +
+               kHeartbeatPerSecond * wire_bytes(heartbeat_bytes) + kReliableBytesPerSecond);
       if (std::find(l.topics.begin(), l.topics.end(), "(to the spy)") == l.topics.end()) {
         l.topics.push_back("(to the spy)");
       }
@@ -665,7 +666,8 @@ Bandwidth bandwidth(const SpyContext& c) {
         double most = 0;
         for (const auto& comp : rec.status->components()) {
           for (const auto& port : comp.ports()) {
-            if (port.is_input() && port.topic().to_string() == topic) most = std::max(most, port.bytes_per_s());
+            if (port.is_input() && port.topic().to_string() == topic)
+              most = std::max(most, port.bytes_per_s());
           }
         }
         bytes += most;
@@ -784,8 +786,9 @@ std::vector<Finding> check_rig(const SpyContext& c) {
       if (c.graph != nullptr) {
         for (const auto& comp : c.graph->components) {
           if (comp.host != h) continue;
-          const auto found = std::find_if(s.components().begin(), s.components().end(),
-                                          [&](const auto& x) { return x.name().to_string() == comp.name; });
+          const auto found =
+              std::find_if(s.components().begin(), s.components().end(),
+                           [&](const auto& x) { return x.name().to_string() == comp.name; });
           if (found == s.components().end()) {
             broken("component " + comp.name, "not running on host " + h);
           }
@@ -809,9 +812,8 @@ std::vector<Finding> check_rig(const SpyContext& c) {
   // Versions and graph files.
   for (const auto& r : host_rows(c)) {
     if (r.differs) {
-      degraded("host " + r.host,
-               "runs version " + r.version + ", graph files " + r.graph_hash +
-                   ": unlike the other hosts of graph " + r.graph);
+      degraded("host " + r.host, "runs version " + r.version + ", graph files " + r.graph_hash +
+                                     ": unlike the other hosts of graph " + r.graph);
     }
   }
   // Participants and writers.
@@ -831,8 +833,8 @@ std::vector<Finding> check_rig(const SpyContext& c) {
     if (!e.writer) continue;
     const std::string where = "host " + host_label(c, p) + " (" + process_label(p) + ")";
     if (heavy.contains(short_type(e.type))) {
-      broken("topic " + e.topic, "heavy type " + short_type(e.type) +
-                                     " on the LAN, written on " + where);
+      broken("topic " + e.topic,
+             "heavy type " + short_type(e.type) + " on the LAN, written on " + where);
     }
     if (c.graph == nullptr || p == nullptr || !p->ptgraph) continue;
     const auto t = split_dds_topic(e.topic, known);
@@ -844,11 +846,13 @@ std::vector<Finding> check_rig(const SpyContext& c) {
         declared = declared || c.graph->components[w.component].host == p->ptgraph->host;
       }
     }
-    if (!declared) degraded("topic " + e.topic, "written on " + where + ", which the graph does not say");
+    if (!declared)
+      degraded("topic " + e.topic, "written on " + where + ", which the graph does not say");
   }
   for (const auto& r : topic_rows(c)) {
     for (const auto& problem : r.problems) {
-      if (problem.find("matches no writer") != std::string::npos) degraded("topic " + r.dds_topic, problem);
+      if (problem.find("matches no writer") != std::string::npos)
+        degraded("topic " + r.dds_topic, problem);
     }
   }
   return f;
@@ -859,7 +863,8 @@ std::string format_findings(const std::vector<Finding>& findings, bool as_json) 
   for (const auto& x : findings) {
     const char* level = x.severity == Finding::Severity::kBroken ? "broken" : "degraded";
     if (as_json) {
-      out += JsonLine().text("severity", level).text("subject", x.subject).text("what", x.what).line();
+      out +=
+          JsonLine().text("severity", level).text("subject", x.subject).text("what", x.what).line();
     } else {
       out += std::string(level) + ": " + x.subject + ": " + x.what + "\n";
     }
@@ -904,8 +909,8 @@ std::optional<EchoTarget> echo_target(const SpyContext& c, const std::string& to
       if (heavy.contains(short_type(e.type)) && m != machine) {
         t.refusal = short_type(e.type) + " is a heavy type and its writer runs on " +
                     (m.empty() ? "another machine" : m) + " (host " + host_label(c, p) +
-                    "): the spy never pulls it across the LAN. Run `ptgraph spy snapshot " +
-                    topic + " -o FILE` on that host";
+                    "): the spy never pulls it across the LAN. Run `ptgraph spy snapshot " + topic +
+                    " -o FILE` on that host";
       }
     }
     if (!t.dds_topic.empty()) break;
@@ -918,11 +923,12 @@ std::optional<EchoTarget> echo_target(const SpyContext& c, const std::string& to
     for (const auto& comp : rec.status->components()) {
       for (const auto& port : comp.ports()) {
         if (port.topic().to_string() != graph_topic || port.is_input()) continue;
-        const double size = port.messages_per_s() > 0 ? port.bytes_per_s() / port.messages_per_s() : 0;
-        t.metadata += "written by " + comp.name().to_string() + "." + port.port().to_string() + " on host " + rec.host +
-                      ": " + fixed(port.messages_per_s(), 1) + " Hz, " +
-                      fixed(size / 1024, 1) + " KiB a message, " +
-                      std::to_string(port.messages()) + " since start\n";
+        const double size =
+            port.messages_per_s() > 0 ? port.bytes_per_s() / port.messages_per_s() : 0;
+        t.metadata += "written by " + comp.name().to_string() + "." + port.port().to_string() +
+                      " on host " + rec.host + ": " + fixed(port.messages_per_s(), 1) + " Hz, " +
+                      fixed(size / 1024, 1) + " KiB a message, " + std::to_string(port.messages()) +
+                      " since start\n";
         if (t.dds_topic.empty() && c.graph != nullptr) {
           const auto gt = c.graph->topics.find(graph_topic);
           if (gt != c.graph->topics.end() && heavy.contains(gt->second.type)) {

@@ -29,9 +29,8 @@ struct SpyContext {
 };
 
 // Without a graph: the types ptgraph never sends over the LAN by default.
-inline const std::set<std::string> kDefaultHeavyTypes = {"Image", "DepthImage", "PointCloud",
-                                                         "ToFFrame", "ImageRgb8FullHd",
-                                                         "ImageMono8FullHd"};
+inline const std::set<std::string> kDefaultHeavyTypes = {
+    "Image", "DepthImage", "PointCloud", "ToFFrame", "ImageRgb8FullHd", "ImageMono8FullHd"};
 
 // ---- spy hosts
 struct HostRow {
@@ -101,8 +100,8 @@ std::string format_rates(const std::vector<RateRow>& rows, bool json);
 struct LinkRow {
   std::string from;
   std::string to;
-  double payload_mbps = 0;   // what the writers on `from` sent to readers on `to`
-  double wire_mbps = 0;      // with RTPS, UDP, IP and Ethernet headers and reliability traffic
+  double payload_mbps = 0;  // what the writers on `from` sent to readers on `to`
+  double wire_mbps = 0;     // with RTPS, UDP, IP and Ethernet headers and reliability traffic
   std::optional<double> received_mbps;  // what the readers on `to` got (inputs' figures)
   std::optional<double> plan_mbps;
   std::vector<std::string> topics;
@@ -132,12 +131,12 @@ int check_exit_status(const std::vector<Finding>& findings);
 // ---- spy echo: which DDS topic a name means, and whether the spy may subscribe to it here
 struct EchoTarget {
   std::string dds_topic;
-  std::string type;        // DDS type name ("ptg::msg::Detections")
-  QosSummary qos;          // what its writers offer (the reader asks no more)
-  bool heavy = false;      // a heavy type: never subscribed across the LAN
+  std::string type;                       // DDS type name ("ptg::msg::Detections")
+  QosSummary qos;                         // what its writers offer (the reader asks no more)
+  bool heavy = false;                     // a heavy type: never subscribed across the LAN
   std::vector<std::string> writer_hosts;  // where its writers run (ptgraph host or machine)
-  std::string refusal;     // why not here; empty: subscribe
-  std::string metadata;    // for a refused heavy topic: rate, size, latency from the status
+  std::string refusal;                    // why not here; empty: subscribe
+  std::string metadata;  // for a refused heavy topic: rate, size, latency from the status
 };
 // `machine`: this machine's host name; nullopt with `error` for a name nobody uses.
 std::optional<EchoTarget> echo_target(const SpyContext& context, const std::string& topic,

@@ -85,7 +85,7 @@ struct HostRecord {
   std::string heartbeat_machine;
   std::int64_t heartbeat_started_ns = 0;
   bool joining = false;
-  std::size_t status_bytes = 0;     // on the wire (CDR), of the last of each
+  std::size_t status_bytes = 0;  // on the wire (CDR), of the last of each
   std::size_t heartbeat_bytes = 0;
   // Lost: no heartbeat for longer than the spy's lost_after; returned: heard again after that.
   bool lost = false;
@@ -112,9 +112,7 @@ class RigView {
   const std::map<Guid, ParticipantInfo>& participants() const { return participants_; }
   const std::map<Guid, EndpointInfo>& endpoints() const { return endpoints_; }
   // By (graph, host).
-  const std::map<std::pair<std::string, std::string>, HostRecord>& hosts() const {
-    return hosts_;
-  }
+  const std::map<std::pair<std::string, std::string>, HostRecord>& hosts() const { return hosts_; }
   std::int64_t lost_after_ns() const { return lost_after_ns_; }
 
   // The ptgraph host a participant belongs to (its USER_DATA, or a status naming its GUID).

@@ -128,8 +128,8 @@ void append_yaml_inline(std::string& out, const Value& v) {
       detail::append_string(out, v.text);
       break;
     case Value::Kind::kBytes:
-      detail::append_bytes(out, reinterpret_cast<const std::uint8_t*>(v.text.data()),
-                           v.byte_count, v.text.size());
+      detail::append_bytes(out, reinterpret_cast<const std::uint8_t*>(v.text.data()), v.byte_count,
+                           v.text.size());
       break;
     case Value::Kind::kList:
       out += '[';
@@ -270,8 +270,8 @@ std::vector<const Value*> select(const Value& root, std::string_view path, std::
         } else if (n < v->items.size()) {
           next.push_back(&v->items[n]);
         } else if (at.size() == 1) {
-          error = "'" + step + "': the sequence has " + std::to_string(v->items.size()) +
-                  " element(s)";
+          error =
+              "'" + step + "': the sequence has " + std::to_string(v->items.size()) + " element(s)";
           return {};
         }
       }

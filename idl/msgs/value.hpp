@@ -20,8 +20,8 @@ struct Value {
   std::int64_t int_value = 0;
   std::uint64_t uint_value = 0;
   double float_value = 0;
-  std::string text;             // kText; kBytes: the first bytes (at most kBytesShown)
-  std::size_t byte_count = 0;   // kBytes
+  std::string text;               // kText; kBytes: the first bytes (at most kBytesShown)
+  std::size_t byte_count = 0;     // kBytes
   std::vector<std::string> keys;  // kMap: field names, parallel to items
   std::vector<Value> items;       // kList elements, kMap field values
 

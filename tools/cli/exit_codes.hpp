@@ -60,8 +60,9 @@ inline constexpr std::array<Meaning, 5> kManual{{
      "start, or failed past its restarts; named on stderr), or a --local host failed; status: a "
      "host of the graph sent no status; spy check: the rig is degraded; spy echo: --timeout "
      "passed without a sample"},
-    {kRigBroken, "spy check: the rig is broken (a host silent or lost, a component missing or "
-                 "failed, a heavy type on the LAN)"},
+    {kRigBroken,
+     "spy check: the rig is broken (a host silent or lost, a component missing or "
+     "failed, a heavy type on the LAN)"},
 }};
 }  // namespace ptgraph
 

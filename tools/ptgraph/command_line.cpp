@@ -352,10 +352,10 @@ SpyOptions::SpyOptions(const char* verb, const char* operands, const char* summa
 SpyHostsOptions::SpyHostsOptions()
     : SpyOptions("hosts", "[GRAPH]", "every participant of a running rig, its host and state",
                  kSpyHosts, false),
-      max_offset(table.number("--max-offset-ms", "MS", cli::NumberRange::above_up_to(0, 60000),
-                              "ms")
-                     .help("clock offset to the master above which a host is flagged")
-                     .default_value(33)),
+      max_offset(
+          table.number("--max-offset-ms", "MS", cli::NumberRange::above_up_to(0, 60000), "ms")
+              .help("clock offset to the master above which a host is flagged")
+              .default_value(33)),
       watch(table.flag("--watch").help("keep printing every second until SIGINT")) {}
 
 SpyTopicsOptions::SpyTopicsOptions()
@@ -379,24 +379,23 @@ SpyHzOptions::SpyHzOptions()
       watch(table.flag("--watch").help("keep printing every second until SIGINT")) {}
 
 SpyBwOptions::SpyBwOptions()
-    : SpyOptions("bw", "[GRAPH]", "LAN bandwidth per host pair against the plan and budget",
-                 kSpyBw, false),
+    : SpyOptions("bw", "[GRAPH]", "LAN bandwidth per host pair against the plan and budget", kSpyBw,
+                 false),
       watch(table.flag("--watch").help("keep printing every second until SIGINT")) {}
 
 SpyCheckOptions::SpyCheckOptions()
     : SpyOptions("check", "[GRAPH]", "what runs against what the graph says; exit 0, 3 or 4",
                  kSpyCheck, false),
-      max_offset(table.number("--max-offset-ms", "MS", cli::NumberRange::above_up_to(0, 60000),
-                              "ms")
-                     .help("clock offset to the master above which a host is degraded")
-                     .default_value(33)),
+      max_offset(
+          table.number("--max-offset-ms", "MS", cli::NumberRange::above_up_to(0, 60000), "ms")
+              .help("clock offset to the master above which a host is degraded")
+              .default_value(33)),
       watch(table.flag("--watch").help("print the verdict every second until SIGINT")) {}
 
 std::vector<const cli::OptionTable*> CommandLine::commands() const {
-  return {&validate.table,   &plan.table,       &dot.table,        &schema.table,
-          &run.table,        &status.table,     &components.table, &selfcheck.table,
-          &spy_hosts.table,  &spy_topics.table, &spy_echo.table,   &spy_hz.table,
-          &spy_bw.table,     &spy_check.table};
+  return {&validate.table, &plan.table,       &dot.table,       &schema.table,    &run.table,
+          &status.table,   &components.table, &selfcheck.table, &spy_hosts.table, &spy_topics.table,
+          &spy_echo.table, &spy_hz.table,     &spy_bw.table,    &spy_check.table};
 }
 
 std::string manual(const CommandLine& command_line) {

@@ -99,7 +99,8 @@ int main(int argc, char** argv) {
     if (command == "run") return dispatch(cli.run, rest, run_command);
     if (command == "status") return dispatch(cli.status, rest, status_command);
     if (command == "spy") {
-      if (rest.empty()) return usage_error("spy: missing verb (hosts, topics, echo, hz, bw, check)", "");
+      if (rest.empty())
+        return usage_error("spy: missing verb (hosts, topics, echo, hz, bw, check)", "");
       const std::string verb(rest.front());
       const std::span<const std::string_view> spy_args(rest.begin() + 1, rest.end());
       if (verb == "hosts") return dispatch(cli.spy_hosts, spy_args, spy_hosts_command);

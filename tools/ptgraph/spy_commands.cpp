@@ -108,9 +108,9 @@ std::optional<int> open_session(const SpyOptions& o, const cli::ParsedArgs& args
   config.domain = domain;
   config.interfaces = interfaces;
   config.peers = peers;
-  config.user_data = graph::participant_user_data(
-      {s.checked ? s.checked->graph.name : "-", "", static_cast<std::uint32_t>(getpid()),
-       graph::ParticipantRole::kSpy});
+  config.user_data = graph::participant_user_data({s.checked ? s.checked->graph.name : "-", "",
+                                                   static_cast<std::uint32_t>(getpid()),
+                                                   graph::ParticipantRole::kSpy});
   try {
     s.watch = std::make_unique<spy::DomainWatch>(config);
     if (s.checked) s.watch->follow_graph(s.checked->graph.name);
@@ -263,8 +263,8 @@ int spy_echo_command(const SpyEchoOptions& o, const cli::ParsedArgs& args) {
   if (!spy::in_catalog(target->type)) {
     std::string hosts;
     for (const auto& h : target->writer_hosts) hosts += (hosts.empty() ? "" : ", ") + h;
-    std::cerr << "ptgraph spy echo: topic '" << target->dds_topic << "' has type "
-              << target->type << ", which is not in ptgraph's catalog: cannot decode it"
+    std::cerr << "ptgraph spy echo: topic '" << target->dds_topic << "' has type " << target->type
+              << ", which is not in ptgraph's catalog: cannot decode it"
               << " (written on " << hosts << ")\n";
     return exit_status::ptgraph::kSpyRefused;
   }
@@ -288,7 +288,8 @@ int spy_echo_command(const SpyEchoOptions& o, const cli::ParsedArgs& args) {
       try {
         value = spy::decode_catalog(target->type, sample.cdr);
       } catch (const msgs::MalformedMessage& e) {
-        if (malformed++ == 0) std::cerr << "ptgraph spy echo: refused a sample: " << e.what() << "\n";
+        if (malformed++ == 0)
+          std::cerr << "ptgraph spy echo: refused a sample: " << e.what() << "\n";
         continue;
       }
       if (!value) continue;
@@ -320,7 +321,8 @@ int spy_echo_command(const SpyEchoOptions& o, const cli::ParsedArgs& args) {
       std::cout << std::flush;
       if (limit != 0 && ++printed >= limit) break;
     }
-    if (timeout_s && std::chrono::duration<double>(Clock::now() - last_sample).count() > *timeout_s) {
+    if (timeout_s &&
+        std::chrono::duration<double>(Clock::now() - last_sample).count() > *timeout_s) {
       std::cerr << "ptgraph spy echo: no sample of '" << target->dds_topic << "' for " << *timeout_s
                 << " s (" << reader->matched_writers() << " writer(s) matched)\n";
       return exit_status::ptgraph::kRigDegraded;
