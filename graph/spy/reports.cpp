@@ -1,10 +1,12 @@
 #include "graph/spy/reports.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <map>
+#include <set>
 
 #include "graph/model/json.hpp"
 #include "graph/model/wire_names.hpp"
@@ -22,9 +24,24 @@ double wire_bytes(double payload) {
   const double datagram = payload + 20 + 12 + 24 + 8;
   return datagram + std::ceil(datagram / 1480) * (20 + 14);
 }
-// A reliable writer's HEARTBEAT (every 100 ms, graph/dds) and the reader's ACKNACK, each a
-// datagram of about 90 bytes; counted on the writer's side of the pair, both directions.
-constexpr double kReliableBytesPerSecond = 2 * 10 * 90;
+// Metatraffic, measured on one veth of the three-host mesh of tests/tools/spy_test.sh (a raw
+// capture while the demo ran; every figure on the wire, Ethernet header included):
+// - a ptgraph host's participant announces itself (SPDP, 566 bytes) every 3 s to each of the
+//   32 participant ports it probes on every peer (dds::ParticipantConfig's
+//   participants_per_peer), and once more to each participant it discovered there;
+// - a reliable writer sends a HEARTBEAT (154 bytes) every 100 ms (graph/dds) while a reader
+//   has not acknowledged its last sample, and the reader answers with an ACKNACK (166 bytes):
+//   up to 10 a second each way per reader host, fewer for a writer that writes less often
+//   (0 to 10 a second were seen for the 1 Hz status and 4 Hz heartbeats together);
+// - the spy's own participant (Cyclone DDS: its announcements, acknowledgements) sends about
+//   2000 bytes a second to each host (idle mesh, with and without `spy hosts --watch`).
+constexpr double kSpdpWireBytes = 566;
+constexpr double kSpdpPeriodS = 3;
+constexpr double kProbedPortsPerPeer = 32;
+constexpr double kHeartbeatWireBytes = 154;
+constexpr double kAcknackWireBytes = 166;
+constexpr double kHeartbeatsPerSecond = 10;
+constexpr double kSpyToHostWireBytesPerSecond = 2000;
 // The runtime's own topics, at HostOptions' default periods.
 constexpr double kStatusPerSecond = 1;
 constexpr double kHeartbeatPerSecond = 4;
@@ -72,6 +89,7 @@ class JsonLine {
   JsonLine& maybe(const std::string& key, const std::optional<double>& v) {
     return v ? number(key, *v) : raw(key, "null");
   }
+  JsonLine& integer(const std::string& key, std::int64_t v) { return raw(key, std::to_string(v)); }
   JsonLine& flag(const std::string& key, bool v) { return raw(key, v ? "true" : "false"); }
   JsonLine& raw(const std::string& key, const std::string& v) {
     out_ += (out_.empty() ? "{" : ", ") + json::quote(key) + ": " + v;
@@ -137,10 +155,44 @@ std::vector<std::string> hosts_known(const SpyContext& c) {
   return hosts;
 }
 
+// The dotted IPv4 addresses in a text ("10.0.0.2, 10.0.1.2", "udp/10.0.0.2:7410@3").
+std::set<std::string> ipv4_addresses(const std::string& text) {
+  std::set<std::string> found;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    if (!std::isdigit(static_cast<unsigned char>(text[i]))) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j < text.size() &&
+           (std::isdigit(static_cast<unsigned char>(text[j])) || text[j] == '.')) {
+      ++j;
+    }
+    const std::string word = text.substr(i, j - i);
+    if (std::count(word.begin(), word.end(), '.') == 3 && word.front() != '.' &&
+        word.back() != '.' && word.find("..") == std::string::npos) {
+      found.insert(word);
+    }
+    i = j;
+  }
+  return found;
+}
+
 std::string host_label(const SpyContext& c, const ParticipantInfo* p) {
   if (p == nullptr) return "?";
   if (p->ptgraph && !p->ptgraph->host.empty()) return p->ptgraph->host;
   if (const auto* rec = c.view->host_of(*p)) return rec->host;
+  // Another program on a ptgraph host's machine: the host whose status names one of its
+  // addresses (network namespaces share one host name, so the name alone says little).
+  const auto mine = ipv4_addresses(p->addresses);
+  for (const auto& [key, rec] : c.view->hosts()) {
+    if (!rec.status || mine.empty()) continue;
+    const auto theirs = ipv4_addresses(rec.status->machine().to_string());
+    if (std::any_of(mine.begin(), mine.end(), [&](const auto& a) { return theirs.contains(a); })) {
+      return key.second;
+    }
+  }
   const std::string m = machine_of(*p, nullptr);
   return m.empty() ? "?" : machine_name(m);
 }
@@ -242,6 +294,11 @@ std::vector<HostRow> host_rows(const SpyContext& c) {
       r.graph = rec->graph;
       r.host = rec->host;
       r.role = "host";
+    } else if (const std::string h = host_label(c, &p);
+               std::ranges::find(c.view->hosts(), h, [](const auto& entry) {
+                 return entry.first.second;
+               }) != c.view->hosts().end()) {
+      r.host = h;  // another program on a ptgraph host's machine
     }
     r.machine = machine_of(p, rec);
     r.process = process_label(&p);
@@ -448,7 +505,13 @@ std::vector<TopicRow> topic_rows(const SpyContext& c) {
       const bool read = std::any_of(rs.begin(), rs.end(), [&](const EndpointInfo* r) {
         return !incompatibility(w->type, w->qos, r->type, r->qos);
       });
-      if (!read) row.problems.push_back("writer on " + where(*w) + ": nobody reads it");
+      if (read) continue;
+      const auto* p = c.view->participant(w->participant);
+      if (p != nullptr && p->ptgraph && row.ptgraph) {
+        row.notes.push_back("writer on " + where(*w) + ": no reader yet (kept for observers)");
+      } else {
+        row.problems.push_back("writer on " + where(*w) + ": nobody reads it");
+      }
     }
     rows.push_back(std::move(row));
   }
@@ -487,6 +550,7 @@ std::string format_topics(const std::vector<TopicRow>& rows, bool as_json) {
                  .raw("writers", endpoints_json(r.writers))
                  .raw("readers", endpoints_json(r.readers))
                  .raw("problems", json::list(r.problems))
+                 .raw("notes", json::list(r.notes))
                  .line();
     }
     return out;
@@ -502,6 +566,7 @@ std::string format_topics(const std::vector<TopicRow>& rows, bool as_json) {
     list("writer", r.writers);
     list("reader", r.readers);
     for (const auto& p : r.problems) out += "  ! " + p + "\n";
+    for (const auto& n : r.notes) out += "  - " + n + "\n";
   }
   return out;
 }
@@ -607,6 +672,16 @@ Bandwidth bandwidth(const SpyContext& c) {
     reader_hosts[e.topic].insert(p->ptgraph->host);
     if (e.qos.reliable) reliable_reader_hosts[e.topic].insert(p->ptgraph->host);
   }
+  const auto link = [&](const std::string& from, const std::string& to) -> LinkRow& {
+    auto& l = links[{from, to}];
+    l.from = from;
+    l.to = to;
+    return l;
+  };
+  std::set<std::string> up_hosts;
+  for (const auto& [key, rec] : c.view->hosts()) {
+    if (rec.status && !rec.lost) up_hosts.insert(rec.host);
+  }
   for (const auto& [key, rec] : c.view->hosts()) {
     if (!rec.status || rec.lost) continue;
     const std::string& graph_name = key.first;
@@ -615,14 +690,15 @@ Bandwidth bandwidth(const SpyContext& c) {
                           double messages_per_s) {
       for (const auto& to : reader_hosts[dds]) {
         if (to == from) continue;
-        auto& l = links[{from, to}];
-        l.from = from;
-        l.to = to;
+        auto& l = link(from, to);
         l.payload_mbps += mbps(bytes_per_s);
         const double each = messages_per_s > 0 ? bytes_per_s / messages_per_s : 0;
-        l.wire_mbps +=
-            mbps(messages_per_s * wire_bytes(each) +
-                 (reliable_reader_hosts[dds].contains(to) ? kReliableBytesPerSecond : 0));
+        l.wire_mbps += mbps(messages_per_s * wire_bytes(each));
+        if (reliable_reader_hosts[dds].contains(to)) {
+          const double heartbeats = std::min(kHeartbeatsPerSecond, messages_per_s);
+          l.wire_mbps += mbps(heartbeats * kHeartbeatWireBytes);
+          link(to, from).wire_mbps += mbps(heartbeats * kAcknackWireBytes);
+        }
         if (!label.empty() &&
             std::find(l.topics.begin(), l.topics.end(), label) == l.topics.end()) {
           l.topics.push_back(label);
@@ -643,18 +719,24 @@ Bandwidth bandwidth(const SpyContext& c) {
          kStatusPerSecond);
     send(graph::heartbeat_topic_name(graph_name), "", heartbeat_bytes * kHeartbeatPerSecond,
          kHeartbeatPerSecond);
+    // Discovery: this host's announcements to every other host up.
+    for (const auto& to : up_hosts) {
+      if (to == from) continue;
+      const double discovered = to == c.spy_host ? 2 : 1;  // its participant, and the spy's
+      link(from, to).wire_mbps +=
+          mbps((kProbedPortsPerPeer + discovered) * kSpdpWireBytes / kSpdpPeriodS);
+    }
     if (!c.spy_host.empty() && c.spy_host != from) {
-      auto& l = links[{from, c.spy_host}];
-      l.from = from;
-      l.to = c.spy_host;
+      auto& l = link(from, c.spy_host);
       l.payload_mbps +=
           mbps(status_bytes * kStatusPerSecond + heartbeat_bytes * kHeartbeatPerSecond);
-      l.wire_mbps +=
-          mbps(kStatusPerSecond * wire_bytes(status_bytes) +
-               kHeartbeatPerSecond * wire_bytes(heartbeat_bytes) + kReliableBytesPerSecond);
+      l.wire_mbps += mbps(kStatusPerSecond * wire_bytes(status_bytes) +
+                          kHeartbeatPerSecond * wire_bytes(heartbeat_bytes) +
+                          (kStatusPerSecond + kHeartbeatPerSecond) * kHeartbeatWireBytes);
       if (std::find(l.topics.begin(), l.topics.end(), "(to the spy)") == l.topics.end()) {
         l.topics.push_back("(to the spy)");
       }
+      link(c.spy_host, from).wire_mbps += mbps(kSpyToHostWireBytesPerSecond);
     }
   }
   // What the readers got: the inputs of the receiving host, one figure per topic.
@@ -789,7 +871,12 @@ std::vector<Finding> check_rig(const SpyContext& c) {
           const auto found =
               std::find_if(s.components().begin(), s.components().end(),
                            [&](const auto& x) { return x.name().to_string() == comp.name; });
-          if (found == s.components().end()) {
+          if (found != s.components().end()) continue;
+          if (comp.contract != nullptr && !comp.contract->runnable()) {
+            f.push_back({Finding::Severity::kNote, "component " + comp.name,
+                         "not built in this build (" + comp.contract->not_runnable_reason() +
+                             "): host " + h + " runs without it"});
+          } else {
             broken("component " + comp.name, "not running on host " + h);
           }
         }
@@ -858,10 +945,13 @@ std::vector<Finding> check_rig(const SpyContext& c) {
   return f;
 }
 
-std::string format_findings(const std::vector<Finding>& findings, bool as_json) {
+std::string format_findings(const std::vector<Finding>& findings, bool as_json,
+                            std::int64_t now_ns) {
   std::string out;
   for (const auto& x : findings) {
-    const char* level = x.severity == Finding::Severity::kBroken ? "broken" : "degraded";
+    const char* level = x.severity == Finding::Severity::kBroken     ? "broken"
+                        : x.severity == Finding::Severity::kDegraded ? "degraded"
+                                                                     : "note";
     if (as_json) {
       out +=
           JsonLine().text("severity", level).text("subject", x.subject).text("what", x.what).line();
@@ -870,13 +960,24 @@ std::string format_findings(const std::vector<Finding>& findings, bool as_json) 
     }
   }
   const int status = check_exit_status(findings);
-  if (!as_json) out += status == 0 ? "healthy\n" : status == 3 ? "degraded\n" : "broken\n";
+  const char* verdict = status == 0 ? "healthy" : status == 3 ? "degraded" : "broken";
+  if (as_json) {
+    out += JsonLine()
+               .text("verdict", verdict)
+               .integer("status", status)
+               .integer("findings", static_cast<std::int64_t>(findings.size()))
+               .integer("time_ns", now_ns)
+               .line();
+  } else {
+    out += std::string(verdict) + "\n";
+  }
   return out;
 }
 
 int check_exit_status(const std::vector<Finding>& findings) {
   int status = 0;
   for (const auto& x : findings) {
+    if (x.severity == Finding::Severity::kNote) continue;
     status = std::max(status, x.severity == Finding::Severity::kBroken ? 4 : 3);
   }
   return status;
@@ -906,11 +1007,12 @@ std::optional<EchoTarget> echo_target(const SpyContext& c, const std::string& to
       const auto* rec = p != nullptr ? c.view->host_of(*p) : nullptr;
       t.writer_hosts.push_back(host_label(c, p));
       const std::string m = p != nullptr ? machine_name(machine_of(*p, rec)) : "";
-      if (heavy.contains(short_type(e.type)) && m != machine) {
+      // Network namespaces share one host name: the spy's own host, when known, decides.
+      const bool here = c.spy_host.empty() ? m == machine : host_label(c, p) == c.spy_host;
+      if (heavy.contains(short_type(e.type)) && !here) {
         t.refusal = short_type(e.type) + " is a heavy type and its writer runs on " +
                     (m.empty() ? "another machine" : m) + " (host " + host_label(c, p) +
-                    "): the spy never pulls it across the LAN. Run `ptgraph spy snapshot " + topic +
-                    " -o FILE` on that host";
+                    "): the spy never pulls it across the LAN; read it on that host";
       }
     }
     if (!t.dds_topic.empty()) break;
@@ -938,7 +1040,7 @@ std::optional<EchoTarget> echo_target(const SpyContext& c, const std::string& to
             t.writer_hosts.push_back(rec.host);
             t.refusal = gt->second.type + " is a heavy type: it never leaves host " + rec.host +
                         " (" + machine_name(rec.status->machine().to_string()) +
-                        "). Run `ptgraph spy snapshot " + graph_topic + " -o FILE` there";
+                        "): the spy shows its rate and size from that host's status";
           }
         }
       }

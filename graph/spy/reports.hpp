@@ -71,6 +71,9 @@ struct TopicRow {
   std::vector<EndpointRow> writers;
   std::vector<EndpointRow> readers;
   std::vector<std::string> problems;  // readers matching no writer (and why), writers unread
+  // A ptgraph writer with no reader: the runtime keeps one for observers on every small topic
+  // and sends nothing until a reader matches.
+  std::vector<std::string> notes;
 };
 std::vector<TopicRow> topic_rows(const SpyContext& context);
 std::string format_topics(const std::vector<TopicRow>& rows, bool json);
@@ -118,13 +121,15 @@ std::string format_bandwidth(const Bandwidth& bw, bool json);
 
 // ---- spy check
 struct Finding {
-  enum class Severity { kDegraded, kBroken };
+  enum class Severity { kNote, kDegraded, kBroken };  // a note leaves the rig healthy
   Severity severity = Severity::kDegraded;
   std::string subject;  // host, component or topic
   std::string what;
 };
 std::vector<Finding> check_rig(const SpyContext& context);
-std::string format_findings(const std::vector<Finding>& findings, bool json);
+// The table ends with the verdict line; JSON: one object per finding, then
+// {"verdict": "healthy"|"degraded"|"broken", "status": 0|3|4, "findings": N, "time_ns": T}.
+std::string format_findings(const std::vector<Finding>& findings, bool json, std::int64_t now_ns);
 // 0 healthy, 3 degraded, 4 broken.
 int check_exit_status(const std::vector<Finding>& findings);
 

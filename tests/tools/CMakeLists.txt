@@ -113,3 +113,14 @@ add_test(NAME runtime_host_join_test
 set_tests_properties(runtime_host_join_test PROPERTIES LABELS "tools;runtime;multihost"
                      TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 ptg_test_environment(runtime_host_join_test FASTDDS)
+# ptgraph spy on three network-namespace hosts running the demo graph (root only; skipped
+# otherwise): hosts, topics against the plan, bandwidth per host pair against the veth counters,
+# echo and its refusal of a heavy topic, check through a client's SIGKILL, and ddsperf and a plain
+# Fast DDS program as foreign participants.
+ptg_executable(spy_fast_peer SOURCES spy_fast_peer.cpp DEPS ptg_dds)
+add_test(NAME spy_multihost_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/spy_test.sh $<TARGET_FILE:ptgraph>
+                 ${PROJECT_SOURCE_DIR} $<TARGET_FILE:spy_fast_peer>)
+set_tests_properties(spy_multihost_test PROPERTIES LABELS "tools;spy;multihost"
+                     TIMEOUT 240 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+ptg_test_environment(spy_multihost_test FASTDDS)

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <iostream>
@@ -108,6 +109,13 @@ std::optional<int> open_session(const SpyOptions& o, const cli::ParsedArgs& args
   config.domain = domain;
   config.interfaces = interfaces;
   config.peers = peers;
+  // Unicast discovery: the hosts on this machine (the master, where the spy usually runs) are
+  // found at its own addresses.
+  if (!peers.empty()) {
+    for (const auto& a : interfaces) {
+      if (std::find(peers.begin(), peers.end(), a) == peers.end()) config.peers.push_back(a);
+    }
+  }
   config.user_data = graph::participant_user_data({s.checked ? s.checked->graph.name : "-", "",
                                                    static_cast<std::uint32_t>(getpid()),
                                                    graph::ParticipantRole::kSpy});
@@ -217,17 +225,36 @@ int spy_check_command(const SpyCheckOptions& o, const cli::ParsedArgs& args) {
   if (const auto status = open_session(o, args, file, s)) return *status;
   s.max_offset_ms = args.value(o.max_offset);
   const bool watch = args.has(o.watch);
-  return listen_and_print(s, o, args, watch, [&] {
-    const auto c = s.context();
-    const auto findings = spy::check_rig(c);
-    if (watch && !args.has(o.common.json)) std::cout << spy::clock_time(c.now_ns) << " ";
+  const bool json = args.has(o.common.json);
+  const StopSignals signals;
+  if (!s.listen(args.value(o.common.wait), signals)) return exit_status::kSuccess;
+  const auto report = [&](const spy::SpyContext& c, const std::vector<spy::Finding>& findings) {
+    if (watch && !json) std::cout << spy::clock_time(c.now_ns) << " ";
     if (findings.empty() && c.view->participants().size() <= 1 && c.graph == nullptr) {
       std::cout << "nothing on the domain\n" << std::flush;
-      return exit_status::kSuccess;
+      return;
     }
-    std::cout << spy::format_findings(findings, args.has(o.common.json)) << std::flush;
-    return spy::check_exit_status(findings);
-  });
+    std::cout << spy::format_findings(findings, json, c.now_ns) << std::flush;
+  };
+  auto c = s.context();
+  auto findings = spy::check_rig(c);
+  report(c, findings);
+  int status = spy::check_exit_status(findings);
+  // --watch: a report every second, and at once when the verdict changes (a host lost shows
+  // within the spy's 1.5 s lost_after and one 100 ms poll).
+  auto last_report = Clock::now();
+  while (watch) {
+    if (!s.listen(0.1, signals)) break;
+    c = s.context();
+    findings = spy::check_rig(c);
+    const int now_status = spy::check_exit_status(findings);
+    if (now_status == status && Clock::now() - last_report < std::chrono::seconds(1)) continue;
+    if (!json) std::cout << "\n";
+    report(c, findings);
+    status = now_status;
+    last_report = Clock::now();
+  }
+  return status;
 }
 
 int spy_echo_command(const SpyEchoOptions& o, const cli::ParsedArgs& args) {

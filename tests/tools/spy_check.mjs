@@ -1,0 +1,190 @@
+// The spy test's checks of `ptgraph spy ... --json` output (one JSON object a line), written
+// apart from the C++ that prints it.
+//   node spy_check.mjs hosts HOSTS.json NAME=ADDR1 ADDR2 ...
+//   node spy_check.mjs topics TOPICS.json PLAN.json
+//   node spy_check.mjs bw BW.json VETH.txt           (VETH: "from to bytes ns" lines)
+//   node spy_check.mjs echo ECHO.json COUNT
+//   node spy_check.mjs kill CHECK.json KILLED_NS HOST
+//   node spy_check.mjs foreign HOSTS.json TOPICS.json CHECK.json STATUS PUB_PID SUB_PID
+import { readFileSync } from 'node:fs';
+
+const [verb, ...args] = process.argv.slice(2);
+const lines = (file) =>
+  readFileSync(file, 'utf8').split('\n').filter((l) => l.trim() !== '').map((l, i) => {
+    try {
+      return JSON.parse(l);
+    } catch (e) {
+      throw new Error(`${file}:${i + 1}: not JSON: ${l}`);
+    }
+  });
+let failures = 0;
+const expect = (ok, what) => {
+  if (!ok) {
+    failures++;
+    console.error(`spy_check ${verb}: ${what}`);
+  }
+};
+
+if (verb === 'hosts') {
+  const rows = lines(args[0]);
+  for (const spec of args.slice(1)) {
+    const [name, addresses] = spec.split('=');
+    const row = rows.find((r) => r.host === name && r.role === 'host');
+    expect(row, `no participant of host ${name}`);
+    if (!row) continue;
+    expect(row.up && row.state === 'up', `host ${name} is ${row.state}, expected up`);
+    for (const a of addresses.trim().split(/\s+/)) {
+      expect(row.machine.includes(a), `host ${name}: machine '${row.machine}' lacks ${a}`);
+    }
+    expect(row.version !== '', `host ${name}: no version`);
+    expect(/^[0-9a-f]{16}$/.test(row.graph_hash), `host ${name}: graph hash '${row.graph_hash}'`);
+    expect(!row.differs, `host ${name} flagged as differing`);
+    expect(row.vendor.includes('ptgraph'), `host ${name}: vendor '${row.vendor}'`);
+    expect(row.pid > 0, `host ${name}: pid ${row.pid}`);
+    if (name !== 'master') expect(row.clock_offset_ms !== null, `host ${name}: no clock offset`);
+  }
+  const hashes = new Set(rows.filter((r) => r.role === 'host').map((r) => r.graph_hash));
+  expect(hashes.size === 1, `graph hashes differ: ${[...hashes]}`);
+  console.log(`spy_check hosts: ${args.length - 1} hosts up with their addresses, one graph hash`);
+} else if (verb === 'topics') {
+  const rows = lines(args[0]);
+  const plan = JSON.parse(readFileSync(args[1], 'utf8'));
+  let checked = 0;
+  for (const t of plan.topics.filter((t) => t.transport === 'LAN' && !t.external)) {
+    const row = rows.find((r) => r.graph_topic === t.topic && r.ptgraph);
+    expect(row, `plan's LAN topic ${t.topic} not listed`);
+    if (!row) continue;
+    expect(row.type.endsWith(t.type), `topic ${t.topic}: type ${row.type}, plan ${t.type}`);
+    for (const h of t.writer_hosts) {
+      expect(row.writers.some((w) => w.host === h && w.component !== ''),
+        `topic ${t.topic}: no writer on ${h} with its component (${JSON.stringify(row.writers)})`);
+    }
+    for (const h of t.reader_hosts) {
+      expect(row.readers.some((r) => r.host === h),
+        `topic ${t.topic}: no reader on ${h} (${JSON.stringify(row.readers)})`);
+    }
+    expect(row.problems.length === 0, `topic ${t.topic}: ${row.problems}`);
+    checked++;
+  }
+  expect(checked > 0, 'the plan has no LAN topic');
+  console.log(`spy_check topics: ${checked} LAN topics of the plan, writers and readers on their hosts`);
+} else if (verb === 'bw') {
+  // Mean of each pair's wire Mbit/s over the --watch reports, against its veth's bytes.
+  const sums = new Map();
+  let reports = 0;
+  for (const r of lines(args[0])) {
+    if (r.total === 'lan') {
+      reports++;
+      continue;
+    }
+    const k = `${r.from} ${r.to}`;
+    sums.set(k, (sums.get(k) ?? 0) + r.wire_mbps);
+  }
+  expect(reports >= 5, `only ${reports} bw reports`);
+  let compared = 0;
+  let sumSpy = 0;
+  let sumVeth = 0;
+  for (const l of readFileSync(args[1], 'utf8').trim().split('\n')) {
+    const [from, to, bytes, ns] = l.split(' ');
+    const veth = (Number(bytes) * 8) / (Number(ns) / 1e9) / 1e6;
+    const spy = (sums.get(`${from} ${to}`) ?? 0) / Math.max(reports, 1);
+    const ratio = veth > 0 ? spy / veth : 0;
+    sumSpy += spy;
+    sumVeth += veth;
+    console.log(`spy_check bw: ${from} -> ${to}: spy ${spy.toFixed(3)} Mbit/s, veth ` +
+      `${veth.toFixed(3)} Mbit/s, ratio ${ratio.toFixed(2)}`);
+    // A link with data (>= 1 Mbit/s) within 20%. A link with only the runtime's status and
+    // heartbeats carries Fast DDS metatraffic the spy cannot see (re-announcements when a
+    // participant comes or goes, heartbeats while a sample is unacknowledged): there the spy
+    // may read low, never high.
+    if (veth >= 1) {
+      expect(Math.abs(ratio - 1) <= 0.2, `${from} -> ${to}: spy/veth ${ratio.toFixed(2)}, not within 20%`);
+    } else {
+      expect(ratio >= 0.3 && ratio <= 1.2, `${from} -> ${to}: spy/veth ${ratio.toFixed(2)}, not in 0.3..1.2`);
+    }
+    compared++;
+  }
+  expect(compared === 6, `${compared} pairs, expected 6`);
+  console.log(`spy_check bw: LAN spy ${sumSpy.toFixed(3)} Mbit/s, veth ${sumVeth.toFixed(3)} ` +
+    `Mbit/s, ratio ${(sumSpy / sumVeth).toFixed(3)}`);
+  expect(Math.abs(sumSpy / sumVeth - 1) <= 0.2, 'the LAN total is not within 20% of the veths');
+} else if (verb === 'echo') {
+  const rows = lines(args[0]);
+  expect(rows.length === Number(args[1]), `${rows.length} samples, expected ${args[1]}`);
+  for (const r of rows) {
+    expect(r.header && r.header.stamp_ns > 0 && Array.isArray(r.items),
+      `not a decoded Tracks sample: ${JSON.stringify(r).slice(0, 200)}`);
+  }
+  console.log(`spy_check echo: ${rows.length} Tracks samples decoded`);
+} else if (verb === 'kill') {
+  const rows = lines(args[0]);
+  const killed = BigInt(args[1]);
+  const host = args[2];
+  // Findings precede the verdict line of their report.
+  let findings = [];
+  let broken = null;
+  let healthyAfter = false;
+  let before = false;
+  for (const r of rows) {
+    if (r.verdict === undefined) {
+      findings.push(r);
+      continue;
+    }
+    const t = BigInt(r.time_ns);
+    if (t < killed && r.verdict === 'healthy') before = true;
+    if (t >= killed && broken === null && r.verdict === 'broken') broken = { t, findings };
+    if (broken !== null && r.verdict === 'healthy') healthyAfter = true;
+    findings = [];
+  }
+  expect(before, 'no healthy verdict before the kill');
+  expect(broken !== null, 'never broken after the kill');
+  if (broken !== null) {
+    const s = Number(broken.t - killed) / 1e9;
+    console.log(`spy_check kill: broken ${s.toFixed(2)} s after ${host}'s SIGKILL: ` +
+      broken.findings.map((f) => `${f.subject}: ${f.what}`).join('; '));
+    expect(s <= 2, `broken ${s.toFixed(2)} s after the kill, expected within 2 s`);
+    expect(broken.findings.some((f) => f.subject === `host ${host}` && f.severity === 'broken'),
+      `the broken report does not name host ${host}`);
+  }
+  expect(healthyAfter, `not healthy again after ${host} came back`);
+  if (healthyAfter) console.log(`spy_check kill: healthy again once ${host} runs again`);
+} else if (verb === 'foreign') {
+  const hosts = lines(args[0]);
+  const topics = lines(args[1]);
+  const check = lines(args[2]);
+  const status = Number(args[3]);
+  const pubPid = Number(args[4]);
+  const subPid = Number(args[5]);
+  const cyclone = hosts.filter((r) => r.vendor.includes('Cyclone') && r.role === '');
+  const pub = cyclone.find((r) => r.pid === pubPid);
+  const sub = cyclone.find((r) => r.pid === subPid);
+  expect(pub && pub.process.includes('ddsperf'), `ddsperf pub (pid ${pubPid}) not listed`);
+  expect(sub && sub.process.includes('ddsperf'), `ddsperf sub (pid ${subPid}) not listed`);
+  expect(pub && pub.host === 'client1', `ddsperf pub's host: ${pub && pub.host}, expected client1`);
+  expect(sub && sub.host === 'client2', `ddsperf sub's host: ${sub && sub.host}, expected client2`);
+  const fast = hosts.find((r) => r.vendor.includes('Fast DDS') && r.role === '');
+  expect(fast, 'the plain Fast DDS program is not listed');
+  const ddsperfTopics = topics.filter((t) => t.topic.startsWith('DDSPerf') && !t.ptgraph);
+  expect(ddsperfTopics.length > 0, 'no DDSPerf topic listed');
+  expect(ddsperfTopics.some((t) => t.writers.some((w) => w.host === 'client1' && w.foreign)),
+    'no ddsperf writer on client1');
+  const qos = topics.find((t) => t.topic === 'qos/detections');
+  const mismatch = (qos ? qos.problems : []).find((p) =>
+    /reader on host client2 \(spy-test-reliable-reader.*matches no writer; writer on host client1 \(spy-test-best-effort-writer.*reliab/i
+      .test(p));
+  expect(mismatch, `no QoS mismatch naming both hosts, processes and the policy: ${JSON.stringify(qos)}`);
+  if (mismatch) console.log(`spy_check foreign: ${mismatch}`);
+  const image = topics.find((t) => t.topic === 'camera/raw');
+  expect(image && image.type.endsWith('Image'), 'camera/raw (Image) not listed with its type');
+  expect(status === 4, `spy check exited ${status}, expected 4 (broken)`);
+  const heavy = check.find((f) => f.severity === 'broken' && f.subject === 'topic camera/raw' &&
+    f.what.includes('heavy type Image'));
+  expect(heavy, 'spy check does not report the Image on the LAN');
+  if (heavy) console.log(`spy_check foreign: ${heavy.subject}: ${heavy.what}`);
+  expect(check.some((f) => f.what.includes('not ptgraph') && f.what.includes('Cyclone')),
+    'spy check does not report the foreign Cyclone participants');
+} else {
+  console.error(`spy_check: unknown verb ${verb}`);
+  process.exit(2);
+}
+if (failures > 0) process.exit(1);
