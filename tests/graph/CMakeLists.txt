@@ -42,3 +42,5 @@ target_compile_definitions(graph_readme_tables_test PRIVATE PTG_SOURCE_DIR="${PR
 ptg_test(graph_files_test SOURCES graph_files_test.cpp
          DEPS ptg_graph ptg_components LABELS "graph;sanitize")
 target_compile_definitions(graph_files_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The spy's rig model, reports, echo decoding and filters (no DDS); fuzzed CDR under ASan.
+ptg_test(graph_spy_reports_test SOURCES spy_reports_test.cpp DEPS ptg_spy LABELS "graph;spy;sanitize")
