@@ -298,8 +298,10 @@ std::vector<TopicBinding> host_bindings(const ResolvedGraph& g, const Plan& plan
         (!b.other_reader_hosts.empty() || tp.external || !b.other_writer_hosts.empty())) {
       b.dds_writer =
           forbidden && b.other_reader_hosts.empty() ? DdsReach::kThisHost : DdsReach::kLan;
-    } else if (!b.writers.empty() && !forbidden) {
-      b.dds_writer = DdsReach::kLan;
+    } else if (!b.writers.empty()) {
+      // Observers: a spy on the LAN for a small type; `spy snapshot` on this host for a heavy
+      // one, whose writer never reaches the LAN.
+      b.dds_writer = forbidden ? DdsReach::kThisHost : DdsReach::kLan;
       b.observable = true;
     }
     bindings.push_back(std::move(b));

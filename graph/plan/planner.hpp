@@ -80,9 +80,10 @@ struct TopicBinding {
   bool feeds_transforms = false;  // a frames.topics topic: the host's transform buffer reads it
   DdsReach dds_reader = DdsReach::kNone;
   DdsReach dds_writer = DdsReach::kNone;
-  // A topic only this host reads (or nobody), of a type that may cross the LAN: its writers get
-  // a LAN writer anyway, which writes only while a reader outside the graph (a spy) matches it,
-  // so that every small topic can be watched and nothing is sent while nobody watches.
+  // A topic only this host reads (or nobody): its writers get a DDS writer anyway, which writes
+  // only while a reader outside the graph matches it, so that every topic can be watched and
+  // nothing is sent while nobody watches. On the LAN for a small type (a spy anywhere); on this
+  // host only for a heavy one (`ptgraph spy snapshot` on this host).
   bool observable = false;
   std::vector<std::string> other_writer_hosts;
   std::vector<std::string> other_reader_hosts;  // frames.topics: every other host with components

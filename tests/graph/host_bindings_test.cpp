@@ -81,7 +81,7 @@ TEST_F(HostBindings, EachHostBindsWhatItWritesAndReadsAsThePlanPlacesIt) {
   EXPECT_EQ(checked->dds_writer, DdsReach::kLan);
   EXPECT_TRUE(checked->observable);
   EXPECT_FALSE(relayed->observable);
-  EXPECT_FALSE(find(cam, "hd")->observable);
+  EXPECT_FALSE(find(cam, "hd")->observable) << "external: it has a host-local writer anyway";
 
   // tf: written on master, followed by every host's transform buffer.
   const auto* tf = find(cam, "tf");

@@ -5,8 +5,10 @@
 //   node spy_check.mjs bw BW.json VETH.txt           (VETH: "from to bytes ns" lines)
 //   node spy_check.mjs echo ECHO.json COUNT
 //   node spy_check.mjs kill CHECK.json KILLED_NS HOST
+//   node spy_check.mjs png FILE WIDTH HEIGHT CHANNELS BYTES_PER_CHANNEL
 //   node spy_check.mjs foreign HOSTS.json TOPICS.json CHECK.json STATUS PUB_PID SUB_PID
 import { readFileSync } from 'node:fs';
+import { inflateSync } from 'node:zlib';
 
 const [verb, ...args] = process.argv.slice(2);
 const lines = (file) =>
@@ -148,6 +150,36 @@ if (verb === 'hosts') {
   }
   expect(healthyAfter, `not healthy again after ${host} came back`);
   if (healthyAfter) console.log(`spy_check kill: healthy again once ${host} runs again`);
+} else if (verb === 'png') {
+  // Opened as a PNG reader does: signature, IHDR, the IDAT stream inflated to one filter byte
+  // and WIDTH * CHANNELS * BYTES samples per row, IEND last.
+  const [file, width, height, channels, depth] = [args[0], ...args.slice(1).map(Number)];
+  const png = readFileSync(file);
+  expect(png.subarray(0, 8).equals(Buffer.from([137, 80, 78, 71, 13, 10, 26, 10])),
+    `${file}: not a PNG signature`);
+  let at = 8;
+  const idat = [];
+  let ihdr = null;
+  let last = '';
+  while (at + 8 <= png.length) {
+    const length = png.readUInt32BE(at);
+    const type = png.toString('latin1', at + 4, at + 8);
+    const data = png.subarray(at + 8, at + 8 + length);
+    if (type === 'IHDR') ihdr = data;
+    if (type === 'IDAT') idat.push(data);
+    last = type;
+    at += 12 + length;
+  }
+  expect(ihdr !== null && last === 'IEND', `${file}: no IHDR or not ending in IEND`);
+  if (ihdr) {
+    const w = ihdr.readUInt32BE(0);
+    const h = ihdr.readUInt32BE(4);
+    expect(w === width && h === height, `${file}: ${w}x${h}, expected ${width}x${height}`);
+    const pixels = inflateSync(Buffer.concat(idat));
+    expect(pixels.length === height * (1 + width * channels * depth),
+      `${file}: ${pixels.length} bytes of image data, expected ${height * (1 + width * channels * depth)}`);
+    console.log(`spy_check png: ${file}: ${w}x${h}, ${channels} channel(s) of ${8 * depth} bits, decoded`);
+  }
 } else if (verb === 'foreign') {
   const hosts = lines(args[0]);
   const topics = lines(args[1]);

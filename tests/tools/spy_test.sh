@@ -6,6 +6,7 @@
 #    plan's hosts;
 #  - spy bw per host pair against the bytes on that pair's veth (each pair has a link of its own);
 #  - spy echo decodes tracks from the master, refuses a client's ToF frames and names the host;
+#    spy snapshot on that client writes one frame as PNG (colour-mapped and raw 16-bit);
 #  - spy check is healthy, goes broken within 2 s of client1's SIGKILL naming it, and healthy
 #    again once client1 runs again;
 #  - ddsperf (Cyclone) on client1 and client2 and plain Fast DDS programs are foreign
@@ -145,6 +146,12 @@ set -e
 [ "$refused" -eq 2 ] || fail "spy echo tof_top/frame exited $refused, expected 2 (refused)"
 grep -q "client2" "$work/echo_heavy.err" || fail "the refusal does not name client2"
 echo "spy_test: echo of tof_top/frame refused: $(head -1 "$work/echo_heavy.err")"
+# On client2, the host that writes it: one frame through shared memory, as PNG.
+ip netns exec "${MESH_NS[2]}" "$ptgraph" spy snapshot tof_top/frame --graph demo.yaml \
+  -o "$work/tof.png" >"$work/snapshot.txt" 2>&1 || fail "spy snapshot on client2 exited $?"
+cat "$work/snapshot.txt"
+check png "$work/tof.png" 160 120 3 1
+check png "$work/tof.raw.png" 160 120 1 2
 
 # ---- check: healthy; client1 killed -> broken within 2 s; client1 back -> healthy
 spy_bg check demo.yaml --json --watch --wait 2 >"$work/check.json" 2>"$work/check.err"

@@ -142,6 +142,19 @@ DepthImage, PointCloud, ToFFrame) is never subscribed across the LAN: echo print
 rate and size from the writer's status, names the host to run on, and exits 2. A type
 that is not in ptgraph's catalog is named with its writers, exit 2.)";
 
+constexpr const char* kSpySnapshot =
+    R"(Writes one frame of a heavy topic (an Image, DepthImage, ToFFrame or PointCloud) to a
+file, on the host that writes it: the runtime keeps a writer of every heavy topic that
+reaches this machine's shared memory only, and sends to it only while a reader such as
+this one matches, so the frame never crosses a network interface. Images are written as
+PNG as they are (rgb8, bgr8, mono8, mono16); depth and ToF frames as a colour-mapped PNG
+(turbo over the frame's range, invalid pixels black) at FILE, the depth in millimetres as
+a 16-bit PNG at FILE with ".raw" before the extension, and a ToF frame's amplitude at
+".amplitude"; point clouds as binary PCD (x y z, and rgb when the cloud has colours).
+Needs the graph: the topic's type, the host that writes it and the DDS domain come from
+it. Prints each file written with its size. Exit 3 when no frame came within --timeout,
+2 when the topic is not a heavy one of the graph.)";
+
 constexpr const char* kSpyHz =
     R"(The rate of TOPIC (every topic without one) measured where it is written: messages/s,
 minimum and maximum interval and jitter over the last second, bytes/s, drops, from each
@@ -392,10 +405,32 @@ SpyCheckOptions::SpyCheckOptions()
               .default_value(33)),
       watch(table.flag("--watch").help("print the verdict every second until SIGINT")) {}
 
+SpySnapshotOptions::SpySnapshotOptions()
+    : table({.program = kProgram,
+             .command = "spy snapshot",
+             .operands = "TOPIC",
+             .summary = "one frame of a heavy topic, on the host that writes it",
+             .description = kSpySnapshot}),
+      graph(table.path("--graph", "FILE")
+                .help("the graph that runs (its domain and the topic's "
+                      "type and host)")
+                .required()),
+      output(table.path("-o", "FILE")
+                 .help("the file to write: .png for a frame, .pcd for a "
+                       "cloud")
+                 .required()),
+      host(table.text("--host", "NAME")
+               .help("the writer's host, when several hosts write TOPIC")
+               .default_text("the one host that writes it")),
+      timeout(table.number("--timeout", "S", cli::NumberRange::above_up_to(0, 600), "s")
+                  .help("give up when no frame came for this long (exit 3)")
+                  .default_value(10)) {}
+
 std::vector<const cli::OptionTable*> CommandLine::commands() const {
-  return {&validate.table, &plan.table,       &dot.table,       &schema.table,    &run.table,
-          &status.table,   &components.table, &selfcheck.table, &spy_hosts.table, &spy_topics.table,
-          &spy_echo.table, &spy_hz.table,     &spy_bw.table,    &spy_check.table};
+  return {&validate.table,  &plan.table,       &dot.table,         &schema.table,
+          &run.table,       &status.table,     &components.table,  &selfcheck.table,
+          &spy_hosts.table, &spy_topics.table, &spy_echo.table,    &spy_hz.table,
+          &spy_bw.table,    &spy_check.table,  &spy_snapshot.table};
 }
 
 std::string manual(const CommandLine& command_line) {

@@ -141,6 +141,16 @@ struct SpyCheckOptions : SpyOptions {
   cli::FlagOption watch;
 };
 
+// `spy snapshot`: on the writer's host, through shared memory; no network options.
+struct SpySnapshotOptions {
+  SpySnapshotOptions();
+  cli::OptionTable table;
+  cli::PathOption graph;
+  cli::PathOption output;
+  cli::TextOption host;
+  cli::NumberOption timeout;
+};
+
 // Every table of ptgraph.
 struct CommandLine {
   ProgramOptions program;
@@ -158,6 +168,7 @@ struct CommandLine {
   SpyHzOptions spy_hz;
   SpyBwOptions spy_bw;
   SpyCheckOptions spy_check;
+  SpySnapshotOptions spy_snapshot;
 
   // The commands' tables in the manual's order.
   std::vector<const cli::OptionTable*> commands() const;

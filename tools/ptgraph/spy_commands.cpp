@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <span>
 #include <thread>
@@ -15,10 +16,12 @@
 #include "graph/spy/domain_watch.hpp"
 #include "graph/spy/echo.hpp"
 #include "graph/spy/reports.hpp"
+#include "graph/spy/snapshot.hpp"
 #include "idl/msgs/serialize.hpp"
 #include "tools/cli/exit_codes.hpp"
 #include "tools/ptgraph/graph_commands.hpp"
 #include "tools/ptgraph/rig_access.hpp"
+#include "tools/ptgraph/snapshot_files.hpp"
 
 namespace ptg::tools {
 
@@ -354,6 +357,88 @@ int spy_echo_command(const SpyEchoOptions& o, const cli::ParsedArgs& args) {
                 << " s (" << reader->matched_writers() << " writer(s) matched)\n";
       return exit_status::ptgraph::kRigDegraded;
     }
+  }
+  return exit_status::kSuccess;
+}
+
+}  // namespace ptg::tools
+
+namespace ptg::tools {
+
+int spy_snapshot_command(const SpySnapshotOptions& o, const cli::ParsedArgs& args) {
+  const std::string command = "spy snapshot";
+  const auto& ops = args.operands();
+  if (ops.size() != 1) return usage_error("expected one TOPIC", command);
+  const std::string topic = ops[0];
+  int status = exit_status::kSuccess;
+  const auto checked = checked_graph(args.value(o.graph), command.c_str(), status);
+  if (!checked) return status;
+  const auto& g = checked->graph;
+  const auto it = g.topics.find(topic);
+  if (it == g.topics.end()) {
+    std::vector<std::string> names;
+    for (const auto& [name, t] : g.topics) names.push_back(name);
+    const std::string near = cli::closest_name(topic, names);
+    std::cerr << "ptgraph spy snapshot: graph " << g.name << " has no topic '" << topic << "'"
+              << (near.empty() ? "" : "; did you mean '" + near + "'?") << "\n";
+    return exit_status::ptgraph::kSpyRefused;
+  }
+  const auto& t = it->second;
+  if (!spy::snapshot_type(t.type)) {
+    std::cerr << "ptgraph spy snapshot: topic '" << topic << "' is of type " << t.type
+              << (g.forbidden_types.contains(t.type)
+                      ? ", which snapshot does not write (Image, DepthImage, ToFFrame, PointCloud)"
+                      : ", a small type: `ptgraph spy echo " + topic + "` prints it")
+              << "\n";
+    return exit_status::ptgraph::kSpyRefused;
+  }
+  std::vector<std::string> hosts;
+  for (const auto& w : t.writers) {
+    const std::string& h = g.components[w.component].host;
+    if (std::find(hosts.begin(), hosts.end(), h) == hosts.end()) hosts.push_back(h);
+  }
+  std::string host = args.get(o.host).value_or("");
+  std::string listed;
+  for (const auto& h : hosts) listed += (listed.empty() ? "" : ", ") + h;
+  if (hosts.empty()) {
+    std::cerr << "ptgraph spy snapshot: no component of graph " << g.name << " writes '" << topic
+              << "'\n";
+    return exit_status::ptgraph::kSpyRefused;
+  }
+  if (host.empty() && hosts.size() > 1) {
+    return usage_error("topic '" + topic + "' is written on " + listed + ": give --host", command);
+  }
+  if (host.empty()) host = hosts.front();
+  if (std::find(hosts.begin(), hosts.end(), host) == hosts.end()) {
+    return usage_error("host " + host + " does not write '" + topic + "' (" + listed + " do)",
+                       command);
+  }
+  spy::SnapshotRequest request;
+  request.domain = static_cast<std::uint32_t>(g.domain);
+  request.graph = g.name;
+  request.host = host;
+  request.topic = topic;
+  request.type = t.type;
+  request.timeout = std::chrono::milliseconds(std::lround(args.value(o.timeout) * 1000));
+  std::string error;
+  const auto sample = spy::snapshot(request, error);
+  if (!sample) {
+    std::cerr << "ptgraph spy snapshot: " << error << "\n";
+    return exit_status::ptgraph::kRigDegraded;
+  }
+  const auto files = write_snapshot(*sample, args.value(o.output), error);
+  if (files.empty()) {
+    std::cerr << "ptgraph spy snapshot: " << error << "\n";
+    return exit_status::ptgraph::kUnexpectedError;
+  }
+  std::visit(
+      [&](const auto& m) {
+        std::cout << topic << ": " << t.type << " " << m.width() << "x" << m.height()
+                  << " from host " << host << ", stamp " << m.header().stamp_ns() << " ns\n";
+      },
+      *sample);
+  for (const auto& f : files) {
+    std::cout << "  " << f.string() << " (" << std::filesystem::file_size(f) << " bytes)\n";
   }
   return exit_status::kSuccess;
 }
