@@ -5,6 +5,7 @@
 //   node spy_check.mjs bw BW.json VETH.txt           (VETH: "from to bytes ns" lines)
 //   node spy_check.mjs echo ECHO.json COUNT
 //   node spy_check.mjs kill CHECK.json KILLED_NS HOST
+//   node spy_check.mjs record DECODED.json           (tests/tools/mcap_decode.mjs's output)
 //   node spy_check.mjs png FILE WIDTH HEIGHT CHANNELS BYTES_PER_CHANNEL
 //   node spy_check.mjs foreign HOSTS.json TOPICS.json CHECK.json STATUS PUB_PID SUB_PID
 import { readFileSync } from 'node:fs';
@@ -150,6 +151,16 @@ if (verb === 'hosts') {
   }
   expect(healthyAfter, `not healthy again after ${host} came back`);
   if (healthyAfter) console.log(`spy_check kill: healthy again once ${host} runs again`);
+} else if (verb === 'record') {
+  const channels = lines(args[0]);
+  for (const topic of ['tracks', 'detections', 'tags']) {
+    const c = channels.find((x) => x.topic === topic);
+    expect(c && c.count > 0, `the recording has no ${topic}`);
+  }
+  const heavy = channels.filter((c) => /Image|PointCloud|ToFFrame/.test(c.schema));
+  expect(heavy.length === 0, `heavy channels recorded: ${heavy.map((c) => c.topic)}`);
+  console.log(`spy_check record: ${channels.length} channels decoded by Foxglove's readers: ` +
+    channels.map((c) => `${c.topic} ${c.count}`).join(', '));
 } else if (verb === 'png') {
   // Opened as a PNG reader does: signature, IHDR, the IDAT stream inflated to one filter byte
   // and WIDTH * CHANNELS * BYTES samples per row, IEND last.

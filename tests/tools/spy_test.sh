@@ -7,6 +7,8 @@
 #  - spy bw per host pair against the bytes on that pair's veth (each pair has a link of its own);
 #  - spy echo decodes tracks from the master, refuses a client's ToF frames and names the host;
 #    spy snapshot on that client writes one frame as PNG (colour-mapped and raw 16-bit);
+#  - spy record on the master writes the small topics that reach it as MCAP, which Foxglove's
+#    readers decode, and leaves the clients' heavy topics out;
 #  - spy check is healthy, goes broken within 2 s of client1's SIGKILL naming it, and healthy
 #    again once client1 runs again;
 #  - ddsperf (Cyclone) on client1 and client2 and plain Fast DDS programs are foreign
@@ -152,6 +154,22 @@ ip netns exec "${MESH_NS[2]}" "$ptgraph" spy snapshot tof_top/frame --graph demo
 cat "$work/snapshot.txt"
 check png "$work/tof.png" 160 120 3 1
 check png "$work/tof.raw.png" 160 120 1 2
+
+# ---- record: what reaches the master, as sink.record lays it out; read by Foxglove's libraries
+spy record demo.yaml -o "$work/spy.mcap" --duration 3 --wait 2 >"$work/record.txt" \
+  2>"$work/record.err" || fail "spy record exited $?"
+cat "$work/record.txt"
+grep -q "kinect_a/points: PointCloud is a heavy type" "$work/record.err" ||
+  fail "spy record did not say it leaves client1's clouds out"
+modules=$source_dir/build/npm/node_modules
+if [ -d "$modules/@mcap/core" ] && [ -d "$modules/@foxglove/omgidl-serialization" ]; then
+  MCAP_NODE_MODULES=$modules node "$source_dir/tests/tools/mcap_decode.mjs" "$work/spy.mcap" \
+    >"$work/record.json" || fail "Foxglove's readers did not decode the spy's recording"
+  check record "$work/record.json"
+else
+  echo "spy_test: the recording's decode by Foxglove's readers is skipped: build/npm has no" \
+    "@mcap/core and @foxglove/omgidl-serialization (tools/test installs them)"
+fi
 
 # ---- check: healthy; client1 killed -> broken within 2 s; client1 back -> healthy
 spy_bg check demo.yaml --json --watch --wait 2 >"$work/check.json" 2>"$work/check.err"

@@ -11,5 +11,5 @@ configure_file(version.hpp.in ${PTG_GENERATED_DIR}/tools/ptgraph/version.hpp @ON
 ptg_executable(ptgraph SOURCES main.cpp command_line.cpp graph_commands.cpp run_commands.cpp
                spy_commands.cpp snapshot_files.cpp
                DEPS ptg_spy ptg_cli ptg_selfcheck ptg_graph ptg_runtime ptg_process ptg_components
-                    ptg::dep::opencv)
+                    ptg::dep::opencv ptg_record_core)
 target_include_directories(ptgraph PRIVATE ${PTG_GENERATED_DIR})

@@ -142,6 +142,14 @@ DepthImage, PointCloud, ToFFrame) is never subscribed across the LAN: echo print
 rate and size from the writer's status, names the host to run on, and exits 2. A type
 that is not in ptgraph's catalog is named with its writers, exit 2.)";
 
+constexpr const char* kSpyRecord =
+    R"(Records the topics of GRAPH that reach this machine into an MCAP file laid out as
+sink.record lays it out (one channel per topic, CDR messages, the catalog's OMG IDL as
+each channel's schema, metadata ptgraph.type and ptgraph.recorder "spy"), so pteval,
+source.replay and Foxglove read it. A heavy topic of another host is never subscribed:
+it is named and left out. The log time is this machine's clock at arrival, the publish
+time the message's header stamp. Prints, at the end, the messages and bytes per topic.)";
+
 constexpr const char* kSpySnapshot =
     R"(Writes one frame of a heavy topic (an Image, DepthImage, ToFFrame or PointCloud) to a
 file, on the host that writes it: the runtime keeps a writer of every heavy topic that
@@ -404,6 +412,17 @@ SpyCheckOptions::SpyCheckOptions()
               .help("clock offset to the master above which a host is degraded")
               .default_value(33)),
       watch(table.flag("--watch").help("print the verdict every second until SIGINT")) {}
+
+SpyRecordOptions::SpyRecordOptions()
+    : SpyOptions("record", "GRAPH", "record what reaches this machine, as sink.record does",
+                 kSpyRecord, false),
+      output(table.path("-o", "FILE").help("the MCAP file to write").required()),
+      topics(table.text("--topics", "LIST")
+                 .help("comma-separated graph topics to record")
+                 .default_text("every topic of GRAPH that may reach this machine")),
+      duration(table.number("--duration", "S", cli::NumberRange::above(0), "s")
+                   .help("stop after this long")
+                   .default_text("at SIGINT")) {}
 
 SpySnapshotOptions::SpySnapshotOptions()
     : table({.program = kProgram,

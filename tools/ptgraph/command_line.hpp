@@ -141,6 +141,13 @@ struct SpyCheckOptions : SpyOptions {
   cli::FlagOption watch;
 };
 
+struct SpyRecordOptions : SpyOptions {
+  SpyRecordOptions();
+  cli::PathOption output;
+  cli::TextOption topics;
+  cli::NumberOption duration;
+};
+
 // `spy snapshot`: on the writer's host, through shared memory; no network options.
 struct SpySnapshotOptions {
   SpySnapshotOptions();
@@ -169,6 +176,7 @@ struct CommandLine {
   SpyBwOptions spy_bw;
   SpyCheckOptions spy_check;
   SpySnapshotOptions spy_snapshot;
+  SpyRecordOptions spy_record;
 
   // The commands' tables in the manual's order.
   std::vector<const cli::OptionTable*> commands() const;

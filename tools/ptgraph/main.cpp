@@ -100,7 +100,8 @@ int main(int argc, char** argv) {
     if (command == "status") return dispatch(cli.status, rest, status_command);
     if (command == "spy") {
       if (rest.empty())
-        return usage_error("spy: missing verb (hosts, topics, echo, hz, bw, check, snapshot)", "");
+        return usage_error(
+            "spy: missing verb (hosts, topics, echo, hz, bw, check, snapshot, record)", "");
       const std::string verb(rest.front());
       const std::span<const std::string_view> spy_args(rest.begin() + 1, rest.end());
       if (verb == "hosts") return dispatch(cli.spy_hosts, spy_args, spy_hosts_command);
@@ -110,8 +111,10 @@ int main(int argc, char** argv) {
       if (verb == "bw") return dispatch(cli.spy_bw, spy_args, spy_bw_command);
       if (verb == "check") return dispatch(cli.spy_check, spy_args, spy_check_command);
       if (verb == "snapshot") return dispatch(cli.spy_snapshot, spy_args, spy_snapshot_command);
+      if (verb == "record") return dispatch(cli.spy_record, spy_args, spy_record_command);
       return usage_error(
-          "spy: unknown verb '" + verb + "' (hosts, topics, echo, hz, bw, check, snapshot)", "");
+          "spy: unknown verb '" + verb + "' (hosts, topics, echo, hz, bw, check, snapshot, record)",
+          "");
     }
   } catch (const ptg::cli::UsageError& e) {
     return usage_error(e.what(), command.starts_with("-") ? "" : command);

@@ -7,16 +7,20 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <iostream>
+#include <map>
 #include <span>
 #include <thread>
 
+#include "components/record/core/mcap_writer.hpp"
 #include "graph/model/wire_names.hpp"
 #include "graph/runtime/clock.hpp"
 #include "graph/spy/domain_watch.hpp"
 #include "graph/spy/echo.hpp"
 #include "graph/spy/reports.hpp"
 #include "graph/spy/snapshot.hpp"
+#include "idl/msgs/schema.hpp"
 #include "idl/msgs/serialize.hpp"
 #include "tools/cli/exit_codes.hpp"
 #include "tools/ptgraph/graph_commands.hpp"
@@ -440,6 +444,129 @@ int spy_snapshot_command(const SpySnapshotOptions& o, const cli::ParsedArgs& arg
   for (const auto& f : files) {
     std::cout << "  " << f.string() << " (" << std::filesystem::file_size(f) << " bytes)\n";
   }
+  return exit_status::kSuccess;
+}
+
+}  // namespace ptg::tools
+
+namespace ptg::tools {
+
+int spy_record_command(const SpyRecordOptions& o, const cli::ParsedArgs& args) {
+  const std::string command = "spy record";
+  const auto& ops = args.operands();
+  if (ops.size() != 1) return usage_error("expected one GRAPH", command);
+  Session s;
+  if (const auto status = open_session(o, args, std::filesystem::path(ops[0]), s)) {
+    return *status;
+  }
+  const auto& g = s.checked->graph;
+  std::vector<std::string> wanted;
+  if (const auto list = args.get(o.topics)) {
+    std::size_t at = 0;
+    while (at <= list->size()) {
+      const auto comma = list->find(',', at);
+      const std::string name =
+          list->substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+      if (!g.topics.contains(name)) {
+        return usage_error("--topics: graph " + g.name + " has no topic '" + name + "'", command);
+      }
+      wanted.push_back(name);
+      if (comma == std::string::npos) break;
+      at = comma + 1;
+    }
+  } else {
+    for (const auto& [name, t] : g.topics) wanted.push_back(name);
+  }
+  const StopSignals signals;
+  if (!s.listen(args.value(o.common.wait), signals)) return exit_status::kSuccess;
+
+  struct Recorded {
+    std::string topic;
+    std::unique_ptr<spy::TopicReader> reader;
+    std::uint16_t channel = 0;
+    std::uint64_t messages = 0;
+    std::uint64_t bytes = 0;
+  };
+  std::vector<Recorded> recorded;
+  std::unique_ptr<record::McapWriter> writer;
+  try {
+    writer = std::make_unique<record::McapWriter>(args.value(o.output));
+  } catch (const std::exception& e) {
+    std::cerr << "ptgraph spy record: " << e.what() << "\n";
+    return exit_status::ptgraph::kUnexpectedError;
+  }
+  std::map<std::string, std::uint16_t> schemas;
+  const auto& idl = msgs::catalog_idl_schema();
+  for (const auto& name : wanted) {
+    std::string why;
+    const auto target = spy::echo_target(s.context(), name, this_machine(), why);
+    if (!target) {
+      std::cerr << "ptgraph spy record: " << name << ": no writer seen, not recorded\n";
+      continue;
+    }
+    if (!target->refusal.empty()) {
+      std::cerr << "ptgraph spy record: " << name << ": " << target->refusal << "; not recorded\n";
+      continue;
+    }
+    const std::string short_type = target->type.substr(target->type.rfind(':') + 1);
+    auto& schema = schemas[short_type];
+    if (schema == 0) {
+      schema = writer->add_schema(msgs::schema_name(short_type), "omgidl",
+                                  std::as_bytes(std::span<const char>(idl.data(), idl.size())));
+    }
+    Recorded r;
+    r.topic = name;
+    try {
+      r.reader = s.watch->open_reader(target->dds_topic, target->type, target->qos);
+    } catch (const spy::SpyError& e) {
+      std::cerr << "ptgraph spy record: " << name << ": " << e.what() << "\n";
+      continue;
+    }
+    r.channel = writer->add_channel(schema, name, "cdr",
+                                    {{"ptgraph.type", short_type}, {"ptgraph.recorder", "spy"}});
+    recorded.push_back(std::move(r));
+  }
+  if (recorded.empty()) {
+    std::cerr << "ptgraph spy record: nothing of graph " << g.name << " to record here\n";
+    return exit_status::ptgraph::kSpyRefused;
+  }
+  std::cerr << "ptgraph spy record: recording " << recorded.size() << " topic(s) into "
+            << args.value(o.output).string() << "\n";
+  const auto until =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(args.get(o.duration).value_or(1e9)));
+  auto last_flush = Clock::now();
+  while (Clock::now() < until && signals.wait(std::chrono::milliseconds(0)) == 0) {
+    bool any = false;
+    for (auto& r : recorded) {
+      for (const auto& sample : r.reader->take(256, std::chrono::milliseconds(any ? 0 : 20))) {
+        any = true;
+        // The header stamp: every catalog message starts with its MessageHeader, whose first
+        // field is stamp_ns, right after the 4-byte encapsulation.
+        std::int64_t stamp = 0;
+        if (sample.cdr.size() >= 12) std::memcpy(&stamp, sample.cdr.data() + 4, sizeof stamp);
+        writer->write(r.channel, static_cast<std::uint64_t>(runtime::wall_now_ns()),
+                      static_cast<std::uint64_t>(std::max<std::int64_t>(stamp, 0)), sample.cdr);
+        ++r.messages;
+        r.bytes += sample.cdr.size();
+      }
+    }
+    if (Clock::now() - last_flush > std::chrono::seconds(1)) {
+      writer->flush();
+      last_flush = Clock::now();
+    }
+  }
+  try {
+    writer->close();
+  } catch (const std::exception& e) {
+    std::cerr << "ptgraph spy record: " << e.what() << "\n";
+    return exit_status::ptgraph::kUnexpectedError;
+  }
+  for (const auto& r : recorded) {
+    std::cout << r.topic << ": " << r.messages << " messages, " << r.bytes << " bytes\n";
+  }
+  std::cout << "wrote " << writer->messages_written() << " messages to "
+            << args.value(o.output).string() << "\n";
   return exit_status::kSuccess;
 }
 
