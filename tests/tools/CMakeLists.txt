@@ -124,3 +124,46 @@ add_test(NAME spy_multihost_test
 set_tests_properties(spy_multihost_test PROPERTIES LABELS "tools;spy;multihost"
                      TIMEOUT 240 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 ptg_test_environment(spy_multihost_test FASTDDS)
+# ptgraph spy on bad input, on loopback with nothing running: empty domains of their own (a
+# spy sees the others' participants), and the demo's domain with the tests that run it apart.
+add_test(NAME spy_hosts_empty_domain COMMAND ptgraph spy hosts --domain 77 --wait 0.5 --loopback)
+set_tests_properties(spy_hosts_empty_domain PROPERTIES LABELS "tools;spy"
+                     PASS_REGULAR_EXPRESSION "nothing on DDS domain 77 \\(no participant discovered\\)")
+add_test(NAME spy_echo_unknown_topic
+         COMMAND ptgraph spy echo nosuch --domain 78 --wait 0.5 --loopback)
+set_tests_properties(spy_echo_unknown_topic PROPERTIES LABELS "tools;spy"
+                     PASS_REGULAR_EXPRESSION "spy echo: no writer of topic 'nosuch' has been discovered")
+add_test(NAME spy_check_nothing_runs
+         COMMAND ptgraph spy check ${PROJECT_SOURCE_DIR}/configs/demo.yaml --wait 0.5 --loopback)
+set_tests_properties(spy_check_nothing_runs PROPERTIES LABELS "tools;spy"
+                     PASS_REGULAR_EXPRESSION "broken: host client1: no heartbeat or status heard")
+add_test(NAME spy_check_nothing_runs_exit
+         COMMAND ptgraph spy check ${PROJECT_SOURCE_DIR}/configs/demo.yaml --wait 0.5 --loopback)
+set_tests_properties(spy_check_nothing_runs_exit PROPERTIES LABELS "tools;spy" WILL_FAIL TRUE)
+add_test(NAME spy_echo_bad_filter COMMAND ptgraph spy echo tracks --filter "x >" --domain 79)
+set_tests_properties(spy_echo_bad_filter PROPERTIES LABELS "tools;spy"
+                     PASS_REGULAR_EXPRESSION "--filter: filter condition 'x >': expected PATH OP VALUE")
+add_test(NAME spy_snapshot_unknown_topic
+         COMMAND ptgraph spy snapshot tof_top/fram --graph ${PROJECT_SOURCE_DIR}/configs/demo.yaml -o x.png)
+set_tests_properties(spy_snapshot_unknown_topic PROPERTIES LABELS "tools;spy"
+                     PASS_REGULAR_EXPRESSION "no topic 'tof_top/fram'; did you mean 'tof_top/frame'")
+add_test(NAME spy_snapshot_small_type
+         COMMAND ptgraph spy snapshot tracks --graph ${PROJECT_SOURCE_DIR}/configs/demo.yaml -o x.png)
+set_tests_properties(spy_snapshot_small_type PROPERTIES LABELS "tools;spy"
+                     PASS_REGULAR_EXPRESSION "a small type: `ptgraph spy echo tracks` prints it")
+add_test(NAME spy_snapshot_no_writer
+         COMMAND ptgraph spy snapshot tof_top/frame --graph ${PROJECT_SOURCE_DIR}/configs/demo.yaml
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/spy_snapshot_no_writer.png --timeout 0.5)
+set_tests_properties(spy_snapshot_no_writer PROPERTIES LABELS "tools;spy"
+                     PASS_REGULAR_EXPRESSION "no writer of 'ptg/demo/client2/tof_top/frame' on this machine")
+add_test(NAME spy_record_nothing
+         COMMAND ptgraph spy record ${PROJECT_SOURCE_DIR}/configs/demo.yaml
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/spy_record_nothing.mcap --wait 0.5 --loopback)
+set_tests_properties(spy_record_nothing PROPERTIES LABELS "tools;spy"
+                     PASS_REGULAR_EXPRESSION "nothing of graph demo to record here; nothing written")
+foreach(t spy_hosts_empty_domain spy_echo_unknown_topic spy_check_nothing_runs
+          spy_check_nothing_runs_exit spy_echo_bad_filter spy_snapshot_no_writer spy_record_nothing)
+  ptg_test_environment(${t} FASTDDS)
+endforeach()
+set_tests_properties(spy_check_nothing_runs spy_check_nothing_runs_exit spy_snapshot_no_writer
+                     spy_record_nothing PROPERTIES RUN_SERIAL TRUE)

@@ -148,17 +148,19 @@ sink.record lays it out (one channel per topic, CDR messages, the catalog's OMG 
 each channel's schema, metadata ptgraph.type and ptgraph.recorder "spy"), so pteval,
 source.replay and Foxglove read it. A heavy topic of another host is never subscribed:
 it is named and left out. The log time is this machine's clock at arrival, the publish
-time the message's header stamp. Prints, at the end, the messages and bytes per topic.)";
+time the message's header stamp. Prints, at the end, the messages and bytes per
+topic.)";
 
 constexpr const char* kSpySnapshot =
     R"(Writes one frame of a heavy topic (an Image, DepthImage, ToFFrame or PointCloud) to a
 file, on the host that writes it: the runtime keeps a writer of every heavy topic that
 reaches this machine's shared memory only, and sends to it only while a reader such as
 this one matches, so the frame never crosses a network interface. Images are written as
-PNG as they are (rgb8, bgr8, mono8, mono16); depth and ToF frames as a colour-mapped PNG
-(turbo over the frame's range, invalid pixels black) at FILE, the depth in millimetres as
-a 16-bit PNG at FILE with ".raw" before the extension, and a ToF frame's amplitude at
-".amplitude"; point clouds as binary PCD (x y z, and rgb when the cloud has colours).
+PNG as they are (rgb8, bgr8, mono8, mono16); depth and ToF frames as a colour-mapped
+PNG (turbo over the frame's range, invalid pixels black) at FILE, the depth in
+millimetres as a 16-bit PNG at FILE with ".raw" before the extension, and a ToF frame's
+amplitude at ".amplitude"; point clouds as binary PCD (x y z, and rgb when the cloud has
+colours).
 Needs the graph: the topic's type, the host that writes it and the DDS domain come from
 it. Prints each file written with its size. Exit 3 when no frame came within --timeout,
 2 when the topic is not a heavy one of the graph.)";
@@ -446,10 +448,10 @@ SpySnapshotOptions::SpySnapshotOptions()
                   .default_value(10)) {}
 
 std::vector<const cli::OptionTable*> CommandLine::commands() const {
-  return {&validate.table,  &plan.table,       &dot.table,         &schema.table,
-          &run.table,       &status.table,     &components.table,  &selfcheck.table,
-          &spy_hosts.table, &spy_topics.table, &spy_echo.table,    &spy_hz.table,
-          &spy_bw.table,    &spy_check.table,  &spy_snapshot.table};
+  return {&validate.table,  &plan.table,       &dot.table,          &schema.table,
+          &run.table,       &status.table,     &components.table,   &selfcheck.table,
+          &spy_hosts.table, &spy_topics.table, &spy_echo.table,     &spy_hz.table,
+          &spy_bw.table,    &spy_check.table,  &spy_snapshot.table, &spy_record.table};
 }
 
 std::string manual(const CommandLine& command_line) {

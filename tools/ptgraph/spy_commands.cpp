@@ -417,6 +417,12 @@ int spy_snapshot_command(const SpySnapshotOptions& o, const cli::ParsedArgs& arg
     return usage_error("host " + host + " does not write '" + topic + "' (" + listed + " do)",
                        command);
   }
+  const std::string extension = t.type == "PointCloud" ? ".pcd" : ".png";
+  if (args.value(o.output).extension() != extension) {
+    return usage_error("-o: a " + t.type + " is written as " + extension.substr(1) +
+                           ": give FILE" + extension,
+                       command);
+  }
   spy::SnapshotRequest request;
   request.domain = static_cast<std::uint32_t>(g.domain);
   request.graph = g.name;
@@ -487,6 +493,23 @@ int spy_record_command(const SpyRecordOptions& o, const cli::ParsedArgs& args) {
     std::uint64_t messages = 0;
     std::uint64_t bytes = 0;
   };
+  std::vector<std::pair<std::string, spy::EchoTarget>> targets;
+  for (const auto& name : wanted) {
+    std::string why;
+    const auto target = spy::echo_target(s.context(), name, this_machine(), why);
+    if (!target) {
+      std::cerr << "ptgraph spy record: " << name << ": no writer seen, not recorded\n";
+    } else if (!target->refusal.empty()) {
+      std::cerr << "ptgraph spy record: " << name << ": " << target->refusal << "; not recorded\n";
+    } else {
+      targets.emplace_back(name, *target);
+    }
+  }
+  if (targets.empty()) {
+    std::cerr << "ptgraph spy record: nothing of graph " << g.name
+              << " to record here; nothing written\n";
+    return exit_status::ptgraph::kSpyRefused;
+  }
   std::vector<Recorded> recorded;
   std::unique_ptr<record::McapWriter> writer;
   try {
@@ -497,18 +520,8 @@ int spy_record_command(const SpyRecordOptions& o, const cli::ParsedArgs& args) {
   }
   std::map<std::string, std::uint16_t> schemas;
   const auto& idl = msgs::catalog_idl_schema();
-  for (const auto& name : wanted) {
-    std::string why;
-    const auto target = spy::echo_target(s.context(), name, this_machine(), why);
-    if (!target) {
-      std::cerr << "ptgraph spy record: " << name << ": no writer seen, not recorded\n";
-      continue;
-    }
-    if (!target->refusal.empty()) {
-      std::cerr << "ptgraph spy record: " << name << ": " << target->refusal << "; not recorded\n";
-      continue;
-    }
-    const std::string short_type = target->type.substr(target->type.rfind(':') + 1);
+  for (const auto& [name, target] : targets) {
+    const std::string short_type = target.type.substr(target.type.rfind(':') + 1);
     auto& schema = schemas[short_type];
     if (schema == 0) {
       schema = writer->add_schema(msgs::schema_name(short_type), "omgidl",
@@ -517,7 +530,7 @@ int spy_record_command(const SpyRecordOptions& o, const cli::ParsedArgs& args) {
     Recorded r;
     r.topic = name;
     try {
-      r.reader = s.watch->open_reader(target->dds_topic, target->type, target->qos);
+      r.reader = s.watch->open_reader(target.dds_topic, target.type, target.qos);
     } catch (const spy::SpyError& e) {
       std::cerr << "ptgraph spy record: " << name << ": " << e.what() << "\n";
       continue;
@@ -525,10 +538,6 @@ int spy_record_command(const SpyRecordOptions& o, const cli::ParsedArgs& args) {
     r.channel = writer->add_channel(schema, name, "cdr",
                                     {{"ptgraph.type", short_type}, {"ptgraph.recorder", "spy"}});
     recorded.push_back(std::move(r));
-  }
-  if (recorded.empty()) {
-    std::cerr << "ptgraph spy record: nothing of graph " << g.name << " to record here\n";
-    return exit_status::ptgraph::kSpyRefused;
   }
   std::cerr << "ptgraph spy record: recording " << recorded.size() << " topic(s) into "
             << args.value(o.output).string() << "\n";
