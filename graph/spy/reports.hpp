@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -132,6 +133,40 @@ std::vector<Finding> check_rig(const SpyContext& context);
 std::string format_findings(const std::vector<Finding>& findings, bool json, std::int64_t now_ns);
 // 0 healthy, 3 degraded, 4 broken.
 int check_exit_status(const std::vector<Finding>& findings);
+
+// ---- spy top: one row per component of every host, htop-like
+struct TopRow {
+  std::string host;
+  std::string component;
+  std::string type;
+  std::string state;                  // running, starting, failed, stopped; "lost" when its host is
+  std::optional<double> cpu_percent;  // of one core, between the host's last two statuses
+  double in_per_s = 0;                // messages in and out, all ports
+  double out_per_s = 0;
+  std::uint64_t drops = 0;
+  double latency_p50_ms = 0;  // the worst input's
+  double latency_p99_ms = 0;
+  std::uint32_t restarts = 0;
+};
+enum class TopSort { kHost, kCpu, kRate, kLatency, kDrops };
+const char* top_sort_name(TopSort sort);
+// Remembers each component's CPU time so that the next call gives its CPU share.
+class TopModel {
+ public:
+  // Rows of every host (or only `host_filter`'s), sorted, busiest first except by host.
+  std::vector<TopRow> rows(const SpyContext& context, TopSort sort, const std::string& host_filter);
+
+ private:
+  struct Seen {
+    double cpu_time_s = 0;
+    std::int64_t status_ns = 0;  // the status's header stamp
+    std::optional<double> percent;
+  };
+  std::map<std::pair<std::string, std::string>, Seen> seen_;
+};
+// The screen: hosts with their clock offsets and state, LAN use against the budget, the rows.
+std::string format_top(const SpyContext& context, const std::vector<TopRow>& rows,
+                       const Bandwidth& bw, TopSort sort, const std::string& host_filter);
 
 // ---- spy echo: which DDS topic a name means, and whether the spy may subscribe to it here
 struct EchoTarget {

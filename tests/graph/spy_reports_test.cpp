@@ -246,6 +246,49 @@ TEST(Bandwidth, WriterSideRatesPerHostPairAgainstTheBudget) {
   EXPECT_FALSE(bw.over_budget);
 }
 
+TEST(Top, CpuShareBetweenTwoStatusesSortedAndFiltered) {
+  auto view = three_hosts(kT0);
+  const auto with_components = [&](const std::string& host, std::int64_t stamp,
+                                   std::vector<std::pair<std::string, double>> cpu) {
+    auto s = *view.hosts().at({"demo", host}).status;
+    s.header().stamp_ns(stamp);
+    s.components().clear();
+    for (const auto& [name, seconds] : cpu) {
+      msg::ComponentStatus c;
+      c.name(name);
+      c.state(msg::ComponentState::COMPONENT_RUNNING);
+      c.cpu_time_s(seconds);
+      s.components().push_back(c);
+    }
+    view.status_received(s, stamp);
+  };
+  TopModel model;
+  with_components("client1", kT0, {{"kinect_a", 10.0}, {"people_a", 4.0}});
+  with_components("master", kT0, {{"tracker", 1.0}});
+  auto rows = model.rows(context_of(view, kT0), TopSort::kCpu, "");
+  ASSERT_EQ(rows.size(), 3U);
+  EXPECT_FALSE(rows[0].cpu_percent) << "one status: no share yet";
+  // A second later: kinect_a used 0.25 s, people_a 0.5 s, tracker 0.1 s.
+  with_components("client1", kT0 + kSecond, {{"kinect_a", 10.25}, {"people_a", 4.5}});
+  with_components("master", kT0 + kSecond, {{"tracker", 1.1}});
+  rows = model.rows(context_of(view, kT0 + kSecond), TopSort::kCpu, "");
+  ASSERT_EQ(rows.size(), 3U);
+  EXPECT_EQ(rows[0].component, "people_a");
+  EXPECT_NEAR(*rows[0].cpu_percent, 50.0, 1e-9);
+  EXPECT_EQ(rows[1].component, "kinect_a");
+  EXPECT_NEAR(*rows[1].cpu_percent, 25.0, 1e-9);
+  EXPECT_EQ(rows[2].component, "tracker");
+  const auto only_master = model.rows(context_of(view, kT0 + kSecond), TopSort::kHost, "master");
+  ASSERT_EQ(only_master.size(), 1U);
+  EXPECT_EQ(only_master[0].component, "tracker");
+  const std::string screen =
+      format_top(context_of(view, kT0 + kSecond), rows, bandwidth(context_of(view, kT0 + kSecond)),
+                 TopSort::kCpu, "");
+  EXPECT_NE(screen.find("people_a"), std::string::npos) << screen;
+  EXPECT_NE(screen.find("50.0%"), std::string::npos) << screen;
+  EXPECT_NE(screen.find("sorted by cpu"), std::string::npos) << screen;
+}
+
 TEST(Echo, DecodesEveryCatalogTypeItSerializes) {
   msg::Detections d;
   d.camera("kinect_a");

@@ -155,6 +155,14 @@ cat "$work/snapshot.txt"
 check png "$work/tof.png" 160 120 3 1
 check png "$work/tof.raw.png" 160 120 1 2
 
+# ---- top, piped: plain screens with every component of the plan
+spy top demo.yaml -n 2 --wait 2 >"$work/top.txt" || fail "spy top exited $?"
+for component in kinect_a people_a tags kinect_b people_b propagator truth tracker robot record; do
+  grep -q " $component " "$work/top.txt" || fail "spy top does not show $component"
+done
+[ "$(grep -c '^ptgraph spy top' "$work/top.txt")" -eq 2 ] || fail "spy top -n 2 printed no 2 screens"
+echo "spy_test: spy top, piped: 2 screens with every component"
+
 # ---- record: what reaches the master, as sink.record lays it out; read by Foxglove's libraries
 spy record demo.yaml -o "$work/spy.mcap" --duration 3 --wait 2 >"$work/record.txt" \
   2>"$work/record.err" || fail "spy record exited $?"

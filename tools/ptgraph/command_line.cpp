@@ -142,6 +142,17 @@ DepthImage, PointCloud, ToFFrame) is never subscribed across the LAN: echo print
 rate and size from the writer's status, names the host to run on, and exits 2. A type
 that is not in ptgraph's catalog is named with its writers, exit 2.)";
 
+constexpr const char* kSpyTop =
+    R"(A live view of the rig from its hosts' 1 Hz status, redrawn every second: each host
+with its state, clock offset to the master and jitter (! above 33 ms), CPU and memory,
+and when it was last heard; the LAN's use against GRAPH's lan.budget_mbps with each host
+pair's share (! 50% above the plan); then one row per component: host, type, state
+(running, starting, failed, stopped, lost), CPU share of one core between its host's
+last two statuses, messages in and out per second, drops, the worst input's latency p50
+and p99 from the acquisition stamp, and restarts. On a terminal it redraws in place and
+reads keys: s the next sort (cpu, rate, latency, drops, host), f the next host only, a
+all hosts, q quit. Piped, it prints one plain screen a second, for logs.)";
+
 constexpr const char* kSpyRecord =
     R"(Records the topics of GRAPH that reach this machine into an MCAP file laid out as
 sink.record lays it out (one channel per topic, CDR messages, the catalog's OMG IDL as
@@ -415,6 +426,17 @@ SpyCheckOptions::SpyCheckOptions()
               .default_value(33)),
       watch(table.flag("--watch").help("print the verdict every second until SIGINT")) {}
 
+SpyTopOptions::SpyTopOptions()
+    : SpyOptions("top", "[GRAPH]", "a live view of hosts and components, htop-like", kSpyTop,
+                 false),
+      sort(table.choice("--sort", {"cpu", "rate", "latency", "drops", "host"})
+               .help("the rows' order (key s cycles)")
+               .default_value("cpu")),
+      host(table.text("--host", "NAME").help("only this host's components (key f cycles)")),
+      count(table.integer("-n", "N", {1, 1000000})
+                .help("stop after N screens")
+                .default_text("until q or SIGINT")) {}
+
 SpyRecordOptions::SpyRecordOptions()
     : SpyOptions("record", "GRAPH", "record what reaches this machine, as sink.record does",
                  kSpyRecord, false),
@@ -451,7 +473,8 @@ std::vector<const cli::OptionTable*> CommandLine::commands() const {
   return {&validate.table,  &plan.table,       &dot.table,          &schema.table,
           &run.table,       &status.table,     &components.table,   &selfcheck.table,
           &spy_hosts.table, &spy_topics.table, &spy_echo.table,     &spy_hz.table,
-          &spy_bw.table,    &spy_check.table,  &spy_snapshot.table, &spy_record.table};
+          &spy_bw.table,    &spy_check.table,  &spy_snapshot.table, &spy_record.table,
+          &spy_top.table};
 }
 
 std::string manual(const CommandLine& command_line) {

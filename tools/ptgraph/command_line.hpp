@@ -141,6 +141,12 @@ struct SpyCheckOptions : SpyOptions {
   cli::FlagOption watch;
 };
 
+struct SpyTopOptions : SpyOptions {
+  SpyTopOptions();
+  cli::TextOption sort;
+  cli::TextOption host;
+  cli::IntegerOption count;
+};
 struct SpyRecordOptions : SpyOptions {
   SpyRecordOptions();
   cli::PathOption output;
@@ -177,6 +183,7 @@ struct CommandLine {
   SpyCheckOptions spy_check;
   SpySnapshotOptions spy_snapshot;
   SpyRecordOptions spy_record;
+  SpyTopOptions spy_top;
 
   // The commands' tables in the manual's order.
   std::vector<const cli::OptionTable*> commands() const;

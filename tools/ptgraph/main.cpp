@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
     if (command == "spy") {
       if (rest.empty())
         return usage_error(
-            "spy: missing verb (hosts, topics, echo, hz, bw, check, snapshot, record)", "");
+            "spy: missing verb (hosts, topics, echo, hz, bw, top, check, snapshot, record)", "");
       const std::string verb(rest.front());
       const std::span<const std::string_view> spy_args(rest.begin() + 1, rest.end());
       if (verb == "hosts") return dispatch(cli.spy_hosts, spy_args, spy_hosts_command);
@@ -112,9 +112,10 @@ int main(int argc, char** argv) {
       if (verb == "check") return dispatch(cli.spy_check, spy_args, spy_check_command);
       if (verb == "snapshot") return dispatch(cli.spy_snapshot, spy_args, spy_snapshot_command);
       if (verb == "record") return dispatch(cli.spy_record, spy_args, spy_record_command);
-      return usage_error(
-          "spy: unknown verb '" + verb + "' (hosts, topics, echo, hz, bw, check, snapshot, record)",
-          "");
+      if (verb == "top") return dispatch(cli.spy_top, spy_args, spy_top_command);
+      return usage_error("spy: unknown verb '" + verb +
+                             "' (hosts, topics, echo, hz, bw, top, check, snapshot, record)",
+                         "");
     }
   } catch (const ptg::cli::UsageError& e) {
     return usage_error(e.what(), command.starts_with("-") ? "" : command);

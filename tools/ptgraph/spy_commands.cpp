@@ -1,6 +1,7 @@
 // `ptgraph spy VERB`: the rig as the spy sees it (graph/spy), printed.
 #include "tools/ptgraph/spy_commands.hpp"
 
+#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -419,9 +420,9 @@ int spy_snapshot_command(const SpySnapshotOptions& o, const cli::ParsedArgs& arg
   }
   const std::string extension = t.type == "PointCloud" ? ".pcd" : ".png";
   if (args.value(o.output).extension() != extension) {
-    return usage_error("-o: a " + t.type + " is written as " + extension.substr(1) +
-                           ": give FILE" + extension,
-                       command);
+    return usage_error(
+        "-o: a " + t.type + " is written as " + extension.substr(1) + ": give FILE" + extension,
+        command);
   }
   spy::SnapshotRequest request;
   request.domain = static_cast<std::uint32_t>(g.domain);
@@ -576,6 +577,91 @@ int spy_record_command(const SpyRecordOptions& o, const cli::ParsedArgs& args) {
   }
   std::cout << "wrote " << writer->messages_written() << " messages to "
             << args.value(o.output).string() << "\n";
+  return exit_status::kSuccess;
+}
+
+}  // namespace ptg::tools
+
+namespace ptg::tools {
+
+namespace {
+
+// Keys from a terminal without Enter or echo while it lives; nothing when stdin is not one.
+class TerminalKeys {
+ public:
+  TerminalKeys() {
+    if (isatty(STDIN_FILENO) == 0 || tcgetattr(STDIN_FILENO, &saved_) != 0) return;
+    termios raw = saved_;
+    raw.c_lflag &= ~static_cast<tcflag_t>(ICANON | ECHO);
+    raw.c_cc[VMIN] = 0;
+    raw.c_cc[VTIME] = 0;
+    active_ = tcsetattr(STDIN_FILENO, TCSANOW, &raw) == 0;
+  }
+  ~TerminalKeys() {
+    if (active_) tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
+  }
+  TerminalKeys(const TerminalKeys&) = delete;
+  TerminalKeys& operator=(const TerminalKeys&) = delete;
+  // The next key pressed, or 0.
+  char key() const {
+    char c = 0;
+    if (!active_ || read(STDIN_FILENO, &c, 1) != 1) return 0;
+    return c;
+  }
+
+ private:
+  termios saved_{};
+  bool active_ = false;
+};
+
+}  // namespace
+
+int spy_top_command(const SpyTopOptions& o, const cli::ParsedArgs& args) {
+  int error = 0;
+  const auto file = graph_operand(args, o.table.info().command, error);
+  if (error != 0) return error;
+  Session s;
+  if (const auto status = open_session(o, args, file, s)) return *status;
+  const std::vector<spy::TopSort> sorts = {spy::TopSort::kCpu, spy::TopSort::kRate,
+                                           spy::TopSort::kLatency, spy::TopSort::kDrops,
+                                           spy::TopSort::kHost};
+  std::size_t sort = 0;
+  while (spy::top_sort_name(sorts[sort]) != args.value(o.sort)) ++sort;
+  std::string host = args.get(o.host).value_or("");
+  const bool terminal = isatty(STDOUT_FILENO) != 0;
+  const TerminalKeys keys;
+  const StopSignals signals;
+  spy::TopModel model;
+  const auto limit = args.get(o.count).value_or(0);
+  if (!s.listen(std::min(args.value(o.common.wait), 1.5), signals)) return exit_status::kSuccess;
+  for (std::int64_t shown = 0; limit == 0 || shown < limit; ++shown) {
+    const auto c = s.context();
+    const auto rows = model.rows(c, sorts[sort], host);
+    const std::string screen = spy::format_top(c, rows, spy::bandwidth(c), sorts[sort], host) +
+                               (terminal ? "keys: s sort  f next host  a all hosts  q quit\n" : "");
+    std::cout << (terminal ? "\x1b[H\x1b[2J" : (shown == 0 ? "" : "\n")) << screen << std::flush;
+    if (limit != 0 && shown + 1 >= limit) break;
+    // A second of listening, with the keys read every 100 ms.
+    const auto until = Clock::now() + std::chrono::seconds(1);
+    bool redraw = false;
+    while (Clock::now() < until && !redraw) {
+      if (!s.listen(0.1, signals)) return exit_status::kSuccess;
+      for (char k = keys.key(); k != 0; k = keys.key()) {
+        if (k == 'q') return exit_status::kSuccess;
+        if (k == 's') sort = (sort + 1) % sorts.size();
+        if (k == 'a') host.clear();
+        if (k == 'f') {
+          std::vector<std::string> names;
+          for (const auto& [key, rec] : s.view.hosts()) names.push_back(rec.host);
+          const auto at = std::find(names.begin(), names.end(), host);
+          host = names.empty()                                ? ""
+                 : at == names.end() || at + 1 == names.end() ? names.front()
+                                                              : *(at + 1);
+        }
+        redraw = true;
+      }
+    }
+  }
   return exit_status::kSuccess;
 }
 

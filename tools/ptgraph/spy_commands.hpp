@@ -13,6 +13,7 @@ int spy_echo_command(const SpyEchoOptions& options, const cli::ParsedArgs& args)
 int spy_hz_command(const SpyHzOptions& options, const cli::ParsedArgs& args);
 int spy_bw_command(const SpyBwOptions& options, const cli::ParsedArgs& args);
 int spy_check_command(const SpyCheckOptions& options, const cli::ParsedArgs& args);
+int spy_top_command(const SpyTopOptions& options, const cli::ParsedArgs& args);
 int spy_record_command(const SpyRecordOptions& options, const cli::ParsedArgs& args);
 int spy_snapshot_command(const SpySnapshotOptions& options, const cli::ParsedArgs& args);
 
