@@ -316,7 +316,7 @@ int spy_echo_command(const SpyEchoOptions& o, const cli::ParsedArgs& args) {
   std::uint64_t malformed = 0;
   while (limit == 0 || printed < limit) {
     if (signals.wait(std::chrono::milliseconds(0)) != 0) break;
-    const auto samples = reader->take(64, std::chrono::milliseconds(100));
+    const auto samples = reader->take(256, std::chrono::milliseconds(100));
     if (!samples.empty()) last_sample = Clock::now();
     for (const auto& sample : samples) {
       std::optional<msgs::Value> value;
@@ -353,9 +353,9 @@ int spy_echo_command(const SpyEchoOptions& o, const cli::ParsedArgs& args) {
           for (const auto* f : fields) std::cout << msgs::to_yaml(*f);
         }
       }
-      std::cout << std::flush;
       if (limit != 0 && ++printed >= limit) break;
     }
+    std::cout << std::flush;  // once a batch: a flush a sample halves the rate
     if (timeout_s &&
         std::chrono::duration<double>(Clock::now() - last_sample).count() > *timeout_s) {
       std::cerr << "ptgraph spy echo: no sample of '" << target->dds_topic << "' for " << *timeout_s
