@@ -87,12 +87,21 @@ wait_for_line() {
 # is reached over the link to it: each veth's counters are exactly one host pair's traffic.
 #
 #   netns_mesh_up TAG      creates them; MESH_NS[i], MESH_ADDRS[i] (space-separated),
-#                          MESH_PEERS[i] (the others' addresses on shared links)
+#                          MESH_PEERS[i] (the others' addresses on shared links), MESH_ADDRESS[i]
+#                          (host i's first address: the one it uses, as a machine with one LAN
+#                          interface does; a reader on two addresses would get each sample twice)
+#   mesh_net I             `ptgraph run`'s --interface and --peer options for host I
+#   mesh_demo SOURCE_DIR   configs/demo.yaml in $work as demo.yaml, its relative paths
+#                          (scenario, calibration, report/) resolving there; cd's there
+#   netns_mesh_session TAG netns_pair_check + netns_mesh_up, a scratch folder $work, and an EXIT
+#                          trap that kills the processes in $pids, deletes the namespaces and
+#                          the folder
 #   mesh_tx_bytes I J      bytes host I sent to host J so far
 #   netns_mesh_down        deletes them
 MESH_NS=()
 MESH_ADDRS=()
 MESH_PEERS=()
+MESH_ADDRESS=()
 mesh_link() { # I J -> K
   case "$1$2" in 01 | 10) echo 1 ;; 02 | 20) echo 2 ;; *) echo 3 ;; esac
 }
@@ -137,6 +146,7 @@ netns_mesh_up() {
       MESH_ADDRS[i]="${MESH_ADDRS[i]} $(mesh_addr "$i" "$j")"
       MESH_PEERS[i]="${MESH_PEERS[i]} $(mesh_addr "$j" "$i")"
     done
+    MESH_ADDRESS[i]=$(mesh_addr "$i" $((i == 0 ? 1 : 0)))
   done
   # Host i reaches host o's address on o's link to x (x not i) over the i-o link.
   for i in 0 1 2; do
@@ -149,6 +159,34 @@ netns_mesh_up() {
       done
     done
   done
+}
+
+mesh_net() {
+  local j
+  printf -- '--interface %s ' "${MESH_ADDRESS[$1]}"
+  for j in 0 1 2; do [ "$j" -eq "$1" ] || printf -- '--peer %s ' "${MESH_ADDRESS[$j]}"; done
+}
+
+mesh_demo() {
+  cp "$1/configs/demo.yaml" "$work/demo.yaml"
+  ln -s "$1/configs" "$work/configs"
+  ln -s "$1/configs/calibration" "$work/calibration"
+  mkdir -p "$work/report"
+  cd "$work"
+}
+
+netns_mesh_session() {
+  netns_pair_check
+  work=$(mktemp -d)
+  pids=()
+  trap netns_mesh_session_end EXIT
+  netns_mesh_up "$1"
+}
+
+netns_mesh_session_end() {
+  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
+  netns_mesh_down
+  rm -rf "$work"
 }
 
 mesh_tx_bytes() {

@@ -30,44 +30,16 @@ here=$(cd "$(dirname "$0")" && pwd)
 
 # shellcheck source=../../tools/netns_pair.sh
 source "$source_dir/tools/netns_pair.sh"
-netns_pair_check
 for tool in ddsperf node; do
   command -v $tool >/dev/null ||
     { echo "spy_test: SKIPPED: '$tool' not found (bash tools/setup installs it)" >&2; exit 77; }
 done
+netns_mesh_session "s$$"
 
-work=$(mktemp -d)
-pids=()
-end_session() {
-  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
-  netns_mesh_down
-  rm -rf "$work"
-}
-trap end_session EXIT
-netns_mesh_up "s$$"
-
-# The demo graph as shipped, its relative paths (scenario, calibration, report/) under $work.
-cp "$source_dir/configs/demo.yaml" "$work/demo.yaml"
-ln -s "$source_dir/configs" "$work/configs"
-ln -s "$source_dir/configs/calibration" "$work/calibration"
-mkdir -p "$work/report"
-cd "$work"
+mesh_demo "$source_dir"
 names=(master client1 client2)
 
-# Each host uses one address, its first (as a machine with one LAN interface does; the /32
-# routes send it over the link to each other host): a reader on two addresses would get every
-# sample twice.
-address=()
-for i in 0 1 2; do
-  a=(${MESH_ADDRS[i]})
-  address[i]=${a[0]}
-done
-# net I: the --interface and --peer options of mesh host I.
-net() {
-  local j
-  printf -- '--interface %s ' "${address[$1]}"
-  for j in 0 1 2; do [ "$j" -eq "$1" ] || printf -- '--peer %s ' "${address[$j]}"; done
-}
+net() { mesh_net "$1"; }
 host_pid=()
 start_host() { # I LOG
   # shellcheck disable=SC2046
@@ -110,8 +82,8 @@ sleep 3
 spy hosts demo.yaml --json --wait 3 >"$work/hosts.json" || fail "spy hosts exited $?"
 spy hosts demo.yaml --wait 2 >"$work/hosts.txt" || fail "spy hosts (table) exited $?"
 cat "$work/hosts.txt"
-check hosts "$work/hosts.json" "master=${address[0]}" "client1=${address[1]}" \
-  "client2=${address[2]}"
+check hosts "$work/hosts.json" "master=${MESH_ADDRESS[0]}" "client1=${MESH_ADDRESS[1]}" \
+  "client2=${MESH_ADDRESS[2]}"
 
 # ---- topics against the plan
 "$ptgraph" plan demo.yaml --json >"$work/plan.json" 2>/dev/null || fail "ptgraph plan --json"
@@ -201,10 +173,10 @@ check kill "$work/check.json" "$killed_ns" client1
 # Fast DDS program publishing an Image on client1
 cyclone_uri() { # I
   local j xml="<CycloneDDS><Domain id=\"44\"><General><Interfaces>"
-  xml+="<NetworkInterface address=\"${address[$1]}\"/>"
+  xml+="<NetworkInterface address=\"${MESH_ADDRESS[$1]}\"/>"
   xml+="</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
   xml+="<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>32</MaxAutoParticipantIndex><Peers>"
-  for j in 0 1 2; do [ "$j" -eq "$1" ] || xml+="<Peer address=\"${address[$j]}\"/>"; done
+  for j in 0 1 2; do [ "$j" -eq "$1" ] || xml+="<Peer address=\"${MESH_ADDRESS[$j]}\"/>"; done
   echo "$xml</Peers></Discovery></Domain></CycloneDDS>"
 }
 CYCLONEDDS_URI=$(cyclone_uri 1) ip netns exec "${MESH_NS[1]}" ddsperf -D 60 -u pub 20Hz \
@@ -218,8 +190,8 @@ sub_pid=$!
 # fast_peer I MODE TOPIC: spy_fast_peer on mesh host I for 60 s.
 fast_peer() {
   local j peers=()
-  for j in 0 1 2; do [ "$j" -eq "$1" ] || peers+=("${address[$j]}"); done
-  ip netns exec "${MESH_NS[$1]}" "$fast_peer" "$2" 44 "$3" 60 "${address[$1]}" "${peers[@]}" \
+  for j in 0 1 2; do [ "$j" -eq "$1" ] || peers+=("${MESH_ADDRESS[$j]}"); done
+  ip netns exec "${MESH_NS[$1]}" "$fast_peer" "$2" 44 "$3" 60 "${MESH_ADDRESS[$1]}" "${peers[@]}" \
     >"$work/fast_peer_$2.log" 2>&1 &
   pids+=($!)
 }

@@ -12,31 +12,10 @@ source_dir=$PWD
 ptgraph=$(realpath "${1:-build/release/tools/ptgraph/ptgraph}")
 seconds=${2:-30}
 source tools/netns_pair.sh
-netns_pair_check
-work=$(mktemp -d)
-pids=()
-end_session() {
-  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
-  netns_mesh_down
-  rm -rf "$work"
-}
-trap end_session EXIT
-netns_mesh_up "b$$"
-cp configs/demo.yaml "$work/demo.yaml"
-ln -s "$source_dir/configs" "$work/configs"
-ln -s "$source_dir/configs/calibration" "$work/calibration"
-mkdir -p "$work/report"
-cd "$work"
+netns_mesh_session "b$$"
+mesh_demo "$source_dir"
 names=(master client1 client2)
-for i in 0 1 2; do
-  a=(${MESH_ADDRS[i]})
-  address[i]=${a[0]}
-done
-net() {
-  local j
-  printf -- '--interface %s ' "${address[$1]}"
-  for j in 0 1 2; do [ "$j" -eq "$1" ] || printf -- '--peer %s ' "${address[$j]}"; done
-}
+net() { mesh_net "$1"; }
 lan_bytes() {
   local i j sum=0
   for i in 0 1 2; do for j in 0 1 2; do
