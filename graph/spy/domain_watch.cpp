@@ -145,6 +145,10 @@ struct DomainWatch::Impl {
     }
     dds_qos_t* qos = dds_create_qos();
     dds_qset_userdata(qos, config.user_data.data(), config.user_data.size());
+    // A reliable writer heartbeats at 10 Hz to all its readers while one of them has not
+    // acknowledged; a spy gone without a word (killed) would keep the rig's writers doing so
+    // until its lease ends, so the lease is short.
+    dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(3));
     participant = dds_create_participant(config.domain, qos, nullptr);
     dds_delete_qos(qos);
     if (participant < 0) {
@@ -165,6 +169,17 @@ struct DomainWatch::Impl {
     }
   }
   ~Impl() {
+    // The readers first, and a moment for their disposal to reach the writers: Fast DDS
+    // forgets a reader it is told of at once, one whose participant just vanished only when
+    // the lease runs out (and heartbeats everyone at 10 Hz meanwhile).
+    for (const auto& f : followed) {
+      dds_delete(f.status);
+      dds_delete(f.heartbeat);
+    }
+    dds_delete(participants);
+    dds_delete(publications);
+    dds_delete(subscriptions);
+    dds_sleepfor(DDS_MSECS(150));
     if (domain > 0) {
       dds_delete(domain);
     } else if (participant > 0) {
