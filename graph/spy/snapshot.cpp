@@ -32,7 +32,8 @@ std::optional<HeavySample> take_one(dds::Participant& participant, const Snapsho
               ? "no writer of '" + name + "' on this machine (is host " + r.host +
                     " running here, and does it write " + r.topic + "?)"
               : "a writer of '" + name + "' matched but sent no sample in " +
-                    std::to_string(r.timeout.count() / 1000.0).substr(0, 4) + " s";
+                    std::to_string(std::chrono::duration<double>(r.timeout).count()).substr(0, 4) +
+                    " s";
   return std::nullopt;
 }
 

@@ -123,10 +123,10 @@ std::vector<fs::path> depth_image_files(const msg::DepthImage& m, const fs::path
       float v = std::numeric_limits<float>::quiet_NaN();
       if (encoding == "16UC1") {
         std::uint16_t raw = 0;
-        std::memcpy(&raw, row + 2 * c, 2);
+        std::memcpy(&raw, row + std::size_t{2} * c, 2);
         if (raw != 0) v = static_cast<float>(raw) * m.depth_scale();
       } else if (encoding == "32FC1") {
-        std::memcpy(&v, row + 4 * c, 4);
+        std::memcpy(&v, row + std::size_t{4} * c, 4);
       } else {
         error = "depth encoding '" + encoding + "' is not 16UC1 or 32FC1";
         return {};

@@ -152,8 +152,8 @@ int listen_and_print(Session& s, const SpyOptions& o, const cli::ParsedArgs& arg
   const StopSignals signals;
   if (!s.listen(args.value(o.common.wait), signals)) return exit_status::kSuccess;
   int status = report();
-  while (watch) {
-    if (!s.listen(1.0, signals)) break;
+  if (!watch) return status;
+  while (s.listen(1.0, signals)) {
     if (!args.has(o.common.json)) std::cout << "\n";
     status = report();
   }
@@ -251,8 +251,8 @@ int spy_check_command(const SpyCheckOptions& o, const cli::ParsedArgs& args) {
   // --watch: a report every second, and at once when the verdict changes (a host lost shows
   // within the spy's 1.5 s lost_after and one 100 ms poll).
   auto last_report = Clock::now();
-  while (watch) {
-    if (!s.listen(0.1, signals)) break;
+  if (!watch) return status;
+  while (s.listen(0.1, signals)) {
     c = s.context();
     findings = spy::check_rig(c);
     const int now_status = spy::check_exit_status(findings);
@@ -269,7 +269,7 @@ int spy_echo_command(const SpyEchoOptions& o, const cli::ParsedArgs& args) {
   const auto& ops = args.operands();
   const std::string command = "spy echo";
   if (ops.size() != 1) return usage_error("expected one TOPIC", command);
-  const std::string topic = ops[0];
+  const std::string& topic = ops[0];
   std::optional<spy::SampleFilter> filter;
   if (const auto expr = args.get(o.filter)) {
     std::string why;
@@ -374,7 +374,7 @@ int spy_snapshot_command(const SpySnapshotOptions& o, const cli::ParsedArgs& arg
   const std::string command = "spy snapshot";
   const auto& ops = args.operands();
   if (ops.size() != 1) return usage_error("expected one TOPIC", command);
-  const std::string topic = ops[0];
+  const std::string& topic = ops[0];
   int status = exit_status::kSuccess;
   const auto checked = checked_graph(args.value(o.graph), command.c_str(), status);
   if (!checked) return status;
