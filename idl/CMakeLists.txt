@@ -67,7 +67,8 @@ add_custom_command(
   VERBATIM)
 ptg_library(ptg_msgs SOURCES msgs/print.cpp msgs/serialize.cpp msgs/schema.cpp msgs/value.cpp
             ${PTG_GENERATED_DIR}/idl/catalog_idl.cpp
-            HEADERS msgs/bounds.hpp msgs/geometry.hpp msgs/header.hpp msgs/traits.hpp
+            HEADERS msgs/bounds.hpp msgs/escape.hpp msgs/geometry.hpp msgs/header.hpp
+                    msgs/traits.hpp
             DEPS ptg_msgs_types ptg::dep::eigen)
 
 # PubSubTypes: what DDS needs to register a type. Only graph/ links it.

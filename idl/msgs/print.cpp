@@ -1,5 +1,7 @@
 #include "idl/msgs/print.hpp"
 
+#include "idl/msgs/escape.hpp"
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -67,32 +69,7 @@ void append_string(std::string& out, std::string_view v) {
     out += v;
     return;
   }
-  out += '"';
-  for (const char c : v) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          std::array<char, 8> hex{};
-          std::snprintf(hex.data(), hex.size(), "\\x%02x", static_cast<unsigned char>(c));
-          out += hex.data();
-        } else {
-          out += c;
-        }
-    }
-  }
-  out += '"';
+  detail::append_quoted(out, v, detail::Escapes::kYaml);
 }
 
 void append_bytes(std::string& out, const std::uint8_t* data, std::size_t size, std::size_t shown) {

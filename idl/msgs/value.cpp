@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "idl/msgs/escape.hpp"
 #include "idl/msgs/print.hpp"
 
 namespace ptg::msgs {
@@ -12,32 +13,7 @@ namespace ptg::msgs {
 namespace {
 
 void json_string(std::string& out, std::string_view s) {
-  out += '"';
-  for (const char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          std::array<char, 8> hex{};
-          std::snprintf(hex.data(), hex.size(), "\\u%04x", static_cast<unsigned char>(c));
-          out += hex.data();
-        } else {
-          out += c;
-        }
-    }
-  }
-  out += '"';
+  detail::append_quoted(out, s, detail::Escapes::kJson);
 }
 
 std::string hex_of(std::string_view bytes) {

@@ -46,6 +46,8 @@ class HostBindings : public ::testing::Test {
            "external: true } } }\n"
            "  check: { type: util.image_check, host: cam, inputs: { image: hd }, outputs: { "
            "frames: checked } }\n"
+           "  images2: { type: util.image_source, host: cam, outputs: { image: hd2 } }\n"
+           "  check2: { type: util.image_check, host: cam, inputs: { image: hd2 } }\n"
            "  truth: { type: sim.truth, host: master, params: { scenario: "
         << PTG_SOURCE_DIR << "/configs/scenarios/demo.yaml }, outputs: { robot_frames: tf } }\n";
     checked_ = check_graph_file(file_, component::builtin_registry());
@@ -96,6 +98,15 @@ TEST_F(HostBindings, EachHostBindsWhatItWritesAndReadsAsThePlanPlacesIt) {
   EXPECT_EQ(tf_master->dds_writer, DdsReach::kLan) << "cam and idle follow it";
   EXPECT_EQ(tf_master->dds_reader, DdsReach::kNone);
   EXPECT_EQ(find(master, "hd"), nullptr) << "master neither writes nor reads the images";
+}
+
+TEST_F(HostBindings, AHeavyTopicReadOnlyWhereItIsWrittenHasAnObservableHostOnlyWriter) {
+  const auto cam = host_bindings(checked_.graph, checked_.plan, "cam");
+  const auto* hd2 = find(cam, "hd2");
+  ASSERT_NE(hd2, nullptr);
+  EXPECT_EQ(hd2->dds_writer, DdsReach::kThisHost) << "for spy snapshot on cam, never the LAN";
+  EXPECT_TRUE(hd2->observable);
+  EXPECT_EQ(hd2->dds_reader, DdsReach::kNone) << "its reader is in the process";
 }
 
 TEST_F(HostBindings, AnExternalHeavyTopicGetsADdsEndpointOnItsHostOnly) {

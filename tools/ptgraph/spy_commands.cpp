@@ -366,10 +366,6 @@ int spy_echo_command(const SpyEchoOptions& o, const cli::ParsedArgs& args) {
   return exit_status::kSuccess;
 }
 
-}  // namespace ptg::tools
-
-namespace ptg::tools {
-
 int spy_snapshot_command(const SpySnapshotOptions& o, const cli::ParsedArgs& args) {
   const std::string command = "spy snapshot";
   const auto& ops = args.operands();
@@ -453,10 +449,6 @@ int spy_snapshot_command(const SpySnapshotOptions& o, const cli::ParsedArgs& arg
   }
   return exit_status::kSuccess;
 }
-
-}  // namespace ptg::tools
-
-namespace ptg::tools {
 
 int spy_record_command(const SpyRecordOptions& o, const cli::ParsedArgs& args) {
   const std::string command = "spy record";
@@ -579,10 +571,6 @@ int spy_record_command(const SpyRecordOptions& o, const cli::ParsedArgs& args) {
             << args.value(o.output).string() << "\n";
   return exit_status::kSuccess;
 }
-
-}  // namespace ptg::tools
-
-namespace ptg::tools {
 
 namespace {
 
