@@ -379,6 +379,46 @@ std::unique_ptr<TopicReader> DomainWatch::open_reader(const std::string& topic,
   return std::unique_ptr<TopicReader>(new TopicReader(reader, waitset));
 }
 
+std::unique_ptr<TopicReader> DomainWatch::open_foreign_reader(const std::string& topic,
+                                                              const QosSummary& qos) {
+  const dds_entity_t pubs =
+      dds_create_reader(impl_->participant, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+  if (pubs < 0) throw SpyError("cannot read Cyclone DDS's discovery topics");
+  std::array<void*, kTakeBatch> samples{};
+  std::array<dds_sample_info_t, kTakeBatch> infos{};
+  const int n = dds_read(pubs, samples.data(), infos.data(), samples.size(), samples.size());
+  dds_topic_descriptor_t* descriptor = nullptr;
+  std::string why = "no writer of '" + topic + "' announces its type (XTypes type information)";
+  for (int i = 0; i < n && descriptor == nullptr; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    auto* e = static_cast<dds_builtintopic_endpoint_t*>(samples[k]);
+    if (!infos[k].valid_data || e->topic_name == nullptr || topic != e->topic_name) continue;
+    const dds_typeinfo_t* type_info = nullptr;
+    if (dds_builtintopic_get_endpoint_type_info(e, &type_info) != DDS_RETCODE_OK ||
+        type_info == nullptr) {
+      continue;
+    }
+    const dds_return_t rc = dds_create_topic_descriptor(DDS_FIND_SCOPE_GLOBAL, impl_->participant,
+                                                        type_info, DDS_SECS(3), &descriptor);
+    if (rc != DDS_RETCODE_OK) {
+      descriptor = nullptr;
+      why = "the type lookup of '" + topic + "' failed: " + return_text(rc);
+    }
+  }
+  if (n > 0) dds_return_loan(pubs, samples.data(), n);
+  dds_delete(pubs);
+  if (descriptor == nullptr) throw SpyError(why);
+  const dds_entity_t t =
+      dds_create_topic(impl_->participant, descriptor, topic.c_str(), nullptr, nullptr);
+  dds_delete_topic_descriptor(descriptor);
+  if (t < 0) throw SpyError("cannot create topic '" + topic + "': " + return_text(t));
+  const dds_entity_t reader = impl_->make_reader(t, qos);
+  dds_set_status_mask(reader, DDS_DATA_AVAILABLE_STATUS);
+  const dds_entity_t waitset = dds_create_waitset(impl_->participant);
+  dds_waitset_attach(waitset, reader, reader);
+  return std::unique_ptr<TopicReader>(new TopicReader(reader, waitset));
+}
+
 TopicReader::TopicReader(std::int32_t reader, std::int32_t waitset)
     : reader_(reader), waitset_(waitset) {}
 

@@ -58,6 +58,10 @@ class DomainWatch {
   // in the catalog.
   std::unique_ptr<TopicReader> open_reader(const std::string& topic, const std::string& type_name,
                                            const QosSummary& qos);
+  // A reader of a topic whose type is not in the catalog, built from the type information a
+  // writer announces (XTypes; Cyclone DDS announces it, Fast DDS only for types registered
+  // with a TypeObject): its samples' bytes, undecoded. Throws SpyError saying why not.
+  std::unique_ptr<TopicReader> open_foreign_reader(const std::string& topic, const QosSummary& qos);
 
   struct Impl;
 

@@ -262,6 +262,10 @@ double mbps(double bytes_per_s) {
 
 }  // namespace
 
+std::string format_number(double value, int digits) {
+  return fixed(value, digits);
+}
+
 std::string clock_time(std::int64_t wall_ns) {
   const std::time_t t = static_cast<std::time_t>(wall_ns / 1'000'000'000);
   std::tm tm{};

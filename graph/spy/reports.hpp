@@ -182,6 +182,9 @@ struct EchoTarget {
 std::optional<EchoTarget> echo_target(const SpyContext& context, const std::string& topic,
                                       const std::string& machine, std::string& error);
 
+// A number with `digits` decimals ("12.3").
+std::string format_number(double value, int digits);
+
 // "12:03:04" (UTC) of a wall-clock time.
 std::string clock_time(std::int64_t wall_ns);
 

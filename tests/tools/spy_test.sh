@@ -14,7 +14,8 @@
 #  - ddsperf (Cyclone) on client1 and client2 and plain Fast DDS programs are foreign
 #    participants with their topics; a best-effort Fast DDS writer on client1 and a reliable
 #    reader on client2 are reported with both hosts, both processes and the policy; a Fast DDS
-#    program's Image on the LAN makes check broken.
+#    program's Image on the LAN makes check broken; spy echo of ddsperf's topic (a type outside
+#    the catalog) gives its rate and sizes.
 # Each figure is printed; spy_check.mjs (node) checks the JSON lines.
 #
 #   spy_test.sh PTGRAPH SOURCE_DIR FAST_PEER
@@ -50,7 +51,7 @@ start_host() { # I LOG
 }
 fail() {
   echo "spy_test: FAILED: $1" >&2
-  for f in "$work"/*.log "$work"/*.txt; do [ -f "$f" ] && { echo "--- $f" >&2; tail -15 "$f" >&2; }; done
+  for f in "$work"/*.log "$work"/*.txt "$work"/*.err; do [ -f "$f" ] && { echo "--- $f" >&2; tail -15 "$f" >&2; }; done
   exit 1
 }
 # spy VERB ARGS...: ptgraph spy on the master's machine.
@@ -206,6 +207,16 @@ spy check demo.yaml --json --wait 3 >"$work/check_foreign.json"
 foreign_status=$?
 set -e
 spy topics demo.yaml --wait 2 | grep -B2 -A6 "DDSPerf" | head -30 || true
+# A type outside the catalog, announced by its Cyclone writer: rate and sizes, undecoded.
+set +e
+spy echo DDSPerfUDataKS --domain 44 --wait 3 --timeout 3 >"$work/echo_foreign.txt" 2>"$work/echo_foreign.err"
+foreign_echo=$?
+set -e
+cat "$work/echo_foreign.txt"
+[ "$foreign_echo" -eq 2 ] || fail "spy echo of ddsperf's topic exited $foreign_echo, expected 2"
+grep -q "not in ptgraph's catalog" "$work/echo_foreign.err" || fail "echo did not say the type is foreign"
+grep -Eq "^samples: [1-9][0-9]* in" "$work/echo_foreign.txt" || fail "echo counted no ddsperf sample"
+grep -q "^size: min " "$work/echo_foreign.txt" || fail "echo printed no sizes of ddsperf's samples"
 check foreign "$work/hosts_foreign.json" "$work/topics_foreign.json" "$work/check_foreign.json" \
   "$foreign_status" "$pub_pid" "$sub_pid"
 exit 0

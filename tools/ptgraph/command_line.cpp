@@ -140,7 +140,9 @@ only samples where it holds: PATH OP VALUE conditions joined by &&, OP one of ==
 with --once, or at SIGINT. A heavy type (GRAPH's lan.forbid; without a graph Image,
 DepthImage, PointCloud, ToFFrame) is never subscribed across the LAN: echo prints its
 rate and size from the writer's status, names the host to run on, and exits 2. A type
-that is not in ptgraph's catalog is named with its writers, exit 2.)";
+that is not in ptgraph's catalog is named with its writers and, when a writer announces
+its type information (XTypes: Cyclone DDS programs do), its samples are counted for
+--timeout seconds (default 3) and their rate and sizes printed, undecoded; exit 2.)";
 
 constexpr const char* kSpyTop =
     R"(A live view of the rig from its hosts' 1 Hz status, redrawn every second: each host

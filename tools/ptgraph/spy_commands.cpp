@@ -301,6 +301,43 @@ int spy_echo_command(const SpyEchoOptions& o, const cli::ParsedArgs& args) {
     std::cerr << "ptgraph spy echo: topic '" << target->dds_topic << "' has type " << target->type
               << ", which is not in ptgraph's catalog: cannot decode it"
               << " (written on " << hosts << ")\n";
+    // Its samples' sizes and rate, when a writer announces the type so that Cyclone can
+    // subscribe without knowing it.
+    std::unique_ptr<spy::TopicReader> foreign;
+    try {
+      foreign = s.watch->open_foreign_reader(target->dds_topic, target->qos);
+    } catch (const spy::SpyError& e) {
+      std::cerr << "ptgraph spy echo: no sizes: " << e.what() << "\n";
+      return exit_status::ptgraph::kSpyRefused;
+    }
+    const double listen_s = args.get(o.timeout).value_or(3.0);
+    const std::int64_t most = args.has(o.once) ? 1 : args.get(o.count).value_or(0);
+    const auto start = Clock::now();
+    std::uint64_t samples = 0;
+    std::size_t smallest = 0;
+    std::size_t largest = 0;
+    double total = 0;
+    while (std::chrono::duration<double>(Clock::now() - start).count() < listen_s &&
+           (most == 0 || static_cast<std::int64_t>(samples) < most) &&
+           signals.wait(std::chrono::milliseconds(0)) == 0) {
+      for (const auto& sample : foreign->take(256, std::chrono::milliseconds(100))) {
+        const std::size_t n = sample.cdr.size();
+        smallest = samples == 0 ? n : std::min(smallest, n);
+        largest = std::max(largest, n);
+        total += static_cast<double>(n);
+        ++samples;
+      }
+    }
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    std::cout << "topic: " << target->dds_topic << "\ntype: " << target->type
+              << " (not in the catalog)\nwriters: " << hosts << "\nsamples: " << samples << " in "
+              << spy::format_number(seconds, 1) << " s ("
+              << spy::format_number(static_cast<double>(samples) / seconds, 1) << "/s)\n";
+    if (samples > 0) {
+      std::cout << "size: min " << smallest << " B, mean "
+                << spy::format_number(total / static_cast<double>(samples), 0) << " B, max "
+                << largest << " B (CDR with its 4-byte header)\n";
+    }
     return exit_status::ptgraph::kSpyRefused;
   }
   std::unique_ptr<spy::TopicReader> reader;
