@@ -35,11 +35,13 @@ std::string config_xml(const WatchConfig& c) {
   if (!c.peers.empty()) xml += "<AllowMulticast>false</AllowMulticast>";
   xml += "</General><Discovery>";
   if (!c.peers.empty()) {
-    // Fast DDS numbers the participants of each process from 0; probing 32 indices per peer
-    // reaches every participant of several processes on one machine.
+    // Participants take the lowest free index of their machine: a host's runtime 0, the
+    // tools beside it the next ones. The spy announces itself to indices 0-9 of every peer
+    // (each probe an SPDP datagram of 426 bytes, every 4.4 s); a participant at a higher index
+    // is found when it announces itself to the spy.
     xml +=
         "<ParticipantIndex>auto</ParticipantIndex>"
-        "<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex><Peers>";
+        "<MaxAutoParticipantIndex>9</MaxAutoParticipantIndex><Peers>";
     for (const auto& p : c.peers) xml += "<Peer address=\"" + p + "\"/>";
     xml += "</Peers>";
   }
@@ -146,9 +148,10 @@ struct DomainWatch::Impl {
     dds_qos_t* qos = dds_create_qos();
     dds_qset_userdata(qos, config.user_data.data(), config.user_data.size());
     // A reliable writer heartbeats at 10 Hz to all its readers while one of them has not
-    // acknowledged; a spy gone without a word (killed) would keep the rig's writers doing so
-    // until its lease ends, so the lease is short.
-    dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(3));
+    // acknowledged; a spy gone without a word (killed) keeps the rig's writers doing so until
+    // its lease ends. Cyclone announces a participant at 0.89 of its lease: 5 s balances the
+    // two.
+    dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(5));
     participant = dds_create_participant(config.domain, qos, nullptr);
     dds_delete_qos(qos);
     if (participant < 0) {

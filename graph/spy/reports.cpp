@@ -34,15 +34,15 @@ double wire_bytes(double payload) {
 //   has not acknowledged its last sample, and the reader answers with an ACKNACK (166 bytes):
 //   up to 10 a second each way per reader host, fewer for a writer that writes less often
 //   (0 to 10 a second were seen for the 1 Hz status and 4 Hz heartbeats together);
-// - the spy's own participant (Cyclone DDS: its announcements, acknowledgements) sends about
-//   2000 bytes a second to each host (idle mesh, with and without `spy hosts --watch`).
+// - the spy's own participant (Cyclone DDS: its announcements to 10 participant indices of
+//   each peer every 4.4 s, its acknowledgements) sends about 1200 bytes a second to each host.
 constexpr double kSpdpWireBytes = 566;
 constexpr double kSpdpPeriodS = 3;
 constexpr double kProbedPortsPerPeer = 32;
 constexpr double kHeartbeatWireBytes = 154;
 constexpr double kAcknackWireBytes = 166;
 constexpr double kHeartbeatsPerSecond = 10;
-constexpr double kSpyToHostWireBytesPerSecond = 2000;
+constexpr double kSpyToHostWireBytesPerSecond = 1200;
 // The runtime's own topics, at HostOptions' default periods.
 constexpr double kStatusPerSecond = 1;
 constexpr double kHeartbeatPerSecond = 4;
@@ -184,6 +184,10 @@ std::string host_label(const SpyContext& c, const ParticipantInfo* p) {
   if (p == nullptr) return "?";
   if (p->ptgraph && !p->ptgraph->host.empty()) return p->ptgraph->host;
   if (const auto* rec = c.view->host_of(*p)) return rec->host;
+  if (p->ptgraph) {  // a ptgraph process of no host (status, a spy): its machine
+    const std::string m = machine_of(*p, nullptr);
+    return m.empty() ? "?" : machine_name(m);
+  }
   // Another program on a ptgraph host's machine: the host whose status names one of its
   // addresses (network namespaces share one host name, so the name alone says little).
   const auto mine = ipv4_addresses(p->addresses);
@@ -665,6 +669,7 @@ std::string format_rates(const std::vector<RateRow>& rows, bool as_json) {
 
 Bandwidth bandwidth(const SpyContext& c) {
   Bandwidth bw;
+  bw.time_ns = c.now_ns;
   std::map<std::pair<std::string, std::string>, LinkRow> links;
   const auto hosts = hosts_known(c);
   // Which hosts read each DDS topic over the LAN (discovery: their DDS readers).
@@ -796,6 +801,7 @@ std::string format_bandwidth(const Bandwidth& bw, bool as_json) {
     }
     out += JsonLine()
                .text("total", "lan")
+               .integer("time_ns", bw.time_ns)
                .number("wire_mbps", bw.lan_wire_mbps)
                .maybe("budget_mbps", bw.budget_mbps)
                .flag("over_budget", bw.over_budget)

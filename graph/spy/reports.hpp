@@ -112,6 +112,7 @@ struct LinkRow {
   bool over_estimate = false;  // 50% above the plan
 };
 struct Bandwidth {
+  std::int64_t time_ns = 0;  // when (the spy's wall clock)
   std::vector<LinkRow> links;
   double lan_wire_mbps = 0;
   std::optional<double> budget_mbps;

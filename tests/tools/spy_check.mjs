@@ -72,22 +72,34 @@ if (verb === 'hosts') {
   expect(checked > 0, 'the plan has no LAN topic');
   console.log(`spy_check topics: ${checked} LAN topics of the plan, writers and readers on their hosts`);
 } else if (verb === 'bw') {
-  // Mean of each pair's wire Mbit/s over the --watch reports, against its veth's bytes.
+  // Mean of each pair's wire Mbit/s over the --watch reports inside the veth window (a
+  // report's links precede its total line, which carries its time).
+  const [windowStart, windowEnd] = readFileSync(args[1], 'utf8').split('\n')
+    .find((l) => l.startsWith('window ')).split(' ').slice(1).map(BigInt);
   const sums = new Map();
   let reports = 0;
+  let pending = [];
   for (const r of lines(args[0])) {
-    if (r.total === 'lan') {
-      reports++;
+    if (r.total !== 'lan') {
+      pending.push(r);
       continue;
     }
-    const k = `${r.from} ${r.to}`;
-    sums.set(k, (sums.get(k) ?? 0) + r.wire_mbps);
+    const t = BigInt(r.time_ns);
+    if (t >= windowStart && t <= windowEnd) {
+      reports++;
+      for (const l of pending) {
+        const k = `${l.from} ${l.to}`;
+        sums.set(k, (sums.get(k) ?? 0) + l.wire_mbps);
+      }
+    }
+    pending = [];
   }
-  expect(reports >= 5, `only ${reports} bw reports`);
+  expect(reports >= 5, `only ${reports} bw reports in the window`);
   let compared = 0;
   let sumSpy = 0;
   let sumVeth = 0;
   for (const l of readFileSync(args[1], 'utf8').trim().split('\n')) {
+    if (l.startsWith('window ')) continue;
     const [from, to, bytes, ns] = l.split(' ');
     const veth = (Number(bytes) * 8) / (Number(ns) / 1e9) / 1e6;
     const spy = (sums.get(`${from} ${to}`) ?? 0) / Math.max(reports, 1);
@@ -96,15 +108,7 @@ if (verb === 'hosts') {
     sumVeth += veth;
     console.log(`spy_check bw: ${from} -> ${to}: spy ${spy.toFixed(3)} Mbit/s, veth ` +
       `${veth.toFixed(3)} Mbit/s, ratio ${ratio.toFixed(2)}`);
-    // A link with data (>= 1 Mbit/s) within 20%. A link with only the runtime's status and
-    // heartbeats carries Fast DDS metatraffic the spy cannot see (re-announcements when a
-    // participant comes or goes, heartbeats while a sample is unacknowledged): there the spy
-    // may read low, never high.
-    if (veth >= 1) {
-      expect(Math.abs(ratio - 1) <= 0.2, `${from} -> ${to}: spy/veth ${ratio.toFixed(2)}, not within 20%`);
-    } else {
-      expect(ratio >= 0.3 && ratio <= 1.2, `${from} -> ${to}: spy/veth ${ratio.toFixed(2)}, not in 0.3..1.2`);
-    }
+    expect(Math.abs(ratio - 1) <= 0.2, `${from} -> ${to}: spy/veth ${ratio.toFixed(2)}, not within 20%`);
     compared++;
   }
   expect(compared === 6, `${compared} pairs, expected 6`);

@@ -91,23 +91,26 @@ check hosts "$work/hosts.json" "master=${MESH_ADDRESS[0]}" "client1=${MESH_ADDRE
 spy topics demo.yaml --json --wait 2 >"$work/topics.json" || fail "spy topics exited $?"
 check topics "$work/topics.json" "$work/plan.json"
 
-# ---- bandwidth per host pair, against each pair's veth, over the same 10 s
+# ---- bandwidth per host pair, against each pair's veth, over the same 10 s once the spy's own
+# arrival has settled (the earlier spies' leases have run out, its discovery is done)
+spy_bg bw demo.yaml --json --watch --wait 1 >"$work/bw.json" 2>"$work/bw.err"
+bw_pid=$!
+sleep 6
 declare -A tx0
 for i in 0 1 2; do for j in 0 1 2; do
   [ "$i" -ne "$j" ] && tx0[$i$j]=$(mesh_tx_bytes "$i" "$j")
 done; done
 t0=$(date +%s%N)
-spy_bg bw demo.yaml --json --watch --wait 1 >"$work/bw.json" 2>"$work/bw.err"
-bw_pid=$!
 sleep 10
-kill -INT $bw_pid
-wait $bw_pid || true
-t1=$(date +%s%N)
 : >"$work/veth.txt"
 for i in 0 1 2; do for j in 0 1 2; do
   [ "$i" -ne "$j" ] || continue
-  echo "${names[$i]} ${names[$j]} $(($(mesh_tx_bytes "$i" "$j") - tx0[$i$j])) $((t1 - t0))" >>"$work/veth.txt"
+  echo "${names[$i]} ${names[$j]} $(($(mesh_tx_bytes "$i" "$j") - tx0[$i$j])) $(($(date +%s%N) - t0))" >>"$work/veth.txt"
 done; done
+t1=$(date +%s%N)
+kill -INT $bw_pid
+wait $bw_pid || true
+echo "window $t0 $t1" >>"$work/veth.txt"
 check bw "$work/bw.json" "$work/veth.txt"
 
 # ---- echo: a small topic decoded; a client's heavy topic refused with its host named
@@ -199,7 +202,7 @@ fast_peer() {
 fast_peer 1 image camera/raw
 fast_peer 1 best-effort-writer qos/detections
 fast_peer 2 reliable-reader qos/detections
-sleep 4
+sleep 6
 spy hosts demo.yaml --json --wait 3 >"$work/hosts_foreign.json" || fail "spy hosts exited $?"
 spy topics demo.yaml --json --wait 3 >"$work/topics_foreign.json" || fail "spy topics exited $?"
 set +e
