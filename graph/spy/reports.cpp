@@ -775,6 +775,26 @@ Bandwidth bandwidth(const SpyContext& c) {
     bw.lan_wire_mbps += l.wire_mbps;
     bw.links.push_back(l);
   }
+  for (const auto& [key, rec] : c.view->hosts()) {
+    if (!rec.status || rec.lost) continue;
+    HostTraffic h;
+    h.host = rec.host;
+    for (const auto& comp : rec.status->components()) {
+      for (const auto& port : comp.ports()) {
+        if (port.is_input()) continue;
+        const double m = mbps(port.bytes_per_s());
+        h.written_mbps += m;
+        if (m > h.heaviest_mbps) {
+          h.heaviest_mbps = m;
+          h.heaviest_topic = port.topic().to_string();
+        }
+      }
+    }
+    for (const auto& l : bw.links) {
+      if (l.from == h.host) h.lan_payload_mbps += l.payload_mbps;
+    }
+    bw.hosts.push_back(std::move(h));
+  }
   if (c.plan != nullptr) {
     bw.budget_mbps = c.plan->budget_mbit_per_second;
     bw.over_budget = bw.lan_wire_mbps > *bw.budget_mbps;
@@ -799,6 +819,15 @@ std::string format_bandwidth(const Bandwidth& bw, bool as_json) {
                  .raw("topics", json::list(l.topics))
                  .line();
     }
+    for (const auto& h : bw.hosts) {
+      out += JsonLine()
+                 .text("host", h.host)
+                 .number("written_mbps", h.written_mbps)
+                 .number("lan_payload_mbps", h.lan_payload_mbps)
+                 .text("heaviest_topic", h.heaviest_topic)
+                 .number("heaviest_mbps", h.heaviest_mbps)
+                 .line();
+    }
     out += JsonLine()
                .text("total", "lan")
                .integer("time_ns", bw.time_ns)
@@ -818,6 +847,13 @@ std::string format_bandwidth(const Bandwidth& bw, bool as_json) {
            topics});
   }
   out = t.format();
+  Table in_host({"HOST", "WRITTEN", "OF IT TO THE LAN", "HEAVIEST TOPIC"});
+  for (const auto& h : bw.hosts) {
+    in_host.add({h.host, fixed(h.written_mbps, 3) + " Mbit/s",
+                 fixed(h.lan_payload_mbps, 3) + " Mbit/s",
+                 h.heaviest_topic + " " + fixed(h.heaviest_mbps, 3) + " Mbit/s"});
+  }
+  if (!bw.hosts.empty()) out += "\n" + in_host.format() + "\n";
   out += "LAN " + fixed(bw.lan_wire_mbps, 3) + " Mbit/s on the wire" +
          (bw.budget_mbps ? " of a " + fixed(*bw.budget_mbps, 0) + " Mbit/s budget" : "") +
          (bw.over_budget ? ": OVER BUDGET" : "") + "\n";

@@ -111,9 +111,19 @@ struct LinkRow {
   std::vector<std::string> topics;
   bool over_estimate = false;  // 50% above the plan
 };
+// What a host's components write, wherever it goes (in process, shared memory, LAN), apart
+// from the LAN share of it.
+struct HostTraffic {
+  std::string host;
+  double written_mbps = 0;      // every output port
+  double lan_payload_mbps = 0;  // of that, sent to other hosts (each reader host counted)
+  std::string heaviest_topic;   // the output topic with the most bytes
+  double heaviest_mbps = 0;
+};
 struct Bandwidth {
   std::int64_t time_ns = 0;  // when (the spy's wall clock)
   std::vector<LinkRow> links;
+  std::vector<HostTraffic> hosts;
   double lan_wire_mbps = 0;
   std::optional<double> budget_mbps;
   bool over_budget = false;

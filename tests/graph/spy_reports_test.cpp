@@ -2,6 +2,7 @@
 // hand-made discovery data and statuses: no DDS, no clock.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "graph/spy/echo.hpp"
@@ -244,6 +245,14 @@ TEST(Bandwidth, WriterSideRatesPerHostPairAgainstTheBudget) {
   EXPECT_NEAR(link->wire_mbps, (10 * 198 + 33 * 566 / 3.0) * 8 / 1e6, 1e-9);
   EXPECT_EQ(link->topics, std::vector<std::string>{"detections"});
   EXPECT_FALSE(bw.over_budget);
+  // What client1 writes, and of it what goes to the LAN: here all of it, to one host.
+  const auto client1 = std::find_if(bw.hosts.begin(), bw.hosts.end(),
+                                    [](const HostTraffic& h) { return h.host == "client1"; });
+  ASSERT_NE(client1, bw.hosts.end());
+  EXPECT_NEAR(client1->written_mbps, 0.008, 1e-9);
+  EXPECT_NEAR(client1->lan_payload_mbps, 0.008, 1e-9);
+  EXPECT_EQ(client1->heaviest_topic, "detections");
+  EXPECT_NE(format_bandwidth(bw, false).find("HEAVIEST TOPIC"), std::string::npos);
 }
 
 TEST(Top, CpuShareBetweenTwoStatusesSortedAndFiltered) {

@@ -81,7 +81,7 @@ if (verb === 'hosts') {
   let pending = [];
   for (const r of lines(args[0])) {
     if (r.total !== 'lan') {
-      pending.push(r);
+      if (r.from !== undefined) pending.push(r);
       continue;
     }
     const t = BigInt(r.time_ns);

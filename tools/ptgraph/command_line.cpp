@@ -190,11 +190,14 @@ interval_jitter_ms, drops, latency_p50_ms, plan_messages_per_s, over_estimate.)"
 constexpr const char* kSpyBw =
     R"(LAN bandwidth per host pair: what each host's writers sent to readers on another host,
 measured at the writers (their status, not subscribing), as payload and as an estimate
-on the wire (RTPS, UDP, IP and Ethernet headers, reliability traffic, the runtime's own
-status and heartbeats); what the readers got; and with GRAPH the plan's estimate (!
-when 50% above it) and the LAN total against lan.budget_mbps. In-host traffic never
-reaches the LAN and is left out. JSON fields: from, to, payload_mbps, wire_mbps,
-received_mbps, plan_mbps, over_estimate, topics; then a total line.)";
+on the wire (RTPS, UDP, IP and Ethernet headers, discovery and reliability traffic, the
+runtime's own status and heartbeats); what the readers got; and with GRAPH the plan's
+estimate (! when 50% above it) and the LAN total against lan.budget_mbps. Then, per
+host, what its components write wherever it goes (in process, shared memory, LAN), of it
+what went to other hosts, and its heaviest topic. JSON fields: from, to, payload_mbps,
+wire_mbps, received_mbps, plan_mbps, over_estimate, topics; per host: host,
+written_mbps, lan_payload_mbps, heaviest_topic, heaviest_mbps; then a total line: total
+("lan"), time_ns, wire_mbps, budget_mbps, over_budget.)";
 
 constexpr const char* kSpyCheck =
     R"(What runs against what GRAPH says, one finding a line: hosts silent or lost (2 s after
