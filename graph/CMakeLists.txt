@@ -43,7 +43,8 @@ ptg_library(ptg_harness SOURCES harness/graph_harness.cpp DEPS ptg_runtime_core)
 # The spy (`ptgraph spy`): Cyclone DDS's C API through the catalog's idlc types, the rig view and
 # the reports its commands print.
 # `spy snapshot` reads a heavy topic through Fast DDS's shared memory, on the writer's host.
-ptg_library(ptg_spy SOURCES spy/rig_view.cpp spy/domain_watch.cpp spy/reports.cpp spy/echo.cpp
-                            spy/snapshot.cpp
+ptg_library(ptg_spy SOURCES spy/rig_view.cpp spy/domain_watch.cpp spy/report_text.cpp
+                            spy/reports.cpp spy/bandwidth.cpp spy/check.cpp spy/top.cpp
+                            spy/echo.cpp spy/snapshot.cpp
             DEPS ptg_graph ptg_msgs
             PRIVATE_DEPS ptg_msgs_cyclone ptg::dep::cyclonedds ptg_dds)

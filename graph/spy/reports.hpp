@@ -1,6 +1,8 @@
 // What the spy's commands print, computed from a RigView (and the graph file when given): rows
 // for `spy hosts`, `spy topics`, `spy hz`, `spy bw` and the findings of `spy check`, each as a
 // table for people or JSON lines for programs. Plain functions of their inputs: no DDS, no clock.
+// reports.cpp: hosts, topics, hz, echo; bandwidth.cpp: bw and its wire model; check.cpp;
+// top.cpp; report_text.hpp: what they share.
 #pragma once
 
 #include <cstdint>
