@@ -7,6 +7,8 @@ hosts: [master, client1, client2]
 lan:
   budget_mbps: 100
   # forbid: defaults to every image, depth image, point cloud and ToF frame type
+frames:
+  calibration: ../calibration/doorway.yaml   # the cameras' poses, relative to this file
 
 replicate:
   - count: 2

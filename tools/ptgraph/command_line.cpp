@@ -494,7 +494,9 @@ std::string manual(const CommandLine& command_line) {
           "    Every command takes --help too: `ptgraph run --help` prints the page of run.\n\n";
   page += "EXIT STATUS\n" + cli::exit_status_text(cli::exit_status::ptgraph::kManual, 4);
   page += "\nENVIRONMENT\n" + cli::indented(kEnvironment, 4);
-  page += "\nSEE ALSO\n    README.md, ../shared/DESIGN.md\n";
+  page +=
+      "\nSEE ALSO\n    ptsim(1), pteval(1), ptfloor(1); the README.md of the repository, installed "
+      "as\n    /usr/share/doc/ptgraph/README.md\n";
   return page;
 }
 

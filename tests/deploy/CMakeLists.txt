@@ -1,0 +1,8 @@
+# The Debian package installed into a clean Debian 12 root (root and debootstrap; skipped
+# otherwise): the binaries run from their run-time dependencies, the demo graph runs, the unit
+# verifies, and a purge leaves nothing.
+add_test(NAME package_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(package_test PROPERTIES LABELS "tools;deploy" TIMEOUT 900
+                     SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
