@@ -19,6 +19,10 @@ ptg_library(ptg_graph
   DEPS ptg_component_api ptg_files
   PRIVATE_DEPS ptg_msgs ptg_files_yaml)
 
+# `ptgraph deploy`: what goes to which host (files, components, release) and the Ansible files
+# that push and start it. No DDS, no ssh.
+ptg_library(ptg_deploy SOURCES deploy/deploy_plan.cpp deploy/ansible.cpp DEPS ptg_graph)
+
 # What a component sees of what runs it (Setup, Context, port checks, transforms, the clock),
 # shared by the host runtime and the harness. No DDS, no threads.
 ptg_library(ptg_runtime_core SOURCES runtime/component_slot.cpp runtime/transform_buffer.cpp

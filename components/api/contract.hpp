@@ -20,6 +20,9 @@ enum class ParamKind { kBool, kInt, kDouble, kString };
 const char* kind_name(ParamKind kind);  // "bool", "int", "double", "string"
 std::string to_string(const ParamValue& value);
 struct ParamSpec;
+// A string param that names a file or a folder, relative to the directory ptgraph runs in:
+// `ptgraph deploy` pushes what components read to their host, and leaves what they write.
+enum class FileRole { kNone, kReads, kWrites };
 // "1..200" (integers for int params), or "" when the param has no range.
 std::string range_text(const ParamSpec& spec);
 
@@ -32,6 +35,7 @@ struct ParamSpec {
   std::optional<double> max;
   std::vector<std::string> choices;  // strings only; empty: any
   std::string doc;                   // one line
+  FileRole file = FileRole::kNone;
 };
 
 // A component's params after validation: every declared param, with defaults applied.

@@ -20,6 +20,7 @@
 
 #include <concepts>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -173,6 +174,10 @@ class ParamTable {
     });
   }
 
+  // The string param declared last names a file (or folder) the component reads, or writes.
+  ParamTable reads_file() const& { return marked(FileRole::kReads); }
+  ParamTable writes_file() const& { return marked(FileRole::kWrites); }
+
   // Runs after every param is filled: fields derived from others (a symmetric matrix's mirror).
   ParamTable then(std::function<void(Config&)> derive) const& {
     ParamTable next = *this;
@@ -192,6 +197,15 @@ class ParamTable {
   const std::vector<ParamSpec>& specs() const { return specs_; }
 
  private:
+  ParamTable marked(FileRole role) const {
+    if (specs_.empty() || specs_.back().kind != ParamKind::kString) {
+      throw std::invalid_argument("only a string param names a file");
+    }
+    ParamTable next = *this;
+    next.specs_.back().file = role;
+    return next;
+  }
+
   ParamTable with(ParamSpec spec, std::function<void(Config&, const Params&)> fill) const {
     for (const auto& s : specs_) {
       if (s.name == spec.name) throw std::invalid_argument("param '" + s.name + "' bound twice");

@@ -27,9 +27,11 @@ const ParamTable<FlowParams>& flow_params() {
       ParamTable<FlowParams>()
           .required("zones", &FlowParams::zones, "",
                     "zones file: polygons A (exterior) and B (interior) on the floor")
+          .reads_file()
           .text("event_log", &FlowParams::event_log, {},
                 "append-only event log, replayed at start; empty: NAME.flow.log in the working "
                 "directory")
+          .writes_file()
           .param(
               "absent_s", [](FlowParams & p) -> auto& { return p.core.absent_s; }, "s", {0.01, 60},
               "a track unseen this long is complete")

@@ -141,6 +141,7 @@ const ParamTable<GroundBasedParams>& ground_based_params() {
           .text("classifier", &P::classifier, {},
                 "HOG + SVM file (PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml); empty: "
                 "no HOG, confidence 1")
+          .reads_file()
           .param(
               "min_confidence", [](P & p) -> auto& { return p.core.min_confidence; }, "", {-10, 10},
               "with a classifier: people at or below are dropped")

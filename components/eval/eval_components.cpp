@@ -31,7 +31,8 @@ const ParamTable<TrackScorerParams>& track_scorer_params() {
           .param("log_every_s", &P::log_every_s, "s", {0.5, 3600},
                  "how often the scores so far are logged")
           .text("report", &P::report, {},
-                "file for the tables when the run stops (and FILE.json); empty: log only");
+                "file for the tables when the run stops (and FILE.json); empty: log only")
+          .writes_file();
   return table;
 }
 

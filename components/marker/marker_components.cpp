@@ -228,6 +228,7 @@ const ParamTable<CubeFusionParams>& cube_fusion_params() {
   static const auto table =
       ParamTable<P>()
           .required("cube", &P::cube, "", "cube model file (configs/markers/)")
+          .reads_file()
           .param("rate_hz", &P::rate_hz, "Hz", {1, 200}, "level-2 steps and outputs")
           .text("world_frame", &P::world_frame, {}, "the fixed frame of the cameras' poses")
           .choice("pose_frame", &P::pose_frame,

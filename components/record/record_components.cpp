@@ -55,6 +55,7 @@ const ParamTable<RecorderParams>& recorder_params() {
   static const auto table =
       ParamTable<P>()
           .required("file", &P::file, "", "the .mcap file to write (its folder is created)")
+          .writes_file()
           .flag("overwrite", &P::overwrite, "replace an existing file (default: refuse to start)")
           .param("chunk_kib", &P::chunk_kib, "KiB", {16, 1048576},
                  "chunk size: a crash loses at most the open chunk")
@@ -162,6 +163,7 @@ const ParamTable<PlayerParams>& player_params() {
   static const auto table =
       ParamTable<P>()
           .required("file", &P::file, "", "the .mcap file to play")
+          .reads_file()
           .text("topics", &P::topics, {},
                 "recorded topics to play, comma-separated; empty: every topic with a connected "
                 "output of its type")

@@ -40,6 +40,7 @@ const ParamTable<SimCameraParams>& sim_camera_params() {
   static const auto table =
       ParamTable<P>()
           .required("scenario", &P::scenario, "", "scenario file (configs/scenarios/)")
+          .reads_file()
           .required("camera", &P::camera, "", "the camera's name in the scenario")
           .text("frame_id", &P::frame_id, {}, "frame id of the messages; default CAMERA_optical");
   return table;
@@ -487,7 +488,8 @@ const ParamTable<SimTruthParams>& sim_truth_params() {
           .param("delay_s", &P::delay_s, "s", {0, 10}, "delay of human_clouds")
           .param("voxel_m", &P::voxel_m, "m", {0.01, 0.5}, "point spacing of human_clouds")
           .param("max_people", &P::max_people, "", {1, 16}, "people in the scenario, for sizing")
-          .required("scenario", &P::scenario, "", "scenario file (configs/scenarios/)");
+          .required("scenario", &P::scenario, "", "scenario file (configs/scenarios/)")
+          .reads_file();
   return table;
 }
 
@@ -672,6 +674,7 @@ const ParamTable<SimDetectionsParams>& sim_detections_params() {
               {0, 10}, "mean false detections per frame")
           .param("seed", &P::seed, "", {0, 4294967295.0}, "noise seed")
           .text("scenario", &P::scenario, {}, "scenario file, for camera")
+          .reads_file()
           .text("camera", &P::camera, {},
                 "a camera of the scenario: only people it sees (frustum and range, no occlusion) "
                 "are detected; empty: everyone")

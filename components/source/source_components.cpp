@@ -125,6 +125,7 @@ const ParamTable<FileSourceParams>& pcd_params() {
   static const auto table =
       ParamTable<P>()
           .required("path", &P::path, "", "a .pcd file or a folder of them")
+          .reads_file()
           .param("fps", &P::fps, "Hz", {0.1, 120}, "clouds per second (timing: rate)")
           .choice("timing", &P::timing, {{"rate", Timing::kRate}, {"names", Timing::kNames}},
                   "rate: fps; names: the times in PCL grabber file names "
@@ -160,6 +161,7 @@ const ParamTable<FileSourceParams>& images_params() {
   static const auto table =
       ParamTable<P>()
           .required("path", &P::path, "", "an image file (PNG, JPEG, ...) or a folder of them")
+          .reads_file()
           .param("fps", &P::fps, "Hz", {0.1, 120}, "images per second")
           .flag("loop", &P::loop, "start over after the last file")
           .text("frame_id", &P::frame_id, {}, "frame id of the images");

@@ -109,8 +109,10 @@ struct ProbeSinkParams {
 };
 
 const ParamTable<ProbeSinkParams>& probe_sink_params() {
-  static const auto table = ParamTable<ProbeSinkParams>().text(
-      "report", &ProbeSinkParams::report, {}, "file written on stop (YAML); empty: log only");
+  static const auto table = ParamTable<ProbeSinkParams>()
+                                .text("report", &ProbeSinkParams::report, {},
+                                      "file written on stop (YAML); empty: log only")
+                                .writes_file();
   return table;
 }
 

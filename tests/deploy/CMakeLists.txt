@@ -6,3 +6,10 @@ add_test(NAME package_test
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(package_test PROPERTIES LABELS "tools;deploy" TIMEOUT 900
                      SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# `ptgraph deploy ... plan` on the demo graph, its Ansible files checked by ansible-inventory and
+# ansible-playbook --syntax-check (skipped without ansible-core), and its refusals.
+add_test(NAME deploy_plan_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_plan_test.sh $<TARGET_FILE:ptgraph>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy_plan_test PROPERTIES LABELS "tools;deploy" TIMEOUT 300
+                     SKIP_RETURN_CODE 77)

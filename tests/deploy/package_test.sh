@@ -160,7 +160,7 @@ while read -r path; do
   left=$((left + 1))
 done <"$work/files"
 check "purge leaves none of its $(wc -l <"$work/files") files" [ "$left" -eq 0 ]
-for dir in /usr/share/ptgraph /usr/share/doc/ptgraph /var/lib/ptgraph /etc/ptgraph; do
+for dir in /usr/share/ptgraph /usr/share/doc/ptgraph /var/lib/ptgraph; do
   check "purge removes $dir" bash -c "[ ! -e '$root$dir' ] || { ls -la '$root$dir'; false; }"
 done
 check "purge removes the ptgraph user" bash -c "! chroot '$root' getent passwd ptgraph >/dev/null"

@@ -44,3 +44,5 @@ ptg_test(graph_files_test SOURCES graph_files_test.cpp
 target_compile_definitions(graph_files_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The spy's rig model, reports, echo decoding and filters (no DDS); fuzzed CDR under ASan.
 ptg_test(graph_spy_reports_test SOURCES spy_reports_test.cpp DEPS ptg_spy LABELS "graph;spy;sanitize")
+ptg_test(graph_deploy_plan_test SOURCES deploy_plan_test.cpp DEPS ptg_deploy ptg_components
+         LABELS "graph;deploy;sanitize")

@@ -1,15 +1,25 @@
-# Writes the version header at build time (not configure time), so that a binary names the
-# revision it was built from: `ptgraph --version`, each host's status and the Debian package's
-# version. Rewrites OUT only when the text changes, so an unchanged tree rebuilds nothing.
+# The revision a build comes from, at build time (not configure time): PTG_GIT_DESCRIBE
+# (`git describe --always --dirty`) and PTG_PACKAGE_VERSION, the Debian package's version
+# (PROJECT_VERSION+gREVISION, "-" as "."), which `ptgraph --version`, each host's status, the
+# package and `ptgraph deploy` all name.
 #
+# As a script it writes the version header, rewriting OUT only when the text changes, so an
+# unchanged tree rebuilds nothing:
 #   cmake -DSOURCE_DIR=... -DTEMPLATE=version.hpp.in -DOUT=version.hpp
 #         -DPROJECT_VERSION=X.Y.Z -DCMAKE_BUILD_TYPE=Release -P GitVersion.cmake
+# Included (without OUT), it only sets the two variables: the package's CPack settings do.
 execute_process(COMMAND git -C ${SOURCE_DIR} describe --always --dirty
                 OUTPUT_VARIABLE PTG_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
                 ERROR_QUIET RESULT_VARIABLE git_result)
 if(NOT git_result EQUAL 0 OR PTG_GIT_DESCRIBE STREQUAL "")
   set(PTG_GIT_DESCRIBE "unknown")
+  set(PTG_PACKAGE_VERSION "${PROJECT_VERSION}")
+else()
+  string(REGEX REPLACE "[^A-Za-z0-9.+~]" "." revision "${PTG_GIT_DESCRIBE}")
+  set(PTG_PACKAGE_VERSION "${PROJECT_VERSION}+g${revision}")
 endif()
-configure_file(${TEMPLATE} ${OUT}.new @ONLY)
-file(COPY_FILE ${OUT}.new ${OUT} ONLY_IF_DIFFERENT)
-file(REMOVE ${OUT}.new)
+if(DEFINED OUT)
+  configure_file(${TEMPLATE} ${OUT}.new @ONLY)
+  file(COPY_FILE ${OUT}.new ${OUT} ONLY_IF_DIFFERENT)
+  file(REMOVE ${OUT}.new)
+endif()

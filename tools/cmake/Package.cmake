@@ -68,13 +68,9 @@ set(CPACK_PACKAGE_CONTACT "ptgraph maintainers <ptgraph@localhost>")
 # The package's version names the revision (read when cpack runs, like the binaries' header).
 set(CPACK_PROJECT_CONFIG_FILE ${PROJECT_BINARY_DIR}/CPackVersion.cmake)
 file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/CPackVersion.cmake CONTENT [[
-execute_process(COMMAND git -C "@PROJECT_SOURCE_DIR@" describe --always --dirty
-                OUTPUT_VARIABLE describe OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-string(REGEX REPLACE "[^A-Za-z0-9.+~]" "." describe "${describe}")
-if(describe STREQUAL "")
-  set(CPACK_DEBIAN_PACKAGE_VERSION "@PROJECT_VERSION@")
-else()
-  set(CPACK_DEBIAN_PACKAGE_VERSION "@PROJECT_VERSION@+g${describe}")
-endif()
+set(SOURCE_DIR "@PROJECT_SOURCE_DIR@")
+set(PROJECT_VERSION "@PROJECT_VERSION@")
+include("@PROJECT_SOURCE_DIR@/tools/cmake/GitVersion.cmake")
+set(CPACK_DEBIAN_PACKAGE_VERSION "${PTG_PACKAGE_VERSION}")
 ]] @ONLY)
 include(CPack)

@@ -12,8 +12,8 @@ add_custom_target(ptgraph_version
 # command_line.cpp (the option tables and the manual) is compiled into tests/tools too, which read
 # what each command declares.
 ptg_executable(ptgraph SOURCES main.cpp command_line.cpp graph_commands.cpp run_commands.cpp
-               spy_commands.cpp snapshot_files.cpp
-               DEPS ptg_spy ptg_cli ptg_selfcheck ptg_graph ptg_runtime ptg_process ptg_components
+               spy_commands.cpp snapshot_files.cpp deploy_commands.cpp
+               DEPS ptg_spy ptg_deploy ptg_cli ptg_selfcheck ptg_graph ptg_runtime ptg_process ptg_components
                     ptg::dep::opencv ptg_record_core)
 target_include_directories(ptgraph PRIVATE ${PTG_GENERATED_DIR})
 add_dependencies(ptgraph ptgraph_version)

@@ -39,6 +39,24 @@ constexpr const char* kPlan =
 LAN), estimated Mbit/s and route; the LAN traffic per host pair against the budget.
 Diagnostics go to stderr. --json prints the plan as JSON for scripts.)";
 
+constexpr const char* kDeploy =
+    R"(Deploys GRAPH onto the machines of the inventory (FILE: each host's address and ssh
+target) with Ansible (Debian's ansible-core), over ssh. VERB plan checks GRAPH as
+validate does and the inventory (every host of the graph in it, with an ssh target),
+collects every file the graph uses (the graph file, its includes and calibration files
+for every host; each file or folder a component reads, such as a scenario, zones or a
+cube model, for that component's host), names the release (the package's version and a
+hash of those files and the inventory), prints what goes where (--json: one object a
+host), and writes Ansible's inventory.yml and the playbooks push.yml, up.yml, down.yml,
+restart.yml, rollout.yml and logs.yml to DIR, kept for an operator to read and run by
+hand (ansible-playbook -i DIR/inventory.yml DIR/push.yml). Files are pushed into
+/var/lib/ptgraph/GRAPH/releases/RELEASE on each host, relative to the directory deploy
+runs in (as the graphs name them, for `ptgraph run`), and linked as current; the
+service is the package's ptgraph@GRAPH.service. A missing file, a file outside that
+directory, or a host without an ssh target is an error before anything is written (exit
+2). The verbs that run the playbooks (push, up, down, restart, status, rollout, logs)
+are not built yet.)";
+
 constexpr const char* kDot =
     R"(The graph as a Graphviz picture: one box per host, a node per component (yellow: not
 runnable in this build), an edge per writer -> reader labelled with the topic, its type
@@ -474,12 +492,28 @@ SpySnapshotOptions::SpySnapshotOptions()
                   .help("give up when no frame came for this long (exit 3)")
                   .default_value(10)) {}
 
+DeployOptions::DeployOptions()
+    : table({.program = kProgram,
+             .command = "deploy",
+             .operands = "GRAPH --inventory FILE plan",
+             .summary = "deploy a graph onto its machines with Ansible",
+             .description = kDeploy}),
+      inventory(table.path("--inventory", "FILE")
+                    .help("the rig's host inventory: each host's address and ssh target")),
+      out(table.path("-o", "DIR")
+              .help("where the inventory and playbooks are written")
+              .default_text("deploy-GRAPH")),
+      package(table.path("--package", "DEB")
+                  .help("the Debian package to push (tools/package); default none: the hosts "
+                        "keep the version they have")),
+      json(table.flag("--json").help("print the plan as one JSON object a host")) {}
+
 std::vector<const cli::OptionTable*> CommandLine::commands() const {
   return {&validate.table,  &plan.table,       &dot.table,          &schema.table,
           &run.table,       &status.table,     &components.table,   &selfcheck.table,
           &spy_hosts.table, &spy_topics.table, &spy_echo.table,     &spy_hz.table,
           &spy_bw.table,    &spy_check.table,  &spy_snapshot.table, &spy_record.table,
-          &spy_top.table};
+          &spy_top.table,   &deploy.table};
 }
 
 std::string manual(const CommandLine& command_line) {

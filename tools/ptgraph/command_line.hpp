@@ -164,6 +164,17 @@ struct SpySnapshotOptions {
   cli::NumberOption timeout;
 };
 
+// `ptgraph deploy GRAPH --inventory FILE VERB`: Ansible's inventory and playbooks, from the
+// graph and the inventory.
+struct DeployOptions {
+  DeployOptions();
+  cli::OptionTable table;
+  cli::PathOption inventory;
+  cli::PathOption out;
+  cli::PathOption package;
+  cli::FlagOption json;
+};
+
 // Every table of ptgraph.
 struct CommandLine {
   ProgramOptions program;
@@ -184,6 +195,7 @@ struct CommandLine {
   SpySnapshotOptions spy_snapshot;
   SpyRecordOptions spy_record;
   SpyTopOptions spy_top;
+  DeployOptions deploy;
 
   // The commands' tables in the manual's order.
   std::vector<const cli::OptionTable*> commands() const;

@@ -13,6 +13,7 @@
 #include "tools/cli/exit_codes.hpp"
 #include "tools/cli/options.hpp"
 #include "tools/ptgraph/command_line.hpp"
+#include "tools/ptgraph/deploy_commands.hpp"
 #include "tools/ptgraph/graph_commands.hpp"
 #include "tools/ptgraph/spy_commands.hpp"
 #include "tools/ptgraph/version.hpp"
@@ -98,6 +99,7 @@ int main(int argc, char** argv) {
     if (command == "schema") return dispatch(cli.schema, rest, schema_command);
     if (command == "run") return dispatch(cli.run, rest, run_command);
     if (command == "status") return dispatch(cli.status, rest, status_command);
+    if (command == "deploy") return dispatch(cli.deploy, rest, deploy_command);
     if (command == "spy") {
       if (rest.empty())
         return usage_error(

@@ -1,0 +1,11 @@
+// `ptgraph deploy`: a graph onto its machines, through the Ansible files it writes.
+#pragma once
+
+#include "tools/cli/options.hpp"
+#include "tools/ptgraph/command_line.hpp"
+
+namespace ptg::tools {
+
+int deploy_command(const DeployOptions& options, const cli::ParsedArgs& args);
+
+}  // namespace ptg::tools
