@@ -257,18 +257,6 @@ DeployPlan plan_deploy(const graph::GraphDocument& document, const graph::Resolv
 
 namespace {
 
-std::string size_text(std::uintmax_t bytes) {
-  std::ostringstream out;
-  if (bytes < 1024) {
-    out << bytes << " B";
-  } else if (bytes < 1024 * 1024) {
-    out << (bytes + 512) / 1024 << " KiB";
-  } else {
-    out << (bytes + 512 * 1024) / (1024 * 1024) << " MiB";
-  }
-  return out.str();
-}
-
 std::string json_host(const DeployPlan& plan, const HostDeploy& h) {
   namespace json = graph::json;
   std::string out =
@@ -310,10 +298,10 @@ std::string format_plan(const DeployPlan& plan, bool json) {
     for (const auto& c : h.components) out << "    " << c << "\n";
     std::uintmax_t total = 0;
     for (const auto& f : h.files) total += f.bytes;
-    out << "  files: " << h.files.size() << ", " << size_text(total) << "\n";
+    out << "  files: " << h.files.size() << ", " << files::size_text(total) << "\n";
     for (const auto& f : h.files) {
       out << "    " << f.path << (f.directory ? "/" : "") << "  (" << f.why << ", "
-          << size_text(f.bytes) << ")\n";
+          << files::size_text(f.bytes) << ")\n";
     }
     for (const auto& w : h.writes) out << "    writes " << w << "\n";
   }

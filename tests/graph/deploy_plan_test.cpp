@@ -190,6 +190,7 @@ TEST(DeployAnsible, TheInventoryHoldsThePlanAndThePlaybooksNone) {
   settings.command = "ptgraph deploy configs/graphs/lab.yaml --inventory inventory.yaml plan";
   const auto files = deploy::ansible_files(plan, settings);
   std::vector<std::string> names;
+  names.reserve(files.size());
   for (const auto& [name, text] : files) names.push_back(name);
   EXPECT_EQ(names, (std::vector<std::string>{"inventory.yml", "push.yml", "up.yml", "down.yml",
                                              "restart.yml", "rollout.yml", "logs.yml",

@@ -80,7 +80,7 @@ int deploy_command(const DeployOptions& o, const cli::ParsedArgs& args) {
     return usage_error("deploy: missing --inventory FILE (each host's address and ssh target)",
                        "deploy");
   }
-  const std::string verb = ops[1];
+  const std::string& verb = ops[1];
   if (verb != "plan") {
     const bool known = verb == "push" || verb == "up" || verb == "down" || verb == "restart" ||
                        verb == "status" || verb == "rollout" || verb == "logs";
