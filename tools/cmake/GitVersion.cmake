@@ -3,11 +3,10 @@
 # (PROJECT_VERSION+gREVISION, "-" as "."), which `ptgraph --version`, each host's status, the
 # package and `ptgraph deploy` all name.
 #
-# As a script it writes the version header, rewriting OUT only when the text changes, so an
-# unchanged tree rebuilds nothing:
+# Writes the version header, rewriting OUT only when the text changes, so that an unchanged
+# tree rebuilds nothing (the package reads its version from the header, tools/cmake/Package.cmake):
 #   cmake -DSOURCE_DIR=... -DTEMPLATE=version.hpp.in -DOUT=version.hpp
 #         -DPROJECT_VERSION=X.Y.Z -DCMAKE_BUILD_TYPE=Release -P GitVersion.cmake
-# Included (without OUT), it only sets the two variables: the package's CPack settings do.
 execute_process(COMMAND git -C ${SOURCE_DIR} describe --always --dirty
                 OUTPUT_VARIABLE PTG_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
                 ERROR_QUIET RESULT_VARIABLE git_result)
@@ -18,8 +17,6 @@ else()
   string(REGEX REPLACE "[^A-Za-z0-9.+~]" "." revision "${PTG_GIT_DESCRIBE}")
   set(PTG_PACKAGE_VERSION "${PROJECT_VERSION}+g${revision}")
 endif()
-if(DEFINED OUT)
-  configure_file(${TEMPLATE} ${OUT}.new @ONLY)
-  file(COPY_FILE ${OUT}.new ${OUT} ONLY_IF_DIFFERENT)
-  file(REMOVE ${OUT}.new)
-endif()
+configure_file(${TEMPLATE} ${OUT}.new @ONLY)
+file(COPY_FILE ${OUT}.new ${OUT} ONLY_IF_DIFFERENT)
+file(REMOVE ${OUT}.new)

@@ -65,12 +65,15 @@ set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_PACKAGE_CONTACT "ptgraph maintainers <ptgraph@localhost>")
-# The package's version names the revision (read when cpack runs, like the binaries' header).
+# The package's version is the one the binaries were built with (the version header's), read
+# when cpack runs, so that a tree changed since the build cannot rename the package.
 set(CPACK_PROJECT_CONFIG_FILE ${PROJECT_BINARY_DIR}/CPackVersion.cmake)
 file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/CPackVersion.cmake CONTENT [[
-set(SOURCE_DIR "@PROJECT_SOURCE_DIR@")
-set(PROJECT_VERSION "@PROJECT_VERSION@")
-include("@PROJECT_SOURCE_DIR@/tools/cmake/GitVersion.cmake")
-set(CPACK_DEBIAN_PACKAGE_VERSION "${PTG_PACKAGE_VERSION}")
+file(STRINGS "@PTG_GENERATED_DIR@/tools/ptgraph/version.hpp" line REGEX "kPackageVersion = ")
+string(REGEX REPLACE ".*kPackageVersion = \"([^\"]*)\".*" "\\1" version "${line}")
+if(version STREQUAL "")
+  message(FATAL_ERROR "no kPackageVersion in the version header: build ptgraph first")
+endif()
+set(CPACK_DEBIAN_PACKAGE_VERSION "${version}")
 ]] @ONLY)
 include(CPack)
