@@ -1,10 +1,10 @@
 #include "graph/check.hpp"
 
-#include <cstdint>
 #include <fstream>
 #include <iterator>
 
 #include "graph/loader/loader.hpp"
+#include "graph/model/fnv1a.hpp"
 #include "graph/validate/validator.hpp"
 
 namespace ptg::graph {
@@ -30,31 +30,17 @@ CheckedGraph check_graph_file(const std::filesystem::path& file,
 }
 
 std::string graph_files_hash(const GraphDocument& document) {
-  constexpr std::uint64_t kOffsetBasis = 14695981039346656037ULL;
-  constexpr std::uint64_t kPrime = 1099511628211ULL;
-  std::uint64_t h = kOffsetBasis;
-  const auto add = [&](std::string_view bytes) {
-    for (const char ch : bytes) {
-      h ^= static_cast<unsigned char>(ch);
-      h *= kPrime;
-    }
-  };
+  Fnv1a hash;
   std::vector<std::string> files = document.files;
   for (const auto& c : document.calibration_files) files.push_back(c.value);
   for (const auto& f : files) {
     std::ifstream in(f, std::ios::binary);
     // A file gone since it was loaded still counts, by its name: two hosts differ then.
     const std::string text = in ? std::string(std::istreambuf_iterator<char>(in), {}) : f;
-    add(text);
-    add(std::string_view("\0", 1));
+    hash.add(text);
+    hash.add(std::string_view("\0", 1));
   }
-  std::string hex(16, '0');
-  constexpr const char* kDigits = "0123456789abcdef";
-  for (int i = 15; i >= 0; --i) {
-    hex[static_cast<std::size_t>(i)] = kDigits[h & 0xFU];
-    h >>= 4U;
-  }
-  return hex;
+  return hash.hex();
 }
 
 }  // namespace ptg::graph

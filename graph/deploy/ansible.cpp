@@ -29,7 +29,8 @@ std::string inventory_yml(const DeployPlan& plan, const AnsibleSettings& setting
   out << "    ptgraph_graph_file: " << quote(plan.graph_file) << "\n";
   out << "    ptgraph_version: " << quote(plan.version) << "\n";
   out << "    ptgraph_release: " << quote(plan.release) << "\n";
-  out << "    ptgraph_root: " << quote(std::string(kStateRoot) + "/" + plan.graph) << "\n";
+  out << "    ptgraph_root: " << quote(plan.graph_root()) << "\n";
+  out << "    ptgraph_release_dir: " << quote(plan.release_dir()) << "\n";
   out << "    ptgraph_base: " << quote(settings.base) << "\n";
   out << "    ptgraph_inventory_file: " << quote(settings.inventory_file) << "\n";
   out << "    ptgraph_package: " << quote(settings.package) << "\n";
@@ -89,14 +90,14 @@ constexpr const char* kPushTasks =
       environment: { DEBIAN_FRONTEND: noninteractive }
 - name: the release directory
   ansible.builtin.file:
-    path: "{{ ptgraph_root }}/releases/{{ ptgraph_release }}"
+    path: "{{ ptgraph_release_dir }}"
     state: directory
     owner: ptgraph
     group: ptgraph
     mode: "0750"
 - name: its folders
   ansible.builtin.file:
-    path: "{{ ptgraph_root }}/releases/{{ ptgraph_release }}/{{ item | dirname }}"
+    path: "{{ ptgraph_release_dir }}/{{ item | dirname }}"
     state: directory
     owner: ptgraph
     group: ptgraph
@@ -105,7 +106,7 @@ constexpr const char* kPushTasks =
 - name: the files the graph uses here
   ansible.builtin.copy:
     src: "{{ ptgraph_base }}/{{ item }}"
-    dest: "{{ ptgraph_root }}/releases/{{ ptgraph_release }}/{{ item }}"
+    dest: "{{ ptgraph_release_dir }}/{{ item }}"
     owner: ptgraph
     group: ptgraph
     mode: "0640"
@@ -113,7 +114,7 @@ constexpr const char* kPushTasks =
 - name: the folders components read here
   ansible.builtin.copy:
     src: "{{ ptgraph_base }}/{{ item }}/"
-    dest: "{{ ptgraph_root }}/releases/{{ ptgraph_release }}/{{ item }}/"
+    dest: "{{ ptgraph_release_dir }}/{{ item }}/"
     owner: ptgraph
     group: ptgraph
     mode: "0640"
@@ -122,13 +123,13 @@ constexpr const char* kPushTasks =
 - name: the rig's inventory
   ansible.builtin.copy:
     src: "{{ ptgraph_inventory_file }}"
-    dest: "{{ ptgraph_root }}/releases/{{ ptgraph_release }}/inventory.yaml"
+    dest: "{{ ptgraph_release_dir }}/inventory.yaml"
     owner: ptgraph
     group: ptgraph
     mode: "0640"
 - name: this host's settings for the unit
   ansible.builtin.copy:
-    dest: "{{ ptgraph_root }}/releases/{{ ptgraph_release }}/host.env"
+    dest: "{{ ptgraph_release_dir }}/host.env"
     content: |
       PTGRAPH_HOST={{ ptgraph_host }}
       PTGRAPH_GRAPH={{ ptgraph_graph_file }}

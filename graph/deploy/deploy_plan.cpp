@@ -8,6 +8,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "graph/model/fnv1a.hpp"
 #include "graph/model/json.hpp"
 
 namespace ptg::deploy {
@@ -15,30 +16,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class Fnv1a {
+// Each piece ends with the byte 0xFF (never in a path or a text file), so that a byte moved
+// from one piece to the next changes the hash.
+class PieceHash {
  public:
   void add(std::string_view bytes) {
-    for (const char ch : bytes) {
-      h_ ^= static_cast<unsigned char>(ch);
-      h_ *= kPrime;
-    }
-    h_ ^= 0xFFU;  // separates one piece from the next
-    h_ *= kPrime;
+    hash_.add(bytes);
+    hash_.add("\xff");
   }
-  std::string hex() const {
-    std::string out(16, '0');
-    constexpr const char* kDigits = "0123456789abcdef";
-    std::uint64_t h = h_;
-    for (int i = 15; i >= 0; --i) {
-      out[static_cast<std::size_t>(i)] = kDigits[h & 0xFU];
-      h >>= 4U;
-    }
-    return out;
-  }
+  std::string hex() const { return hash_.hex(); }
 
  private:
-  static constexpr std::uint64_t kPrime = 1099511628211ULL;
-  std::uint64_t h_ = 14695981039346656037ULL;
+  graph::Fnv1a hash_;
 };
 
 std::string file_bytes(const fs::path& file) {
@@ -227,7 +216,7 @@ DeployPlan plan_deploy(const graph::GraphDocument& document, const graph::Resolv
     }
   }
 
-  Fnv1a hash;
+  PieceHash hash;
   std::set<std::string> hashed;
   for (const auto& host : plan.hosts) {
     for (const auto& f : host.files) {
@@ -264,8 +253,8 @@ std::string json_host(const DeployPlan& plan, const HostDeploy& h) {
       ", \"host\": " + json::quote(h.name) + ", \"master\": " + (h.master ? "true" : "false") +
       ", \"address\": " + json::quote(h.inventory.address) +
       ", \"ssh\": " + json::quote(h.inventory.ssh) +
-      ", \"unit\": " + json::quote("ptgraph@" + plan.graph + ".service") + ", \"release_dir\": " +
-      json::quote(std::string(kStateRoot) + "/" + plan.graph + "/releases/" + plan.release) +
+      ", \"unit\": " + json::quote("ptgraph@" + plan.graph + ".service") +
+      ", \"release_dir\": " + json::quote(plan.release_dir()) +
       ", \"components\": " + json::list(h.components) + ", \"files\": [";
   for (std::size_t i = 0; i < h.files.size(); ++i) {
     const auto& f = h.files[i];
@@ -287,9 +276,8 @@ std::string format_plan(const DeployPlan& plan, bool json) {
     return out.str();
   }
   out << "graph " << plan.graph << " (" << plan.graph_file << "), release " << plan.release << "\n";
-  out << "each host: " << kStateRoot << "/" << plan.graph << "/releases/" << plan.release
-      << ", linked as " << kStateRoot << "/" << plan.graph << "/current; unit ptgraph@"
-      << plan.graph << ".service\n";
+  out << "each host: " << plan.release_dir() << ", linked as " << plan.graph_root()
+      << "/current; unit ptgraph@" << plan.graph << ".service\n";
   for (const auto& h : plan.hosts) {
     out << "\n"
         << h.name << (h.master ? " (master)" : "") << "  " << h.inventory.address << "  ssh "

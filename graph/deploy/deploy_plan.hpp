@@ -18,6 +18,10 @@
 
 namespace ptg::deploy {
 
+// Where the package's unit runs graphs: kStateRoot/GRAPH holds the releases and the `current`
+// link.
+inline constexpr const char* kStateRoot = "/var/lib/ptgraph";
+
 struct DeployFile {
   std::string path;        // relative to the base directory, normalised: configs/zones/doorway.yaml
   std::string why;         // graph file, include, calibration, or COMPONENT.params.NAME
@@ -41,10 +45,10 @@ struct DeployPlan {
   std::string files_hash;  // FNV-1a over every pushed file's path and bytes, and the inventory
   std::string release;     // VERSION-HASH8: the release directory's name on every host
   std::vector<HostDeploy> hosts;  // in the graph's order, the master first
-};
 
-// The release directory of a graph on a host, and its `current` link.
-inline constexpr const char* kStateRoot = "/var/lib/ptgraph";
+  std::string graph_root() const { return std::string(kStateRoot) + "/" + graph; }
+  std::string release_dir() const { return graph_root() + "/releases/" + release; }
+};
 
 // Errors (in `diagnostics`, each with the file and line that caused it): a host of the graph
 // missing from the inventory or without its ssh target; a file a component reads that does

@@ -5,7 +5,9 @@
 
 #include <stddef.h>
 
-#include <dds/dds.h>
+/* Cyclone's descriptor, declared only: this header stays free of DDS headers (only graph/
+   talks to DDS); what reads a descriptor includes <dds/dds.h>. */
+struct dds_topic_descriptor;
 
 #ifdef __cplusplus
 extern "C" {
@@ -13,7 +15,7 @@ extern "C" {
 
 struct ptg_cyclone_type {
   const char* name;
-  const dds_topic_descriptor_t* descriptor;
+  const struct dds_topic_descriptor* descriptor;
 };
 
 extern const struct ptg_cyclone_type ptg_cyclone_catalog[];

@@ -27,6 +27,23 @@ std::string hex_of(std::string_view bytes) {
   return hex;
 }
 
+// A list as [a, b], a map as {k: a, l: b}: JSON's and YAML's flow style, which differ only in
+// how they write keys and items.
+template <class Key, class Item>
+void append_flow(std::string& out, const Value& v, Key key, Item item) {
+  const bool map = v.kind == Value::Kind::kMap;
+  out += map ? '{' : '[';
+  for (std::size_t i = 0; i < v.items.size(); ++i) {
+    if (i != 0) out += ", ";
+    if (map) {
+      key(out, v.keys[i]);
+      out += ": ";
+    }
+    item(out, v.items[i]);
+  }
+  out += map ? '}' : ']';
+}
+
 void append_json(std::string& out, const Value& v) {
   switch (v.kind) {
     case Value::Kind::kBool:
@@ -53,22 +70,8 @@ void append_json(std::string& out, const Value& v) {
              "\"}";
       break;
     case Value::Kind::kList:
-      out += '[';
-      for (std::size_t i = 0; i < v.items.size(); ++i) {
-        if (i != 0) out += ", ";
-        append_json(out, v.items[i]);
-      }
-      out += ']';
-      break;
     case Value::Kind::kMap:
-      out += '{';
-      for (std::size_t i = 0; i < v.items.size(); ++i) {
-        if (i != 0) out += ", ";
-        json_string(out, v.keys[i]);
-        out += ": ";
-        append_json(out, v.items[i]);
-      }
-      out += '}';
+      append_flow(out, v, json_string, append_json);
       break;
   }
 }
@@ -108,21 +111,9 @@ void append_yaml_inline(std::string& out, const Value& v) {
                            v.text.size());
       break;
     case Value::Kind::kList:
-      out += '[';
-      for (std::size_t i = 0; i < v.items.size(); ++i) {
-        if (i != 0) out += ", ";
-        append_yaml_inline(out, v.items[i]);
-      }
-      out += ']';
-      break;
     case Value::Kind::kMap:
-      out += '{';
-      for (std::size_t i = 0; i < v.items.size(); ++i) {
-        if (i != 0) out += ", ";
-        out += v.keys[i] + ": ";
-        append_yaml_inline(out, v.items[i]);
-      }
-      out += '}';
+      append_flow(
+          out, v, [](std::string& o, std::string_view key) { o += key; }, append_yaml_inline);
       break;
   }
 }

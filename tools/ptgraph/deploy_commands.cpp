@@ -18,12 +18,6 @@ namespace exit_status = cli::exit_status;
 
 namespace {
 
-std::string self_executable() {
-  std::error_code ec;
-  const auto p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("ptgraph") : p.string();
-}
-
 // ptgraph_VERSION_ARCH.deb, as tools/package names it: VERSION; "" for another name.
 std::string version_of_package(const fs::path& deb) {
   const std::string name = deb.filename().string();

@@ -15,18 +15,13 @@
 #include "tools/ptgraph/command_line.hpp"
 #include "tools/ptgraph/deploy_commands.hpp"
 #include "tools/ptgraph/graph_commands.hpp"
+#include "tools/ptgraph/rig_access.hpp"
 #include "tools/ptgraph/spy_commands.hpp"
 #include "tools/ptgraph/version.hpp"
 
 namespace {
 
 using ptg::tools::usage_error;
-
-std::string self_executable(const char* argv0) {
-  std::error_code ec;
-  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string(argv0) : p.string();
-}
 
 namespace exit_status = ptg::cli::exit_status;
 
@@ -36,7 +31,7 @@ int selfcheck(const ptg::tools::SelfcheckOptions& o, const ptg::cli::ParsedArgs&
     return usage_error("selfcheck: unexpected argument '" + args.operands()[0] + "'", "selfcheck");
   }
   ptg::graph::SelfCheckOptions options;
-  options.executable = self_executable(argv0);
+  options.executable = ptg::tools::self_executable(argv0);
   options.messages = static_cast<std::uint32_t>(args.value(o.messages));
   options.timeout = std::chrono::milliseconds(args.value(o.timeout_ms));
   options.domain = static_cast<std::uint32_t>(args.get(o.domain).value_or(0));

@@ -47,6 +47,10 @@ class StopSignals {
   sigset_t previous_{};
 };
 
+// This ptgraph binary (/proc/self/exe), to start it again as another process: `fallback` when
+// the link cannot be read.
+std::string self_executable(const std::string& fallback = "ptgraph");
+
 // --inventory: this host's address as the DDS interface, the other hosts' as unicast peers
 // (`self` empty: an observer, every host a peer). False, with the errors printed, when the
 // inventory is invalid or lacks a host of the graph.

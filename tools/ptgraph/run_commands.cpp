@@ -106,6 +106,12 @@ struct RunArgs {
 // --inventory: this host's address as the DDS interface, the other hosts' as unicast peers
 // (`self` empty: an observer, every host a peer). False, with the errors printed, when the
 // inventory is invalid or lacks a host of the graph.
+std::string self_executable(const std::string& fallback) {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? fallback : self.string();
+}
+
 bool apply_inventory(const std::filesystem::path& file, const graph::ResolvedGraph& g,
                      const std::string& self, std::vector<std::string>& interfaces,
                      std::vector<std::string>& peers) {
@@ -305,15 +311,13 @@ int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
     common.insert(common.end(), {"--clock", "sim", "--speed", std::to_string(a.speed)});
   }
   if (a.runnable_only) common.emplace_back("--runnable-only");
-  std::error_code ec;
-  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string self = self_executable();
   std::vector<std::pair<std::string, graph::ChildProcess>> children;
   for (const auto& host : g.hosts) {
     std::vector<std::string> args = {"run", a.file.string(), "--host", host};
     args.insert(args.end(), common.begin(), common.end());
     children.emplace_back(
-        host,
-        graph::ChildProcess({.executable = self.string(), .args = args, .output = std::nullopt}));
+        host, graph::ChildProcess({.executable = self, .args = args, .output = std::nullopt}));
     console.log(runtime::log_line("local", "started host " + host + " (pid " +
                                                std::to_string(children.back().second.pid()) + ")"));
   }

@@ -137,12 +137,15 @@ std::optional<int> open_session(const SpyOptions& o, const cli::ParsedArgs& args
   return std::nullopt;
 }
 
-std::optional<std::filesystem::path> graph_operand(const cli::ParsedArgs& args,
-                                                   const std::string& command, int& error) {
+// The verbs whose one operand is the optional GRAPH: open the session on it.
+std::optional<int> open_session_on_operand(const SpyOptions& o, const cli::ParsedArgs& args,
+                                           Session& s) {
   const auto& ops = args.operands();
-  if (ops.size() > 1) error = usage_error("unexpected argument '" + ops[1] + "'", command);
-  if (ops.empty()) return std::nullopt;
-  return std::filesystem::path(ops[0]);
+  if (ops.size() > 1) {
+    return usage_error("unexpected argument '" + ops[1] + "'", o.table.info().command);
+  }
+  const auto file = ops.empty() ? std::nullopt : std::optional(std::filesystem::path(ops[0]));
+  return open_session(o, args, file, s);
 }
 
 // Prints what `report` makes once after --wait, or every second with --watch.
@@ -163,11 +166,8 @@ int listen_and_print(Session& s, const SpyOptions& o, const cli::ParsedArgs& arg
 }  // namespace
 
 int spy_hosts_command(const SpyHostsOptions& o, const cli::ParsedArgs& args) {
-  int error = 0;
-  const auto file = graph_operand(args, o.table.info().command, error);
-  if (error != 0) return error;
   Session s;
-  if (const auto status = open_session(o, args, file, s)) return *status;
+  if (const auto status = open_session_on_operand(o, args, s)) return *status;
   s.max_offset_ms = args.value(o.max_offset);
   return listen_and_print(s, o, args, args.has(o.watch), [&] {
     const auto rows = spy::host_rows(s.context());
@@ -181,11 +181,8 @@ int spy_hosts_command(const SpyHostsOptions& o, const cli::ParsedArgs& args) {
 }
 
 int spy_topics_command(const SpyTopicsOptions& o, const cli::ParsedArgs& args) {
-  int error = 0;
-  const auto file = graph_operand(args, o.table.info().command, error);
-  if (error != 0) return error;
   Session s;
-  if (const auto status = open_session(o, args, file, s)) return *status;
+  if (const auto status = open_session_on_operand(o, args, s)) return *status;
   return listen_and_print(s, o, args, false, [&] {
     const auto rows = spy::topic_rows(s.context());
     std::cout << spy::format_topics(rows, args.has(o.common.json)) << std::flush;
@@ -213,11 +210,8 @@ int spy_hz_command(const SpyHzOptions& o, const cli::ParsedArgs& args) {
 }
 
 int spy_bw_command(const SpyBwOptions& o, const cli::ParsedArgs& args) {
-  int error = 0;
-  const auto file = graph_operand(args, o.table.info().command, error);
-  if (error != 0) return error;
   Session s;
-  if (const auto status = open_session(o, args, file, s)) return *status;
+  if (const auto status = open_session_on_operand(o, args, s)) return *status;
   return listen_and_print(s, o, args, args.has(o.watch), [&] {
     std::cout << spy::format_bandwidth(spy::bandwidth(s.context()), args.has(o.common.json))
               << std::flush;
@@ -226,11 +220,8 @@ int spy_bw_command(const SpyBwOptions& o, const cli::ParsedArgs& args) {
 }
 
 int spy_check_command(const SpyCheckOptions& o, const cli::ParsedArgs& args) {
-  int error = 0;
-  const auto file = graph_operand(args, o.table.info().command, error);
-  if (error != 0) return error;
   Session s;
-  if (const auto status = open_session(o, args, file, s)) return *status;
+  if (const auto status = open_session_on_operand(o, args, s)) return *status;
   s.max_offset_ms = args.value(o.max_offset);
   const bool watch = args.has(o.watch);
   const bool json = args.has(o.common.json);
@@ -642,11 +633,8 @@ class TerminalKeys {
 }  // namespace
 
 int spy_top_command(const SpyTopOptions& o, const cli::ParsedArgs& args) {
-  int error = 0;
-  const auto file = graph_operand(args, o.table.info().command, error);
-  if (error != 0) return error;
   Session s;
-  if (const auto status = open_session(o, args, file, s)) return *status;
+  if (const auto status = open_session_on_operand(o, args, s)) return *status;
   const std::vector<spy::TopSort> sorts = {spy::TopSort::kCpu, spy::TopSort::kRate,
                                            spy::TopSort::kLatency, spy::TopSort::kDrops,
                                            spy::TopSort::kHost};
