@@ -79,10 +79,12 @@ ptg_library(ptg_detector_hog SOURCES detector/hog_classifier.cpp
 # Each family's adapters: the contracts and the components that run them, on the family's own
 # libraries, the component API, util's shared algorithms and the message catalog.
 function(ptg_adapters family)
-  ptg_library(ptg_${family}_components SOURCES ${family}/${family}_components.cpp
-    DEPS ptg_component_api ptg_msgs ${ARGN})
+  cmake_parse_arguments(ARG "" "" "MORE_SOURCES" ${ARGN})
+  ptg_library(ptg_${family}_components
+    SOURCES ${family}/${family}_components.cpp ${ARG_MORE_SOURCES}
+    DEPS ptg_component_api ptg_msgs ${ARG_UNPARSED_ARGUMENTS})
 endfunction()
-ptg_adapters(sim ptg_sim_core ptg_sim_scenario)
+ptg_adapters(sim ptg_sim_core ptg_sim_scenario MORE_SOURCES sim/sim_truth_components.cpp)
 ptg_adapters(detector ptg_detector_core ptg_detector_hog ptg_geometry_core)
 ptg_adapters(fusion ptg_fusion_core)
 ptg_adapters(tof ptg_tof_core)
