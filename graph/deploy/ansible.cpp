@@ -20,6 +20,14 @@ std::string header(const AnsibleSettings& settings, const std::string& what) {
          "`; deploy writes it again each time it runs.\n";
 }
 
+// What a host's disk must hold for a push: its files, and the package twice (the copy push
+// keeps, and what it unpacks), with 16 MiB to spare.
+std::uintmax_t need_kb(const HostDeploy& host, const AnsibleSettings& settings) {
+  std::uintmax_t bytes = 2 * settings.package_bytes + (std::uintmax_t{16} << 20);
+  for (const auto& f : host.files) bytes += f.bytes;
+  return (bytes + 1023) / 1024;
+}
+
 std::string inventory_yml(const DeployPlan& plan, const AnsibleSettings& settings) {
   std::ostringstream out;
   out << header(settings, "The hosts of graph " + plan.graph +
@@ -35,6 +43,7 @@ std::string inventory_yml(const DeployPlan& plan, const AnsibleSettings& setting
   out << "    ptgraph_inventory_file: " << quote(settings.inventory_file) << "\n";
   out << "    ptgraph_package: " << quote(settings.package) << "\n";
   out << "    ptgraph_cli: " << quote(settings.ptgraph) << "\n";
+  out << "    ptgraph_cli_network: " << yaml_list(settings.network) << "\n";
   out << "    ptgraph_healthy_within_s: " << settings.healthy_within_s << "\n";
   out << "  children:\n    ptgraph:\n      children:\n";
   for (const bool master : {true, false}) {
@@ -55,6 +64,7 @@ std::string inventory_yml(const DeployPlan& plan, const AnsibleSettings& setting
       hosts << "              ptgraph_address: " << quote(h.inventory.address) << "\n";
       hosts << "              ptgraph_files: " << yaml_list(files) << "\n";
       hosts << "              ptgraph_dirs: " << yaml_list(dirs) << "\n";
+      hosts << "              ptgraph_need_kb: " << need_kb(h, settings) << "\n";
     }
     out << "        " << (master ? "ptgraph_master" : "ptgraph_clients") << ":\n";
     const auto text = hosts.str();
@@ -63,29 +73,91 @@ std::string inventory_yml(const DeployPlan& plan, const AnsibleSettings& setting
   return out.str();
 }
 
-// Shared by push.yml and rollout.yml.
-constexpr const char* kPushTasks =
-    R"yml(# The package (when the host has another version), then the release directory with every file
-# the graph uses on this host, then the `current` link; the release that ran is kept as
-# `previous`, so that a rollback is one link.
+// Imported first by every playbook that changes a host.
+constexpr const char* kCheckTasks =
+    R"yml(# Before anything changes on any host (the play is any_errors_fatal: one host failing a
+# check stops the playbook on every host): each host answers over ssh (facts gathered), its
+# inventory address is on one of its interfaces, it has the disk the release needs, and it
+# runs the version the plan needs (the package's when none is pushed; up and restart: the
+# pushed release too).
+- name: "the inventory's address is on one of the host's interfaces"
+  ansible.builtin.assert:
+    that: ptgraph_address in ansible_all_ipv4_addresses
+    fail_msg: >-
+      {{ ptgraph_host }}: the inventory gives the address {{ ptgraph_address }}, which is on none
+      of its interfaces ({{ ansible_all_ipv4_addresses | join(', ') or 'none found' }})
+    quiet: true
+- name: the free disk where the releases go
+  ansible.builtin.shell: >-
+    for d in {{ ptgraph_root | quote }} /var/lib/ptgraph /var/lib; do
+    if [ -d "$d" ]; then exec df -Pk "$d"; fi; done
+  register: ptgraph_df
+  changed_when: false
+- name: "enough of it: {{ ptgraph_need_kb }} KiB"
+  ansible.builtin.assert:
+    that: ptgraph_df.stdout_lines[-1].split()[3] | int >= ptgraph_need_kb | int
+    fail_msg: >-
+      {{ ptgraph_host }}: {{ ptgraph_df.stdout_lines[-1].split()[3] }} KiB free on
+      {{ ptgraph_df.stdout_lines[-1].split()[5] }}, the release needs {{ ptgraph_need_kb }} KiB
+    quiet: true
 - name: the installed version of ptgraph
   ansible.builtin.command: dpkg-query -W -f=${Version} ptgraph
   register: ptgraph_installed
   changed_when: false
   failed_when: false
+- name: "the version the plan runs: {{ ptgraph_version }}"
+  when: ptgraph_package | length == 0 or ptgraph_check_release | default(false)
+  ansible.builtin.assert:
+    that: ptgraph_installed.stdout == ptgraph_version
+    fail_msg: >-
+      {{ ptgraph_host }} has ptgraph {{ ptgraph_installed.stdout or 'not installed' }}, the plan
+      runs {{ ptgraph_version }}: push its package (ptgraph deploy ... --package DEB push)
+    quiet: true
+- name: the release that runs now
+  ansible.builtin.stat: { path: "{{ ptgraph_root }}/current" }
+  register: ptgraph_was
+- name: "the pushed release: {{ ptgraph_release }}"
+  when: ptgraph_check_release | default(false)
+  ansible.builtin.assert:
+    that: ptgraph_was.stat.lnk_target | default('') == "releases/" + ptgraph_release
+    fail_msg: >-
+      {{ ptgraph_host }} has {{ ptgraph_was.stat.lnk_target | default('no release') }} as its
+      current release, the plan's is releases/{{ ptgraph_release }}: push first
+    quiet: true
+)yml";
+
+// check.yml, imported by push, up, down, restart and rollout.
+std::string check_playbook(const AnsibleSettings& settings) {
+  return header(settings, "The checks every other playbook runs first.") +
+         R"yml(# By hand: ansible-playbook check.yml [-e ptgraph_check_release=true]
+- name: "check every host of graph {{ ptgraph_graph }} before anything changes"
+  hosts: ptgraph
+  any_errors_fatal: true
+  gather_facts: true
+  gather_subset: [min, network]
+  tasks:
+    - ansible.builtin.import_tasks: tasks/check.yml
+)yml";
+}
+
+// Shared by push.yml and rollout.yml.
+constexpr const char* kPushTasks =
+    R"yml(# The package (when the host has another version), then the release directory with every file
+# the graph uses on this host, then the `current` link; the release that ran is kept as
+# `previous`, so that a rollback is one link.
 - name: install the package
   when: ptgraph_package | length > 0 and ptgraph_installed.stdout != ptgraph_version
   block:
     - name: its folder
       ansible.builtin.file: { path: /var/cache/ptgraph, state: directory, mode: "0755" }
-    - name: copy the package
+    - name: copy the package (kept there, so that a rollback can go back to it)
       ansible.builtin.copy:
         src: "{{ ptgraph_package }}"
         dest: "/var/cache/ptgraph/{{ ptgraph_package | basename }}"
         mode: "0644"
     - name: apt-get install ./PACKAGE (its dependencies from the host's apt sources)
       ansible.builtin.command:
-        argv: [apt-get, install, -y, -q, --no-install-recommends,
+        argv: [apt-get, install, -y, -q, --no-install-recommends, --allow-downgrades,
                "/var/cache/ptgraph/{{ ptgraph_package | basename }}"]
       environment: { DEBIAN_FRONTEND: noninteractive }
 - name: the release directory
@@ -137,14 +209,11 @@ constexpr const char* kPushTasks =
     owner: ptgraph
     group: ptgraph
     mode: "0640"
-- name: the release that runs now
-  ansible.builtin.stat: { path: "{{ ptgraph_root }}/current" }
-  register: ptgraph_current
-- name: keep it as previous
-  when: ptgraph_current.stat.islnk is defined and ptgraph_current.stat.islnk and
-        ptgraph_current.stat.lnk_target != "releases/" + ptgraph_release
+- name: keep the release that ran as previous
+  when: ptgraph_was.stat.islnk | default(false) and
+        ptgraph_was.stat.lnk_target != "releases/" + ptgraph_release
   ansible.builtin.file:
-    src: "{{ ptgraph_current.stat.lnk_target }}"
+    src: "{{ ptgraph_was.stat.lnk_target }}"
     dest: "{{ ptgraph_root }}/previous"
     state: link
     force: true
@@ -157,64 +226,105 @@ constexpr const char* kPushTasks =
 )yml";
 
 // Shared by up.yml, down.yml, restart.yml and rollout.yml: ptgraph_state is started, stopped
-// or restarted.
+// or restarted; ptgraph_target the host (this one when not set: a rollback acts on others).
 constexpr const char* kServiceTasks =
-    R"yml(# The service of graph {{ ptgraph_graph }} on this host: ptgraph@GRAPH.service where systemd
-# is PID 1, else the same command under daemon(1), which restarts it when it dies.
-- name: "ptgraph@{{ ptgraph_graph }}.service {{ ptgraph_state }}"
-  when: ansible_service_mgr == "systemd"
-  ansible.builtin.systemd:
-    name: "ptgraph@{{ ptgraph_graph }}.service"
-    state: "{{ ptgraph_state }}"
-    enabled: "{{ ptgraph_state != 'stopped' }}"
-    daemon_reload: true
-- name: where systemd is not PID 1
-  when: ansible_service_mgr != "systemd"
+    R"yml(# The service of graph {{ ptgraph_graph }} on a host: ptgraph@GRAPH.service where systemd is
+# PID 1, else the same command under daemon(1), which restarts it when it dies.
+- name: "ptgraph@{{ ptgraph_graph }} {{ ptgraph_state }} on {{ ptgraph_on }}"
+  vars:
+    ptgraph_on: "{{ ptgraph_target | default(inventory_hostname) }}"
+    ptgraph_daemon: [daemon, "--name=ptgraph.{{ ptgraph_graph }}", --pidfiles=/run/ptgraph]
+  delegate_to: "{{ ptgraph_on }}"
   block:
-    - name: is it running under daemon(1)
-      ansible.builtin.command:
-        argv: [daemon, "--name=ptgraph@{{ ptgraph_graph }}", --pidfiles=/run/ptgraph, --running]
-      register: ptgraph_running
-      changed_when: false
-      failed_when: false
-    - name: stop it
-      when: ptgraph_running.rc == 0 and ptgraph_state in ["stopped", "restarted"]
-      ansible.builtin.command:
-        argv: [daemon, "--name=ptgraph@{{ ptgraph_graph }}", --pidfiles=/run/ptgraph, --stop]
-    - name: wait until it has stopped
-      when: ptgraph_running.rc == 0 and ptgraph_state in ["stopped", "restarted"]
-      ansible.builtin.command:
-        argv: [daemon, "--name=ptgraph@{{ ptgraph_graph }}", --pidfiles=/run/ptgraph, --running]
-      register: ptgraph_still
-      until: ptgraph_still.rc != 0
-      retries: 30
-      delay: 0.5
-      changed_when: false
-      failed_when: false
-    - name: start it (restarted within 10 s when it dies)
-      when: ptgraph_state == "restarted" or (ptgraph_state == "started" and ptgraph_running.rc != 0)
-      ansible.builtin.command:
-        argv: [daemon, "--name=ptgraph@{{ ptgraph_graph }}", --pidfiles=/run/ptgraph,
-               --respawn, --acceptable=10, --attempts=5, --delay=10,
-               --user=ptgraph.ptgraph, "--chdir={{ ptgraph_root }}/current",
-               "--output={{ ptgraph_root }}/ptgraph.log",
-               --, /usr/bin/ptgraph, run, "{{ ptgraph_graph_file }}",
-               --host, "{{ ptgraph_host }}", --inventory, inventory.yaml, --no-table]
+    - name: systemd
+      when: hostvars[ptgraph_on].ansible_service_mgr == "systemd"
+      ansible.builtin.systemd:
+        name: "ptgraph@{{ ptgraph_graph }}.service"
+        state: "{{ ptgraph_state }}"
+        enabled: "{{ ptgraph_state != 'stopped' }}"
+        daemon_reload: true
+    - name: where systemd is not PID 1
+      when: hostvars[ptgraph_on].ansible_service_mgr != "systemd"
+      block:
+        - name: daemon(1)'s pid files' folder (daemon runs as ptgraph too)
+          ansible.builtin.file:
+            { path: /run/ptgraph, state: directory, owner: ptgraph, group: ptgraph, mode: "0755" }
+        - name: is it running under daemon(1)
+          ansible.builtin.command: { argv: "{{ ptgraph_daemon + ['--running'] }}" }
+          register: ptgraph_running
+          changed_when: false
+          failed_when: false
+        - name: stop it
+          when: ptgraph_running.rc == 0 and ptgraph_state in ["stopped", "restarted"]
+          ansible.builtin.command: { argv: "{{ ptgraph_daemon + ['--stop'] }}" }
+        - name: wait until it has stopped
+          when: ptgraph_running.rc == 0 and ptgraph_state in ["stopped", "restarted"]
+          ansible.builtin.command: { argv: "{{ ptgraph_daemon + ['--running'] }}" }
+          register: ptgraph_still
+          until: ptgraph_still.rc != 0
+          retries: 30
+          delay: 0.5
+          changed_when: false
+          failed_when: false
+        - name: start it (restarted within 10 s when it dies)
+          when: ptgraph_state == "restarted" or
+                (ptgraph_state == "started" and ptgraph_running.rc != 0)
+          ansible.builtin.command:
+            argv: "{{ ptgraph_daemon + ['--respawn', '--acceptable=10', '--attempts=5',
+                   '--delay=10', '--user=ptgraph:ptgraph', '--chdir=' + ptgraph_root + '/current',
+                   '--output=' + ptgraph_root + '/ptgraph.log', '--', '/usr/bin/ptgraph', 'run',
+                   ptgraph_graph_file, '--host', hostvars[ptgraph_on].ptgraph_host,
+                   '--inventory', 'inventory.yaml', '--no-table'] }}"
 )yml";
 
-// `verb` the graph {{ ptgraph_graph }} on each host (of --limit).
+// A rollout's rescue, for each host it already changed (ptgraph_target): the package and the
+// release that host had before, and its service restarted on them (stopped when it had none).
+constexpr const char* kRollbackTasks =
+    R"yml(# {{ ptgraph_target }} back on what it ran before the rollout (recorded by the checks).
+- name: "{{ ptgraph_target }} back on what it ran"
+  vars:
+    ptgraph_had: "{{ hostvars[ptgraph_target].ptgraph_installed.stdout }}"
+    ptgraph_had_release: "{{ hostvars[ptgraph_target].ptgraph_was.stat.lnk_target | default('') }}"
+  delegate_to: "{{ ptgraph_target }}"
+  block:
+    - name: the package it had (the copy push kept in /var/cache/ptgraph)
+      when: ptgraph_had | length > 0 and ptgraph_had != ptgraph_version
+      ansible.builtin.shell: >-
+        apt-get install -y -q --no-install-recommends --allow-downgrades
+        /var/cache/ptgraph/ptgraph_{{ ptgraph_had | quote }}_*.deb
+      environment: { DEBIAN_FRONTEND: noninteractive }
+    - name: the release it had as current
+      when: ptgraph_had_release | length > 0
+      ansible.builtin.file:
+        src: "{{ ptgraph_had_release }}"
+        dest: "{{ ptgraph_root }}/current"
+        state: link
+        force: true
+    - name: no release, as before
+      when: ptgraph_had_release | length == 0
+      ansible.builtin.file: { path: "{{ ptgraph_root }}/current", state: absent }
+- ansible.builtin.include_tasks: service.yml
+  vars:
+    ptgraph_state: "{{ 'restarted' if ptgraph_had_release | length > 0 else 'stopped' }}"
+    ptgraph_had_release: "{{ hostvars[ptgraph_target].ptgraph_was.stat.lnk_target | default('') }}"
+)yml";
+
+// `verb` the graph {{ ptgraph_graph }} on each host (of --limit), after the checks.
 std::string service_playbook(const AnsibleSettings& settings, const std::string& state,
-                             const std::string& verb, const std::string& by_hand) {
+                             const std::string& verb, const std::string& file, bool needs_release) {
   const std::string what = verb + " {{ ptgraph_graph }} on every host";
   return header(settings, verb + " on every host (or --limit HOST).") +
-         "# By hand: ansible-playbook -i inventory.yml " + by_hand + "\n- name: " + quote(what) +
-         "\n  hosts: ptgraph\n  gather_facts: true\n  gather_subset: [min]\n"
-         "  vars: { ptgraph_state: " +
-         state + " }\n  tasks:\n    - ansible.builtin.import_tasks: tasks/service.yml\n";
+         "# By hand: ansible-playbook " + file + " [--limit HOST]\n" +
+         "- ansible.builtin.import_playbook: check.yml\n" +
+         (needs_release ? "  vars: { ptgraph_check_release: true }\n" : "") +
+         "- name: " + quote(what) +
+         "\n  hosts: ptgraph\n  gather_facts: false\n  vars: { ptgraph_state: " + state +
+         " }\n  tasks:\n    - ansible.builtin.import_tasks: tasks/service.yml\n";
 }
 
 constexpr const char* kPushPlaybook =
-    R"yml(# By hand: ansible-playbook -i inventory.yml push.yml [--limit HOST]
+    R"yml(# By hand: ansible-playbook push.yml [--limit HOST]
+- ansible.builtin.import_playbook: check.yml
 - name: "push release {{ ptgraph_release }} of graph {{ ptgraph_graph }}"
   hosts: ptgraph
   gather_facts: false
@@ -225,17 +335,18 @@ constexpr const char* kPushPlaybook =
 
 constexpr const char* kRolloutPlaybook =
     R"yml(# One host at a time, the master first: push, restart, and wait until the rig is healthy
-# again (`ptgraph spy check` on this machine: every host up, every component running) before
-# the next. A host that is not healthy within ptgraph_healthy_within_s gets its previous
-# release back and is restarted on it, and the rollout stops there: the hosts after it were
-# never touched, the ones before it run the new release.
-# By hand: ansible-playbook -i inventory.yml rollout.yml
+# again with this host on the new release (`ptgraph spy check --allow-mixed` on this machine:
+# every host up, every component running; hosts not rolled yet may run the old release)
+# before the next. When a host is not healthy within ptgraph_healthy_within_s, it and every
+# host before it go back to the package and release they ran, are restarted on them, and the
+# rollout stops: the hosts after it were never touched.
+# By hand: ansible-playbook rollout.yml
+- ansible.builtin.import_playbook: check.yml
 - name: "roll out release {{ ptgraph_release }} of graph {{ ptgraph_graph }}"
   hosts: ptgraph_master:ptgraph_clients
   serial: 1
   max_fail_percentage: 0
-  gather_facts: true
-  gather_subset: [min]
+  gather_facts: false
   tasks:
     - name: push, restart, check
       block:
@@ -246,34 +357,32 @@ constexpr const char* kRolloutPlaybook =
           delegate_to: localhost
           become: false
           ansible.builtin.command:
-            argv: ["{{ ptgraph_cli }}", spy, check, "{{ ptgraph_base }}/{{ ptgraph_graph_file }}",
-                   --inventory, "{{ ptgraph_inventory_file }}", --wait, "2"]
+            argv: "{{ [ptgraph_cli, 'spy', 'check', ptgraph_base + '/' + ptgraph_graph_file,
+                   '--inventory', ptgraph_inventory_file, '--wait', '2', '--allow-mixed']
+                   + ptgraph_cli_network }}"
           register: ptgraph_check
           until: ptgraph_check.rc == 0
           retries: "{{ (ptgraph_healthy_within_s | int / 3) | round(0, 'ceil') | int }}"
           delay: 1
           changed_when: false
       rescue:
-        - name: the previous release
-          ansible.builtin.stat: { path: "{{ ptgraph_root }}/previous" }
-          register: ptgraph_previous
-        - name: link it as current
-          when: ptgraph_previous.stat.islnk is defined and ptgraph_previous.stat.islnk
-          ansible.builtin.file:
-            src: "{{ ptgraph_previous.stat.lnk_target }}"
-            dest: "{{ ptgraph_root }}/current"
-            state: link
-            force: true
-        - ansible.builtin.include_tasks: tasks/service.yml
-          vars: { ptgraph_state: restarted }
+        - name: every host this rollout changed, back on what it ran, this one first
+          ansible.builtin.include_tasks: tasks/rollback.yml
+          loop: "{{ (ansible_play_hosts_all[:ansible_play_hosts_all.index(inventory_hostname)]
+                    + [inventory_hostname]) | reverse | list }}"
+          loop_control: { loop_var: ptgraph_target }
         - name: stop the rollout
           ansible.builtin.fail:
-            msg: "{{ ptgraph_host }} was not healthy on release {{ ptgraph_release }}: back on
-                  {{ ptgraph_previous.stat.lnk_target | default('nothing (no previous release)') }}"
+            msg: >-
+              {{ ptgraph_host }} was not healthy on release {{ ptgraph_release }}
+              ({{ ptgraph_check.stdout_lines | default(['its push or restart failed']) | last }});
+              it and the hosts before it run what they ran before
 )yml";
 
 constexpr const char* kLogsPlaybook =
-    R"yml(# By hand: ansible-playbook -i inventory.yml logs.yml --limit HOST [-e ptgraph_lines=N]
+    R"yml(# Writes logs/HOST.log beside the playbooks: the last ptgraph_lines lines of the host's
+# journal for the unit, or of daemon(1)'s log file.
+# By hand: ansible-playbook logs.yml --limit HOST [-e ptgraph_lines=N]
 - name: "the log of graph {{ ptgraph_graph }}"
   hosts: ptgraph
   gather_facts: true
@@ -293,34 +402,62 @@ constexpr const char* kLogsPlaybook =
         argv: [tail, -n, "{{ ptgraph_lines }}", "{{ ptgraph_root }}/ptgraph.log"]
       register: ptgraph_log_file
       changed_when: false
-    - name: show it
-      ansible.builtin.debug:
-        msg: "{{ (ptgraph_log_journal.stdout_lines | default([])) +
-                 (ptgraph_log_file.stdout_lines | default([])) }}"
+    - name: the folder logs/
+      delegate_to: localhost
+      become: false
+      run_once: true
+      ansible.builtin.file: { path: "{{ playbook_dir }}/logs", state: directory, mode: "0755" }
+    - name: logs/HOST.log
+      delegate_to: localhost
+      become: false
+      ansible.builtin.copy:
+        dest: "{{ playbook_dir }}/logs/{{ inventory_hostname }}.log"
+        content: "{{ ((ptgraph_log_journal.stdout_lines | default([])) +
+                      (ptgraph_log_file.stdout_lines | default([]))) | join('\n') }}\n"
+        mode: "0644"
 )yml";
+
+// Read when ansible-playbook runs in the directory, or with ANSIBLE_CONFIG (ptgraph deploy).
+constexpr const char* kAnsibleConfig =
+    R"(# Read by ansible-playbook when it runs in this directory (or with ANSIBLE_CONFIG naming it).
+[defaults]
+inventory = inventory.yml
+interpreter_python = auto_silent
+forks = 16
+retry_files_enabled = false
+
+[ssh_connection]
+pipelining = true
+)";
 
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> ansible_files(const DeployPlan& plan,
                                                                const AnsibleSettings& settings) {
   std::vector<std::pair<std::string, std::string>> files;
+  files.emplace_back("ansible.cfg",
+                     header(settings, "Ansible's settings for these playbooks.") + kAnsibleConfig);
   files.emplace_back("inventory.yml", inventory_yml(plan, settings));
+  files.emplace_back("check.yml", check_playbook(settings));
   files.emplace_back("push.yml",
                      header(settings, "Pushes the package and the graph's files.") + kPushPlaybook);
   files.emplace_back("up.yml",
-                     service_playbook(settings, "started", "start graph", "up.yml [--limit HOST]"));
-  files.emplace_back(
-      "down.yml", service_playbook(settings, "stopped", "stop graph", "down.yml [--limit HOST]"));
-  files.emplace_back("restart.yml", service_playbook(settings, "restarted", "restart graph",
-                                                     "restart.yml [--limit HOST]"));
+                     service_playbook(settings, "started", "start graph", "up.yml", true));
+  files.emplace_back("down.yml",
+                     service_playbook(settings, "stopped", "stop graph", "down.yml", false));
+  files.emplace_back("restart.yml",
+                     service_playbook(settings, "restarted", "restart graph", "restart.yml", true));
   files.emplace_back("rollout.yml", header(settings, "Rolls a release out, one host at a time.") +
                                         kRolloutPlaybook);
   files.emplace_back("logs.yml",
-                     header(settings, "Prints a host's log of the graph.") + kLogsPlaybook);
+                     header(settings, "Fetches a host's log of the graph.") + kLogsPlaybook);
+  files.emplace_back("tasks/check.yml", header(settings, "Tasks of check.yml.") + kCheckTasks);
   files.emplace_back("tasks/push.yml",
                      header(settings, "Tasks of push.yml and rollout.yml.") + kPushTasks);
   files.emplace_back("tasks/service.yml",
                      header(settings, "Tasks of up, down, restart and rollout.") + kServiceTasks);
+  files.emplace_back("tasks/rollback.yml",
+                     header(settings, "Tasks of a failed rollout.") + kRollbackTasks);
   return files;
 }
 

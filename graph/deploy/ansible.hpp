@@ -6,6 +6,7 @@
 // which restarts it when it dies.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,9 +19,11 @@ struct AnsibleSettings {
   std::string base;            // absolute: where the files are read on the control machine
   std::string inventory_file;  // absolute: the rig's inventory, pushed as inventory.yaml
   std::string package;         // absolute path of the .deb to push; "" pushes none
-  std::string ptgraph;         // the ptgraph binary on the control machine (rollout's check)
-  std::string command;         // the deploy command line that wrote the files, for the header
-  int healthy_within_s = 30;   // rollout: how long a restarted host has to be healthy
+  std::uintmax_t package_bytes = 0;
+  std::string ptgraph;               // the ptgraph binary on the control machine (rollout's check)
+  std::vector<std::string> network;  // its --interface options for the rig's LAN
+  std::string command;               // the deploy command line that wrote the files, for the header
+  int healthy_within_s = 30;         // rollout: how long a restarted host has to be healthy
 };
 
 // File name (relative to the output directory) and text, in the order they should be read.

@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>  // environ (GNU)
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <system_error>
 #include <thread>
 #include <utility>
@@ -33,7 +35,37 @@ class SpawnFileActions {
   posix_spawn_file_actions_t actions_{};
 };
 
+// This process's environment with `extra` set over it (NAME=VALUE each).
+std::vector<std::string> merged_environment(const std::vector<std::string>& extra) {
+  std::vector<std::string> merged;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const auto name = entry.substr(0, entry.find('=') + 1);
+    bool overridden = false;
+    for (const auto& x : extra) overridden = overridden || x.starts_with(name);
+    if (!overridden) merged.push_back(entry);
+  }
+  merged.insert(merged.end(), extra.begin(), extra.end());
+  return merged;
+}
+
 }  // namespace
+
+std::optional<std::filesystem::path> find_on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  const std::string folders = path != nullptr ? path : "/usr/bin:/bin";
+  std::size_t start = 0;
+  while (start <= folders.size()) {
+    const auto end = std::min(folders.find(':', start), folders.size());
+    const std::filesystem::path candidate =
+        std::filesystem::path(end > start ? folders.substr(start, end - start) : ".") / name;
+    if (::access(candidate.c_str(), X_OK) == 0 && std::filesystem::is_regular_file(candidate)) {
+      return candidate;
+    }
+    start = end + 1;
+  }
+  return std::nullopt;
+}
 
 ChildProcess::ChildProcess(const Options& options) {
   std::vector<std::string> storage{options.executable};
@@ -58,8 +90,15 @@ ChildProcess::ChildProcess(const Options& options) {
   sigemptyset(&none);
   posix_spawnattr_setsigmask(&attributes, &none);
   posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
+  std::vector<std::string> environment_storage;
+  std::vector<char*> environment;
+  if (!options.environment.empty()) {
+    environment_storage = merged_environment(options.environment);
+    for (auto& e : environment_storage) environment.push_back(e.data());
+    environment.push_back(nullptr);
+  }
   const int rc = posix_spawn(&pid_, options.executable.c_str(), actions.get(), &attributes,
-                             argv.data(), environ);
+                             argv.data(), environment.empty() ? environ : environment.data());
   posix_spawnattr_destroy(&attributes);
   if (rc != 0) {
     pid_ = -1;

@@ -1,6 +1,7 @@
 // A child process started with posix_spawn and always reaped: killed on destruction if it still
 // runs. Used by the self-check, by `ptgraph run --local` (one process per host) and by the
-// multi-process tests.
+// multi-process tests, and by `ptgraph deploy`
+// (ansible-playbook).
 #pragma once
 
 #include <sys/types.h>
@@ -13,12 +14,16 @@
 
 namespace ptg::graph {
 
+// The first NAME in PATH's folders that is an executable file; nullopt when none is.
+std::optional<std::filesystem::path> find_on_path(const std::string& name);
+
 class ChildProcess {
  public:
   struct Options {
     std::string executable;
     std::vector<std::string> args;                // without argv[0]
     std::optional<std::filesystem::path> output;  // stdout and stderr go here; else inherited
+    std::vector<std::string> environment = {};    // NAME=VALUE set on top of this process's
   };
 
   // Throws std::system_error naming the executable when it cannot be started.

@@ -93,7 +93,7 @@ std::vector<Finding> check_rig(const SpyContext& c) {
   }
   // Versions and graph files.
   for (const auto& r : host_rows(c)) {
-    if (r.differs) {
+    if (r.differs && !c.allow_mixed) {
       degraded("host " + r.host, "runs version " + r.version + ", graph files " + r.graph_hash +
                                      ": unlike the other hosts of graph " + r.graph);
     }

@@ -24,6 +24,7 @@ struct SpyContext {
   const graph::Plan* plan = nullptr;            // its plan
   std::int64_t now_ns = 0;                      // wall clock
   double max_clock_offset_ms = 33;              // one frame at 30 fps (seed 004)
+  bool allow_mixed = false;  // hosts on other versions or graph files are fine (a rollout)
   // The graph host the spy shares a machine with, when known: the status and heartbeats every
   // other host sends to the spy itself count on the links to it.
   std::string spy_host;

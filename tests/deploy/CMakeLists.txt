@@ -13,3 +13,11 @@ add_test(NAME deploy_plan_test
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy_plan_test PROPERTIES LABELS "tools;deploy" TIMEOUT 300
                      SKIP_RETURN_CODE 77)
+# `ptgraph deploy` push, up, restart, status, logs, rollout (a failing one rolled back), down
+# and its refusals, over ssh onto three network-namespace machines with roots and sshds of
+# their own (root, debootstrap and ansible-core; skipped otherwise).
+add_test(NAME deploy_ssh_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_ssh_test.sh $<TARGET_FILE:ptgraph>
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(deploy_ssh_test PROPERTIES LABELS "tools;deploy" TIMEOUT 1200
+                     SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

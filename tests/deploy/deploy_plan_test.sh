@@ -40,7 +40,8 @@ check "the master gets the zones file, not the scenario" \
   bash -c "$(declare -f section); work='$work'; section master | grep -q 'configs/zones/doorway.yaml  (counter.params.zones' && ! section master | grep -q scenarios/"
 check "every host gets the graph and its calibration" \
   bash -c "[ \$(grep -c 'configs/calibration/doorway.yaml  (calibration' '$work/plan.txt') -eq 3 ] && [ \$(grep -c 'configs/graphs/demo.yaml  (graph file' '$work/plan.txt') -eq 3 ]"
-for f in inventory.yml push.yml up.yml down.yml restart.yml rollout.yml logs.yml tasks/push.yml tasks/service.yml; do
+for f in ansible.cfg inventory.yml check.yml push.yml up.yml down.yml restart.yml rollout.yml logs.yml \
+  tasks/check.yml tasks/push.yml tasks/service.yml tasks/rollback.yml; do
   check "wrote $f" test -s "$out/$f"
 done
 "$ptgraph" deploy configs/graphs/demo.yaml --inventory "$work/inventory.yaml" -o "$out" --json plan \
@@ -77,6 +78,12 @@ expect_refusal "a graph that does not validate" 2 "is invalid" configs/invalid/d
 expect_refusal "no --inventory" 1 "missing --inventory" configs/graphs/demo.yaml plan
 expect_refusal "an unknown verb" 1 "unknown verb 'deploy'" configs/graphs/demo.yaml \
   --inventory "$work/inventory.yaml" deploy
+expect_refusal "logs without a HOST" 1 "deploy logs: missing HOST" configs/graphs/demo.yaml \
+  --inventory "$work/inventory.yaml" logs
+expect_refusal "a HOST that is not the graph's" 1 "'client9' is not a host of graph demo (its hosts: master, client1, client2)" \
+  configs/graphs/demo.yaml --inventory "$work/inventory.yaml" restart client9
+expect_refusal "a HOST for a verb that acts on every host" 1 "deploy rollout: unexpected argument 'client1'" \
+  configs/graphs/demo.yaml --inventory "$work/inventory.yaml" rollout client1
 expect_refusal "a package of another name" 1 "expected a file named ptgraph_VERSION_ARCH.deb" \
   configs/graphs/demo.yaml --inventory "$work/inventory.yaml" --package "$work/inventory.yaml" plan
 
@@ -101,7 +108,7 @@ check "ansible-inventory reads the hosts, groups and files back" \
       !hv.master.ptgraph_files.includes("configs/scenarios/doorway.yaml") &&
       hv.master.ptgraph_release.startsWith(hv.master.ptgraph_version + "-");
     if (!ok) { console.error(JSON.stringify(inv, null, 1)); process.exit(1); }' "$work/inventory.json"
-for playbook in push up down restart rollout logs; do
+for playbook in check push up down restart rollout logs; do
   check "ansible-playbook --syntax-check $playbook.yml" \
     bash -c "ansible-playbook --syntax-check -i '$out/inventory.yml' '$out/$playbook.yml' >'$work/syntax.log' 2>&1 || { cat '$work/syntax.log'; false; }"
 done

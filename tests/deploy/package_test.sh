@@ -20,8 +20,6 @@ set -euo pipefail
 build_dir=$(realpath "$1")
 source_dir=$(realpath "$2")
 cache=$build_dir/package_test
-suite=bookworm
-mirror=http://deb.debian.org/debian
 
 skip() {
   echo "package_test: SKIPPED: $*"
@@ -35,12 +33,13 @@ fail() {
 command -v debootstrap >/dev/null || skip "debootstrap not installed (tools/setup installs it)"
 command -v cpack >/dev/null || skip "cpack not found"
 
+# shellcheck source=../../tools/test_roots.sh
+source "$source_dir/tools/test_roots.sh"
+TEST_NAME=package_test
 work=$(mktemp -d /tmp/ptg_package.XXXXXX)
 root=$work/root
-mounts=()
 cleanup() {
-  local m
-  for ((i = ${#mounts[@]} - 1; i >= 0; i--)); do umount -l "${mounts[i]}" 2>/dev/null || true; done
+  root_unmount
   rm -rf --one-file-system "$work"
 }
 trap cleanup EXIT
@@ -52,39 +51,12 @@ deb=$(ls "$work"/deb/ptgraph_*.deb)
 version=$(dpkg-deb --field "$deb" Version)
 echo "package_test: $(basename "$deb"), $(du -h "$deb" | cut -f1), version $version"
 
-mkdir -p "$cache" "$root"
-if [ -f "$cache/clean_root.tar" ]; then
-  echo "package_test: clean root from $cache/clean_root.tar"
-  tar -C "$root" -xf "$cache/clean_root.tar"
-else
-  # systemd too, as on the rig's machines: the unit is verified against the root's own units.
-  echo "package_test: debootstrap --variant=minbase --include=systemd $suite (a few minutes)"
-  start=$SECONDS
-  debootstrap --variant=minbase --include=systemd --cache-dir=/var/cache/apt/archives "$suite" \
-    "$root" "$mirror" \
-    >"$work/debootstrap.log" 2>&1 || { tail -30 "$work/debootstrap.log" >&2; fail "debootstrap failed"; }
-  echo "package_test: debootstrap took $((SECONDS - start)) s"
-  # The host's apt sources (bookworm, its updates and security) and settings: the root resolves
-  # the same versions the package was built against.
-  rm -f "$root/etc/apt/sources.list"
-  cp /etc/apt/sources.list.d/*.sources "$root/etc/apt/sources.list.d/" 2>/dev/null || true
-  [ -f /etc/apt/sources.list ] && cp /etc/apt/sources.list "$root/etc/apt/"
-  cp /etc/apt/apt.conf.d/99* "$root/etc/apt/apt.conf.d/" 2>/dev/null || true
-  tar -C "$root" -cf "$cache/clean_root.tar" .
-fi
-
-bind() {
-  mkdir -p "$root$2"
-  mount "${@:3}" --bind "$1" "$root$2"
-  mounts+=("$root$2")
-}
-mount -t proc proc "$root/proc"
-mounts+=("$root/proc")
-bind /dev /dev
-bind /dev/shm /dev/shm
-bind /var/cache/apt/archives /var/cache/apt/archives
-cp /etc/resolv.conf "$root/etc/resolv.conf"
-in_root() { chroot "$root" env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root LC_ALL=C.UTF-8 "$@"; }
+clean_root_tar "$cache" "$work/debootstrap.log" || fail "debootstrap failed"
+mkdir -p "$root"
+echo "package_test: clean root from $cache/clean_root.tar"
+tar -C "$root" -xf "$cache/clean_root.tar"
+root_mounts "$root"
+in_root() { chroot_run "$root" "$@"; }
 
 cp "$deb" "$root/tmp/"
 echo "package_test: apt-get install ./$(basename "$deb")"

@@ -192,10 +192,11 @@ TEST(DeployAnsible, TheInventoryHoldsThePlanAndThePlaybooksNone) {
   std::vector<std::string> names;
   names.reserve(files.size());
   for (const auto& [name, text] : files) names.push_back(name);
-  EXPECT_EQ(names, (std::vector<std::string>{"inventory.yml", "push.yml", "up.yml", "down.yml",
-                                             "restart.yml", "rollout.yml", "logs.yml",
-                                             "tasks/push.yml", "tasks/service.yml"}));
-  const auto& inventory = files[0].second;
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "ansible.cfg", "inventory.yml", "check.yml", "push.yml", "up.yml",
+                       "down.yml", "restart.yml", "rollout.yml", "logs.yml", "tasks/check.yml",
+                       "tasks/push.yml", "tasks/service.yml", "tasks/rollback.yml"}));
+  const auto& inventory = files[1].second;
   EXPECT_NE(inventory.find("ptgraph_release: \"" + plan.release + "\""), std::string::npos);
   EXPECT_NE(inventory.find("ansible_host: \"c1\"\n              ansible_user: \"ptg\"\n"
                            "              ansible_become: true"),
@@ -207,6 +208,23 @@ TEST(DeployAnsible, TheInventoryHoldsThePlanAndThePlaybooksNone) {
             std::string::npos)
       << inventory;
   EXPECT_NE(inventory.find("ptgraph_dirs: [\"data/clouds\"]"), std::string::npos) << inventory;
+  // The disk a push needs: the host's files and twice the package, with 16 MiB to spare.
+  std::uintmax_t m1_bytes = 0;
+  for (const auto& f : plan.hosts[0].files) m1_bytes += f.bytes;
+  settings.package_bytes = 3 << 20;
+  const auto with_package = deploy::ansible_files(plan, settings)[1].second;
+  EXPECT_NE(with_package.find("ptgraph_need_kb: " +
+                              std::to_string((m1_bytes + (22u << 20) + 1023) / 1024) + "\n"),
+            std::string::npos)
+      << with_package;
+  // Every playbook that changes a host runs the checks first.
+  for (const auto& [name, text] : files) {
+    if (name == "push.yml" || name == "up.yml" || name == "down.yml" || name == "restart.yml" ||
+        name == "rollout.yml") {
+      EXPECT_NE(text.find("- ansible.builtin.import_playbook: check.yml\n"), std::string::npos)
+          << name;
+    }
+  }
   for (const auto& [name, text] : files) {
     if (name == "inventory.yml") continue;
     EXPECT_EQ(text.find(plan.release), std::string::npos) << name << " holds a value of the plan";

@@ -41,21 +41,28 @@ Diagnostics go to stderr. --json prints the plan as JSON for scripts.)";
 
 constexpr const char* kDeploy =
     R"(Deploys GRAPH onto the machines of the inventory (FILE: each host's address and ssh
-target) with Ansible (Debian's ansible-core), over ssh. VERB plan checks GRAPH as
+target) with Ansible (Debian's ansible-core), over ssh. Every VERB first checks GRAPH as
 validate does and the inventory (every host of the graph in it, with an ssh target),
 collects every file the graph uses (the graph file, its includes and calibration files
 for every host; each file or folder a component reads, such as a scenario, zones or a
 cube model, for that component's host), names the release (the package's version and a
-hash of those files and the inventory), prints what goes where (--json: one object a
-host), and writes Ansible's inventory.yml and the playbooks push.yml, up.yml, down.yml,
-restart.yml, rollout.yml and logs.yml to DIR, kept for an operator to read and run by
-hand (ansible-playbook -i DIR/inventory.yml DIR/push.yml). Files are pushed into
-/var/lib/ptgraph/GRAPH/releases/RELEASE on each host, relative to the directory deploy
-runs in (as the graphs name them, for `ptgraph run`), and linked as current; the
-service is the package's ptgraph@GRAPH.service. A missing file, a file outside that
-directory, or a host without an ssh target is an error before anything is written (exit
-2). The verbs that run the playbooks (push, up, down, restart, status, rollout, logs)
-are not built yet.)";
+hash of those files and the inventory), and writes Ansible's files to DIR, kept for an
+operator to read and run by hand (cd DIR && ansible-playbook push.yml). A missing file,
+a file outside the directory deploy runs in, or a host without an ssh target is an
+error before anything is written (exit 2).
+VERBs: plan prints what goes where (--json: one object a host). check runs the checks
+every other playbook runs first, on every host before any changes: reachable over ssh,
+the inventory address on one of its interfaces, free disk for the release, the version
+the plan needs. push installs the package (--package) where a host has another version
+and copies the host's files into /var/lib/ptgraph/GRAPH/releases/RELEASE, linked as
+current (the release before it as previous). up, down and restart start, stop and
+restart ptgraph@GRAPH.service (where systemd is not PID 1: the same command under
+daemon(1)). status is `ptgraph status GRAPH` on this machine. rollout goes one host at
+a time, the master first: push, restart, and `ptgraph spy check` until the rig is
+healthy (--healthy-within); a host that is not sends it and every host before it back
+to what they ran, and stops. logs HOST prints the last --lines of its log. push, up,
+down and restart take a HOST to act on that host only. ssh uses this user's ssh
+settings and keys (Ansible's ANSIBLE_PRIVATE_KEY_FILE and other variables apply).)";
 
 constexpr const char* kDot =
     R"(The graph as a Graphviz picture: one box per host, a node per component (yellow: not
@@ -447,7 +454,10 @@ SpyCheckOptions::SpyCheckOptions()
           table.number("--max-offset-ms", "MS", cli::NumberRange::above_up_to(0, 60000), "ms")
               .help("clock offset to the master above which a host is degraded")
               .default_value(33)),
-      watch(table.flag("--watch").help("print the verdict every second until SIGINT")) {}
+      watch(table.flag("--watch").help("print the verdict every second until SIGINT")),
+      allow_mixed(table.flag("--allow-mixed")
+                      .help("hosts on other versions or graph files than the rest are not "
+                            "degraded (a rollout in progress)")) {}
 
 SpyTopOptions::SpyTopOptions()
     : SpyOptions("top", "[GRAPH]", "a live view of hosts and components, htop-like", kSpyTop,
@@ -495,7 +505,7 @@ SpySnapshotOptions::SpySnapshotOptions()
 DeployOptions::DeployOptions()
     : table({.program = kProgram,
              .command = "deploy",
-             .operands = "GRAPH --inventory FILE plan",
+             .operands = "GRAPH --inventory FILE VERB [HOST]",
              .summary = "deploy a graph onto its machines with Ansible",
              .description = kDeploy}),
       inventory(table.path("--inventory", "FILE")
@@ -506,7 +516,19 @@ DeployOptions::DeployOptions()
       package(table.path("--package", "DEB")
                   .help("the Debian package to push (tools/package); default none: the hosts "
                         "keep the version they have")),
-      json(table.flag("--json").help("print the plan as one JSON object a host")) {}
+      interfaces(table.text("--interface", "ADDR")
+                     .help("this machine's address on the rig's LAN, for status and rollout's "
+                           "check")
+                     .default_text("every interface")
+                     .repeatable()),
+      healthy_within(
+          table.number("--healthy-within", "S", cli::NumberRange::above_up_to(0, 600), "s")
+              .help("rollout: how long a restarted host has to be healthy")
+              .default_value(30)),
+      lines(table.integer("--lines", "N", {1, 1000000})
+                .help("logs: how many of the last lines")
+                .default_value(100)),
+      json(table.flag("--json").help("plan: print the plan as one JSON object a host")) {}
 
 std::vector<const cli::OptionTable*> CommandLine::commands() const {
   return {&validate.table,  &plan.table,       &dot.table,          &schema.table,

@@ -139,6 +139,7 @@ struct SpyCheckOptions : SpyOptions {
   SpyCheckOptions();
   cli::NumberOption max_offset;
   cli::FlagOption watch;
+  cli::FlagOption allow_mixed;
 };
 
 struct SpyTopOptions : SpyOptions {
@@ -172,6 +173,9 @@ struct DeployOptions {
   cli::PathOption inventory;
   cli::PathOption out;
   cli::PathOption package;
+  cli::TextOption interfaces;
+  cli::NumberOption healthy_within;
+  cli::IntegerOption lines;
   cli::FlagOption json;
 };
 

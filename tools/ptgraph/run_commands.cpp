@@ -277,7 +277,8 @@ int run_host(const RunArgs& a, const graph::ResolvedGraph& g) {
   // A component that ended failed (it could not start, or failed past its restarts) makes the
   // run a failure, so that scripts notice: exit 3, with the names.
   std::string failed;
-  for (const auto& c : host->status().components()) {
+  const auto final_status = host->status();  // a copy: the loop must not outlive it
+  for (const auto& c : final_status.components()) {
     if (c.state() == msg::COMPONENT_FAILED)
       failed += (failed.empty() ? "" : ", ") + std::string(c.name().c_str());
   }

@@ -47,6 +47,7 @@ struct Session {
   spy::RigView view;
   std::unique_ptr<spy::DomainWatch> watch;
   double max_offset_ms = 33;
+  bool allow_mixed = false;
   std::vector<std::string> interfaces;  // the spy's own, as given
 
   spy::SpyContext context() const {
@@ -58,6 +59,7 @@ struct Session {
     }
     c.now_ns = runtime::wall_now_ns();
     c.max_clock_offset_ms = max_offset_ms;
+    c.allow_mixed = allow_mixed;
     // The host whose machine has the spy's interface address.
     for (const auto& [key, rec] : view.hosts()) {
       if (!rec.status || interfaces.empty()) continue;
@@ -223,6 +225,7 @@ int spy_check_command(const SpyCheckOptions& o, const cli::ParsedArgs& args) {
   Session s;
   if (const auto status = open_session_on_operand(o, args, s)) return *status;
   s.max_offset_ms = args.value(o.max_offset);
+  s.allow_mixed = args.has(o.allow_mixed);
   const bool watch = args.has(o.watch);
   const bool json = args.has(o.common.json);
   const StopSignals signals;

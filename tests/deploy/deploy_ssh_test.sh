@@ -1,0 +1,256 @@
+#!/usr/bin/env bash
+# `ptgraph deploy` over ssh onto three machines: network namespaces on one bridge, each with a
+# Debian 12 root of its own (an overlay over tools/test_roots.sh's host root) and its own sshd,
+# reached by Ansible with a key made for the test. This machine is the operator's: it runs
+# deploy, Ansible and `ptgraph spy check` on the bridge's address.
+#  - refusals, each stopping before anything changes on any host (no package, no release, no
+#    state directory anywhere afterwards): a wrong ssh key, no package on hosts that have none,
+#    a full disk, an unreachable host, an inventory address that is not the host's;
+#  - push installs the package with apt-get and puts each host's files into its release;
+#  - up starts the graph (the machines' PID 1 is sshd, not systemd: the playbook takes the
+#    daemon(1) path, and the unit itself is verified by package_test), the rig is healthy;
+#    up again changes nothing; a SIGKILLed host process is restarted by daemon(1);
+#  - logs prints a host's log; restart HOST restarts that host only; status as ptgraph status;
+#  - up refuses a version the hosts do not have;
+#  - a rollout whose release breaks client1 sends client1 and the master back to the package
+#    and release they ran and never touches client2; a good rollout upgrades every host;
+#  - down stops every host.
+# Each step's seconds are printed.
+#
+#   deploy_ssh_test.sh PTGRAPH SOURCE_DIR BUILD_DIR
+#
+# Exits 77 (skipped, with the reason) when not root or without a tool it needs.
+set -euo pipefail
+
+ptgraph=$(realpath "$1")
+source_dir=$(realpath "$2")
+build_dir=$(realpath "$3")
+TEST_NAME=deploy_ssh_test
+
+skip() {
+  echo "deploy_ssh_test: SKIPPED: $*"
+  exit 77
+}
+[ "$(id -u)" -eq 0 ] || skip "needs root (network namespaces, chroot, mounts)"
+for tool in ip ssh ssh-keygen ansible-playbook debootstrap cpack unshare nsenter; do
+  command -v "$tool" >/dev/null || skip "'$tool' not found (bash tools/setup installs it)"
+done
+
+# shellcheck source=../../tools/test_roots.sh
+source "$source_dir/tools/test_roots.sh"
+# shellcheck source=../../tools/netns_lan.sh
+source "$source_dir/tools/netns_lan.sh"
+
+work=$(mktemp -d /tmp/ptg_deploy.XXXXXX)
+cleanup() {
+  cd /
+  lan_down
+  rm -rf --one-file-system "$work"
+}
+trap cleanup EXIT
+trap 'exit 143' TERM INT
+
+say() { echo "deploy_ssh_test: $*"; }
+status=0
+check() {
+  local what=$1
+  shift
+  if "$@"; then say "ok: $what"; else say "FAILED: $what" >&2; status=1; fi
+}
+fail() {
+  say "FAILED: $*" >&2
+  for f in "$work"/*.log "$work"/host_*/root/var/lib/ptgraph/demo/ptgraph.log; do
+    [ -f "$f" ] && { echo "--- $f" >&2; tail -25 "$f" >&2; }
+  done
+  exit 1
+}
+
+# The package, and the same package as a later version (its control file's Version changed):
+# an upgrade and a rollback to go back from.
+say "building the package"
+cpack --config "$build_dir/CPackConfig.cmake" -B "$work/deb" >"$work/cpack.log" 2>&1 ||
+  fail "cpack failed"
+deb=$(ls "$work"/deb/ptgraph_*.deb)
+version=$(dpkg-deb --field "$deb" Version)
+version2=$version.r2
+dpkg-deb -R "$deb" "$work/deb2_tree"
+sed -i "s/^Version: .*/Version: $version2/" "$work/deb2_tree/DEBIAN/control"
+deb2=$work/deb/ptgraph_${version2}_amd64.deb
+dpkg-deb --root-owner-group -b "$work/deb2_tree" "$deb2" >/dev/null
+rm -rf "$work/deb2_tree"
+say "packages $version and $version2"
+
+host_base_root "$build_dir/package_test" "$deb" "$work/base.log" || fail "the hosts' root"
+lan_up "$$" 3 "$build_dir/package_test/host_base"
+for i in 0 1 2; do lan_boot "$i" || fail "machine $i does not boot"; done
+lan_ansible_env
+names=(master client1 client2)
+say "machines ${LAN_ADDR[*]} answer over ssh; this machine is $LAN_SELF"
+
+# The rig's folder on the operator's machine: the shipped configs and an inventory.
+rig=$work/rig
+mkdir -p "$rig"
+cp -r "$source_dir/configs" "$rig/configs"
+rm -rf "$rig/configs/invalid"
+cd "$rig"
+write_inventory() { # [ADDRESS_OF_CLIENT2]
+  {
+    echo "hosts:"
+    for i in 0 1 2; do
+      local address=${LAN_ADDR[i]}
+      [ "$i" -eq 2 ] && [ -n "${1:-}" ] && address=$1
+      echo "  ${names[i]}: { address: $address, ssh: root@${LAN_ADDR[i]} }"
+    done
+  } >inventory.yaml
+}
+write_inventory
+graph=configs/graphs/demo.yaml
+deploy() { "$ptgraph" deploy "$graph" --inventory inventory.yaml --interface "$LAN_SELF" "$@"; }
+spy_check() { "$ptgraph" spy check "$graph" --inventory inventory.yaml --interface "$LAN_SELF" "$@"; }
+
+# deploy VERB... expecting exit EXPECTED and TEXT in its output; its output in $work/LOG.log.
+expect() { # LOG EXPECTED TEXT ARGS...
+  local log=$work/$1.log expected=$2 text=$3 rc=0 start=$SECONDS
+  shift 3
+  deploy "$@" >"$log" 2>&1 || rc=$?
+  if [ "$rc" -ne "$expected" ]; then
+    tail -40 "$log" >&2
+    fail "deploy $* exited $rc, expected $expected"
+  fi
+  grep -q -- "$text" "$log" || { tail -40 "$log" >&2; fail "deploy $*: no '$text' in its output"; }
+  say "deploy $* -> exit $rc in $((SECONDS - start)) s"
+}
+# Nothing of ptgraph on machine I: no package, no state directory.
+untouched() {
+  ! lan_in "$1" dpkg-query -W ptgraph >/dev/null 2>&1 && ! lan_in "$1" test -e /var/lib/ptgraph
+}
+all_untouched() { untouched 0 && untouched 1 && untouched 2; }
+# Seconds until spy check exits with STATUS, at most LIMIT; fails the test after that.
+wait_check() { # STATUS LIMIT WHAT
+  local start=$SECONDS rc
+  while :; do
+    rc=0
+    spy_check --wait 2 >"$work/check.log" 2>&1 || rc=$?
+    if [ "$rc" -eq "$1" ]; then say "spy check: exit $rc ($3) after $((SECONDS - start)) s"; return 0; fi
+    [ $((SECONDS - start)) -lt "$2" ] || { cat "$work/check.log" >&2; fail "spy check: not exit $1 ($3) within $2 s"; }
+  done
+}
+# daemon(1) names its client "ptgraph.demo: /usr/bin/ptgraph run ...".
+host_pid() { lan_in "$1" pgrep -u ptgraph -f "^ptgraph.demo: /usr/bin/ptgraph run" || true; }
+current_of() { lan_in "$1" readlink /var/lib/ptgraph/demo/current || true; }
+installed_of() { lan_in "$1" dpkg-query -W -f='${Version}' ptgraph 2>/dev/null || true; }
+
+expect plan 0 "release" plan
+release=$(deploy plan --json | sed -n 's/.*"release": "\([^"]*\)".*/\1/p' | head -1)
+say "release $release"
+
+# ---- Refusals: each stops before anything changes on any host.
+ssh-keygen -q -t ed25519 -N '' -f "$work/other_key"
+ANSIBLE_PRIVATE_KEY_FILE=$work/other_key expect wrong_key 3 "Permission denied" --package "$deb" push
+say "its report: $(grep -o 'master.: UNREACHABLE.*Permission denied[^.]*' "$work/wrong_key.log" | head -1)"
+check "a wrong ssh key: every host unreachable, nothing changed" all_untouched
+expect no_package 3 "has ptgraph not installed, the plan runs $version" push
+check "no --package where none is installed: refused, nothing changed" all_untouched
+lan_in 2 mkdir -p /var/lib/ptgraph
+lan_in 2 mount -t tmpfs -o size=64k full /var/lib/ptgraph
+expect full_disk 3 "client2: .* KiB free on /var/lib/ptgraph, the release needs" --package "$deb" push
+lan_in 2 umount /var/lib/ptgraph
+lan_in 2 rmdir /var/lib/ptgraph
+say "its report: $(grep -o 'client2: [0-9]* KiB free[^"]*' "$work/full_disk.log" | head -1)"
+check "a full disk on client2: refused, nothing changed" all_untouched
+lan_halt 1
+expect unreachable 3 "client1.*UNREACHABLE" --package "$deb" push
+check "client1 powered off: refused, nothing changed on master and client2" \
+  eval 'untouched 0 && untouched 2'
+lan_boot 1 || fail "machine 1 does not boot again"
+write_inventory 10.234.0.99
+expect wrong_address 3 "the inventory gives the address 10.234.0.99, which is on none of its interfaces" \
+  --package "$deb" push
+write_inventory
+check "an inventory address that is not the host's: refused, nothing changed" all_untouched
+
+# ---- push, up.
+expect push 0 "failed=0" --package "$deb" push
+for i in 0 1 2; do
+  check "${names[i]}: package $version installed" [ "$(installed_of "$i")" = "$version" ]
+  check "${names[i]}: current is releases/$release" [ "$(current_of "$i")" = "releases/$release" ]
+  check "${names[i]}: its graph, calibration, inventory and host.env, owned by ptgraph" \
+    lan_in "$i" sh -c "cd /var/lib/ptgraph/demo/current &&
+      [ \"\$(stat -c %U:%a configs/graphs/demo.yaml)\" = ptgraph:640 ] &&
+      test -f configs/calibration/doorway.yaml && test -f inventory.yaml &&
+      grep -qx PTGRAPH_HOST=${names[i]} host.env"
+done
+check "the scenario on the clients only, the zones on the master only" \
+  bash -c "! [ -e '${LAN_ROOT[0]}/var/lib/ptgraph/demo/current/configs/scenarios/doorway.yaml' ] &&
+           [ -f '${LAN_ROOT[1]}/var/lib/ptgraph/demo/current/configs/scenarios/doorway.yaml' ] &&
+           [ -f '${LAN_ROOT[0]}/var/lib/ptgraph/demo/current/configs/zones/doorway.yaml' ] &&
+           ! [ -e '${LAN_ROOT[2]}/var/lib/ptgraph/demo/current/configs/zones/doorway.yaml' ]"
+say "the machines' PID 1 is $(lan_in 0 cat /proc/1/comm), not systemd: up takes the daemon(1) path"
+
+expect up 0 "failed=0" up
+wait_check 0 30 "healthy after up"
+declare -a pid
+for i in 0 1 2; do
+  pid[i]=$(host_pid "$i")
+  check "${names[i]}: ptgraph run --host ${names[i]} runs as user ptgraph (pid ${pid[i]})" \
+    eval "[ -n '${pid[i]}' ] && lan_in $i ps -o args= -p '${pid[i]}' | grep -q -- '--host ${names[i]}'"
+done
+expect up_again 0 "failed=0" up
+check "up again restarts nothing" \
+  eval '[ "$(host_pid 0) $(host_pid 1) $(host_pid 2)" = "${pid[0]} ${pid[1]} ${pid[2]}" ]'
+expect status 0 "client2" status
+
+# ---- daemon(1) restarts a killed host process.
+sleep 11 # past daemon's --acceptable=10: a death after that is restarted at once
+lan_in 1 kill -KILL "${pid[1]}"
+start=$SECONDS
+while [ -z "$(host_pid 1)" ] || [ "$(host_pid 1)" = "${pid[1]}" ]; do
+  [ $((SECONDS - start)) -lt 20 ] || fail "client1 was not restarted after SIGKILL"
+  sleep 0.2
+done
+say "client1 restarted by daemon(1) $((SECONDS - start)) s after SIGKILL (pid $(host_pid 1))"
+wait_check 0 30 "healthy after client1's restart"
+
+expect logs 0 "client1: started" logs client1
+before0=$(host_pid 0)
+before2=$(host_pid 2)
+expect restart 0 "failed=0" restart client2
+check "restart client2 restarts client2 only" \
+  eval '[ "$(host_pid 0)" = "$before0" ] && [ -n "$(host_pid 2)" ] && [ "$(host_pid 2)" != "$before2" ]'
+wait_check 0 30 "healthy after restart client2"
+
+expect up_unpushed 3 "has ptgraph $version, the plan runs $version2" --package "$deb2" up
+
+# ---- A rollout that breaks client1: the master and client1 go back, client2 is not touched.
+cp configs/scenarios/doorway.yaml "$work/doorway.yaml"
+printf 'people: [ { id: 1, path: nonsense } ]\n' >configs/scenarios/doorway.yaml
+broken=$(deploy --package "$deb2" plan --json | sed -n 's/.*"release": "\([^"]*\)".*/\1/p' | head -1)
+expect rollout_broken 3 "client1 was not healthy on release $broken" \
+  --package "$deb2" --healthy-within 15 rollout
+say "its report: $(grep -o 'client1 was not healthy[^"]*' "$work/rollout_broken.log" | head -1)"
+for i in 0 1 2; do
+  check "${names[i]}: back on package $version and releases/$release" \
+    eval '[ "$(installed_of $i)" = "$version" ] && [ "$(current_of $i)" = "releases/$release" ]'
+done
+check "client2 was never touched: no release $broken there" \
+  bash -c "! [ -e '${LAN_ROOT[2]}/var/lib/ptgraph/demo/releases/$broken' ] &&
+           [ -e '${LAN_ROOT[0]}/var/lib/ptgraph/demo/releases/$broken' ]"
+wait_check 0 30 "healthy after the failed rollout"
+
+# ---- A good rollout.
+cp "$work/doorway.yaml" configs/scenarios/doorway.yaml
+good=$(deploy --package "$deb2" plan --json | sed -n 's/.*"release": "\([^"]*\)".*/\1/p' | head -1)
+expect rollout 0 "failed=0" --package "$deb2" rollout
+for i in 0 1 2; do
+  check "${names[i]}: on package $version2, releases/$good, previous releases/$release" \
+    eval '[ "$(installed_of $i)" = "$version2" ] && [ "$(current_of $i)" = "releases/$good" ] &&
+          [ "$(lan_in $i readlink /var/lib/ptgraph/demo/previous)" = "releases/$release" ]'
+done
+wait_check 0 30 "healthy after the rollout"
+
+expect down 0 "failed=0" --package "$deb2" down
+check "down: no ptgraph runs on any host" eval '[ -z "$(host_pid 0)$(host_pid 1)$(host_pid 2)" ]'
+wait_check 4 20 "broken: every host down"
+
+[ "$status" -eq 0 ] && say "passed"
+exit "$status"
