@@ -65,6 +65,7 @@ std::string inventory_yml(const DeployPlan& plan, const AnsibleSettings& setting
       hosts << "              ptgraph_files: " << yaml_list(files) << "\n";
       hosts << "              ptgraph_dirs: " << yaml_list(dirs) << "\n";
       hosts << "              ptgraph_need_kb: " << need_kb(h, settings) << "\n";
+      hosts << "              ptgraph_chrony_conf: " << quote(chrony_conf(plan, h)) << "\n";
     }
     out << "        " << (master ? "ptgraph_master" : "ptgraph_clients") << ":\n";
     const auto text = hosts.str();
@@ -223,6 +224,62 @@ constexpr const char* kPushTasks =
     dest: "{{ ptgraph_root }}/current"
     state: link
     force: true
+# The rig's time: chrony, the master serving the clients (or every host following the
+# inventory's ntp server), as ptgraph_chrony_conf says for this host.
+- name: is chrony installed
+  ansible.builtin.stat: { path: /usr/sbin/chronyd }
+  register: ptgraph_chronyd
+- name: chrony is not installed
+  when: not ptgraph_chronyd.stat.exists
+  ansible.builtin.debug:
+    msg: >-
+      {{ ptgraph_host }}: chrony is not installed (apt-get install chrony): its clock is not
+      kept with the rig's, and `ptgraph run` warns when it drifts
+- name: chrony for the rig
+  when: ptgraph_chronyd.stat.exists
+  block:
+    - name: /etc/chrony/conf.d/ptgraph.conf
+      ansible.builtin.copy:
+        dest: /etc/chrony/conf.d/ptgraph.conf
+        content: "{{ ptgraph_chrony_conf }}"
+        mode: "0644"
+      register: ptgraph_chrony_written
+    - name: chrony.service restarted on it
+      when: ansible_service_mgr == "systemd" and ptgraph_chrony_written.changed
+      ansible.builtin.systemd: { name: chrony.service, state: restarted, enabled: true }
+    # Where systemd is not PID 1 (a container, the tests' machines) the clock belongs to the
+    # machine's host: chronyd runs under daemon(1) with -x, serving and measuring time without
+    # setting the clock.
+    - name: where systemd is not PID 1
+      when: ansible_service_mgr != "systemd"
+      vars:
+        ptgraph_chrony_daemon: [daemon, --name=chronyd, --pidfiles=/run/ptgraph]
+      block:
+        - name: daemon(1)'s pid files' folder
+          ansible.builtin.file:
+            { path: /run/ptgraph, state: directory, owner: ptgraph, group: ptgraph, mode: "0755" }
+        - name: is chronyd running under daemon(1)
+          ansible.builtin.command: { argv: "{{ ptgraph_chrony_daemon + ['--running'] }}" }
+          register: ptgraph_chrony_running
+          changed_when: false
+          failed_when: false
+        - name: stop it for the new configuration
+          when: ptgraph_chrony_running.rc == 0 and ptgraph_chrony_written.changed
+          ansible.builtin.command: { argv: "{{ ptgraph_chrony_daemon + ['--stop'] }}" }
+        - name: wait until it has stopped
+          when: ptgraph_chrony_running.rc == 0 and ptgraph_chrony_written.changed
+          ansible.builtin.command: { argv: "{{ ptgraph_chrony_daemon + ['--running'] }}" }
+          register: ptgraph_chrony_still
+          until: ptgraph_chrony_still.rc != 0
+          retries: 30
+          delay: 0.5
+          changed_when: false
+          failed_when: false
+        - name: start chronyd -d -x
+          when: ptgraph_chrony_running.rc != 0 or ptgraph_chrony_written.changed
+          ansible.builtin.command:
+            argv: "{{ ptgraph_chrony_daemon + ['--respawn', '--', '/usr/sbin/chronyd', '-d',
+                   '-x'] }}"
 )yml";
 
 // Shared by up.yml, down.yml, restart.yml and rollout.yml: ptgraph_state is started, stopped

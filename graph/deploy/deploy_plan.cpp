@@ -170,9 +170,9 @@ DeployPlan plan_deploy(const graph::GraphDocument& document, const graph::Resolv
     HostDeploy host;
     host.name = graph.hosts[i];
     host.master = i == 0;
-    const auto entry = inventory.find(host.name);
+    const auto entry = inventory.hosts.find(host.name);
     const graph::SourceLocation inventory_where{inventory_file.string(), 0, 0};
-    if (entry == inventory.end()) {
+    if (entry == inventory.hosts.end()) {
       diagnostics.error(
           inventory_where, "hosts." + host.name,
           "host '" + host.name + "' of graph '" + graph.name + "' is not in the inventory",
@@ -241,7 +241,28 @@ DeployPlan plan_deploy(const graph::GraphDocument& document, const graph::Resolv
   hash.add(version);
   plan.files_hash = hash.hex();
   plan.release = version + "-" + plan.files_hash.substr(0, 8);
+  plan.ntp = inventory.ntp;
   return plan;
+}
+
+std::string time_role(const DeployPlan& plan, const HostDeploy& host) {
+  if (!plan.ntp.empty()) return "follows " + plan.ntp;
+  if (host.master) return "serves the clients";
+  return "follows " + plan.hosts.front().inventory.address + " (" + plan.hosts.front().name + ")";
+}
+
+std::string chrony_conf(const DeployPlan& plan, const HostDeploy& host) {
+  std::string out = "# Written by ptgraph deploy for graph " + plan.graph + ": " + host.name + " " +
+                    time_role(plan, host) + ".\n";
+  if (!plan.ntp.empty()) return out + "server " + plan.ntp + " iburst prefer\n";
+  if (host.master) {
+    for (const auto& h : plan.hosts) {
+      if (!h.master) out += "allow " + h.inventory.address + "\n";
+    }
+    return out + "local stratum 10\n";
+  }
+  return out + "server " + plan.hosts.front().inventory.address +
+         " iburst prefer minpoll 4 maxpoll 6\n";
 }
 
 namespace {
@@ -255,6 +276,7 @@ std::string json_host(const DeployPlan& plan, const HostDeploy& h) {
       ", \"ssh\": " + json::quote(h.inventory.ssh) +
       ", \"unit\": " + json::quote("ptgraph@" + plan.graph + ".service") +
       ", \"release_dir\": " + json::quote(plan.release_dir()) +
+      ", \"time\": " + json::quote(time_role(plan, h)) +
       ", \"components\": " + json::list(h.components) + ", \"files\": [";
   for (std::size_t i = 0; i < h.files.size(); ++i) {
     const auto& f = h.files[i];
@@ -282,6 +304,7 @@ std::string format_plan(const DeployPlan& plan, bool json) {
     out << "\n"
         << h.name << (h.master ? " (master)" : "") << "  " << h.inventory.address << "  ssh "
         << (h.inventory.ssh.empty() ? "-" : h.inventory.ssh) << "\n";
+    out << "  time: " << time_role(plan, h) << " (chrony)\n";
     out << "  components: " << h.components.size() << "\n";
     for (const auto& c : h.components) out << "    " << c << "\n";
     std::uintmax_t total = 0;

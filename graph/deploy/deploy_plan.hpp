@@ -44,6 +44,7 @@ struct DeployPlan {
   std::string version;     // the package's version
   std::string files_hash;  // FNV-1a over every pushed file's path and bytes, and the inventory
   std::string release;     // VERSION-HASH8: the release directory's name on every host
+  std::string ntp;         // the inventory's NTP server; "" when the master serves the time
   std::vector<HostDeploy> hosts;  // in the graph's order, the master first
 
   std::string graph_root() const { return std::string(kStateRoot) + "/" + graph; }
@@ -67,6 +68,13 @@ struct SshTarget {
   std::string host;
 };
 SshTarget parse_ssh_target(const std::string& ssh);
+
+// What `host` gets as /etc/chrony/conf.d/ptgraph.conf: without an NTP server in the inventory
+// the master serves the clients (`allow` each, `local stratum 10`, so that it serves before it
+// is synchronised itself) and every client follows it; with one, every host follows it.
+std::string chrony_conf(const DeployPlan& plan, const HostDeploy& host);
+// "serves the clients" or "follows ADDRESS".
+std::string time_role(const DeployPlan& plan, const HostDeploy& host);
 
 // The plan as the table `ptgraph deploy ... plan` prints, or one JSON object a host.
 std::string format_plan(const DeployPlan& plan, bool json);

@@ -29,6 +29,18 @@ Inventory load_inventory_file(const std::filesystem::path& file, Diagnostics& di
     return {};
   }
   Inventory inventory;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    if (key == "hosts") continue;
+    if (key == "ntp" && kv.second.IsScalar() && !kv.second.Scalar().empty()) {
+      inventory.ntp = kv.second.Scalar();
+    } else if (key == "ntp") {
+      diagnostics.error(at(kv.second.Mark()), "ntp",
+                        "expected the NTP server's address or name (ntp: 192.168.1.1)");
+    } else {
+      diagnostics.error(at(kv.first.Mark()), key, "unknown key", "expected hosts or ntp");
+    }
+  }
   for (const auto& kv : root["hosts"]) {
     const std::string host = kv.first.Scalar();
     const std::string key = "hosts." + host;
@@ -60,7 +72,7 @@ Inventory load_inventory_file(const std::filesystem::path& file, Diagnostics& di
       diagnostics.error(h.where, key + ".address", "missing: every host needs its IPv4 address");
       ok = false;
     }
-    if (ok) inventory.emplace(host, h);
+    if (ok) inventory.hosts.emplace(host, h);
   }
   return inventory;
 }

@@ -4,6 +4,7 @@
 //   hosts:
 //     master:  { address: 192.168.1.10 }
 //     client1: { address: 192.168.1.21, ssh: ptg@client1 }
+//   ntp: 192.168.1.1     # optional: the time server every host follows; else the master serves
 //
 // `ptgraph run FILE --host NAME --inventory deploy/inventory.yaml` binds DDS to NAME's address
 // and discovers the other hosts by unicast at theirs. Every error names its line and column.
@@ -23,7 +24,10 @@ struct InventoryHost {
   SourceLocation where;
 };
 
-using Inventory = std::map<std::string, InventoryHost>;
+struct Inventory {
+  std::map<std::string, InventoryHost> hosts;
+  std::string ntp;  // the rig's NTP server (IPv4 or name); "" when the master serves the time
+};
 
 Inventory load_inventory_file(const std::filesystem::path& file, Diagnostics& diagnostics);
 

@@ -454,7 +454,9 @@ class FileLoader {
   }
 
   void read_lan(const YAML::Node& node) {
-    if (!expect_map(node, "lan", "LAN settings (budget_mbps:, forbid:)")) return;
+    if (!expect_map(node, "lan", "LAN settings (budget_mbps:, forbid:, max_clock_offset_ms:)")) {
+      return;
+    }
     for (const auto& kv : node) {
       const std::string key = scalar_key(kv.first);
       if (key == "budget_mbps") {
@@ -472,6 +474,21 @@ class FileLoader {
             }
           }
         }
+      } else if (key == "max_clock_offset_ms") {
+        if (const auto v = number(kv.second, "lan.max_clock_offset_ms")) {
+          if (*v <= 0) {
+            diags_.error(at(kv.second.Mark()), "lan.max_clock_offset_ms",
+                         "the clock offset limit must be more than 0 ms");
+          } else if (agrees(doc_.lan_max_clock_offset_ms, *v, at(kv.second.Mark()),
+                            "lan.max_clock_offset_ms", kv.second.Scalar() + " ms",
+                            doc_.lan_max_clock_offset_ms
+                                ? number_text(doc_.lan_max_clock_offset_ms->value) + " ms"
+                                : "")) {
+            if (!doc_.lan_max_clock_offset_ms) {
+              doc_.lan_max_clock_offset_ms = Located<double>{*v, at(kv.second.Mark())};
+            }
+          }
+        }
       } else if (key == "forbid") {
         std::vector<Located<std::string>> types;
         for (const auto& item : list_or_single(kv.second, "lan.forbid")) {
@@ -480,7 +497,7 @@ class FileLoader {
         read_forbid(std::move(types), at(kv.second.Mark()));
       } else {
         diags_.error(at(kv.first.Mark()), "lan." + key, "unknown key",
-                     suggestion(key, {"budget_mbps", "forbid"}));
+                     suggestion(key, {"budget_mbps", "forbid", "max_clock_offset_ms"}));
       }
     }
   }

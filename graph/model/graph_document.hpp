@@ -70,6 +70,7 @@ struct GraphDocument {
   Located<long> domain{0, {}};
   std::vector<Located<std::string>> hosts;
   std::optional<Located<double>> lan_budget_mbps;
+  std::optional<Located<double>> lan_max_clock_offset_ms;
   std::optional<std::vector<Located<std::string>>> lan_forbid;  // nullopt: the default list
   std::vector<ComponentDecl> components;
   // frames: calibration files (paths relative to the graph file, resolved here) and the

@@ -66,6 +66,9 @@ struct ResolvedGraph {
   long domain = 0;
   std::vector<std::string> hosts;
   double lan_budget_mbps = 100;
+  // Hosts whose clocks differ from the master's by more than this are warned about (run) and
+  // refused (preflight): one frame at 30 fps (seed 004).
+  double max_clock_offset_ms = 33;
   std::set<std::string> forbidden_types;
   std::vector<ResolvedComponent> components;
   std::map<std::string, Topic> topics;

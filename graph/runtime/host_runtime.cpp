@@ -30,6 +30,8 @@ HostRuntime::Impl::Impl(const graph::ResolvedGraph& g, graph::Plan p, HostOption
     throw RuntimeError("host '" + options.host + "' is not one of the graph's hosts");
   }
   master = graph.hosts.front();
+  clock = ClockOffsetEstimator(
+      32, static_cast<std::int64_t>(std::llround(graph.max_clock_offset_ms * 1e6)));
   for (const auto& c : graph.components) {
     if (c.host != options.host) continue;
     if (c.contract == nullptr) throw RuntimeError("component " + c.name + ": unknown type");

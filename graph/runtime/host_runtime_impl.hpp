@@ -283,6 +283,7 @@ struct HostRuntime::Impl {
   std::optional<Claimant> other_claimant;          // another process sending as this host
   std::optional<std::string> displaced_by;         // set when this process is to give way
   ClockOffsetEstimator clock;
+  bool clock_over_limit = false;  // said once each time it changes
   std::uint64_t heartbeat_counter = 0;
 
   std::mutex status_mutex;

@@ -78,6 +78,22 @@ std::string clock_text(double speed) {
   return out.str();
 }
 
+// "+80.3 ms": a clock offset, signed, to 0.1 ms.
+std::string signed_ms(double ms) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(1);
+  out << (ms >= 0 ? "+" : "") << ms << " ms";
+  return out.str();
+}
+
+// "33 ms", "12.5 ms": a limit as the graph file gives it.
+std::string limit_ms(double ms) {
+  std::ostringstream out;
+  out << ms << " ms";
+  return out.str();
+}
+
 }  // namespace
 
 // Listens to the graph's heartbeats for the join window before anything is built: another
@@ -189,6 +205,19 @@ void HostRuntime::Impl::on_heartbeat(const msg::Heartbeat& h,
     }
     if (h.host() != master || e.pid() != self.pid || e.started_ns() != self.started_ns) continue;
     clock.add(e.sent_ns(), e.received_ns(), h.send_time_ns(), received_ns);
+    if (clock.warning() != clock_over_limit) {
+      clock_over_limit = !clock_over_limit;
+      const auto estimate = clock.estimate();
+      const double offset_ms = -static_cast<double>(estimate->offset_ns) / 1e6;  // this - master
+      const std::string limit = limit_ms(graph.max_clock_offset_ms);
+      log(clock_over_limit
+              ? "clock offset to the master " + signed_ms(offset_ms) + ", above the graph's " +
+                    limit +
+                    " (lan.max_clock_offset_ms): this host's stamps disagree with the "
+                    "master's and its people may be tracked twice; check its time service "
+                    "(chronyc tracking)"
+              : "clock offset to the master " + signed_ms(offset_ms) + ", back within " + limit);
+    }
   }
   // Last: the join stops once a clock is heard, with the echoes above already read.
   heard_clocks[h.host().to_string()] = {h.origin_ns(), h.clock_speed(), false};

@@ -149,6 +149,7 @@ std::string graph_json_schema(const component::Registry& registry) {
        ", \"uniqueItems\": true}]},\n";
   s += "    \"lan\": {\"type\": \"object\", \"additionalProperties\": false, \"properties\": {"
        "\"budget_mbps\": {\"type\": \"number\", \"exclusiveMinimum\": 0}, "
+       "\"max_clock_offset_ms\": {\"type\": \"number\", \"exclusiveMinimum\": 0}, "
        "\"forbid\": {\"type\": \"array\", \"items\": {\"enum\": " +
        json::list(topic_message_types()) + "}}}},\n";
   s += "    \"components\": {\"type\": \"object\", \"propertyNames\": " +

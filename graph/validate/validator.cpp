@@ -124,6 +124,9 @@ class Validator {
       diags_.error({top, 0, 0}, "hosts", "missing: declare the hosts (hosts: [master, client1])");
     }
     if (doc_.lan_budget_mbps) g_.lan_budget_mbps = doc_.lan_budget_mbps->value;
+    if (doc_.lan_max_clock_offset_ms) {
+      g_.max_clock_offset_ms = doc_.lan_max_clock_offset_ms->value;
+    }
     read_forbidden();
     for (const auto& c : doc_.components) resolve_component(c);
     warn_idle_hosts();

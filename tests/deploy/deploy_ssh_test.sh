@@ -6,7 +6,8 @@
 #  - refusals, each stopping before anything changes on any host (no package, no release, no
 #    state directory anywhere afterwards): a wrong ssh key, no package on hosts that have none,
 #    a full disk, an unreachable host, an inventory address that is not the host's;
-#  - push installs the package with apt-get and puts each host's files into its release;
+#  - push installs the package with apt-get, puts each host's files into its release, and
+#    configures chrony: the clients' chronyd follows the master's;
 #  - up starts the graph (the machines' PID 1 is sshd, not systemd: the playbook takes the
 #    daemon(1) path, and the unit itself is verified by package_test), the rig is healthy;
 #    up again changes nothing; a SIGKILLed host process is restarted by daemon(1);
@@ -185,6 +186,21 @@ check "the scenario on the clients only, the zones on the master only" \
            [ -f '${LAN_ROOT[1]}/var/lib/ptgraph/demo/current/configs/scenarios/doorway.yaml' ] &&
            [ -f '${LAN_ROOT[0]}/var/lib/ptgraph/demo/current/configs/zones/doorway.yaml' ] &&
            ! [ -e '${LAN_ROOT[2]}/var/lib/ptgraph/demo/current/configs/zones/doorway.yaml' ]"
+# The rig's time: the master's chronyd serves the clients, theirs follow it (with -x: the
+# machines share this machine's clock, so chronyd measures and never sets it).
+check "the master's chrony configuration serves the clients" \
+  lan_in 0 grep -qx "allow ${LAN_ADDR[1]}" /etc/chrony/conf.d/ptgraph.conf
+for i in 1 2; do
+  start=$SECONDS
+  until lan_in "$i" chronyc -n tracking 2>/dev/null | grep -q "^Reference ID *: [0-9A-F]* (${LAN_ADDR[0]})"; do
+    if [ $((SECONDS - start)) -ge 60 ]; then
+      lan_in "$i" chronyc -n sources >&2 || true
+      fail "${names[i]}'s chronyd does not follow the master"
+    fi
+    sleep 1
+  done
+  say "${names[i]}'s chronyd follows the master after $((SECONDS - start)) s ($(lan_in "$i" chronyc -n tracking | sed -n 's/^System time *: //p'))"
+done
 say "the machines' PID 1 is $(lan_in 0 cat /proc/1/comm), not systemd: up takes the daemon(1) path"
 
 expect up 0 "failed=0" up

@@ -627,8 +627,44 @@ TEST_F(HostRuntimeTest, AHostMeasuresItsClockOffsetToTheMasterFromHeartbeats) {
     return format_status_table(master.hosts(), wall_now_ns()).find("(over 33 ms!)") !=
            std::string::npos;
   }));
+  // The client says so in its log, once, with the graph's limit.
+  ASSERT_TRUE(eventually([&] {
+    return log().find("c: clock offset to the master +8") != std::string::npos;
+  })) << log();
+  const auto said = log();
+  EXPECT_NE(said.find("ms, above the graph's 33 ms (lan.max_clock_offset_ms)"), std::string::npos)
+      << said;
   client.stop();
   master.stop();
+  const auto after = log();
+  std::size_t times = 0;
+  for (auto at = after.find("above the graph's"); at != std::string::npos;
+       at = after.find("above the graph's", at + 1)) {
+    ++times;
+  }
+  EXPECT_EQ(times, 1U) << after;
+}
+
+TEST_F(HostRuntimeTest, AClockOffsetWithinTheGraphsLimitIsNotWarnedAbout) {
+  const auto c = load("[m, c]\nlan: { max_clock_offset_ms: 150 }", R"(
+  source: { type: util.probe_source, host: c, params: { rate_hz: 50 }, outputs: { probes: p } }
+  sink: { type: util.probe_sink, host: m, inputs: { probes: p } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  EXPECT_EQ(c.graph.max_clock_offset_ms, 150);
+  auto mo = options("m");
+  mo.heartbeat_period = std::chrono::milliseconds(50);
+  auto co = options("c");
+  co.heartbeat_period = std::chrono::milliseconds(50);
+  co.wall_clock = [] { return wall_now_ns() + 80'000'000; };
+  HostRuntime master(c.graph, mo);
+  HostRuntime client(c.graph, co);
+  master.start();
+  client.start();
+  ASSERT_TRUE(eventually([&] { return std::fabs(client.status().clock_offset_ms() - 80) < 5; }));
+  client.stop();
+  master.stop();
+  EXPECT_EQ(log().find("clock offset to the master"), std::string::npos) << log();
 }
 
 // A host joins the run: it takes the run's origin from the master's heartbeats (a client

@@ -33,11 +33,11 @@ TEST_F(InventoryTest, ReadsAddressesAndSsh) {
       "hosts:\n  master: { address: 10.0.0.1, ssh: ptg@master }\n"
       "  client1:\n    address: 10.0.0.2\n");
   EXPECT_FALSE(diagnostics_.has_errors()) << diagnostics_.format();
-  ASSERT_EQ(inv.size(), 2U);
-  EXPECT_EQ(inv.at("master").address, "10.0.0.1");
-  EXPECT_EQ(inv.at("master").ssh, "ptg@master");
-  EXPECT_EQ(inv.at("client1").address, "10.0.0.2");
-  EXPECT_EQ(inv.at("client1").where.line, 3);
+  ASSERT_EQ(inv.hosts.size(), 2U);
+  EXPECT_EQ(inv.hosts.at("master").address, "10.0.0.1");
+  EXPECT_EQ(inv.hosts.at("master").ssh, "ptg@master");
+  EXPECT_EQ(inv.hosts.at("client1").address, "10.0.0.2");
+  EXPECT_EQ(inv.hosts.at("client1").where.line, 3);
 }
 
 TEST_F(InventoryTest, EveryErrorNamesItsPlace) {
@@ -51,8 +51,23 @@ TEST_F(InventoryTest, EveryErrorNamesItsPlace) {
   EXPECT_NE(e.find(":3:8: error: hosts.b.adress: unknown key"), std::string::npos) << e;
   EXPECT_NE(e.find(":4:3: error: hosts.c.address: missing"), std::string::npos) << e;
   // What was right is kept.
-  ASSERT_EQ(inv.size(), 1U);
-  EXPECT_EQ(inv.at("d").address, "10.0.0.4");
+  ASSERT_EQ(inv.hosts.size(), 1U);
+  EXPECT_EQ(inv.hosts.at("d").address, "10.0.0.4");
+}
+
+TEST_F(InventoryTest, TheTimeServerAndUnknownKeys) {
+  auto inv = load("hosts:\n  m: { address: 10.0.0.1 }\nntp: 10.0.0.250\n");
+  EXPECT_FALSE(diagnostics_.has_errors()) << diagnostics_.format();
+  EXPECT_EQ(inv.ntp, "10.0.0.250");
+  inv = load("hosts:\n  m: { address: 10.0.0.1 }\n");
+  EXPECT_EQ(inv.ntp, "");
+  inv = load("hosts:\n  m: { address: 10.0.0.1 }\nntp: [a, b]\nntpd: x\n");
+  const auto e = diagnostics_.format();
+  EXPECT_NE(e.find(":3:6: error: ntp: expected the NTP server's address or name"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find(":4:1: error: ntpd: unknown key"), std::string::npos) << e;
+  EXPECT_EQ(inv.hosts.size(), 1U) << "the hosts are kept";
 }
 
 TEST_F(InventoryTest, WrongShapesAndFiles) {

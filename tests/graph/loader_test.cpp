@@ -30,7 +30,7 @@ TEST(Loader, ReadsEverySectionWithLocations) {
       "graph: g\n"
       "dds: { domain: 7 }\n"
       "hosts: [master, client1]\n"
-      "lan: { budget_mbps: 50, forbid: [Image] }\n"
+      "lan: { budget_mbps: 50, forbid: [Image], max_clock_offset_ms: 20 }\n"
       "components:\n"
       "  tracker:\n"
       "    type: tracker.people\n"
@@ -47,6 +47,8 @@ TEST(Loader, ReadsEverySectionWithLocations) {
   EXPECT_EQ(doc.hosts[1].where.line, 3);
   EXPECT_EQ(doc.hosts[1].where.column, 17);
   EXPECT_DOUBLE_EQ(doc.lan_budget_mbps->value, 50);
+  EXPECT_DOUBLE_EQ(doc.lan_max_clock_offset_ms->value, 20);
+  EXPECT_EQ(doc.lan_max_clock_offset_ms->where.column, 63);
   ASSERT_EQ(doc.components.size(), 1U);
   const auto& c = doc.components[0];
   EXPECT_EQ(c.type.value, "tracker.people");

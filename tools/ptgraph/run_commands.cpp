@@ -119,8 +119,8 @@ bool apply_inventory(const std::filesystem::path& file, const graph::ResolvedGra
   const auto inventory = graph::load_inventory_file(file, d);
   for (const auto& host : g.hosts) {
     if (d.has_errors()) break;
-    const auto it = inventory.find(host);
-    if (it == inventory.end()) {
+    const auto it = inventory.hosts.find(host);
+    if (it == inventory.hosts.end()) {
       d.error({file.string(), 0, 0}, "hosts." + host,
               "host '" + host + "' of graph " + g.name + " is not in the inventory",
               "add " + host + ": { address: IPv4 } under hosts:");
