@@ -19,9 +19,11 @@ ptg_library(ptg_graph
   DEPS ptg_component_api ptg_files
   PRIVATE_DEPS ptg_msgs ptg_files_yaml)
 
-# `ptgraph deploy`: what goes to which host (files, components, release) and the Ansible files
-# that push and start it. No DDS, no ssh.
-ptg_library(ptg_deploy SOURCES deploy/deploy_plan.cpp deploy/ansible.cpp DEPS ptg_graph)
+# `ptgraph deploy` and `ptgraph preflight`: what goes to which host (files, components,
+# release), the Ansible files that push and start it, the probe graph and its verdicts. No DDS,
+# no ssh.
+ptg_library(ptg_deploy SOURCES deploy/deploy_plan.cpp deploy/ansible.cpp deploy/preflight.cpp
+            DEPS ptg_graph PRIVATE_DEPS ptg_files_yaml)
 
 # What a component sees of what runs it (Setup, Context, port checks, transforms, the clock),
 # shared by the host runtime and the harness. No DDS, no threads.

@@ -9,7 +9,8 @@
 #                          tools/test_roots.sh) at $work/host_I/root, the test's key in root's
 #                          authorized_keys. Sets LAN_NS[I], LAN_ADDR[I], LAN_ROOT[I], LAN_KEY
 #                          (the private key), LAN_SELF (this machine's address)
-#   lan_boot I             starts machine I: in new mount and PID namespaces, /proc, /dev, a
+#   lan_boot I             starts machine I: in new mount, PID and UTS namespaces (its hostname
+#                          hostI), /proc, /dev, a
 #                          /dev/shm and /run of its own, then sshd as its PID 1 (killing that
 #                          process powers the machine off)
 #   lan_halt I             powers machine I off (its sshd and all its processes)
@@ -56,9 +57,10 @@ lan_up() {
 lan_boot() {
   local i=$1 root=${LAN_ROOT[$1]}
   # The machine's mounts live in its own mount namespace and vanish with it.
-  ip netns exec "${LAN_NS[i]}" unshare --mount --pid --fork --propagation private \
+  ip netns exec "${LAN_NS[i]}" unshare --mount --pid --uts --fork --propagation private \
     bash -c '
       root=$1
+      hostname "$(cat "$root/etc/hostname")"
       mount -t proc proc "$root/proc"
       mount -t sysfs sysfs "$root/sys"
       mount --bind /dev "$root/dev"
@@ -97,7 +99,7 @@ lan_in() {
   shift
   local init
   init=$(pgrep -P "${LAN_PID[i]}" | head -1)
-  nsenter -t "$init" -n -m -p -r -w env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root \
+  nsenter -t "$init" -n -m -p -u -r -w env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root \
     LC_ALL=C.UTF-8 "$@"
 }
 

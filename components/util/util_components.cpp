@@ -1,8 +1,10 @@
 // Utility components: a numbered probe stream, a relay, a checking sink, and a synthetic FullHD
 // camera with a checker next to it. They exercise and measure the runtime (delivery, order,
 // latency, keeping images on their host) and let a new rig be tested before any camera works.
+#include <cmath>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "components/api/component.hpp"
@@ -21,6 +23,7 @@ struct ProbeSourceParams {
   double rate_hz = 10.0;
   std::int64_t count = 0;
   std::int64_t payload_bytes = 0;
+  double start_after_s = 0;
 };
 
 const ParamTable<ProbeSourceParams>& probe_source_params() {
@@ -30,7 +33,9 @@ const ParamTable<ProbeSourceParams>& probe_source_params() {
           .param("rate_hz", &P::rate_hz, "Hz", {0.01, 100000}, "messages per second")
           .param("count", &P::count, "", {0, 1e12}, "messages to send, then stay quiet; 0: no end")
           .param("payload_bytes", &P::payload_bytes, "B", {0, 1048576},
-                 "payload size of each message");
+                 "payload size of each message")
+          .param("start_after_s", &P::start_after_s, "s", {0, 3600},
+                 "quiet this long after the start (discovery of the readers first)");
   return table;
 }
 
@@ -41,12 +46,16 @@ class ProbeSource final : public Component {
   explicit ProbeSource(Setup& setup)
       : ProbeSource(setup, probe_source_params().from(setup.params())) {}
   ProbeSource(Setup& setup, const ProbeSourceParams& p)
-      : count_(p.count), payload_(static_cast<std::size_t>(p.payload_bytes)) {
+      : count_(p.count),
+        payload_(static_cast<std::size_t>(p.payload_bytes)),
+        start_after_ns_(static_cast<TimeNs>(std::llround(p.start_after_s * 1e9))) {
     setup.every(period_of(p.rate_hz), [this](TimeNs at, Context& ctx) { tick(at, ctx); });
   }
 
  private:
   void tick(TimeNs at, Context& ctx) {
+    if (!first_tick_) first_tick_ = at;
+    if (at - *first_tick_ < start_after_ns_) return;
     if (count_ > 0 && next_ >= static_cast<std::uint64_t>(count_)) {
       if (!announced_) ctx.log(LogLevel::kInfo, "sent all " + std::to_string(count_) + " probes");
       announced_ = true;
@@ -63,6 +72,8 @@ class ProbeSource final : public Component {
 
   std::int64_t count_;
   std::size_t payload_;
+  TimeNs start_after_ns_;
+  std::optional<TimeNs> first_tick_;
   std::uint64_t next_ = 0;
   bool announced_ = false;
 };

@@ -1,5 +1,7 @@
 #include "graph/deploy/ansible.hpp"
 
+#include <algorithm>
+#include <filesystem>
 #include <sstream>
 
 #include "graph/model/json.hpp"
@@ -26,6 +28,21 @@ std::uintmax_t need_kb(const HostDeploy& host, const AnsibleSettings& settings) 
   std::uintmax_t bytes = 2 * settings.package_bytes + (std::uintmax_t{16} << 20);
   for (const auto& f : host.files) bytes += f.bytes;
   return (bytes + 1023) / 1024;
+}
+
+// The folders a host writes into, absolute on the host: the graph's state folder, and where
+// its components write (relative paths are in the release directory, where the unit runs).
+std::vector<std::string> write_dirs(const DeployPlan& plan, const HostDeploy& host) {
+  std::vector<std::string> dirs = {plan.graph_root()};  // the releases and the unit's log
+  for (const auto& w : host.writes) {
+    const std::filesystem::path p(w);
+    const auto dir =
+        (p.is_absolute() ? p : std::filesystem::path(plan.release_dir()) / p).parent_path();
+    if (std::find(dirs.begin(), dirs.end(), dir.string()) == dirs.end()) {
+      dirs.push_back(dir.string());
+    }
+  }
+  return dirs;
 }
 
 std::string inventory_yml(const DeployPlan& plan, const AnsibleSettings& settings) {
@@ -65,6 +82,7 @@ std::string inventory_yml(const DeployPlan& plan, const AnsibleSettings& setting
       hosts << "              ptgraph_files: " << yaml_list(files) << "\n";
       hosts << "              ptgraph_dirs: " << yaml_list(dirs) << "\n";
       hosts << "              ptgraph_need_kb: " << need_kb(h, settings) << "\n";
+      hosts << "              ptgraph_write_dirs: " << yaml_list(write_dirs(plan, h)) << "\n";
       hosts << "              ptgraph_chrony_conf: " << quote(chrony_conf(plan, h)) << "\n";
     }
     out << "        " << (master ? "ptgraph_master" : "ptgraph_clients") << ":\n";
@@ -474,6 +492,98 @@ constexpr const char* kLogsPlaybook =
         mode: "0644"
 )yml";
 
+// ptgraph preflight writes preflight/probe.yaml first and gives ptgraph_probe_duration_s.
+constexpr const char* kPreflightPlaybook =
+    R"yml(# The facts `ptgraph preflight` checks, from every host that answers, into preflight/HOST.json
+# beside this file; then the probe graph preflight/probe.yaml, run on every host at once, its
+# readers' reports into preflight/HOST.probe.json. Changes nothing on a host but the folder
+# /tmp/ptgraph-preflight.
+# By hand: ptgraph preflight GRAPH --inventory FILE (it writes the probe graph, runs this and
+# reads the results)
+- name: "the facts of every host of graph {{ ptgraph_graph }}"
+  hosts: ptgraph
+  gather_facts: true
+  gather_subset: [min, network]
+  tasks:
+    - name: the installed version
+      ansible.builtin.command: dpkg-query -W -f=${Version} ptgraph
+      register: pf_version
+      changed_when: false
+      failed_when: false
+    - name: the current release
+      ansible.builtin.stat: { path: "{{ ptgraph_root }}/current" }
+      register: pf_current
+    - name: chrony's state
+      ansible.builtin.command: chronyc -n tracking
+      register: pf_chrony
+      changed_when: false
+      failed_when: false
+    - name: the free disk where its components write
+      ansible.builtin.shell: >-
+        d={{ item | quote }}; while [ ! -d "$d" ]; do d=$(dirname "$d"); done;
+        df -Pk "$d" | tail -1
+      loop: "{{ ptgraph_write_dirs }}"
+      register: pf_df
+      changed_when: false
+    - name: the folder and its free KiB, each
+      ansible.builtin.set_fact:
+        pf_disks: "{{ pf_disks | default([]) +
+                      [{'dir': item.item, 'free_kb': item.stdout.split()[3] | int}] }}"
+      loop: "{{ pf_df.results | default([]) }}"
+    - name: preflight/HOST.json
+      delegate_to: localhost
+      become: false
+      ansible.builtin.copy:
+        dest: "{{ playbook_dir }}/preflight/{{ inventory_hostname }}.json"
+        mode: "0644"
+        content: "{{ {'machine': ansible_hostname,
+                      'addresses': ansible_all_ipv4_addresses,
+                      'version': pf_version.stdout | default(''),
+                      'current': pf_current.stat.lnk_target | default(''),
+                      'chrony_rc': pf_chrony.rc | default(-1),
+                      'chrony': pf_chrony.stdout_lines | default([]),
+                      'disks': pf_disks | default([])} | to_json }}"
+- name: "the link probes of graph {{ ptgraph_graph }}, on every host at once"
+  hosts: ptgraph
+  gather_facts: false
+  vars: { pf_dir: /tmp/ptgraph-preflight }
+  tasks:
+    - name: a clean folder
+      ansible.builtin.file: { path: "{{ pf_dir }}", state: absent }
+    - name: its reports folder
+      ansible.builtin.file: { path: "{{ pf_dir }}/reports", state: directory, mode: "0755" }
+    - name: the probe graph
+      ansible.builtin.copy: { src: "{{ playbook_dir }}/preflight/probe.yaml", dest: "{{ pf_dir }}/" }
+    - name: the rig's inventory
+      ansible.builtin.copy: { src: "{{ ptgraph_inventory_file }}", dest: "{{ pf_dir }}/inventory.yaml" }
+    - name: ptgraph run probe.yaml --host HOST
+      ansible.builtin.command:
+        argv: [ptgraph, run, probe.yaml, --host, "{{ ptgraph_host }}", --inventory,
+               inventory.yaml, --duration, "{{ ptgraph_probe_duration_s }}", --no-table]
+        chdir: "{{ pf_dir }}"
+      register: pf_probe
+      failed_when: false
+    - name: the readers' reports
+      ansible.builtin.find: { paths: "{{ pf_dir }}/reports", patterns: "*.yaml" }
+      register: pf_found
+    - name: read them
+      ansible.builtin.slurp: { src: "{{ item.path }}" }
+      loop: "{{ pf_found.files }}"
+      register: pf_reports
+    - name: preflight/HOST.probe.json
+      delegate_to: localhost
+      become: false
+      ansible.builtin.copy:
+        dest: "{{ playbook_dir }}/preflight/{{ inventory_hostname }}.probe.json"
+        mode: "0644"
+        content: "{{ {'rc': pf_probe.rc | default(-1),
+                      'log': (pf_probe.stderr_lines | default([]))[-30:],
+                      'reports': dict(pf_reports.results | map(attribute='item.path')
+                                      | map('basename') | map('splitext') | map('first')
+                                      | zip(pf_reports.results | map(attribute='content')
+                                            | map('b64decode')))} | to_json }}"
+)yml";
+
 // Read when ansible-playbook runs in the directory, or with ANSIBLE_CONFIG (ptgraph deploy).
 constexpr const char* kAnsibleConfig =
     R"(# Read by ansible-playbook when it runs in this directory (or with ANSIBLE_CONFIG naming it).
@@ -508,6 +618,9 @@ std::vector<std::pair<std::string, std::string>> ansible_files(const DeployPlan&
                                         kRolloutPlaybook);
   files.emplace_back("logs.yml",
                      header(settings, "Fetches a host's log of the graph.") + kLogsPlaybook);
+  files.emplace_back(
+      "preflight.yml",
+      header(settings, "What ptgraph preflight runs on every host.") + kPreflightPlaybook);
   files.emplace_back("tasks/check.yml", header(settings, "Tasks of check.yml.") + kCheckTasks);
   files.emplace_back("tasks/push.yml",
                      header(settings, "Tasks of push.yml and rollout.yml.") + kPushTasks);

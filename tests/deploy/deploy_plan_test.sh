@@ -40,7 +40,7 @@ check "the master gets the zones file, not the scenario" \
   bash -c "$(declare -f section); work='$work'; section master | grep -q 'configs/zones/doorway.yaml  (counter.params.zones' && ! section master | grep -q scenarios/"
 check "every host gets the graph and its calibration" \
   bash -c "[ \$(grep -c 'configs/calibration/doorway.yaml  (calibration' '$work/plan.txt') -eq 3 ] && [ \$(grep -c 'configs/graphs/demo.yaml  (graph file' '$work/plan.txt') -eq 3 ]"
-for f in ansible.cfg inventory.yml check.yml push.yml up.yml down.yml restart.yml rollout.yml logs.yml \
+for f in ansible.cfg inventory.yml check.yml push.yml up.yml down.yml restart.yml rollout.yml logs.yml preflight.yml \
   tasks/check.yml tasks/push.yml tasks/service.yml tasks/rollback.yml; do
   check "wrote $f" test -s "$out/$f"
 done
@@ -75,7 +75,7 @@ check "a file a component reads is missing: exit 2 at the graph's line, writes n
   bash -c "[ \$(cat '$work/bad.status') -eq 2 ] && grep -q 'demo.yaml:[0-9]*:[0-9]*: error: components.counter.params.zones' '$work/bad.err' && [ -f '$out/marker' ]"
 expect_refusal "a graph that does not validate" 2 "is invalid" configs/invalid/duplicate_key.yaml \
   --inventory "$work/inventory.yaml" plan
-expect_refusal "no --inventory" 1 "missing --inventory" configs/graphs/demo.yaml plan
+expect_refusal "no --inventory" 1 "--inventory FILE is required" configs/graphs/demo.yaml plan
 expect_refusal "an unknown verb" 1 "unknown verb 'deploy'" configs/graphs/demo.yaml \
   --inventory "$work/inventory.yaml" deploy
 expect_refusal "logs without a HOST" 1 "deploy logs: missing HOST" configs/graphs/demo.yaml \
@@ -108,7 +108,7 @@ check "ansible-inventory reads the hosts, groups and files back" \
       !hv.master.ptgraph_files.includes("configs/scenarios/doorway.yaml") &&
       hv.master.ptgraph_release.startsWith(hv.master.ptgraph_version + "-");
     if (!ok) { console.error(JSON.stringify(inv, null, 1)); process.exit(1); }' "$work/inventory.json"
-for playbook in check push up down restart rollout logs; do
+for playbook in check push up down restart rollout logs preflight; do
   check "ansible-playbook --syntax-check $playbook.yml" \
     bash -c "ansible-playbook --syntax-check -i '$out/inventory.yml' '$out/$playbook.yml' >'$work/syntax.log' 2>&1 || { cat '$work/syntax.log'; false; }"
 done

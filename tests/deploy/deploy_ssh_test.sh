@@ -8,6 +8,7 @@
 #    a full disk, an unreachable host, an inventory address that is not the host's;
 #  - push installs the package with apt-get, puts each host's files into its release, and
 #    configures chrony: the clients' chronyd follows the master's;
+#  - preflight passes on the pushed rig, and fails a capped link's edge and a host powered off;
 #  - up starts the graph (the machines' PID 1 is sshd, not systemd: the playbook takes the
 #    daemon(1) path, and the unit itself is verified by package_test), the rig is healthy;
 #    up again changes nothing; a SIGKILLed host process is restarted by daemon(1);
@@ -201,6 +202,27 @@ for i in 1 2; do
   done
   say "${names[i]}'s chronyd follows the master after $((SECONDS - start)) s ($(lan_in "$i" chronyc -n tracking | sed -n 's/^System time *: //p'))"
 done
+# ---- preflight: every check passes on the pushed rig; with client1's link capped at 300
+# kbit/s and client2 powered off, client1's edge fails and client2 does not answer.
+preflight() { "$ptgraph" preflight "$graph" --inventory inventory.yaml --interface "$LAN_SELF" "$@"; }
+rc=0
+start=$SECONDS
+preflight >"$work/preflight.log" 2>"$work/preflight.err" || rc=$?
+check "preflight passes (exit $rc in $((SECONDS - start)) s): $(tail -1 "$work/preflight.log")" [ "$rc" -eq 0 ]
+sed -n 's/^\(link\|clock\|disk\) /deploy_ssh_test:   &/p' "$work/preflight.log"
+ip netns exec "${LAN_NS[1]}" tc qdisc add dev eth0 root tbf rate 300kbit burst 16kbit latency 50ms
+lan_halt 2
+rc=0
+preflight >"$work/preflight_faults.log" 2>"$work/preflight_faults.err" || rc=$?
+ip netns exec "${LAN_NS[1]}" tc qdisc del dev eth0 root
+lan_boot 2 || fail "machine 2 does not boot again"
+check "preflight fails (exit $rc) client1's capped edge and names client2 as not answering" \
+  eval '[ "$rc" -eq 3 ] && grep -q "^link .*client1 -> master *FAIL" "$work/preflight_faults.log" &&
+        grep -q "^ssh  *client2 *FAIL .*no answer" "$work/preflight_faults.log"'
+sed -n 's/^.* FAIL .*/deploy_ssh_test:   &/p' "$work/preflight_faults.log"
+# Booted again, client2 runs no chronyd: push starts it again (and changes nothing else).
+expect push_again 0 "failed=0" --package "$deb" push
+
 say "the machines' PID 1 is $(lan_in 0 cat /proc/1/comm), not systemd: up takes the daemon(1) path"
 
 expect up 0 "failed=0" up

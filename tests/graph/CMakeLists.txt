@@ -46,3 +46,5 @@ target_compile_definitions(graph_files_test PRIVATE PTG_SOURCE_DIR="${PROJECT_SO
 ptg_test(graph_spy_reports_test SOURCES spy_reports_test.cpp DEPS ptg_spy LABELS "graph;spy;sanitize")
 ptg_test(graph_deploy_plan_test SOURCES deploy_plan_test.cpp DEPS ptg_deploy ptg_components
          LABELS "graph;deploy;sanitize")
+ptg_test(graph_preflight_test SOURCES preflight_test.cpp DEPS ptg_deploy ptg_components
+         LABELS "graph;deploy;sanitize")

@@ -243,7 +243,7 @@ TEST(CommandPages, EveryPtgraphCommandShowsEveryOption) {
   const auto manual = testing::run_program(PTG_PTGRAPH, {"--help"});
   ASSERT_EQ(manual.status, 0);
   EXPECT_EQ(manual.output, tools::manual(cli));
-  ASSERT_EQ(cli.commands().size(), 18U);
+  ASSERT_EQ(cli.commands().size(), 19U);
   for (const auto* table : cli.commands()) {
     expect_every_option_shown(PTG_PTGRAPH, cli::split_words(table->info().command), *table,
                               manual.output);

@@ -37,6 +37,8 @@ inline constexpr int kRunFailed = 3;
 inline constexpr int kHostSilent = 3;
 // deploy: a playbook failed on a host (Ansible's output names the host and the task).
 inline constexpr int kDeployFailed = 3;
+// preflight: a check failed (its row says FAIL and why).
+inline constexpr int kPreflightFailed = 3;
 // components --readme --check: a README's contract table differs from its contract.
 inline constexpr int kReadmeDiffers = 2;
 // spy: nobody writes the topic asked for, it is a heavy type of another machine, or its type
@@ -62,7 +64,7 @@ inline constexpr std::array<Meaning, 5> kManual{{
      "start, or failed past its restarts; named on stderr), or a --local host failed; status: a "
      "host of the graph sent no status; spy check: the rig is degraded; spy echo: --timeout "
      "passed without a sample; deploy: a playbook failed on a host (Ansible's output names "
-     "the host and the task)"},
+     "the host and the task); preflight: a check failed"},
     {kRigBroken,
      "spy check: the rig is broken (a host silent or lost, a component missing or "
      "failed, a heavy type on the LAN)"},

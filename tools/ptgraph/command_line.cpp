@@ -64,6 +64,21 @@ to what they ran, and stops. logs HOST prints the last --lines of its log. push,
 down and restart take a HOST to act on that host only. ssh uses this user's ssh
 settings and keys (Ansible's ANSIBLE_PRIVATE_KEY_FILE and other variables apply).)";
 
+constexpr const char* kPreflight =
+    R"(Checks, before GRAPH starts, that the machines of the inventory can run it, and prints a
+pass/fail table. Over ssh (Ansible, as deploy): each host answers; it runs the plan's
+ptgraph version and release (as deploy pushed them); its inventory address is one of its
+interfaces'; no two hosts share an address or a machine; chrony is synchronised; the
+disk where its components write has --min-free-mb. Then a probe graph runs on every host
+at once (DIR/preflight/probe.yaml): for each LAN edge of the plan (a topic from its
+writer's host to a reader's host) a util.probe_source sends messages of the edge's size,
+with its QoS, at --rate-factor times its planned rate for --seconds, and a
+util.probe_sink on the reader counts them: DDS discovery between every host pair the
+plan connects, each edge's delivery (reliable edges: every message; best effort: 99%)
+and latency p99 (below --max-latency-ms), and each host's clock offset to the master as
+the runtime measures it, against the graph's lan.max_clock_offset_ms. Changes nothing on
+a host but /tmp/ptgraph-preflight. Exit 0 when every check passes, 3 when one fails.)";
+
 constexpr const char* kDot =
     R"(The graph as a Graphviz picture: one box per host, a node per component (yellow: not
 runnable in this build), an edge per writer -> reader labelled with the topic, its type
@@ -505,11 +520,12 @@ SpySnapshotOptions::SpySnapshotOptions()
 DeployOptions::DeployOptions()
     : table({.program = kProgram,
              .command = "deploy",
-             .operands = "GRAPH --inventory FILE VERB [HOST]",
+             .operands = "GRAPH VERB [HOST]",
              .summary = "deploy a graph onto its machines with Ansible",
              .description = kDeploy}),
       inventory(table.path("--inventory", "FILE")
-                    .help("the rig's host inventory: each host's address and ssh target")),
+                    .help("the rig's host inventory: each host's address and ssh target")
+                    .required()),
       out(table.path("-o", "DIR")
               .help("where the inventory and playbooks are written")
               .default_text("deploy-GRAPH")),
@@ -530,12 +546,45 @@ DeployOptions::DeployOptions()
                 .default_value(100)),
       json(table.flag("--json").help("plan: print the plan as one JSON object a host")) {}
 
+PreflightOptions::PreflightOptions()
+    : table({.program = kProgram,
+             .command = "preflight",
+             .operands = "GRAPH",
+             .summary = "check the rig's machines before a graph starts; a pass/fail table",
+             .description = kPreflight}),
+      inventory(table.path("--inventory", "FILE")
+                    .help("the rig's host inventory: each host's address and ssh target")
+                    .required()),
+      out(table.path("-o", "DIR")
+              .help("where the Ansible files and the results (DIR/preflight/) are written")
+              .default_text("deploy-GRAPH")),
+      package(table.path("--package", "DEB")
+                  .help("the package the hosts must run (its version); default this ptgraph's")),
+      interfaces(table.text("--interface", "ADDR")
+                     .help("this machine's address on the rig's LAN, to hear the probe run")
+                     .default_text("every interface")
+                     .repeatable()),
+      seconds(table.number("--seconds", "S", cli::NumberRange::above_up_to(0, 60), "s")
+                  .help("how long each link is probed")
+                  .default_value(2)),
+      rate_factor(table.number("--rate-factor", "X", cli::NumberRange::above_up_to(0, 100), "")
+                      .help("the probes' rate over each edge's planned rate")
+                      .default_value(2)),
+      max_latency(
+          table.number("--max-latency-ms", "MS", cli::NumberRange::above_up_to(0, 60000), "ms")
+              .help("a link whose latency p99 is above this fails")
+              .default_value(100)),
+      min_free_mb(table.integer("--min-free-mb", "MB", {0, 100000000})
+                      .help("free disk a host needs where its components write")
+                      .default_value(1024)),
+      json(table.flag("--json").help("one JSON object a check: check, subject, ok, detail")) {}
+
 std::vector<const cli::OptionTable*> CommandLine::commands() const {
   return {&validate.table,  &plan.table,       &dot.table,          &schema.table,
           &run.table,       &status.table,     &components.table,   &selfcheck.table,
           &spy_hosts.table, &spy_topics.table, &spy_echo.table,     &spy_hz.table,
           &spy_bw.table,    &spy_check.table,  &spy_snapshot.table, &spy_record.table,
-          &spy_top.table,   &deploy.table};
+          &spy_top.table,   &deploy.table,     &preflight.table};
 }
 
 std::string manual(const CommandLine& command_line) {

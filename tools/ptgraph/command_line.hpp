@@ -179,6 +179,21 @@ struct DeployOptions {
   cli::FlagOption json;
 };
 
+// `ptgraph preflight GRAPH --inventory FILE`: checks on the rig's machines before a start.
+struct PreflightOptions {
+  PreflightOptions();
+  cli::OptionTable table;
+  cli::PathOption inventory;
+  cli::PathOption out;
+  cli::PathOption package;
+  cli::TextOption interfaces;
+  cli::NumberOption seconds;
+  cli::NumberOption rate_factor;
+  cli::NumberOption max_latency;
+  cli::IntegerOption min_free_mb;
+  cli::FlagOption json;
+};
+
 // Every table of ptgraph.
 struct CommandLine {
   ProgramOptions program;
@@ -200,6 +215,7 @@ struct CommandLine {
   SpyRecordOptions spy_record;
   SpyTopOptions spy_top;
   DeployOptions deploy;
+  PreflightOptions preflight;
 
   // The commands' tables in the manual's order.
   std::vector<const cli::OptionTable*> commands() const;

@@ -95,6 +95,7 @@ int main(int argc, char** argv) {
     if (command == "run") return dispatch(cli.run, rest, run_command);
     if (command == "status") return dispatch(cli.status, rest, status_command);
     if (command == "deploy") return dispatch(cli.deploy, rest, deploy_command);
+    if (command == "preflight") return dispatch(cli.preflight, rest, preflight_command);
     if (command == "spy") {
       if (rest.empty())
         return usage_error(
