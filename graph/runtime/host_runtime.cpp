@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <map>
+#include <set>
 
 #include <unistd.h>
 
@@ -128,36 +130,26 @@ void HostRuntime::Impl::stop() {
   while (SteadyClock::now() < deadline && !all_idle()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  accepting.store(false);
   if (started.load()) {
-    // Every component's stop() at once, on its own strand, within one deadline.
-    struct Pending {
-      std::mutex mutex;
-      std::condition_variable done;
-      std::size_t left = 0;
-    };
-    auto pending = std::make_shared<Pending>();
-    pending->left = slots.size();
-    for (auto& slot : slots) {
-      Slot* s = slot.get();
-      s->strand->post([this, s, pending] {
-        if (s->instance && s->state.load() == State::kRunning) {
-          guarded(*s, [&] { s->instance->stop(*s->context); });
-        }
-        s->state.store(State::kStopped);
-        const std::lock_guard lock(pending->mutex);
-        --pending->left;
-        pending->done.notify_all();
-      });
+    // One component at a time, writers before their readers, each stop's output handled
+    // before the next stops: what a component emits as it stops (a flow event completed at
+    // the end) reaches a recorder that still runs. Within one deadline; past it the rest are
+    // stopped without waiting for each other.
+    const auto stop_deadline = SteadyClock::now() + std::chrono::milliseconds(1500);
+    std::size_t late = 0;
+    for (Slot* s : stop_order()) {
+      if (!stop_one(*s, stop_deadline)) {
+        ++late;
+        continue;
+      }
+      while (SteadyClock::now() < stop_deadline && !all_idle()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
     }
-    std::unique_lock lock(pending->mutex);
-    if (!pending->done.wait_for(lock, std::chrono::milliseconds(700),
-                                [&] { return pending->left == 0; })) {
-      log(std::to_string(pending->left) + " component(s) did not stop within 700 ms");
-    }
-    lock.unlock();
+    if (late > 0) log(std::to_string(late) + " component(s) did not stop within 1.5 s");
     publish_status();
   }
+  accepting.store(false);
   pool.reset();  // joins the threads after the queued jobs
   for (auto& slot : slots) slot->instance.reset();
   monitor.reset();
@@ -166,6 +158,65 @@ void HostRuntime::Impl::stop() {
   for (auto& slot : slots) {
     for (auto& [name, out] : slot->outputs) out->dds.reset();
   }
+}
+
+std::vector<HostRuntime::Impl::Slot*> HostRuntime::Impl::stop_order() {
+  std::map<Slot*, std::set<Slot*>> feeds;  // writer -> its in-process readers
+  std::map<Slot*, std::size_t> fed_by;
+  for (auto& s : slots) fed_by[s.get()] = 0;
+  for (const auto& [name, topic] : graph.topics) {
+    for (const auto& w : topic.writers) {
+      Slot* writer = slot_of(w.component);
+      if (writer == nullptr) continue;
+      for (const auto& r : topic.readers) {
+        Slot* reader = slot_of(r.component);
+        if (reader == nullptr || reader == writer || r.feedback) continue;
+        if (feeds[writer].insert(reader).second) ++fed_by[reader];
+      }
+    }
+  }
+  std::vector<Slot*> order;
+  std::vector<bool> placed(slots.size(), false);
+  while (order.size() < slots.size()) {
+    bool progressed = false;
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      Slot* s = slots[i].get();
+      if (placed[i] || fed_by[s] != 0) continue;
+      placed[i] = true;
+      progressed = true;
+      order.push_back(s);
+      for (Slot* reader : feeds[s]) --fed_by[reader];
+    }
+    if (progressed) continue;
+    // A cycle validation let through: the first left goes next.
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      if (placed[i]) continue;
+      fed_by[slots[i].get()] = 0;
+      break;
+    }
+  }
+  return order;
+}
+
+bool HostRuntime::Impl::stop_one(Slot& slot, SteadyClock::time_point deadline) {
+  struct Done {
+    std::mutex mutex;
+    std::condition_variable signal;
+    bool done = false;
+  };
+  auto done = std::make_shared<Done>();
+  Slot* s = &slot;
+  s->strand->post([this, s, done] {
+    if (s->instance && s->state.load() == State::kRunning) {
+      guarded(*s, [&] { s->instance->stop(*s->context); });
+    }
+    s->state.store(State::kStopped);
+    const std::lock_guard lock(done->mutex);
+    done->done = true;
+    done->signal.notify_all();
+  });
+  std::unique_lock lock(done->mutex);
+  return done->signal.wait_until(lock, deadline, [&] { return done->done; });
 }
 
 bool HostRuntime::Impl::all_idle() const {

@@ -192,6 +192,11 @@ struct HostRuntime::Impl {
                               std::chrono::milliseconds timeout = std::chrono::seconds(5));
   void stop();
   bool all_idle() const;
+  // This host's components, each after those that feed it in process (feedback inputs
+  // aside): the order a stop goes in.
+  std::vector<Slot*> stop_order();
+  // Runs `slot`'s stop() on its strand; true when it returned before `deadline`.
+  bool stop_one(Slot& slot, SteadyClock::time_point deadline);
 
   // Binding (runtime_binding.cpp).
   dds::Participant& host_participant();

@@ -110,6 +110,21 @@ class WrongType final : public Component {
   }
 };
 
+// Says its last word as it stops: probes 1000, 1001, 1002 (as a counter sends the crossings
+// its stop completes).
+class LastWord final : public Component {
+ public:
+  explicit LastWord(Setup&) {}
+  void stop(Context& ctx) override {
+    for (std::uint64_t i = 1000; i < 1003; ++i) {
+      msg::Probe p;
+      p.index(i);
+      p.header().stamp_ns(ctx.now_ns());
+      ctx.emit("probes", std::move(p));
+    }
+  }
+};
+
 // Records the thread of each tick, then emits a probe from it.
 class ThreadSource final : public Component {
  public:
@@ -226,6 +241,9 @@ component::Registry test_registry(Observations& o) {
             .implementation([&o](Setup& s) -> std::unique_ptr<Component> {
               return std::make_unique<FrameUser>(s, o);
             }));
+  r.add(Contract("test.last_word", "emits three probes as it stops")
+            .output("probes", "Probe", traffic::fixed(200, 1), "")
+            .implementation<LastWord>());
   r.add(Contract("test.wrong_type", "handler of the wrong type")
             .input("in", "Probe", "")
             .implementation<WrongType>());
@@ -643,6 +661,22 @@ TEST_F(HostRuntimeTest, AHostMeasuresItsClockOffsetToTheMasterFromHeartbeats) {
     ++times;
   }
   EXPECT_EQ(times, 1U) << after;
+}
+
+// A stop goes writers first: what a component emits as it stops passes a relay that still
+// runs and reaches the recorder, as a counter's last crossings reach sink.record.
+TEST_F(HostRuntimeTest, WhatAComponentEmitsAsItStopsReachesItsReadersDownstream) {
+  const auto c = load("[m]", R"(
+  rec: { type: test.recorder, host: m, inputs: { a: relayed } }
+  relay: { type: util.relay, host: m, inputs: { in: last }, outputs: { out: relayed } }
+  last: { type: test.last_word, host: m, outputs: { probes: last } }
+)");
+  ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
+  HostRuntime host(c.graph, options("m"));
+  host.start();
+  host.stop();
+  const std::lock_guard lock(obs_.mutex);
+  EXPECT_EQ(obs_.indices, (std::vector<std::uint64_t>{1000, 1001, 1002})) << log();
 }
 
 TEST_F(HostRuntimeTest, AClockOffsetWithinTheGraphsLimitIsNotWarnedAbout) {

@@ -80,6 +80,9 @@ set_tests_properties(pteval_missing_recording PROPERTIES LABELS "tools"
 add_test(NAME pteval_unknown_option COMMAND pteval tracks run.mcap --bogus 1)
 set_tests_properties(pteval_unknown_option PROPERTIES LABELS "tools"
                      PASS_REGULAR_EXPRESSION "tracks: unknown option '--bogus'")
+add_test(NAME pteval_tracks_bad_exclude COMMAND pteval tracks run.mcap --exclude 10:00:05-10:00)
+set_tests_properties(pteval_tracks_bad_exclude PROPERTIES LABELS "tools" PASS_REGULAR_EXPRESSION
+                     "--exclude 10:00:05-10:00: expected FROM-TO as HH:MM:SS")
 add_test(NAME pteval_flow_needs_zones COMMAND pteval flow run.mcap)
 set_tests_properties(pteval_flow_needs_zones PROPERTIES LABELS "tools"
                      PASS_REGULAR_EXPRESSION "--zones FILE is required")

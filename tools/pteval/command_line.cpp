@@ -163,7 +163,12 @@ TracksOptions::TracksOptions()
       min_mota(table.number("--min-mota", "X", cli::NumberRange::any())
                    .help("exit 4 when MOTA at the first threshold is below X")),
       min_idf1(table.number("--min-idf1", "X", cli::NumberRange::any())
-                   .help("exit 4 when IDF1 at the first threshold is below X")) {}
+                   .help("exit 4 when IDF1 at the first threshold is below X")),
+      exclude(table.text("--exclude", "FROM-TO")
+                  .help("leave out the tracks stamped between two local times of day, "
+                        "HH:MM:SS[.mmm]-HH:MM:SS[.mmm] as the rig's logs print them (a fault's "
+                        "seconds)")
+                  .repeatable()) {}
 
 FlowOptions::FlowOptions()
     : table({.program = kProgram,

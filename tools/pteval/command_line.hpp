@@ -20,6 +20,7 @@ struct TracksOptions {
   cli::PathOption svg;
   cli::NumberOption min_mota;
   cli::NumberOption min_idf1;
+  cli::TextOption exclude;
 };
 
 struct FlowOptions {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <functional>
 #include <iomanip>
@@ -68,14 +70,56 @@ std::string seconds_text(const std::vector<ptg::eval::Frame>& frames) {
   return o.str();
 }
 
+// "HH:MM:SS[.mmm]" as seconds of the day; nullopt when malformed.
+std::optional<double> time_of_day(const std::string& text) {
+  int h = 0;
+  int m = 0;
+  double s = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d:%d:%lf%c", &h, &m, &s, &tail) != 3) return std::nullopt;
+  if (h < 0 || h > 23 || m < 0 || m > 59 || s < 0 || s >= 60) return std::nullopt;
+  return h * 3600.0 + m * 60.0 + s;
+}
+
+// The local time of day of a stamp, in seconds.
+double local_seconds(std::int64_t stamp_ns) {
+  const std::time_t t = static_cast<std::time_t>(stamp_ns / 1'000'000'000);
+  std::tm local{};
+  localtime_r(&t, &local);
+  return local.tm_hour * 3600.0 + local.tm_min * 60.0 + local.tm_sec +
+         static_cast<double>(stamp_ns % 1'000'000'000) / 1e9;
+}
+
 }  // namespace
 
 int tracks_command(const TracksOptions& keys, const cli::ParsedArgs& args) {
   if (args.operands().size() != 1) return usage("tracks", "expected one RECORDING.mcap");
+  std::vector<std::pair<double, double>> excluded;
+  for (const auto& window : args.all(keys.exclude)) {
+    const auto dash = window.find('-');
+    const auto from = time_of_day(window.substr(0, dash));
+    const auto to = dash == std::string::npos ? std::nullopt : time_of_day(window.substr(dash + 1));
+    if (!from || !to || *to < *from) {
+      return usage("tracks", "--exclude " + window +
+                                 ": expected FROM-TO as HH:MM:SS[.mmm]-HH:MM:SS[.mmm], FROM "
+                                 "before TO");
+    }
+    excluded.emplace_back(*from, *to);
+  }
   Recording rec{args.operands()[0]};
   const std::string states = args.value(keys.states);
-  const auto frames = frames_of(read_tracks(rec, args.get(keys.truth).value_or(""),
-                                            args.get(keys.tracks).value_or(""), states));
+  auto frames = frames_of(read_tracks(rec, args.get(keys.truth).value_or(""),
+                                      args.get(keys.tracks).value_or(""), states));
+  if (!excluded.empty()) {
+    const auto before = frames.size();
+    std::erase_if(frames, [&](const ptg::eval::Frame& f) {
+      const double t = local_seconds(f.stamp_ns);
+      return std::any_of(excluded.begin(), excluded.end(),
+                         [&](const auto& w) { return t >= w.first && t <= w.second; });
+    });
+    std::cout << rec.file << ": " << before - frames.size() << " of " << before
+              << " frames left out (--exclude)\n";
+  }
   if (frames.empty()) {
     std::cerr << "pteval: " << rec.file << ": no tracks message has truth within "
               << ptg::eval::kTruthGapNs / 1'000'000 << " ms\n";
