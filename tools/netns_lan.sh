@@ -9,6 +9,8 @@
 #                          tools/test_roots.sh) at $work/host_I/root, the test's key in root's
 #                          authorized_keys. Sets LAN_NS[I], LAN_ADDR[I], LAN_ROOT[I], LAN_KEY
 #                          (the private key), LAN_SELF (this machine's address)
+#   lan_net_up TAG N       the bridge and the namespaces only, for processes run in them with
+#                          `ip netns exec ${LAN_NS[I]}` (machines without roots of their own)
 #   lan_boot I             starts machine I: in new mount, PID and UTS namespaces (its hostname
 #                          hostI), /proc, /dev, a
 #                          /dev/shm and /run of its own, then sshd as its PID 1 (killing that
@@ -26,15 +28,13 @@ LAN_ROOT=()
 LAN_PID=()
 LAN_SELF=10.234.0.254
 
-lan_up() {
+lan_net_up() {
   LAN_TAG=$1
-  local n=$2 base=$3 i
+  local n=$2 i
   LAN_BRIDGE=ptb_$1
   ip link add "$LAN_BRIDGE" type bridge
   ip addr add "$LAN_SELF/24" dev "$LAN_BRIDGE"
   ip link set "$LAN_BRIDGE" up
-  LAN_KEY=$work/lan_key
-  ssh-keygen -q -t ed25519 -N '' -C "ptgraph deploy test" -f "$LAN_KEY"
   for ((i = 0; i < n; i++)); do
     LAN_NS[i]=ptl_${1}_$i
     LAN_ADDR[i]=10.234.0.$((i + 1))
@@ -44,6 +44,15 @@ lan_up() {
     ip -n "${LAN_NS[i]}" addr add "${LAN_ADDR[i]}/24" dev eth0
     ip -n "${LAN_NS[i]}" link set eth0 multicast on up
     ip -n "${LAN_NS[i]}" link set lo up
+  done
+}
+
+lan_up() {
+  local n=$2 base=$3 i
+  lan_net_up "$1" "$n"
+  LAN_KEY=$work/lan_key
+  ssh-keygen -q -t ed25519 -N '' -C "ptgraph deploy test" -f "$LAN_KEY"
+  for ((i = 0; i < n; i++)); do
     local h=$work/host_$i
     mkdir -p "$h/upper" "$h/overlay_work" "$h/root"
     mount -t overlay overlay -o "lowerdir=$base,upperdir=$h/upper,workdir=$h/overlay_work" "$h/root"
@@ -116,7 +125,8 @@ lan_down() {
   for i in "${!LAN_NS[@]}"; do
     lan_halt "$i"
     ip netns del "${LAN_NS[i]}" 2>/dev/null || true
-    umount -l "${LAN_ROOT[i]}" 2>/dev/null || true
+    [ -n "${LAN_ROOT[i]:-}" ] && umount -l "${LAN_ROOT[i]}" 2>/dev/null
+    true
   done
   [ -n "${LAN_BRIDGE:-}" ] && ip link del "$LAN_BRIDGE" 2>/dev/null
   return 0

@@ -270,34 +270,11 @@ constexpr const char* kPushTasks =
     # setting the clock.
     - name: where systemd is not PID 1
       when: ansible_service_mgr != "systemd"
+      ansible.builtin.include_tasks: supervise.yml
       vars:
-        ptgraph_chrony_daemon: [daemon, --name=chronyd, --pidfiles=/run/ptgraph]
-      block:
-        - name: daemon(1)'s pid files' folder
-          ansible.builtin.file:
-            { path: /run/ptgraph, state: directory, owner: ptgraph, group: ptgraph, mode: "0755" }
-        - name: is chronyd running under daemon(1)
-          ansible.builtin.command: { argv: "{{ ptgraph_chrony_daemon + ['--running'] }}" }
-          register: ptgraph_chrony_running
-          changed_when: false
-          failed_when: false
-        - name: stop it for the new configuration
-          when: ptgraph_chrony_running.rc == 0 and ptgraph_chrony_written.changed
-          ansible.builtin.command: { argv: "{{ ptgraph_chrony_daemon + ['--stop'] }}" }
-        - name: wait until it has stopped
-          when: ptgraph_chrony_running.rc == 0 and ptgraph_chrony_written.changed
-          ansible.builtin.command: { argv: "{{ ptgraph_chrony_daemon + ['--running'] }}" }
-          register: ptgraph_chrony_still
-          until: ptgraph_chrony_still.rc != 0
-          retries: 30
-          delay: 0.5
-          changed_when: false
-          failed_when: false
-        - name: start chronyd -d -x
-          when: ptgraph_chrony_running.rc != 0 or ptgraph_chrony_written.changed
-          ansible.builtin.command:
-            argv: "{{ ptgraph_chrony_daemon + ['--respawn', '--', '/usr/sbin/chronyd', '-d',
-                   '-x'] }}"
+        supervised_name: chronyd
+        supervised_state: "{{ 'restarted' if ptgraph_chrony_written.changed else 'started' }}"
+        supervised_start: [--respawn, --, /usr/sbin/chronyd, -d, -x]
 )yml";
 
 // Shared by up.yml, down.yml, restart.yml and rollout.yml: ptgraph_state is started, stopped
@@ -308,7 +285,6 @@ constexpr const char* kServiceTasks =
 - name: "ptgraph@{{ ptgraph_graph }} {{ ptgraph_state }} on {{ ptgraph_on }}"
   vars:
     ptgraph_on: "{{ ptgraph_target | default(inventory_hostname) }}"
-    ptgraph_daemon: [daemon, "--name=ptgraph.{{ ptgraph_graph }}", --pidfiles=/run/ptgraph]
   delegate_to: "{{ ptgraph_on }}"
   block:
     - name: systemd
@@ -320,36 +296,55 @@ constexpr const char* kServiceTasks =
         daemon_reload: true
     - name: where systemd is not PID 1
       when: hostvars[ptgraph_on].ansible_service_mgr != "systemd"
-      block:
-        - name: daemon(1)'s pid files' folder (daemon runs as ptgraph too)
-          ansible.builtin.file:
-            { path: /run/ptgraph, state: directory, owner: ptgraph, group: ptgraph, mode: "0755" }
-        - name: is it running under daemon(1)
-          ansible.builtin.command: { argv: "{{ ptgraph_daemon + ['--running'] }}" }
-          register: ptgraph_running
-          changed_when: false
-          failed_when: false
-        - name: stop it
-          when: ptgraph_running.rc == 0 and ptgraph_state in ["stopped", "restarted"]
-          ansible.builtin.command: { argv: "{{ ptgraph_daemon + ['--stop'] }}" }
-        - name: wait until it has stopped
-          when: ptgraph_running.rc == 0 and ptgraph_state in ["stopped", "restarted"]
-          ansible.builtin.command: { argv: "{{ ptgraph_daemon + ['--running'] }}" }
-          register: ptgraph_still
-          until: ptgraph_still.rc != 0
-          retries: 30
-          delay: 0.5
-          changed_when: false
-          failed_when: false
-        - name: start it (restarted within 10 s when it dies)
-          when: ptgraph_state == "restarted" or
-                (ptgraph_state == "started" and ptgraph_running.rc != 0)
-          ansible.builtin.command:
-            argv: "{{ ptgraph_daemon + ['--respawn', '--acceptable=10', '--attempts=5',
-                   '--delay=10', '--user=ptgraph:ptgraph', '--chdir=' + ptgraph_root + '/current',
-                   '--output=' + ptgraph_root + '/ptgraph.log', '--', '/usr/bin/ptgraph', 'run',
-                   ptgraph_graph_file, '--host', hostvars[ptgraph_on].ptgraph_host,
-                   '--inventory', 'inventory.yaml', '--no-table'] }}"
+      ansible.builtin.include_tasks:
+        file: supervise.yml
+        apply: { delegate_to: "{{ ptgraph_on }}" }
+      vars:
+        supervised_name: "ptgraph.{{ ptgraph_graph }}"
+        supervised_state: "{{ ptgraph_state }}"
+        supervised_start: "{{ ['--respawn', '--acceptable=10', '--attempts=5', '--delay=10',
+                               '--user=ptgraph:ptgraph', '--chdir=' + ptgraph_root + '/current',
+                               '--output=' + ptgraph_root + '/ptgraph.log', '--',
+                               '/usr/bin/ptgraph', 'run', ptgraph_graph_file, '--host',
+                               hostvars[ptgraph_on].ptgraph_host, '--inventory', 'inventory.yaml',
+                               '--no-table'] }}"
+)yml";
+
+// A program kept running by daemon(1), where systemd is not PID 1: the ptgraph service and
+// chronyd.
+constexpr const char* kSuperviseTasks =
+    R"yml(# {{ supervised_name }} under daemon(1), which restarts it when it dies: supervised_state is
+# started, stopped or restarted; supervised_start daemon's options and the command (after its
+# --name and --pidfiles). daemon runs as its client's user: ptgraph owns the pid files' folder.
+- name: daemon(1)'s pid files' folder
+  ansible.builtin.file:
+    { path: /run/ptgraph, state: directory, owner: ptgraph, group: ptgraph, mode: "0755" }
+- name: "is {{ supervised_name }} running under daemon(1)"
+  ansible.builtin.command:
+    argv: [daemon, "--name={{ supervised_name }}", --pidfiles=/run/ptgraph, --running]
+  register: supervised_running
+  changed_when: false
+  failed_when: false
+- name: "stop {{ supervised_name }}"
+  when: supervised_running.rc == 0 and supervised_state in ["stopped", "restarted"]
+  ansible.builtin.command:
+    argv: [daemon, "--name={{ supervised_name }}", --pidfiles=/run/ptgraph, --stop]
+- name: "wait until {{ supervised_name }} has stopped"
+  when: supervised_running.rc == 0 and supervised_state in ["stopped", "restarted"]
+  ansible.builtin.command:
+    argv: [daemon, "--name={{ supervised_name }}", --pidfiles=/run/ptgraph, --running]
+  register: supervised_still
+  until: supervised_still.rc != 0
+  retries: 30
+  delay: 0.5
+  changed_when: false
+  failed_when: false
+- name: "start {{ supervised_name }}"
+  when: supervised_state == "restarted" or
+        (supervised_state == "started" and supervised_running.rc != 0)
+  ansible.builtin.command:
+    argv: "{{ ['daemon', '--name=' + supervised_name, '--pidfiles=/run/ptgraph']
+              + supervised_start }}"
 )yml";
 
 // A rollout's rescue, for each host it already changed (ptgraph_target): the package and the
@@ -626,6 +621,8 @@ std::vector<std::pair<std::string, std::string>> ansible_files(const DeployPlan&
                      header(settings, "Tasks of push.yml and rollout.yml.") + kPushTasks);
   files.emplace_back("tasks/service.yml",
                      header(settings, "Tasks of up, down, restart and rollout.") + kServiceTasks);
+  files.emplace_back("tasks/supervise.yml",
+                     header(settings, "Tasks of service.yml and push.yml.") + kSuperviseTasks);
   files.emplace_back("tasks/rollback.yml",
                      header(settings, "Tasks of a failed rollout.") + kRollbackTasks);
   return files;

@@ -38,6 +38,12 @@ std::string fixed(double v, int digits) {
   return text;
 }
 
+// "68.1 GiB", "512.0 MiB": a disk's free space, rounded.
+std::string free_text(std::uintmax_t kib) {
+  const double gib = static_cast<double>(kib) / (1024.0 * 1024.0);
+  return gib >= 1 ? fixed(gib, 1) + " GiB" : fixed(static_cast<double>(kib) / 1024.0, 1) + " MiB";
+}
+
 std::string signed_ms(double ms) {
   return (ms >= 0 ? "+" : "") + fixed(ms, 1) + " ms";
 }
@@ -268,8 +274,8 @@ std::vector<PreflightRow> evaluate_preflight(
     for (const auto& d : f->disks) {
       const bool enough = d.free_kb >= limits.min_free_mb * 1024;
       rows.push_back({"disk", h.name, enough,
-                      files::size_text(d.free_kb * 1024) + " free at " + d.dir +
-                          " (it writes there; " + (enough ? "" : "needs ") + "at least " +
+                      free_text(d.free_kb) + " free at " + d.dir + " (it writes there; " +
+                          (enough ? "" : "needs ") + "at least " +
                           files::size_text(limits.min_free_mb << 20) + ")"});
     }
   }

@@ -41,7 +41,7 @@ check "the master gets the zones file, not the scenario" \
 check "every host gets the graph and its calibration" \
   bash -c "[ \$(grep -c 'configs/calibration/doorway.yaml  (calibration' '$work/plan.txt') -eq 3 ] && [ \$(grep -c 'configs/graphs/demo.yaml  (graph file' '$work/plan.txt') -eq 3 ]"
 for f in ansible.cfg inventory.yml check.yml push.yml up.yml down.yml restart.yml rollout.yml logs.yml preflight.yml \
-  tasks/check.yml tasks/push.yml tasks/service.yml tasks/rollback.yml; do
+  tasks/check.yml tasks/push.yml tasks/service.yml tasks/supervise.yml tasks/rollback.yml; do
   check "wrote $f" test -s "$out/$f"
 done
 "$ptgraph" deploy configs/graphs/demo.yaml --inventory "$work/inventory.yaml" -o "$out" --json plan \

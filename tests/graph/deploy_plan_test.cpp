@@ -192,11 +192,11 @@ TEST(DeployAnsible, TheInventoryHoldsThePlanAndThePlaybooksNone) {
   std::vector<std::string> names;
   names.reserve(files.size());
   for (const auto& [name, text] : files) names.push_back(name);
-  EXPECT_EQ(names,
-            (std::vector<std::string>{
-                "ansible.cfg", "inventory.yml", "check.yml", "push.yml", "up.yml", "down.yml",
-                "restart.yml", "rollout.yml", "logs.yml", "preflight.yml", "tasks/check.yml",
-                "tasks/push.yml", "tasks/service.yml", "tasks/rollback.yml"}));
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "ansible.cfg", "inventory.yml", "check.yml", "push.yml", "up.yml",
+                       "down.yml", "restart.yml", "rollout.yml", "logs.yml", "preflight.yml",
+                       "tasks/check.yml", "tasks/push.yml", "tasks/service.yml",
+                       "tasks/supervise.yml", "tasks/rollback.yml"}));
   const auto& inventory = files[1].second;
   EXPECT_NE(inventory.find("ptgraph_release: \"" + plan.release + "\""), std::string::npos);
   EXPECT_NE(inventory.find("ansible_host: \"c1\"\n              ansible_user: \"ptg\"\n"

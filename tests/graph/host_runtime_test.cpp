@@ -187,6 +187,12 @@ class FrameUser final : public Component {
   }
 };
 
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
 component::Registry test_registry(Observations& o) {
   component::Registry r;
   for (const auto& c : component::builtin_registry().contracts()) {
@@ -654,13 +660,7 @@ TEST_F(HostRuntimeTest, AHostMeasuresItsClockOffsetToTheMasterFromHeartbeats) {
       << said;
   client.stop();
   master.stop();
-  const auto after = log();
-  std::size_t times = 0;
-  for (auto at = after.find("above the graph's"); at != std::string::npos;
-       at = after.find("above the graph's", at + 1)) {
-    ++times;
-  }
-  EXPECT_EQ(times, 1U) << after;
+  EXPECT_EQ(occurrences(log(), "above the graph's"), 1U) << log();
 }
 
 // A stop goes writers first: what a component emits as it stops passes a relay that still
@@ -763,12 +763,7 @@ TEST_F(HostRuntimeTest, AHostJoinsTheRunsOriginAndASecondProcessOfAHostIsRefused
   })) << log();
   std::this_thread::sleep_for(std::chrono::seconds(1));  // heartbeats go on alternating
   const auto text = log();
-  std::size_t restarts = 0;
-  for (auto at = text.find("m: host c restarted"); at != std::string::npos;
-       at = text.find("m: host c restarted", at + 1)) {
-    ++restarts;
-  }
-  EXPECT_LE(restarts, 1U) << text;
+  EXPECT_LE(occurrences(text, "m: host c restarted"), 1U) << text;
   // The twin started later: it is told to give way; the first goes on.
   ASSERT_TRUE(eventually([&] { return twin.displaced().has_value(); })) << log();
   EXPECT_EQ(twin.displaced()->find("host c is also run by an older process: pid "), 0U)
