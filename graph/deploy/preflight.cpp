@@ -84,8 +84,9 @@ std::vector<ProbeEdge> lan_edges(const graph::ResolvedGraph& graph, const graph:
       // The writers on `from`: their share of the topic's traffic, in messages.
       double share = 0;
       for (const auto& [component, mbit] : t.mbit_per_second_by_writer) {
+        const std::string& writer = component;  // a lambda may not capture a binding (C++17)
         const auto c = std::find_if(graph.components.begin(), graph.components.end(),
-                                    [&](const auto& rc) { return rc.name == component; });
+                                    [&](const auto& rc) { return rc.name == writer; });
         if (c != graph.components.end() && c->host == from) share += mbit;
       }
       const double fraction = t.mbit_per_second > 0
@@ -229,8 +230,12 @@ std::vector<PreflightRow> evaluate_preflight(
       for (const auto& [key, hosts] : groups) {
         if (hosts.size() < 2) continue;
         std::string names;
-        for (const auto& n : hosts) names += (names.empty() ? "" : " and ") + n;
-        clash += (clash.empty() ? "" : "; ") + names + " share " + what + " " + key;
+        for (const auto& n : hosts) {
+          if (!names.empty()) names += " and ";
+          names += n;
+        }
+        if (!clash.empty()) clash += "; ";
+        clash.append(names).append(" share ").append(what).append(" ").append(key);
       }
     };
     note(by_address, "the address");
