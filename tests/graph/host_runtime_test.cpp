@@ -674,6 +674,11 @@ TEST_F(HostRuntimeTest, WhatAComponentEmitsAsItStopsReachesItsReadersDownstream)
   ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
   HostRuntime host(c.graph, options("m"));
   host.start();
+  ASSERT_TRUE(eventually([&] {
+    const auto s = host.status();
+    return std::all_of(s.components().begin(), s.components().end(),
+                       [](const auto& comp) { return comp.state() == msg::COMPONENT_RUNNING; });
+  }));
   host.stop();
   const std::lock_guard lock(obs_.mutex);
   EXPECT_EQ(obs_.indices, (std::vector<std::uint64_t>{1000, 1001, 1002})) << log();
