@@ -25,6 +25,9 @@ ptg_test(runtime_liveness_test SOURCES liveness_test.cpp DEPS ptg_runtime LABELS
 ptg_test(runtime_host_test SOURCES host_runtime_test.cpp
          DEPS ptg_runtime ptg_components
          LABELS "runtime;sanitize" TIMEOUT 300 FASTDDS)
+ptg_test(runtime_hosts_test SOURCES host_runtime_hosts_test.cpp
+         DEPS ptg_runtime ptg_components
+         LABELS "runtime;sanitize" TIMEOUT 300 FASTDDS)
 ptg_test(graph_calibration_test SOURCES calibration_test.cpp DEPS ptg_graph LABELS "graph;sanitize")
 ptg_test(graph_inventory_test SOURCES inventory_test.cpp DEPS ptg_graph LABELS "graph;sanitize")
 # The deterministic harness of component tests (graph/harness): no DDS, a manual clock.
