@@ -21,13 +21,15 @@ TEST_F(HostRuntimeTest, AHostMeasuresItsClockOffsetToTheMasterFromHeartbeats) {
   mo.heartbeat_period = std::chrono::milliseconds(50);
   auto co = options("c");
   co.heartbeat_period = std::chrono::milliseconds(50);
-  co.wall_clock = [] { return wall_now_ns() + 80'000'000; };  // c's clock runs 80 ms ahead
+  // c's clock runs 300 ms ahead: far enough past 33 ms that the warning stands even when a
+  // loaded machine (sanitizers) makes the exchanges' delay, the estimate's uncertainty, large.
+  co.wall_clock = [] { return wall_now_ns() + 300'000'000; };
   HostRuntime master(c.graph, mo);
   HostRuntime client(c.graph, co);
   EXPECT_EQ(client.master(), "m");
   master.start();
   client.start();
-  ASSERT_TRUE(eventually([&] { return std::fabs(client.status().clock_offset_ms() - 80) < 5; }))
+  ASSERT_TRUE(eventually([&] { return std::fabs(client.status().clock_offset_ms() - 300) < 5; }))
       << client.status().clock_offset_ms();
   EXPECT_EQ(master.status().clock_offset_ms(), 0);
   // The master's table shows the client's offset from the client's own status, flagged.
@@ -37,7 +39,7 @@ TEST_F(HostRuntimeTest, AHostMeasuresItsClockOffsetToTheMasterFromHeartbeats) {
   }));
   // The client says so in its log, once, with the graph's limit.
   ASSERT_TRUE(eventually([&] {
-    return log().find("c: clock offset to the master +8") != std::string::npos;
+    return log().find("c: clock offset to the master +30") != std::string::npos;
   })) << log();
   const auto said = log();
   EXPECT_NE(said.find("ms, above the graph's 33 ms (lan.max_clock_offset_ms)"), std::string::npos)
