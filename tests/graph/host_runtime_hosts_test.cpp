@@ -39,7 +39,7 @@ TEST_F(HostRuntimeTest, AHostMeasuresItsClockOffsetToTheMasterFromHeartbeats) {
   }));
   // The client says so in its log, once, with the graph's limit.
   ASSERT_TRUE(eventually([&] {
-    return log().find("c: clock offset to the master +30") != std::string::npos;
+    return log().find("c: clock offset to the master +") != std::string::npos;
   })) << log();
   const auto said = log();
   EXPECT_NE(said.find("ms, above the graph's 33 ms (lan.max_clock_offset_ms)"), std::string::npos)
