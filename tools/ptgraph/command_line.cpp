@@ -434,7 +434,7 @@ SpyHostsOptions::SpyHostsOptions()
       max_offset(
           table.number("--max-offset-ms", "MS", cli::NumberRange::above_up_to(0, 60000), "ms")
               .help("clock offset to the master above which a host is flagged")
-              .default_value(33)),
+              .default_text("GRAPH's lan.max_clock_offset_ms, else 33 ms")),
       watch(table.flag("--watch").help("keep printing every second until SIGINT")) {}
 
 SpyTopicsOptions::SpyTopicsOptions()
@@ -468,7 +468,7 @@ SpyCheckOptions::SpyCheckOptions()
       max_offset(
           table.number("--max-offset-ms", "MS", cli::NumberRange::above_up_to(0, 60000), "ms")
               .help("clock offset to the master above which a host is degraded")
-              .default_value(33)),
+              .default_text("GRAPH's lan.max_clock_offset_ms, else 33 ms")),
       watch(table.flag("--watch").help("print the verdict every second until SIGINT")),
       allow_mixed(table.flag("--allow-mixed")
                       .help("hosts on other versions or graph files than the rest are not "

@@ -165,12 +165,18 @@ int listen_and_print(Session& s, const SpyOptions& o, const cli::ParsedArgs& arg
   return status;
 }
 
+// --max-offset-ms when given, else the graph's lan.max_clock_offset_ms, else 33 ms.
+double offset_limit_ms(const Session& s, const std::optional<double>& given) {
+  if (given) return *given;
+  return s.checked ? s.checked->graph.max_clock_offset_ms : 33;
+}
+
 }  // namespace
 
 int spy_hosts_command(const SpyHostsOptions& o, const cli::ParsedArgs& args) {
   Session s;
   if (const auto status = open_session_on_operand(o, args, s)) return *status;
-  s.max_offset_ms = args.value(o.max_offset);
+  s.max_offset_ms = offset_limit_ms(s, args.get(o.max_offset));
   return listen_and_print(s, o, args, args.has(o.watch), [&] {
     const auto rows = spy::host_rows(s.context());
     std::cout << spy::format_hosts(rows, args.has(o.common.json)) << std::flush;
@@ -224,7 +230,7 @@ int spy_bw_command(const SpyBwOptions& o, const cli::ParsedArgs& args) {
 int spy_check_command(const SpyCheckOptions& o, const cli::ParsedArgs& args) {
   Session s;
   if (const auto status = open_session_on_operand(o, args, s)) return *status;
-  s.max_offset_ms = args.value(o.max_offset);
+  s.max_offset_ms = offset_limit_ms(s, args.get(o.max_offset));
   s.allow_mixed = args.has(o.allow_mixed);
   const bool watch = args.has(o.watch);
   const bool json = args.has(o.common.json);
