@@ -183,7 +183,7 @@ TEST_F(HostRuntimeTest, RefusesAContractOnlyComponentByName) {
   component::Registry r = test_registry(obs_);
   r.add(Contract("test.contract_only", "no algorithm yet")
             .output("out", "Probe", traffic::fixed(200, 1), "")
-            .not_runnable("not built yet (issue 99)"));
+            .not_runnable("not built yet (planned)"));
   registry_ = std::move(r);
   const auto c = load("[h]", "  x: { type: test.contract_only, host: h, outputs: { out: o } }\n");
   try {
@@ -191,7 +191,7 @@ TEST_F(HostRuntimeTest, RefusesAContractOnlyComponentByName) {
     FAIL();
   } catch (const RuntimeError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "cannot run components.x (test.contract_only): not built yet (issue 99)");
+              "cannot run components.x (test.contract_only): not built yet (planned)");
   }
 }
 
