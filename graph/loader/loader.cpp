@@ -460,35 +460,11 @@ class FileLoader {
     for (const auto& kv : node) {
       const std::string key = scalar_key(kv.first);
       if (key == "budget_mbps") {
-        if (const auto v = number(kv.second, "lan.budget_mbps")) {
-          if (*v <= 0) {
-            diags_.error(at(kv.second.Mark()), "lan.budget_mbps",
-                         "the LAN budget must be more than 0 Mbit/s");
-          } else if (agrees(doc_.lan_budget_mbps, *v, at(kv.second.Mark()), "lan.budget_mbps",
-                            kv.second.Scalar() + " Mbit/s",
-                            doc_.lan_budget_mbps
-                                ? number_text(doc_.lan_budget_mbps->value) + " Mbit/s"
-                                : "")) {
-            if (!doc_.lan_budget_mbps) {
-              doc_.lan_budget_mbps = Located<double>{*v, at(kv.second.Mark())};
-            }
-          }
-        }
+        read_positive(kv.second, "lan.budget_mbps", "Mbit/s", "the LAN budget",
+                      doc_.lan_budget_mbps);
       } else if (key == "max_clock_offset_ms") {
-        if (const auto v = number(kv.second, "lan.max_clock_offset_ms")) {
-          if (*v <= 0) {
-            diags_.error(at(kv.second.Mark()), "lan.max_clock_offset_ms",
-                         "the clock offset limit must be more than 0 ms");
-          } else if (agrees(doc_.lan_max_clock_offset_ms, *v, at(kv.second.Mark()),
-                            "lan.max_clock_offset_ms", kv.second.Scalar() + " ms",
-                            doc_.lan_max_clock_offset_ms
-                                ? number_text(doc_.lan_max_clock_offset_ms->value) + " ms"
-                                : "")) {
-            if (!doc_.lan_max_clock_offset_ms) {
-              doc_.lan_max_clock_offset_ms = Located<double>{*v, at(kv.second.Mark())};
-            }
-          }
-        }
+        read_positive(kv.second, "lan.max_clock_offset_ms", "ms", "the clock offset limit",
+                      doc_.lan_max_clock_offset_ms);
       } else if (key == "forbid") {
         std::vector<Located<std::string>> types;
         for (const auto& item : list_or_single(kv.second, "lan.forbid")) {
@@ -499,6 +475,19 @@ class FileLoader {
         diags_.error(at(kv.first.Mark()), "lan." + key, "unknown key",
                      suggestion(key, {"budget_mbps", "forbid", "max_clock_offset_ms"}));
       }
+    }
+  }
+
+  // A number above 0 in UNIT, declared alike in every file that gives it.
+  void read_positive(const YAML::Node& node, const std::string& key, const std::string& unit,
+                     const std::string& what, std::optional<Located<double>>& field) {
+    const auto v = number(node, key);
+    if (!v) return;
+    if (*v <= 0) {
+      diags_.error(at(node.Mark()), key, what + " must be more than 0 " + unit);
+    } else if (agrees(field, *v, at(node.Mark()), key, node.Scalar() + " " + unit,
+                      field ? number_text(field->value) + " " + unit : "")) {
+      if (!field) field = Located<double>{*v, at(node.Mark())};
     }
   }
 

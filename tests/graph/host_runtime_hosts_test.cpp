@@ -11,16 +11,23 @@ namespace {
 
 using namespace test_support;  // NOLINT(google-build-using-namespace): the fixture's parts
 
-TEST_F(HostRuntimeTest, AHostMeasuresItsClockOffsetToTheMasterFromHeartbeats) {
-  const auto c = load("[m, c]", R"(
+// Client c sends probes to master m.
+constexpr const char* kProbes = R"(
   source: { type: util.probe_source, host: c, params: { rate_hz: 50 }, outputs: { probes: p } }
   sink: { type: util.probe_sink, host: m, inputs: { probes: p } }
-)");
+)";
+
+// Heartbeats every 50 ms: a clock offset estimate forms within a second.
+HostOptions fast_heartbeats(HostOptions o) {
+  o.heartbeat_period = std::chrono::milliseconds(50);
+  return o;
+}
+
+TEST_F(HostRuntimeTest, AHostMeasuresItsClockOffsetToTheMasterFromHeartbeats) {
+  const auto c = load("[m, c]", kProbes);
   ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
-  auto mo = options("m");
-  mo.heartbeat_period = std::chrono::milliseconds(50);
-  auto co = options("c");
-  co.heartbeat_period = std::chrono::milliseconds(50);
+  auto mo = fast_heartbeats(options("m"));
+  auto co = fast_heartbeats(options("c"));
   // c's clock runs 300 ms ahead: far enough past 33 ms that the warning stands even when a
   // loaded machine (sanitizers) makes the exchanges' delay, the estimate's uncertainty, large.
   co.wall_clock = [] { return wall_now_ns() + 300'000'000; };
@@ -50,16 +57,11 @@ TEST_F(HostRuntimeTest, AHostMeasuresItsClockOffsetToTheMasterFromHeartbeats) {
 }
 
 TEST_F(HostRuntimeTest, AClockOffsetWithinTheGraphsLimitIsNotWarnedAbout) {
-  const auto c = load("[m, c]\nlan: { max_clock_offset_ms: 150 }", R"(
-  source: { type: util.probe_source, host: c, params: { rate_hz: 50 }, outputs: { probes: p } }
-  sink: { type: util.probe_sink, host: m, inputs: { probes: p } }
-)");
+  const auto c = load("[m, c]\nlan: { max_clock_offset_ms: 150 }", kProbes);
   ASSERT_FALSE(c.diagnostics.has_errors()) << c.diagnostics.format();
   EXPECT_EQ(c.graph.max_clock_offset_ms, 150);
-  auto mo = options("m");
-  mo.heartbeat_period = std::chrono::milliseconds(50);
-  auto co = options("c");
-  co.heartbeat_period = std::chrono::milliseconds(50);
+  auto mo = fast_heartbeats(options("m"));
+  auto co = fast_heartbeats(options("c"));
   co.wall_clock = [] { return wall_now_ns() + 80'000'000; };
   HostRuntime master(c.graph, mo);
   HostRuntime client(c.graph, co);

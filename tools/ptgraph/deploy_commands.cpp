@@ -72,6 +72,13 @@ bool takes_host(std::string_view verb) {
   return verb != "plan" && verb != "status" && verb != "rollout";
 }
 
+int wait_for_exit(graph::ChildProcess& child) {
+  std::optional<int> rc;
+  while (!(rc = child.wait_for(std::chrono::hours(1)))) {
+  }
+  return *rc;
+}
+
 // ansible-playbook DIR/VERB.yml [--limit HOST] [-e ...], with DIR's ansible.cfg; its output
 // goes to this terminal. The exit status of ansible-playbook (127 when it is not installed).
 int run_playbook(const fs::path& dir, const std::string& verb, const std::string& host,
@@ -98,10 +105,7 @@ int run_playbook(const fs::path& dir, const std::string& verb, const std::string
        .args = args,
        .output = log,
        .environment = {"ANSIBLE_CONFIG=" + (abs / "ansible.cfg").string()}});
-  std::optional<int> rc;
-  while (!(rc = playbook.wait_for(std::chrono::hours(1)))) {
-  }
-  return *rc;
+  return wait_for_exit(playbook);
 }
 
 // What deploy and preflight share: the graph checked, the inventory read, the plan made, the
@@ -188,13 +192,6 @@ int prepare(const PrepareInputs& in, Prepared& prepared) {
   prepared.graph = checked->graph;
   prepared.graph_plan = checked->plan;
   return exit_status::kSuccess;
-}
-
-int wait_for_exit(graph::ChildProcess& child) {
-  std::optional<int> rc;
-  while (!(rc = child.wait_for(std::chrono::hours(1)))) {
-  }
-  return *rc;
 }
 
 }  // namespace
