@@ -19,8 +19,13 @@
 #   lan_in I CMD...        CMD inside machine I (its namespaces and root), as root
 #   lan_ansible_env        exports what Ansible needs to reach the machines with LAN_KEY
 #   lan_down               halts every machine, deletes namespaces and bridge, unmounts roots
-# Link faults: `ip netns exec ${LAN_NS[I]} tc qdisc ... dev eth0` or `ip link set dev
-# ptv_TAG_I down` on this side.
+#   lan_loss I PERCENT     drops PERCENT % of machine I's packets at random, both ways
+#                          (PERCENT 0: none); `lan_loss_dropped I` prints how many it dropped
+# Other link faults: `ip netns exec ${LAN_NS[I]} tc qdisc ... dev eth0` (tbf caps a rate) or
+# `ip link set dev ptv_TAG_I down` on this side. These kernels have no sch_netem: the loss is
+# a classic BPF filter on tc's clsact hook (cls_bpf, direct action) that draws the kernel's
+# per-packet random number and drops the packet when it is below PERCENT % of 2^32. Delay has
+# no such replacement (fq and netem are both missing).
 
 LAN_NS=()
 LAN_ADDR=()
@@ -118,6 +123,43 @@ lan_ansible_env() {
   export ANSIBLE_SSH_ARGS="-o ControlMaster=auto -o ControlPersist=60s -o ControlPath=$work/ssh-%C -o UserKnownHostsFile=/dev/null -o LogLevel=ERROR -o ConnectTimeout=3"
   export ANSIBLE_LOCAL_TEMP=$work/ansible_tmp
   export ANSIBLE_NOCOLOR=1
+}
+
+# tc on one end of machine I's link: its eth0 (what it sends) or the bridge port on this side
+# (what it gets).
+lan_end_tc() { # I eth0|port TC-ARGS...
+  local i=$1 end=$2
+  shift 2
+  if [ "$end" = eth0 ]; then
+    ip netns exec "${LAN_NS[$i]}" tc "${@/@DEV@/eth0}"
+  else
+    tc "${@/@DEV@/ptv_${LAN_TAG}_$i}"
+  fi
+}
+
+lan_loss() { # I PERCENT
+  local threshold end
+  threshold=$(awk -v p="$2" 'BEGIN { if (!(p >= 0 && p <= 100)) exit 1
+    printf "%.0f", p / 100 * 4294967296 }') ||
+    { echo "lan_loss: '$2': a percentage 0..100 expected" >&2; return 1; }
+  for end in eth0 port; do
+    lan_end_tc "$1" $end qdisc del dev @DEV@ clsact 2>/dev/null || true
+    [ "$threshold" = 0 ] && continue
+    lan_end_tc "$1" $end qdisc add dev @DEV@ clsact
+    # ld rand; jge THRESHOLD ? pass : drop. The returns are TC_ACT_OK (0) and TC_ACT_SHOT (2).
+    lan_end_tc "$1" $end filter add dev @DEV@ egress bpf da \
+      bytecode "4,32 0 0 4294963256,53 0 1 $threshold,6 0 0 0,6 0 0 2"
+  done
+}
+
+lan_loss_dropped() { # I: the packets lan_loss dropped, both ways
+  local total=0 n end
+  for end in eth0 port; do
+    n=$(lan_end_tc "$1" $end -s qdisc show dev @DEV@ |
+      awk '/qdisc clsact/ { f = 1 } f && /dropped/ { sub(/.*dropped /, ""); sub(/,.*/, ""); print; exit }')
+    total=$((total + ${n:-0}))
+  done
+  echo "$total"
 }
 
 lan_down() {

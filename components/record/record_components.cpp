@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 
@@ -46,6 +47,7 @@ Out<T> played_output() {
 struct RecorderParams {
   std::string file;
   bool overwrite = false;
+  bool numbered = false;
   std::int64_t chunk_kib = 1024;
   double flush_s = 1.0;
 };
@@ -57,6 +59,8 @@ const ParamTable<RecorderParams>& recorder_params() {
           .required("file", &P::file, "", "the .mcap file to write (its folder is created)")
           .writes_file()
           .flag("overwrite", &P::overwrite, "replace an existing file (default: refuse to start)")
+          .flag("numbered", &P::numbered,
+                "keep an existing file and write the first free FILE.N.mcap (N = 1, 2, ...)")
           .param("chunk_kib", &P::chunk_kib, "KiB", {16, 1048576},
                  "chunk size: a crash loses at most the open chunk")
           .param("flush_s", &P::flush_s, "s", {0.01, 3600},
@@ -68,7 +72,7 @@ class Recorder final : public Component {
  public:
   explicit Recorder(Setup& setup) : Recorder(setup, recorder_params().from(setup.params())) {}
   Recorder(Setup& setup, const RecorderParams& p)
-      : file_(with_parent(p.file)),
+      : file_(chosen_file(p)),
         writer_(std::make_unique<record::McapWriter>(
             file_, record::McapWriterOptions{static_cast<std::size_t>(p.chunk_kib) * 1024, "",
                                              "ptgraph", p.overwrite})) {
@@ -86,11 +90,25 @@ class Recorder final : public Component {
   }
 
  private:
-  static std::filesystem::path with_parent(const std::string& file) {
+  // The file to write, its folder made. Numbered: the first of FILE, STEM.1.EXT, STEM.2.EXT, ...
+  // that does not exist, so that a host restarted by its supervisor keeps what it recorded.
+  static std::filesystem::path chosen_file(const RecorderParams& p) {
+    if (p.overwrite && p.numbered) {
+      throw std::invalid_argument(
+          "params overwrite and numbered exclude each other: replace the file, or keep it and "
+          "write the next number");
+    }
+    std::filesystem::path file(p.file);
     std::error_code ec;
-    const auto parent = std::filesystem::path(file).parent_path();
-    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-    return file;
+    if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path(), ec);
+    if (!p.numbered) return file;
+    auto candidate = file;
+    for (int n = 1; std::filesystem::exists(candidate, ec); ++n) {
+      candidate = file;
+      candidate.replace_filename(file.stem().string() + "." + std::to_string(n) +
+                                 file.extension().string());
+    }
+    return candidate;
   }
 
   template <class... T>

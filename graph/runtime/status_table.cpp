@@ -1,7 +1,9 @@
 #include "graph/runtime/status_table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 
 #include "graph/model/json.hpp"
@@ -9,8 +11,6 @@
 namespace ptg::runtime {
 
 namespace {
-
-constexpr double kClockWarnMs = 33.0;
 
 const char* state_name(ptg::msg::ComponentState s) {
   switch (s) {
@@ -33,20 +33,20 @@ std::string line(const char* format, A... args) {
   return std::string(buf) + "\n";
 }
 
-}  // namespace
-
-std::string format_status_table(const std::vector<HostSnapshot>& hosts, std::int64_t now_ns,
-                                std::int64_t lost_after_ns) {
+std::string full_table(const std::vector<HostSnapshot>& hosts, std::int64_t now_ns,
+                       const StatusTableOptions& options) {
+  char limit[64];
+  std::snprintf(limit, sizeof limit, " (over %g ms!)", options.clock_limit_ms);
   std::string out;
   for (const auto& h : hosts) {
     const auto& s = h.status;
     const double age_s = static_cast<double>(now_ns - h.received_ns) * 1e-9;
-    const bool lost = now_ns - h.received_ns > lost_after_ns;
-    const bool clock_warn = std::fabs(s.clock_offset_ms()) > kClockWarnMs;
-    out += line("%-12s %-6s clock %+8.1f ms%s  cpu %5.1f%%  rss %6.1f MB  status %.1f s ago",
-                s.host().c_str(), lost ? "LOST" : "up", s.clock_offset_ms(),
-                clock_warn ? " (over 33 ms!)" : "", s.cpu_percent(),
-                static_cast<double>(s.rss_bytes()) / 1e6, age_s);
+    const bool lost = now_ns - h.received_ns > options.lost_after_ns;
+    const bool clock_warn = std::fabs(s.clock_offset_ms()) > options.clock_limit_ms;
+    out +=
+        line("%-12s %-6s clock %+8.1f ms%s  cpu %5.1f%%  rss %6.1f MB  status %.1f s ago",
+             s.host().c_str(), lost ? "LOST" : "up", s.clock_offset_ms(), clock_warn ? limit : "",
+             s.cpu_percent(), static_cast<double>(s.rss_bytes()) / 1e6, age_s);
     if (s.malformed_samples() != 0) {
       out += line("  malformed samples refused: %llu",
                   static_cast<unsigned long long>(s.malformed_samples()));
@@ -77,8 +77,137 @@ std::string format_status_table(const std::vector<HostSnapshot>& hosts, std::int
   return out;
 }
 
+// What one host's status comes to in the summary: its totals and what needs attention.
+struct HostTotals {
+  std::map<std::string, int> states;  // state name -> components in it
+  std::size_t components = 0;
+  std::size_t running = 0;
+  double in_per_s = 0;
+  double out_per_s = 0;
+  unsigned long long drops = 0;
+  double worst_p99_ms = 0;
+  std::string worst_topic;
+};
+
+HostTotals totals_of(const ptg::msg::HostStatus& s) {
+  HostTotals t;
+  for (const auto& c : s.components()) {
+    ++t.components;
+    ++t.states[state_name(c.state())];
+    if (c.state() == ptg::msg::COMPONENT_RUNNING) ++t.running;
+    for (const auto& p : c.ports()) {
+      if (!p.is_input()) {
+        t.out_per_s += p.messages_per_s();
+        continue;
+      }
+      t.in_per_s += p.messages_per_s();
+      t.drops += p.drops();
+      if (p.latency_p99_ms() > t.worst_p99_ms) {
+        t.worst_p99_ms = p.latency_p99_ms();
+        t.worst_topic = p.topic();
+      }
+    }
+  }
+  return t;
+}
+
+std::string states_text(const HostTotals& t) {
+  std::string text;
+  for (const auto& [state, n] : t.states) {
+    text += (text.empty() ? "" : ", ") + std::to_string(n) + " " + state;
+  }
+  return text.empty() ? "none" : text;
+}
+
+std::string summary_table(const std::vector<HostSnapshot>& hosts, std::int64_t now_ns,
+                          const StatusTableOptions& options) {
+  std::string out =
+      line("%-12s %-5s %9s %6s %7s  %-22s %9s %9s %6s  %s", "host", "state", "clock ms", "cpu %",
+           "rss MB", "components", "in msg/s", "out msg/s", "drops", "worst input p99");
+  std::vector<std::string> attention;
+  std::size_t up = 0;
+  std::size_t components = 0;
+  std::size_t running = 0;
+  unsigned long long drops = 0;
+  double worst_p99 = 0;
+  std::string worst_where;
+  for (const auto& h : hosts) {
+    const auto& s = h.status;
+    const std::string name(s.host().c_str());
+    const double age_s = static_cast<double>(now_ns - h.received_ns) * 1e-9;
+    const bool lost = now_ns - h.received_ns > options.lost_after_ns;
+    const bool clock_warn = std::fabs(s.clock_offset_ms()) > options.clock_limit_ms;
+    const auto t = totals_of(s);
+    up += lost ? 0 : 1;
+    components += t.components;
+    running += t.running;
+    drops += t.drops;
+    if (t.worst_p99_ms > worst_p99) {
+      worst_p99 = t.worst_p99_ms;
+      worst_where = name + ": " + t.worst_topic;
+    }
+    char clock[32];
+    std::snprintf(clock, sizeof clock, "%+.1f%s", s.clock_offset_ms(), clock_warn ? "!" : "");
+    char worst[160] = "-";
+    if (!t.worst_topic.empty()) {
+      std::snprintf(worst, sizeof worst, "%.1f ms %s", t.worst_p99_ms, t.worst_topic.c_str());
+    }
+    out +=
+        line("%-12s %-5s %9s %6.1f %7.1f  %-22s %9.1f %9.1f %6llu  %s", name.c_str(),
+             lost ? "LOST" : "up", clock, s.cpu_percent(), static_cast<double>(s.rss_bytes()) / 1e6,
+             states_text(t).c_str(), t.in_per_s, t.out_per_s, t.drops, worst);
+    if (lost)
+      attention.push_back(line("  %s: LOST, its last status %.1f s ago", name.c_str(), age_s));
+    if (clock_warn) {
+      attention.push_back(line("  %s: clock %+.1f ms from the master, over %g ms", name.c_str(),
+                               s.clock_offset_ms(), options.clock_limit_ms));
+    }
+    if (s.malformed_samples() != 0) {
+      attention.push_back(line("  %s: %llu malformed samples refused", name.c_str(),
+                               static_cast<unsigned long long>(s.malformed_samples())));
+    }
+    for (const auto& c : s.components()) {
+      const bool bad_state = c.state() == ptg::msg::COMPONENT_FAILED;
+      if (bad_state || c.errors() != 0 || c.restarts() != 0 || c.ticks_skipped() != 0) {
+        std::string what = std::string(state_name(c.state()));
+        if (c.errors() != 0) what += ", errors " + std::to_string(c.errors());
+        if (c.restarts() != 0) what += ", restarts " + std::to_string(c.restarts());
+        if (c.ticks_skipped() != 0) what += ", ticks skipped " + std::to_string(c.ticks_skipped());
+        if (c.last_error().size() != 0) what += ", last: " + std::string(c.last_error().c_str());
+        attention.push_back(line("  %s: %s (%s) %s", name.c_str(), c.name().c_str(),
+                                 c.type().c_str(), what.c_str()));
+      }
+      for (const auto& p : c.ports()) {
+        if (p.drops() == 0) continue;
+        attention.push_back(line("  %s: %s %s %s: %llu %s", name.c_str(), c.name().c_str(),
+                                 p.is_input() ? "in" : "out", p.topic().c_str(),
+                                 static_cast<unsigned long long>(p.drops()),
+                                 p.is_input() ? "dropped" : "refused by DDS"));
+      }
+    }
+  }
+  const std::string where = worst_where.empty() ? "" : " (" + worst_where + ")";
+  out += line(
+      "%zu hosts: %zu up, %zu LOST; %zu of %zu components running; %llu input drops; "
+      "worst input p99 %.1f ms%s",
+      hosts.size(), up, hosts.size() - up, running, components, drops, worst_p99, where.c_str());
+  if (attention.empty()) return out + "nothing needs attention\n";
+  out += "needs attention:\n";
+  for (const auto& a : attention) out += a;
+  return out;
+}
+
+}  // namespace
+
+std::string format_status_table(const std::vector<HostSnapshot>& hosts, std::int64_t now_ns,
+                                const StatusTableOptions& options) {
+  const bool summary = options.view == StatusView::kSummary ||
+                       (options.view == StatusView::kAuto && hosts.size() > kFullUpToHosts);
+  return summary ? summary_table(hosts, now_ns, options) : full_table(hosts, now_ns, options);
+}
+
 std::string format_status_json(const std::vector<HostSnapshot>& hosts, std::int64_t now_ns,
-                               std::int64_t lost_after_ns) {
+                               const StatusTableOptions& options) {
   namespace json = graph::json;
   const auto field = [](const char* key, const std::string& value) {
     return json::quote(key) + ": " + value;
@@ -90,16 +219,16 @@ std::string format_status_json(const std::vector<HostSnapshot>& hosts, std::int6
     const auto& s = hosts[i].status;
     const std::int64_t age = now_ns - hosts[i].received_ns;
     out += i == 0 ? "\n  {" : ",\n  {";
-    out +=
-        field("host", str(s.host())) + ", " + field("graph", str(s.graph())) + ", " +
-        field("up", age > lost_after_ns ? "false" : "true") + ", " +
-        field("age_s", num(static_cast<double>(age) * 1e-9)) + ", " +
-        field("clock_offset_ms", num(s.clock_offset_ms())) + ", " +
-        field("clock_warning", std::fabs(s.clock_offset_ms()) > kClockWarnMs ? "true" : "false") +
-        ", " + field("cpu_percent", num(s.cpu_percent())) + ", " +
-        field("rss_bytes", num(static_cast<double>(s.rss_bytes()))) + ", " +
-        field("malformed_samples", num(static_cast<double>(s.malformed_samples()))) +
-        ", \"components\": [";
+    out += field("host", str(s.host())) + ", " + field("graph", str(s.graph())) + ", " +
+           field("up", age > options.lost_after_ns ? "false" : "true") + ", " +
+           field("age_s", num(static_cast<double>(age) * 1e-9)) + ", " +
+           field("clock_offset_ms", num(s.clock_offset_ms())) + ", " +
+           field("clock_warning",
+                 std::fabs(s.clock_offset_ms()) > options.clock_limit_ms ? "true" : "false") +
+           ", " + field("cpu_percent", num(s.cpu_percent())) + ", " +
+           field("rss_bytes", num(static_cast<double>(s.rss_bytes()))) + ", " +
+           field("malformed_samples", num(static_cast<double>(s.malformed_samples()))) +
+           ", \"components\": [";
     for (std::size_t j = 0; j < s.components().size(); ++j) {
       const auto& c = s.components()[j];
       out += j == 0 ? "\n    {" : ",\n    {";

@@ -195,6 +195,37 @@ TEST_F(RecordReplay, AnExistingRecordingIsNeverOverwritten) {
   EXPECT_EQ(record::McapReader().read_all(file).messages.size(), 20U);
 }
 
+// Numbered, as a deployed rig's recorder restarted by its supervisor: each start keeps what is
+// there and writes the first free FILE.N.mcap, and overwrite with numbered is refused.
+TEST_F(RecordReplay, ANumberedRecorderKeepsEachStartsFile) {
+  const auto file = record_probes(20);
+  const auto graph_with = [&](const std::string& params) {
+    return load(
+        "  src: { type: util.probe_source, host: h, params: { rate_hz: 100, count: 10 }, "
+        "outputs: { probes: p } }\n"
+        "  rec: { type: sink.record, host: h, params: { file: " +
+        file.string() + params + " }, inputs: { probe: p } }\n");
+  };
+  const auto sent_all = [](const std::string& so_far) {
+    return so_far.find("sent all 10 probes") != std::string::npos;
+  };
+  const auto numbered = graph_with(", numbered: true");
+  for (int start = 1; start <= 2; ++start) {
+    const auto log = run(numbered, std::chrono::milliseconds(2000), sent_all);
+    auto written = file;
+    written.replace_filename(file.stem().string() + "." + std::to_string(start) + ".mcap");
+    EXPECT_NE(log.find("recorded 10 messages on 1 topics to " + written.string()),
+              std::string::npos)
+        << log;
+    EXPECT_EQ(record::McapReader().read_all(written).messages.size(), 10U);
+  }
+  EXPECT_EQ(record::McapReader().read_all(file).messages.size(), 20U);
+  const auto both =
+      run(graph_with(", numbered: true, overwrite: true"), std::chrono::milliseconds(500));
+  EXPECT_NE(both.find("overwrite and numbered exclude each other"), std::string::npos) << both;
+  EXPECT_EQ(record::McapReader().read_all(file).messages.size(), 20U);
+}
+
 // Two recorders given one file (overwrite: true, as the demo sets): the first records, the
 // second refuses with the path and the holder, and what the first wrote stays whole.
 TEST_F(RecordReplay, TwoRecordersNeverShareAFile) {

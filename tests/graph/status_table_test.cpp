@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include "graph/runtime/status_table.hpp"
 
 namespace ptg::runtime {
@@ -72,6 +76,58 @@ TEST(StatusTable, JsonCarriesEveryFieldForScripts) {
   const auto table = format_status_table({h}, now);
   EXPECT_NE(table.find("  malformed samples refused: 2"), std::string::npos) << table;
   EXPECT_NE(table.find("errors 0  restarts 1"), std::string::npos) << table;
+}
+
+// Seventeen hosts, as a rig of 16 clients: one line each, a line for the rig, and one line per
+// thing that needs attention, each naming its host; the full view still shows every port.
+TEST(StatusTable, ManyHostsGetASummaryWithWhatNeedsAttention) {
+  const std::int64_t now = 100 * kSecond;
+  std::vector<HostSnapshot> hosts;
+  for (int i = 0; i < 17; ++i) {
+    hosts.push_back(host(i == 0 ? "master" : "client" + std::to_string(i), 1.0, now - kSecond / 2));
+    hosts.back().status.components()[0].ports()[0].drops(0);
+  }
+  hosts[5].received_ns = now - 3 * kSecond;  // client5 silent
+  hosts[7].status.clock_offset_ms(45);       // over the graph's 40 ms below
+  auto& failed = hosts[9].status.components()[0];
+  failed.state(ptg::msg::COMPONENT_FAILED);
+  failed.errors(2);
+  failed.last_error("no camera_info");
+  hosts[11].status.components()[0].ports()[0].drops(12);
+  hosts[11].status.components()[0].ports()[0].latency_p99_ms(95);
+  const auto text = format_status_table(hosts, now, {.clock_limit_ms = 40});
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 17 + 1 + 1 + 4) << text;
+  EXPECT_NE(text.find("client3      up         +1.0   37.5   120.0  1 running                   "
+                      "30.0       0.0      0  40.0 ms kinect1/points"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("client7      up       +45.0!"), std::string::npos) << text;
+  EXPECT_NE(text.find("client9      up         +1.0   37.5   120.0  1 FAILED"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("17 hosts: 16 up, 1 LOST; 16 of 17 components running; 12 input drops; "
+                      "worst input p99 95.0 ms (client11: kinect1/points)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  client5: LOST, its last status 3.0 s ago\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("  client7: clock +45.0 ms from the master, over 40 ms\n"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  client9: detector1 (detector.ground_based) FAILED, errors 2, last: no "
+                      "camera_info\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  client11: detector1 in kinect1/points: 12 dropped\n"), std::string::npos)
+      << text;
+  // A healthy rig says so; a few hosts get the full table unless the summary is asked for.
+  const std::vector<HostSnapshot> healthy(hosts.begin(), hosts.begin() + 3);
+  EXPECT_NE(format_status_table(healthy, now, {.view = StatusView::kSummary})
+                .find("3 hosts: 3 up, 0 LOST; 3 of 3 components running; 0 input drops"),
+            std::string::npos);
+  EXPECT_NE(format_status_table(healthy, now, {.view = StatusView::kSummary})
+                .find("nothing needs attention"),
+            std::string::npos);
+  EXPECT_NE(format_status_table(healthy, now).find("    in  kinect1/points"), std::string::npos);
+  EXPECT_NE(format_status_table(hosts, now, {.view = StatusView::kFull}).find("(over 33 ms!)"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -91,6 +91,11 @@ ptg_test(pteval_poses_test SOURCES pteval_poses_test.cpp
          DEPS ptg_process ptg_record_core ptg_msgs ptg_eval_core ptg::dep::yaml LABELS "tools")
 target_compile_definitions(pteval_poses_test PRIVATE PTG_PTEVAL="$<TARGET_FILE:pteval>")
 add_dependencies(pteval_poses_test pteval)
+# pteval tracks on recordings written by the test: the pieces of a run read as one.
+ptg_test(pteval_tracks_test SOURCES pteval_tracks_test.cpp
+         DEPS ptg_process ptg_record_core ptg_msgs LABELS "tools")
+target_compile_definitions(pteval_tracks_test PRIVATE PTG_PTEVAL="$<TARGET_FILE:pteval>")
+add_dependencies(pteval_tracks_test pteval)
 # pteval tof: the ToF propagator on the simulated lab (seed 000's evaluation), a few seconds each.
 set(PTG_TOF_LAB "${PROJECT_SOURCE_DIR}/configs/scenarios/tof_lab.yaml")
 add_test(NAME pteval_tof_goals COMMAND pteval tof ${PTG_TOF_LAB} --camera tof_0 --delays 1

@@ -26,12 +26,14 @@
 #include "idl/msgs/traits.hpp"
 #include "tests/support/files.hpp"
 #include "tests/support/run_program.hpp"
+#include "tests/support/write_recording.hpp"
 
 namespace ptg {
 namespace {
 
 namespace fs = std::filesystem;
 using eval::Pose;
+using Recording = testing::RecordingWriter;
 
 constexpr double kDegree = std::numbers::pi / 180;
 
@@ -168,39 +170,6 @@ room: { size: [12, 10, 3] }
 cameras:
   cam_a: { model: rgb_fullhd, position: [0.5, 2, 1.1], look_at: [6, 2, 1.1] }
 )";
-
-// A recording as sink.record writes it: the catalog's schema names, CDR payloads.
-class Recording {
- public:
-  explicit Recording(const fs::path& path) : writer_(path) {}
-
-  template <class T>
-  void write(const std::string& topic, const T& m) {
-    auto channel = channels_.find(topic);
-    if (channel == channels_.end()) {
-      const std::string type(msgs::type_name<T>());
-      auto schema = schemas_.find(type);
-      if (schema == schemas_.end()) {
-        const auto& idl = msgs::catalog_idl_schema();
-        schema =
-            schemas_
-                .emplace(type, writer_.add_schema(
-                                   type, "omgidl",
-                                   std::as_bytes(std::span<const char>(idl.data(), idl.size()))))
-                .first;
-      }
-      channel = channels_.emplace(topic, writer_.add_channel(schema->second, topic, "cdr")).first;
-    }
-    const auto stamp = static_cast<std::uint64_t>(m.header().stamp_ns());
-    writer_.write(channel->second, stamp, stamp, msgs::serialize(m));
-  }
-  void close() { writer_.close(); }
-
- private:
-  record::McapWriter writer_;
-  std::map<std::string, std::uint16_t> schemas_;
-  std::map<std::string, std::uint16_t> channels_;
-};
 
 void set(msg::Pose3D& out, const Pose& p) {
   out.position().x(p.position.x());

@@ -26,7 +26,10 @@ metres, ID switches, fragmentations, mostly tracked / partially / mostly lost), 
 --states: which tracks count: confirmed (default), lost (confirmed and lost), all.
 --json FILE: every result as one JSON array. --svg FILE: tracks against the truth from
 above, each track in the colour of the person IDF1 matched it to.
---min-mota X, --min-idf1 X: exit 4 when the first threshold's value is below X.)";
+--min-mota X, --min-idf1 X: exit 4 when the first threshold's value is below X.
+Several recordings are the pieces of one run, in the order they were recorded (a
+recorder with numbered: true that its host restarted: run.mcap run.1.mcap): read as
+one, each piece's tracks counted as new tracks (a restarted tracker numbers afresh).)";
 
 constexpr const char* kFlow =
     R"(Counted crossings (FlowEvent, from counter.flow) against the real ones: every time a
@@ -146,7 +149,7 @@ cli::TextOption track_states(cli::OptionTable& table) {
 TracksOptions::TracksOptions()
     : table({.program = kProgram,
              .command = "tracks",
-             .operands = "RECORDING.mcap",
+             .operands = "RECORDING.mcap...",
              .summary = "tracks against the truth: CLEAR MOT, IDF1 and HOTA",
              .description = kTracks}),
       truth(truth_topic(table)),

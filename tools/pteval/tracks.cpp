@@ -57,6 +57,58 @@ TrackStreams read_tracks(Recording& rec, const std::string& asked_truth,
   return s;
 }
 
+// The pieces of one run read as one (a recorder restarted with `numbered: true` writes one file
+// per start). A restarted tracker numbers its tracks afresh: each piece's track ids are moved past
+// the earlier pieces', so that its tracks count as new ones. Pieces must follow each other in
+// time; a piece that starts before the previous one ends is refused with both names.
+struct RunPieces {
+  TrackStreams streams;
+  std::string files;  // "a.mcap" or "a.mcap + b.mcap"
+  std::uint64_t malformed = 0;
+  std::string error;
+};
+
+RunPieces read_run(const std::vector<std::string>& files, const std::string& asked_truth,
+                   const std::string& asked_tracks, const std::string& states) {
+  RunPieces run;
+  std::uint32_t id_offset = 0;
+  std::int64_t previous_end = std::numeric_limits<std::int64_t>::min();
+  std::string previous_file;
+  for (const auto& file : files) {
+    Recording rec{file};
+    auto piece = read_tracks(rec, asked_truth, asked_tracks, states);
+    run.files += (run.files.empty() ? "" : " + ") + file;
+    run.malformed += rec.malformed;
+    std::int64_t first = std::numeric_limits<std::int64_t>::max();
+    std::int64_t last = std::numeric_limits<std::int64_t>::min();
+    std::uint32_t max_id = 0;
+    for (const auto* stream : {&piece.truth, &piece.tracks}) {
+      for (const auto& sample : *stream) {
+        first = std::min(first, sample.stamp_ns);
+        last = std::max(last, sample.stamp_ns);
+      }
+    }
+    for (auto& sample : piece.tracks) {
+      for (auto& object : sample.objects) {
+        object.id += id_offset;
+        max_id = std::max(max_id, object.id);
+      }
+    }
+    if (first < previous_end) {
+      run.error = file;
+      run.error += " starts before " + previous_file;
+      run.error += " ends: give the pieces of a run in the order they were recorded";
+      return run;
+    }
+    if (last != std::numeric_limits<std::int64_t>::min()) previous_end = last;
+    previous_file = file;
+    id_offset = std::max(id_offset, max_id);
+    for (auto& sample : piece.truth) run.streams.truth.push_back(std::move(sample));
+    for (auto& sample : piece.tracks) run.streams.tracks.push_back(std::move(sample));
+  }
+  return run;
+}
+
 std::vector<ptg::eval::Frame> frames_of(TrackStreams s) {
   return ptg::eval::align(std::move(s.truth), std::move(s.tracks), ptg::eval::kTruthGapNs);
 }
@@ -93,7 +145,7 @@ double local_seconds(std::int64_t stamp_ns) {
 }  // namespace
 
 int tracks_command(const TracksOptions& keys, const cli::ParsedArgs& args) {
-  if (args.operands().size() != 1) return usage("tracks", "expected one RECORDING.mcap");
+  if (args.operands().empty()) return usage("tracks", "expected a RECORDING.mcap");
   std::vector<std::pair<double, double>> excluded;
   for (const auto& window : args.all(keys.exclude)) {
     const auto dash = window.find('-');
@@ -106,10 +158,15 @@ int tracks_command(const TracksOptions& keys, const cli::ParsedArgs& args) {
     }
     excluded.emplace_back(*from, *to);
   }
-  Recording rec{args.operands()[0]};
   const std::string states = args.value(keys.states);
-  auto frames = frames_of(read_tracks(rec, args.get(keys.truth).value_or(""),
-                                      args.get(keys.tracks).value_or(""), states));
+  auto run = read_run(args.operands(), args.get(keys.truth).value_or(""),
+                      args.get(keys.tracks).value_or(""), states);
+  if (!run.error.empty()) {
+    std::cerr << "pteval: " << run.error << "\n";
+    return exit_status::pteval::kUnusableInput;
+  }
+  const std::string& files = run.files;
+  auto frames = frames_of(std::move(run.streams));
   if (!excluded.empty()) {
     const auto before = frames.size();
     std::erase_if(frames, [&](const ptg::eval::Frame& f) {
@@ -117,24 +174,24 @@ int tracks_command(const TracksOptions& keys, const cli::ParsedArgs& args) {
       return std::any_of(excluded.begin(), excluded.end(),
                          [&](const auto& w) { return t >= w.first && t <= w.second; });
     });
-    std::cout << rec.file << ": " << before - frames.size() << " of " << before
+    std::cout << files << ": " << before - frames.size() << " of " << before
               << " frames left out (--exclude)\n";
   }
   if (frames.empty()) {
-    std::cerr << "pteval: " << rec.file << ": no tracks message has truth within "
+    std::cerr << "pteval: " << files << ": no tracks message has truth within "
               << ptg::eval::kTruthGapNs / 1'000'000 << " ms\n";
     return exit_status::pteval::kUnusableInput;
   }
   auto thresholds = args.all(keys.thresholds);
   if (thresholds.empty()) thresholds = {1.0, 0.5};
-  std::cout << rec.file << ": " << frames.size() << " frames of tracks against the truth over "
+  std::cout << files << ": " << frames.size() << " frames of tracks against the truth over "
             << seconds_text(frames) << " (" << states << " tracks)\n";
   std::vector<ptg::eval::TrackingScores> scores;
   for (const double t : thresholds) {
     scores.push_back(ptg::eval::score_tracking(frames, t));
     std::cout << "\n" << ptg::eval::to_table(scores.back());
   }
-  if (rec.malformed > 0) std::cout << "\n" << rec.malformed << " messages did not decode\n";
+  if (run.malformed > 0) std::cout << "\n" << run.malformed << " messages did not decode\n";
   if (const auto f = args.get(keys.json); f && !write_file(*f, ptg::eval::to_json(scores) + "\n")) {
     return exit_status::pteval::kWriteFailed;
   }
@@ -142,7 +199,7 @@ int tracks_command(const TracksOptions& keys, const cli::ParsedArgs& args) {
   const auto& first_idf1 = scores.front().idf1;
   if (const auto f = args.get(keys.svg)) {
     ptg::eval::TrackPlotOptions options;
-    options.title = "Tracks (solid) against truth (dashed): " + rec.file;
+    options.title = "Tracks (solid) against truth (dashed): " + files;
     for (const auto& m : first_idf1.matches) {
       options.hypothesis_to_truth[m.hypothesis_id] = m.truth_id;
     }

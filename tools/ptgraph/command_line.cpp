@@ -120,10 +120,15 @@ counts from there), prints their table, and stops them all on SIGINT, SIGTERM,
 
 constexpr const char* kStatus =
     R"(Listens on FILE's DDS domain for --wait seconds (default 2.5) and prints the status of
-every host of the graph that is running: its clock offset to the master, CPU, memory,
-each component's state, CPU time, errors and restarts, each port's messages/s, bytes/s,
-drops and receive latency p50/p99; and names the hosts it did not hear from. --json
-prints the same as JSON for scripts; --watch keeps printing every second until
+every host of the graph that is running: its clock offset to the master (marked beyond
+the graph's lan.max_clock_offset_ms), CPU, memory, each component's state, CPU time,
+errors and restarts, each port's messages/s, bytes/s, drops and receive latency
+p50/p99; and names the hosts it did not hear from. --view full prints all of it;
+--view summary one line per host (its components by state, messages/s in and out,
+drops, worst input p99), a line for the rig, and one line per thing that needs
+attention (a lost host, a failed component, errors, restarts, drops, a clock over the
+limit); --view auto (default) is full up to 4 hosts and the summary beyond. --json
+prints everything as JSON for scripts; --watch keeps printing every second until
 SIGINT. Takes --inventory (every host a peer), --interface, --peer and --loopback
 like run. Exit 0 when every host of the graph is up, 3 when one is silent.)";
 
@@ -376,6 +381,9 @@ StatusOptions::StatusOptions()
       wait(table.number("--wait", "S", cli::NumberRange::above_up_to(0, 600), "s")
                .help("listen this long before printing")
                .default_value(2.5)),
+      view(table.choice("--view", {"auto", "full", "summary"})
+               .help("every port, one line per host, or full up to 4 hosts")
+               .default_value("auto")),
       network(table,
               "the rig's host inventory (deploy/inventory.yaml): every host's address as a "
               "unicast discovery peer; a host of the graph missing from it is an error (exit "

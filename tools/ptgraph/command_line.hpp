@@ -79,6 +79,7 @@ struct StatusOptions {
   cli::FlagOption json;
   cli::FlagOption watch;
   cli::NumberOption wait;
+  cli::TextOption view;
   NetworkOptions network;
 };
 

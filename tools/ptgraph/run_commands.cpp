@@ -257,17 +257,17 @@ int run_host(const RunArgs& a, const graph::ResolvedGraph& g) {
     std::cerr << "ptgraph run: host " << a.host << ": " << e.what() << "\n";
     return exit_status::ptgraph::kRunFailed;
   }
+  const runtime::StatusTableOptions view{.lost_after_ns = options.lost_after.count() * 1'000'000,
+                                         .clock_limit_ms = g.max_clock_offset_ms};
   const auto start = Clock::now();
   int signal = 0;
   std::optional<std::string> displaced;
   while (signal == 0 && !past(a.duration_s, start) && !displaced) {
     signal = signals.wait(std::chrono::milliseconds(250));
-    console.table(runtime::format_status_table(host->hosts(), runtime::wall_now_ns(),
-                                               options.lost_after.count() * 1'000'000));
+    console.table(runtime::format_status_table(host->hosts(), runtime::wall_now_ns(), view));
     displaced = host->displaced();
   }
-  console.table(runtime::format_status_table(host->hosts(), runtime::wall_now_ns(),
-                                             options.lost_after.count() * 1'000'000),
+  console.table(runtime::format_status_table(host->hosts(), runtime::wall_now_ns(), view),
                 /*last=*/true);
   console.log(runtime::log_line(
       a.host, displaced ? "stopping: another process runs this host"
@@ -328,13 +328,16 @@ int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
       {g.name, "", static_cast<std::uint32_t>(getpid()), graph::ParticipantRole::kStatus});
   dds::Participant participant(config);
   runtime::StatusMonitor monitor(participant, g.name, "", std::chrono::milliseconds(1500));
+  const runtime::StatusTableOptions view{.lost_after_ns = monitor.lost_after_ns(),
+                                         .clock_limit_ms = g.max_clock_offset_ms};
+  auto full = view;
+  full.view = runtime::StatusView::kFull;
   const auto start = Clock::now() + (a.clock_origin ? std::chrono::nanoseconds(0) : lead);
   int signal = 0;
   int failed = 0;
   while (signal == 0 && !past(a.duration_s, start)) {
     signal = signals.wait(std::chrono::milliseconds(250));
-    console.table(runtime::format_status_table(monitor.snapshots(), runtime::wall_now_ns(),
-                                               monitor.lost_after_ns()));
+    console.table(runtime::format_status_table(monitor.snapshots(), runtime::wall_now_ns(), view));
     for (auto& [host, child] : children) {
       if (const auto status = child.wait_for(std::chrono::milliseconds(0))) {
         console.log(runtime::log_line(
@@ -344,8 +347,7 @@ int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
       }
     }
   }
-  console.table(runtime::format_status_table(monitor.snapshots(), runtime::wall_now_ns(),
-                                             monitor.lost_after_ns()),
+  console.table(runtime::format_status_table(monitor.snapshots(), runtime::wall_now_ns(), view),
                 /*last=*/true);
   if (!a.report.empty()) {
     // Per-component timings, rates, drops and skipped ticks of the whole run, for the report.
@@ -353,9 +355,9 @@ int run_local(const RunArgs& a, const graph::ResolvedGraph& g) {
     std::filesystem::create_directories(a.report, report_error);
     const auto now = runtime::wall_now_ns();
     std::ofstream(a.report / "status.txt")
-        << runtime::format_status_table(monitor.snapshots(), now, monitor.lost_after_ns());
+        << runtime::format_status_table(monitor.snapshots(), now, full);
     std::ofstream json(a.report / "status.json");
-    json << runtime::format_status_json(monitor.snapshots(), now, monitor.lost_after_ns());
+    json << runtime::format_status_json(monitor.snapshots(), now, full);
     if (!json)
       console.log(
           runtime::log_line("local", "cannot write " + (a.report / "status.json").string()));
@@ -444,6 +446,13 @@ int status_command(const StatusOptions& options, const cli::ParsedArgs& args) {
   config.peers = peers;
   dds::Participant participant(config);
   runtime::StatusMonitor monitor(participant, c->graph.name, "", std::chrono::milliseconds(1500));
+  const std::string view = args.value(options.view);
+  const runtime::StatusTableOptions table{.lost_after_ns = monitor.lost_after_ns(),
+                                          .clock_limit_ms = c->graph.max_clock_offset_ms,
+                                          .view = view == "full" ? runtime::StatusView::kFull
+                                                  : view == "summary"
+                                                      ? runtime::StatusView::kSummary
+                                                      : runtime::StatusView::kAuto};
   const auto report = [&] {
     const auto hosts = monitor.snapshots();
     const auto now = runtime::wall_now_ns();
@@ -455,9 +464,9 @@ int status_command(const StatusOptions& options, const cli::ParsedArgs& args) {
       if (!heard) silent.push_back(h);
     }
     if (json) {
-      std::cout << runtime::format_status_json(hosts, now, monitor.lost_after_ns());
+      std::cout << runtime::format_status_json(hosts, now, table);
     } else {
-      std::cout << runtime::format_status_table(hosts, now, monitor.lost_after_ns());
+      std::cout << runtime::format_status_table(hosts, now, table);
       for (const auto& h : silent) std::cout << h << ": no status received\n";
     }
     std::cout << std::flush;
