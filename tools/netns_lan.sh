@@ -19,13 +19,18 @@
 #   lan_in I CMD...        CMD inside machine I (its namespaces and root), as root
 #   lan_ansible_env        exports what Ansible needs to reach the machines with LAN_KEY
 #   lan_down               halts every machine, deletes namespaces and bridge, unmounts roots
-#   lan_loss I PERCENT     drops PERCENT % of machine I's packets at random, both ways
-#                          (PERCENT 0: none); `lan_loss_dropped I` prints how many it dropped
+#   lan_degrade I PERCENT MS
+#                          machine I's link loses PERCENT % of its packets at random and
+#                          delays each by MS ms, both ways (0 0: a clean link again), with
+#                          tc netem where the kernel has it. Without sch_netem only the loss
+#                          is made: a classic BPF filter on tc's clsact hook (cls_bpf, direct
+#                          action) that draws the kernel's per-packet random number and drops
+#                          the packet when it is below PERCENT % of 2^32; no delay (sch_fq,
+#                          the other way to hold packets back, is missing too). Sets
+#                          LAN_DEGRADED_WITH to "netem" or "bpf"; `lan_dropped I` prints how
+#                          many packets it dropped both ways
 # Other link faults: `ip netns exec ${LAN_NS[I]} tc qdisc ... dev eth0` (tbf caps a rate) or
-# `ip link set dev ptv_TAG_I down` on this side. These kernels have no sch_netem: the loss is
-# a classic BPF filter on tc's clsact hook (cls_bpf, direct action) that draws the kernel's
-# per-packet random number and drops the packet when it is below PERCENT % of 2^32. Delay has
-# no such replacement (fq and netem are both missing).
+# `ip link set dev ptv_TAG_I down` on this side.
 
 LAN_NS=()
 LAN_ADDR=()
@@ -137,14 +142,24 @@ lan_end_tc() { # I eth0|port TC-ARGS...
   fi
 }
 
-lan_loss() { # I PERCENT
+lan_degrade() { # I PERCENT MS
   local threshold end
-  threshold=$(awk -v p="$2" 'BEGIN { if (!(p >= 0 && p <= 100)) exit 1
+  threshold=$(awk -v p="$2" -v d="$3" 'BEGIN { if (!(p >= 0 && p <= 100 && d >= 0)) exit 1
     printf "%.0f", p / 100 * 4294967296 }') ||
-    { echo "lan_loss: '$2': a percentage 0..100 expected" >&2; return 1; }
+    { echo "lan_degrade: '$2' '$3': a loss in % (0..100) and a delay in ms expected" >&2; return 1; }
   for end in eth0 port; do
+    lan_end_tc "$1" $end qdisc del dev @DEV@ root 2>/dev/null || true
     lan_end_tc "$1" $end qdisc del dev @DEV@ clsact 2>/dev/null || true
-    [ "$threshold" = 0 ] && continue
+  done
+  [ "$threshold" = 0 ] && [ "$3" = 0 ] && return 0
+  LAN_DEGRADED_WITH=netem
+  for end in eth0 port; do
+    lan_end_tc "$1" $end qdisc add dev @DEV@ root netem delay "$3ms" loss "$2%" 2>/dev/null ||
+      { LAN_DEGRADED_WITH=bpf; break; }
+  done
+  [ "$LAN_DEGRADED_WITH" = netem ] && return 0
+  lan_end_tc "$1" eth0 qdisc del dev @DEV@ root 2>/dev/null || true
+  for end in eth0 port; do
     lan_end_tc "$1" $end qdisc add dev @DEV@ clsact
     # ld rand; jge THRESHOLD ? pass : drop. The returns are TC_ACT_OK (0) and TC_ACT_SHOT (2).
     lan_end_tc "$1" $end filter add dev @DEV@ egress bpf da \
@@ -152,11 +167,11 @@ lan_loss() { # I PERCENT
   done
 }
 
-lan_loss_dropped() { # I: the packets lan_loss dropped, both ways
+lan_dropped() { # I: the packets lan_degrade dropped, both ways
   local total=0 n end
   for end in eth0 port; do
     n=$(lan_end_tc "$1" $end -s qdisc show dev @DEV@ |
-      awk '/qdisc clsact/ { f = 1 } f && /dropped/ { sub(/.*dropped /, ""); sub(/,.*/, ""); print; exit }')
+      awk '/qdisc (clsact|netem)/ { f = 1 } f && /dropped/ { sub(/.*dropped /, ""); sub(/,.*/, ""); print; exit }')
     total=$((total + ${n:-0}))
   done
   echo "$total"

@@ -1,6 +1,7 @@
 // How the runtime binds an edge (DESIGN section 4): its DDS topic name and its QoS.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "graph/dds/participant.hpp"
@@ -11,9 +12,12 @@
 namespace ptg::runtime {
 
 // The QoS of an edge: the message kind's default (graph::default_qos) with the binding's
-// YAML overrides applied.
+// YAML overrides applied. A reader of a topic that `writers` components write (every camera's
+// detections into one tracker) gets the default depth once per writer unless its binding sets
+// one: cameras on one grid tick together, and one instant of all of them must fit its queue.
 using EdgeQos = graph::EdgeQos;
-EdgeQos qos_for(const std::string& message_type, const graph::Endpoint& binding);
+EdgeQos qos_for(const std::string& message_type, const graph::Endpoint& binding,
+                std::size_t writers = 1);
 // The same as graph/dds takes it.
 dds::TopicQos to_dds(const EdgeQos& qos);
 

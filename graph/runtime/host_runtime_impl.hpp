@@ -202,7 +202,7 @@ struct HostRuntime::Impl {
   dds::Participant& host_participant();
   void bind_topics();
   void bind_input(const graph::Endpoint& binding, const std::string& topic, const std::string& type,
-                  const TypeOps& ops);
+                  const TypeOps& ops, std::size_t writers);
   void publish(Slot& from, OutputBinding& out, const SharedAny& message);
 
   // Scheduling (runtime_scheduling.cpp).

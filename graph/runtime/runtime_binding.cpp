@@ -48,8 +48,10 @@ void HostRuntime::Impl::bind_topics() {
                             reach == graph::DdsReach::kThisHost ? options.host : "");
     };
 
+    const auto topic = graph.topics.find(b.topic);
+    const std::size_t writers = topic == graph.topics.end() ? 1 : topic->second.writers.size();
     // Readers here: one in-process subscription each; writers elsewhere through one DDS reader.
-    for (const auto& r : b.readers) bind_input(r, b.topic, b.type, *ops);
+    for (const auto& r : b.readers) bind_input(r, b.topic, b.type, *ops, writers);
     if (b.feeds_transforms) {
       bus.subscribe(b.topic, ops->type, [this, type = b.type](const SharedAny& m) {
         add_transforms(transforms, type, m, [this](const std::string& refusal) {
@@ -60,8 +62,8 @@ void HostRuntime::Impl::bind_topics() {
       });
     }
     if (b.dds_reader != graph::DdsReach::kNone) {
-      const auto qos =
-          b.readers.empty() ? graph::default_qos(b.type) : qos_for(b.type, b.readers.front());
+      const auto qos = b.readers.empty() ? graph::default_qos(b.type)
+                                         : qos_for(b.type, b.readers.front(), writers);
       try {
         readers.push_back(ops->make_reader(
             participant_for(b.dds_reader), dds_name(b.dds_reader), to_dds(qos),
@@ -96,13 +98,14 @@ void HostRuntime::Impl::bind_topics() {
   }
 }
 void HostRuntime::Impl::bind_input(const graph::Endpoint& binding, const std::string& topic,
-                                   const std::string& type, const TypeOps& ops) {
+                                   const std::string& type, const TypeOps& ops,
+                                   std::size_t writers) {
   auto* slot = slot_of(binding.component);
   auto in = std::make_unique<InputBinding>();
   in->port = binding.port;
   in->topic = topic;
   in->ops = &ops;
-  const auto depth = static_cast<std::size_t>(std::max(1, qos_for(type, binding).depth));
+  const auto depth = static_cast<std::size_t>(std::max(1, qos_for(type, binding, writers).depth));
   auto* raw = in.get();
   in->queue = InputPort<Delivery>::create(
       slot->strand, depth, [this, slot, raw](const Delivery& d) { dispatch(*slot, *raw, d); }, {},

@@ -1,10 +1,12 @@
 #include "graph/runtime/status_table.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
+#include <utility>
 
 #include "graph/model/json.hpp"
 
@@ -24,6 +26,41 @@ const char* state_name(ptg::msg::ComponentState s) {
       return "stopped";
   }
   return "?";
+}
+
+// Host names in the order people count: client2 before client10.
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0;
+  std::size_t j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) != 0 &&
+        std::isdigit(static_cast<unsigned char>(b[j])) != 0) {
+      std::size_t ei = i;
+      std::size_t ej = j;
+      while (ei < a.size() && std::isdigit(static_cast<unsigned char>(a[ei])) != 0) ++ei;
+      while (ej < b.size() && std::isdigit(static_cast<unsigned char>(b[ej])) != 0) ++ej;
+      const auto na = a.substr(i, ei - i);
+      const auto nb = b.substr(j, ej - j);
+      const auto ta = na.substr(std::min(na.find_first_not_of('0'), na.size()));
+      const auto tb = nb.substr(std::min(nb.find_first_not_of('0'), nb.size()));
+      if (ta.size() != tb.size()) return ta.size() < tb.size();
+      if (ta != tb) return ta < tb;
+      i = ei;
+      j = ej;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+std::vector<HostSnapshot> in_name_order(std::vector<HostSnapshot> hosts) {
+  std::stable_sort(hosts.begin(), hosts.end(), [](const auto& x, const auto& y) {
+    return natural_less(x.status.host().c_str(), y.status.host().c_str());
+  });
+  return hosts;
 }
 
 template <class... A>
@@ -125,6 +162,7 @@ std::string summary_table(const std::vector<HostSnapshot>& hosts, std::int64_t n
       line("%-12s %-5s %9s %6s %7s  %-22s %9s %9s %6s  %s", "host", "state", "clock ms", "cpu %",
            "rss MB", "components", "in msg/s", "out msg/s", "drops", "worst input p99");
   std::vector<std::string> attention;
+  std::vector<std::pair<std::string, std::uint64_t>> skipped;  // "host component", ticks
   std::size_t up = 0;
   std::size_t components = 0;
   std::size_t running = 0;
@@ -168,7 +206,7 @@ std::string summary_table(const std::vector<HostSnapshot>& hosts, std::int64_t n
     }
     for (const auto& c : s.components()) {
       const bool bad_state = c.state() == ptg::msg::COMPONENT_FAILED;
-      if (bad_state || c.errors() != 0 || c.restarts() != 0 || c.ticks_skipped() != 0) {
+      if (bad_state || c.errors() != 0 || c.restarts() != 0) {
         std::string what = std::string(state_name(c.state()));
         if (c.errors() != 0) what += ", errors " + std::to_string(c.errors());
         if (c.restarts() != 0) what += ", restarts " + std::to_string(c.restarts());
@@ -176,6 +214,8 @@ std::string summary_table(const std::vector<HostSnapshot>& hosts, std::int64_t n
         if (c.last_error().size() != 0) what += ", last: " + std::string(c.last_error().c_str());
         attention.push_back(line("  %s: %s (%s) %s", name.c_str(), c.name().c_str(),
                                  c.type().c_str(), what.c_str()));
+      } else if (c.ticks_skipped() != 0) {
+        skipped.push_back({name + " " + std::string(c.name().c_str()), c.ticks_skipped()});
       }
       for (const auto& p : c.ports()) {
         if (p.drops() == 0) continue;
@@ -191,6 +231,24 @@ std::string summary_table(const std::vector<HostSnapshot>& hosts, std::int64_t n
       "%zu hosts: %zu up, %zu LOST; %zu of %zu components running; %llu input drops; "
       "worst input p99 %.1f ms%s",
       hosts.size(), up, hosts.size() - up, running, components, drops, worst_p99, where.c_str());
+  // Ticks a busy host skipped are many and small at scale: one line for them all beyond three.
+  std::stable_sort(skipped.begin(), skipped.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  if (skipped.size() <= 3) {
+    for (const auto& [component, n] : skipped) {
+      attention.push_back(
+          line("  %s: ticks skipped %llu", component.c_str(), static_cast<unsigned long long>(n)));
+    }
+  } else {
+    unsigned long long total = 0;
+    for (const auto& k : skipped) total += k.second;
+    attention.push_back(
+        line("  ticks skipped: %llu by %zu components (most: %s %llu, %s %llu, %s %llu)", total,
+             skipped.size(), skipped[0].first.c_str(),
+             static_cast<unsigned long long>(skipped[0].second), skipped[1].first.c_str(),
+             static_cast<unsigned long long>(skipped[1].second), skipped[2].first.c_str(),
+             static_cast<unsigned long long>(skipped[2].second)));
+  }
   if (attention.empty()) return out + "nothing needs attention\n";
   out += "needs attention:\n";
   for (const auto& a : attention) out += a;
@@ -203,7 +261,8 @@ std::string format_status_table(const std::vector<HostSnapshot>& hosts, std::int
                                 const StatusTableOptions& options) {
   const bool summary = options.view == StatusView::kSummary ||
                        (options.view == StatusView::kAuto && hosts.size() > kFullUpToHosts);
-  return summary ? summary_table(hosts, now_ns, options) : full_table(hosts, now_ns, options);
+  const auto ordered = in_name_order(hosts);
+  return summary ? summary_table(ordered, now_ns, options) : full_table(ordered, now_ns, options);
 }
 
 std::string format_status_json(const std::vector<HostSnapshot>& hosts, std::int64_t now_ns,

@@ -21,8 +21,9 @@ add_test(NAME deploy_ssh_test
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(deploy_ssh_test PROPERTIES LABELS "tools;deploy" TIMEOUT 1200
                      SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
-# Faults on a deployed rig (a link cut and healed, a host killed, a 10 Mbit/s cap, the master
-# restarted) against a run without faults, on the same machines (root; skipped otherwise).
+# Faults on a deployed rig, one run each (a link cut and healed, a host killed, 1% loss, a
+# 10 Mbit/s cap, the master restarted) against a run without faults, on the same machines
+# (root; skipped otherwise).
 add_test(NAME deploy_faults_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_faults_test.sh $<TARGET_FILE:ptgraph>
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})

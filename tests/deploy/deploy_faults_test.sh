@@ -6,7 +6,9 @@
 # into its run:
 #  - cut: client1's link cut for 10 s (its bridge port down) and healed;
 #  - kill: client2's ptgraph killed with SIGKILL, restarted by its supervisor (daemon(1));
-#  - loss: 1% of client1's packets dropped both ways to the end (tools/netns_lan.sh lan_loss);
+#  - loss: 1% of client1's packets lost and each delayed 20 ms, both ways, to the end
+#    (tools/netns_lan.sh lan_degrade: tc netem; where the kernel has no sch_netem, the loss
+#    alone, by a BPF filter, and the delay is not run: said so);
 #  - cap: client1's link capped at 10 Mbit/s (tc tbf) to the end;
 #  - master: the master restarted (`deploy restart master`) while the clients run.
 # Asserts per run: the master logs a lost host within 2 s, and no host lost where none is cut or
@@ -16,8 +18,7 @@
 #
 #   deploy_faults_test.sh PTGRAPH SOURCE_DIR BUILD_DIR
 #
-# Exits 77 (skipped, with the reason) when not root or without a tool it needs. The kernel of
-# these machines has neither sch_netem nor sch_fq: the 20 ms delay is not run (said so).
+# Exits 77 (skipped, with the reason) when not root or without a tool it needs.
 set -euo pipefail
 TEST_NAME=deploy_faults_test
 RIG_GRAPH=configs/graphs/faults.yaml
@@ -175,19 +176,24 @@ check "the master reports client2's death within 2 s (${lost2} s)" \
 check "client2 comes back by itself" [ "$back2" != never ]
 end_run kill
 
-# ---- 1% of client1's packets lost, both ways, to the end of the run.
+# ---- 1% of client1's packets lost and 20 ms delay, both ways, to the end of the run.
 begin_run loss
-lan_loss 1 1
+lan_degrade 1 1 20
 packets_before=$(link_packets 1)
-say "1% of client1's packets dropped both ways from $(now)"
+if [ "$LAN_DEGRADED_WITH" = netem ]; then
+  say "client1's link: 1% loss and 20 ms delay both ways (tc netem) from $(now)"
+else
+  say "client1's link: 1% loss both ways (BPF filter) from $(now); not run: the 20 ms delay" \
+    "(this kernel has neither sch_netem nor sch_fq)"
+fi
 keeps_hosts=loss
 end_run loss
-dropped=$(lan_loss_dropped 1)
+dropped=$(lan_dropped 1)
 carried=$(($(link_packets 1) - packets_before))
 say "loss: $dropped packets of client1's link dropped, $carried carried"
 check "loss: about 1% of the packets were dropped ($dropped of $((dropped + carried)))" \
   awk -v d="$dropped" -v c="$carried" 'BEGIN { r = d / (d + c); exit !(c > 0 && r > 0.004 && r < 0.02) }'
-lan_loss 1 0
+lan_degrade 1 0 0
 
 # ---- client1's link capped at 10 Mbit/s to the end of the run.
 begin_run cap
@@ -214,6 +220,7 @@ say "the master stopped at $went and started again at $came"
 [ -n "$went" ] && [ -n "$came" ] || fail "the master's log has no stop and start of the restart"
 end_run master --exclude "$went-$(date -d "$came 3 seconds" +%H:%M:%S.%3N)"
 
-say "not run: 20 ms delay (this kernel has neither sch_netem nor sch_fq)"
+[ "$LAN_DEGRADED_WITH" = netem ] ||
+  say "not run: the 20 ms delay (this kernel has neither sch_netem nor sch_fq)"
 [ "$status" -eq 0 ] && say "passed"
 exit "$status"

@@ -35,6 +35,18 @@ TEST(EdgePolicy, BindingOverridesReplaceTheDefaults) {
   EXPECT_FALSE(qos_for("Detections", binding).reliable);
 }
 
+// 32 cameras' detections into one tracker: the tracker's queue holds one instant of all of them
+// (ten each), unless its binding says otherwise.
+TEST(EdgePolicy, AReaderOfManyWritersGetsTheDepthOncePerWriter) {
+  graph::Endpoint binding;
+  EXPECT_EQ(qos_for("Detections", binding, 32).depth, 320);
+  EXPECT_EQ(qos_for("Detections", binding, 1).depth, 10);
+  EXPECT_EQ(qos_for("Detections", binding, 0).depth, 10);
+  EXPECT_EQ(qos_for("Tracks", binding).depth, 10);
+  binding.depth = 5;
+  EXPECT_EQ(qos_for("Detections", binding, 32).depth, 5);
+}
+
 TEST(EdgePolicy, TopicNamesCarryGraphAndHostLocalHost) {
   EXPECT_EQ(dds_topic_name("or_supervision", "detections"), "ptg/or_supervision/detections");
   EXPECT_EQ(dds_topic_name("or_supervision", "kinect1/points", "client1"),

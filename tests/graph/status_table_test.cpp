@@ -83,25 +83,41 @@ TEST(StatusTable, JsonCarriesEveryFieldForScripts) {
 TEST(StatusTable, ManyHostsGetASummaryWithWhatNeedsAttention) {
   const std::int64_t now = 100 * kSecond;
   std::vector<HostSnapshot> hosts;
+  hosts.reserve(17);
   for (int i = 0; i < 17; ++i) {
     hosts.push_back(host(i == 0 ? "master" : "client" + std::to_string(i), 1.0, now - kSecond / 2));
-    hosts.back().status.components()[0].ports()[0].drops(0);
   }
-  hosts[5].received_ns = now - 3 * kSecond;  // client5 silent
-  hosts[7].status.clock_offset_ms(45);       // over the graph's 40 ms below
-  auto& failed = hosts[9].status.components()[0];
+  std::sort(hosts.begin(), hosts.end(), [](const auto& a, const auto& b) {
+    return std::string(a.status.host()) < std::string(b.status.host());  // as a std::map has them
+  });
+  const auto at = [&](const std::string& name) -> HostSnapshot& {
+    return *std::find_if(hosts.begin(), hosts.end(),
+                         [&](const auto& h) { return std::string(h.status.host()) == name; });
+  };
+  for (auto& h : hosts) {
+    h.status.components()[0].ports()[0].drops(0);
+  }
+  at("client5").received_ns = now - 3 * kSecond;  // silent
+  at("client7").status.clock_offset_ms(45);       // over the graph's 40 ms below
+  auto& failed = at("client9").status.components()[0];
   failed.state(ptg::msg::COMPONENT_FAILED);
   failed.errors(2);
   failed.last_error("no camera_info");
-  hosts[11].status.components()[0].ports()[0].drops(12);
-  hosts[11].status.components()[0].ports()[0].latency_p99_ms(95);
+  at("client11").status.components()[0].ports()[0].drops(12);
+  at("client11").status.components()[0].ports()[0].latency_p99_ms(95);
+  for (const auto* busy : {"client12", "client13", "client14", "client15"}) {
+    at(busy).status.components()[0].ticks_skipped(busy[7] == '3' ? 9 : 2);
+  }
   const auto text = format_status_table(hosts, now, {.clock_limit_ms = 40});
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 17 + 1 + 1 + 4) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 17 + 1 + 1 + 5) << text;
   EXPECT_NE(text.find("client3      up         +1.0   37.5   120.0  1 running                   "
                       "30.0       0.0      0  40.0 ms kinect1/points"),
             std::string::npos)
       << text;
   EXPECT_NE(text.find("client7      up       +45.0!"), std::string::npos) << text;
+  // In the order people count, whatever order the statuses came in.
+  EXPECT_LT(text.find("client2 "), text.find("client10 ")) << text;
+  EXPECT_LT(text.find("client16 "), text.find("master ")) << text;
   EXPECT_NE(text.find("client9      up         +1.0   37.5   120.0  1 FAILED"), std::string::npos)
       << text;
   EXPECT_NE(text.find("17 hosts: 16 up, 1 LOST; 16 of 17 components running; 12 input drops; "
@@ -117,8 +133,12 @@ TEST(StatusTable, ManyHostsGetASummaryWithWhatNeedsAttention) {
       << text;
   EXPECT_NE(text.find("  client11: detector1 in kinect1/points: 12 dropped\n"), std::string::npos)
       << text;
+  EXPECT_NE(text.find("  ticks skipped: 15 by 4 components (most: client13 detector1 9, client12 "
+                      "detector1 2, client14 detector1 2)\n"),
+            std::string::npos)
+      << text;
   // A healthy rig says so; a few hosts get the full table unless the summary is asked for.
-  const std::vector<HostSnapshot> healthy(hosts.begin(), hosts.begin() + 3);
+  const std::vector<HostSnapshot> healthy{at("client1"), at("client2"), at("client3")};
   EXPECT_NE(format_status_table(healthy, now, {.view = StatusView::kSummary})
                 .find("3 hosts: 3 up, 0 LOST; 3 of 3 components running; 0 input drops"),
             std::string::npos);
