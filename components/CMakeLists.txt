@@ -61,6 +61,7 @@ ptg_library(ptg_eval_msgs SOURCES eval/convert.cpp DEPS ptg_eval_core ptg_counte
 # Point-cloud geometry shared by the detectors, the user fusion and the ToF propagator: voxel
 # grid, k-d tree, statistical outlier removal. Plain C++.
 ptg_library(ptg_geometry_core SOURCES util/core/voxel_grid.cpp util/core/kd_tree.cpp
+            util/core/organised_outlier_removal.cpp
   DEPS ptg::dep::eigen)
 
 # The people detectors: ground-based (seed 004), ground planes by RANSAC, top-view

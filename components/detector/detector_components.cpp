@@ -599,8 +599,11 @@ const ParamTable<UsersParams>& users_params() {
               "outlier_alpha", [](P & p) -> auto& { return p.core.sor_alpha; }, "", {0.1, 10},
               "standard deviations kept")
           .param(
+              "outlier_window", [](P & p) -> auto& { return p.core.sor_window; }, "samples",
+              {1, 32}, "neighbours searched this many samples each way on the image grid")
+          .param(
               "voxel_m", [](P & p) -> auto& { return p.core.voxel_m; }, "m", {0.005, 0.2},
-              "voxel grid before the outlier removal")
+              "one sample per voxel_m on the image grid before the outlier removal")
           .param(
               "min_height_m", [](P & p) -> auto& { return p.core.min_user_height_m; }, "m",
               {0.3, 2.5}, "shortest user")

@@ -8,8 +8,9 @@
 #       --truth tof2/truth_mask --estimate tof2/humans
 #
 # It is the part of configs/graphs/or_supervision.yaml that runs today (marker fusion and the
-# safety distance are not built), on the same hosts. detector.users needs ~50 ms a frame here,
-# hence the slow simulated clock.
+# safety distance are not built), on the same hosts. At --speed 1 the seven hosts together on a
+# 2-core machine keep up within a few skipped camera ticks (detector.users takes about 6 ms a
+# frame); the figures in components/tof/README.md come from the command above.
 graph: or_tof
 dds: { domain: 47 }
 hosts: [master, client1, client2, client3, client4, tof1, tof2]

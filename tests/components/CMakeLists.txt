@@ -45,6 +45,8 @@ ptg_test(components_fusion_users_test SOURCES fusion_users_test.cpp DEPS ptg_fus
          LABELS "components;sanitize")
 ptg_test(components_util_kd_tree_test SOURCES util_kd_tree_test.cpp DEPS ptg_geometry_core
          LABELS "components;sanitize")
+ptg_test(components_util_organised_outlier_test SOURCES util_organised_outlier_test.cpp
+         DEPS ptg_geometry_core LABELS "components;sanitize")
 ptg_test(components_detector_components_test SOURCES detector_components_test.cpp
          DEPS ptg_harness ptg_record_core ptg_components
          LABELS "components" TIMEOUT 300)

@@ -11,6 +11,11 @@ ptg_executable(ptg_bench_tracker SOURCES tracker_bench.cpp DEPS ptg_tracker_core
 ptg_executable(ptg_bench_ground_based SOURCES ground_based_bench.cpp
                DEPS ptg_detector_core ptg_detector_hog ptg_sim_scenario ptg::dep::pcl)
 target_compile_definitions(ptg_bench_ground_based PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# detector.users' core with its outlier removal's neighbours from the grid, from the k-d tree and
+# PCL's StatisticalOutlierRemoval, on the simulated OR and on PCL's five_people.pcd.
+ptg_executable(ptg_bench_users SOURCES users_bench.cpp
+               DEPS ptg_detector_core ptg_geometry_core ptg_sim_scenario ptg::dep::pcl)
+target_compile_definitions(ptg_bench_users PRIVATE PTG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # detector.topview_heads' core at 320x240 against the seed's iterative morphology.
 ptg_executable(ptg_bench_topview SOURCES topview_bench.cpp DEPS ptg_detector_core)
 # The ToF propagator: frame processing per flow method, ground truth against the delay, latency.

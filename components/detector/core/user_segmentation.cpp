@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "components/util/core/organised_outlier_removal.hpp"
 #include "components/util/core/voxel_grid.hpp"
 
 namespace ptg::detection {
@@ -52,6 +53,7 @@ std::vector<std::string> UserConfig::problems() const {
   require(p, max_users >= 1, "max_users must be >= 1");
   require(p, finite_nonneg(voxel_m), "voxel_m must be >= 0 m (0 = no downsampling)");
   require(p, sor_k >= 0, "sor_k must be >= 0 (0 = no outlier removal)");
+  require(p, sor_window >= 1 && sor_window <= 32, "sor_window must be in [1, 32] samples");
   require(p, std::isfinite(sor_alpha), "sor_alpha must be finite");
   return p;
 }
@@ -258,6 +260,8 @@ void UserSegmenter::label_components(const DepthFrame& frame) {
     Component comp;
     comp.begin = static_cast<std::uint32_t>(pixels_.size());
     comp.max_height = height_above_floor_[seed];
+    comp.v_min = comp.v_max = static_cast<int>(seed / static_cast<std::size_t>(w));
+    comp.u_min = comp.u_max = static_cast<int>(seed) - comp.v_min * w;
     labels_[seed] = label;
     stack_.clear();
     stack_.push_back(static_cast<std::uint32_t>(seed));
@@ -266,8 +270,12 @@ void UserSegmenter::label_components(const DepthFrame& frame) {
       stack_.pop_back();
       pixels_.push_back(i);
       comp.max_height = std::max(comp.max_height, height_above_floor_[i]);
-      const int u = static_cast<int>(i % static_cast<std::uint32_t>(w));
       const int v = static_cast<int>(i / static_cast<std::uint32_t>(w));
+      const int u = static_cast<int>(i) - v * w;
+      comp.u_min = std::min(comp.u_min, u);
+      comp.u_max = std::max(comp.u_max, u);
+      comp.v_min = std::min(comp.v_min, v);
+      comp.v_max = std::max(comp.v_max, v);
       const float z = depth[i];
       const float join = base + k * z * z;
       for (int dv = -1; dv <= 1; ++dv) {
@@ -289,8 +297,24 @@ void UserSegmenter::label_components(const DepthFrame& frame) {
   }
 }
 
-bool UserSegmenter::make_user(const DepthFrame& frame, const Component& comp, std::int32_t label,
-                              PersonDetection& det, std::vector<Eigen::Vector3f>& cloud) {
+int UserSegmenter::sample_stride(const DepthFrame& frame, const Component& comp) {
+  if (config_.voxel_m <= 0.0) return 1;
+  // The median depth of about 200 of the user's pixels: one sample per voxel_m at that depth.
+  const std::uint32_t count = comp.end - comp.begin;
+  const std::uint32_t step = std::max<std::uint32_t>(1, count / 200);
+  scratch_depths_.clear();
+  for (std::uint32_t p = comp.begin; p < comp.end; p += step) {
+    scratch_depths_.push_back(frame.metres[pixels_[p]]);
+  }
+  const auto mid =
+      scratch_depths_.begin() + static_cast<std::ptrdiff_t>(scratch_depths_.size() / 2);
+  std::nth_element(scratch_depths_.begin(), mid, scratch_depths_.end());
+  const double pixels = config_.voxel_m * frame.fx / std::max(0.1F, *mid);
+  return static_cast<int>(std::clamp(std::round(pixels), 1.0, 64.0));
+}
+
+void UserSegmenter::eroded_points(const DepthFrame& frame, const Component& comp,
+                                  std::int32_t label, int stride) {
   // Erosion of this user's mask (seed 001 section 2.6.2): kernel offsets [lo, hi] per axis, the
   // anchor at size / 2 as OpenCV places it; pixels outside the image do not erode.
   const int size = config_.erosion_size;
@@ -300,37 +324,64 @@ bool UserSegmenter::make_user(const DepthFrame& frame, const Component& comp, st
   const int h = height_;
   const float* depth = frame.metres.data();
   scratch_cloud_.clear();
-  for (std::uint32_t p = comp.begin; p < comp.end; ++p) {
-    const std::uint32_t i = pixels_[p];
-    const int u = static_cast<int>(i % static_cast<std::uint32_t>(w));
-    const int v = static_cast<int>(i / static_cast<std::uint32_t>(w));
-    bool keep = true;
-    for (int dv = lo; dv <= hi && keep; ++dv) {
-      const int vv = v + dv;
-      if (vv < 0 || vv >= h) continue;
-      for (int du = lo; du <= hi; ++du) {
-        const int uu = u + du;
-        if (uu < 0 || uu >= w) continue;
-        if (labels_[static_cast<std::size_t>(vv) * w + uu] != label) {
-          keep = false;
-          break;
+  scratch_cells_.clear();
+  // The pixels on the stride's lattice within the user's bounding box that are the user's, in
+  // image order.
+  const auto first = [stride](int from) { return (from + stride - 1) / stride * stride; };
+  for (int v = first(comp.v_min); v <= comp.v_max; v += stride) {
+    for (int u = first(comp.u_min); u <= comp.u_max; u += stride) {
+      const std::uint32_t i = static_cast<std::uint32_t>(v) * static_cast<std::uint32_t>(w) +
+                              static_cast<std::uint32_t>(u);
+      if (labels_[i] != label) continue;
+      bool keep = true;
+      for (int dv = lo; dv <= hi && keep; ++dv) {
+        const int vv = v + dv;
+        if (vv < 0 || vv >= h) continue;
+        for (int du = lo; du <= hi; ++du) {
+          const int uu = u + du;
+          if (uu < 0 || uu >= w) continue;
+          if (labels_[static_cast<std::size_t>(vv) * w + uu] != label) {
+            keep = false;
+            break;
+          }
         }
       }
+      if (!keep) continue;
+      const float z = depth[i];
+      scratch_cloud_.emplace_back(ray_x_[u] * z, ray_y_[v] * z, z);
+      scratch_cells_.push_back({u / stride, v / stride});
     }
-    if (!keep) continue;
-    const float z = depth[i];
-    scratch_cloud_.emplace_back(ray_x_[u] * z, ray_y_[v] * z, z);
   }
+}
 
-  if (config_.voxel_m > 0.0) {
-    cloud = geometry::voxel_grid(scratch_cloud_, static_cast<float>(config_.voxel_m)).points;
-  } else {
+bool UserSegmenter::make_user(const DepthFrame& frame, const Component& comp, std::int32_t label,
+                              PersonDetection& det, std::vector<Eigen::Vector3f>& cloud) {
+  std::size_t before_sor = 0;
+  if (config_.sor_search == UserConfig::OutlierSearch::kImageWindow) {
+    eroded_points(frame, comp, label, sample_stride(frame, comp));
+    before_sor = scratch_cloud_.size();
+    if (config_.sor_k > 0) {
+      stats_.outliers_removed +=
+          geometry::organised_outlier_removal(scratch_cloud_, scratch_cells_,
+                                              {.k = static_cast<std::size_t>(config_.sor_k),
+                                               .alpha = config_.sor_alpha,
+                                               .radius = config_.sor_window,
+                                               .max_radius = 2 * config_.sor_window},
+                                              organised_sor_);
+    }
     cloud.swap(scratch_cloud_);
-  }
-  const std::size_t before_sor = cloud.size();
-  if (config_.sor_k > 0) {
-    stats_.outliers_removed += geometry::statistical_outlier_removal(
-        cloud, static_cast<std::size_t>(config_.sor_k), config_.sor_alpha, sor_);
+  } else {
+    eroded_points(frame, comp, label, 1);
+    if (config_.voxel_m > 0.0) {
+      cloud = geometry::voxel_grid(scratch_cloud_, static_cast<float>(config_.voxel_m)).points;
+    } else {
+      cloud.swap(scratch_cloud_);
+    }
+    before_sor = cloud.size();
+    if (config_.sor_k > 0) {
+      stats_.outliers_removed += geometry::statistical_outlier_removal(
+          cloud, static_cast<std::size_t>(config_.sor_k), config_.sor_alpha, sor_);
+    }
   }
   if (cloud.size() < 3) {
     ++stats_.components_small;  // eroded or filtered away

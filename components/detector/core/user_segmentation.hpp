@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -20,6 +21,7 @@
 #include "components/detector/core/depth_frame.hpp"
 #include "components/detector/core/person_detection.hpp"
 #include "components/util/core/kd_tree.hpp"
+#include "components/util/core/organised_outlier_removal.hpp"
 
 namespace ptg::detection {
 
@@ -78,15 +80,24 @@ struct UserConfig {
   int max_users = 16;
 
   // --- Per-user cloud --------------------------------------------------------------------------
-  // Voxel size of the downsampling done before the outlier removal, for speed: a person at 3 m is
-  // about 10000 pixels, 2 cm voxels leave about 1000 points and SOR's k = 50 searches stay cheap.
-  // It also evens the density, so near parts do not dominate the centroid. 0 = no downsampling
-  // (the cloud then has one point per eroded pixel).
-  double voxel_m = 0.02;
   // Seed 001 section 2.6.4: statistical outlier removal with k = 50 neighbours, alpha = 1.0.
   // sor_k = 0 turns it off.
   int sor_k = 50;
   double sor_alpha = 1.0;
+  // The cloud is thinned to about one point per voxel_m before the outlier removal, for speed (a
+  // person at 3 m is about 10000 pixels, one point per 2 cm leaves about 1000) and so that near
+  // parts do not dominate the centroid. 0 = no thinning (one point per eroded pixel).
+  double voxel_m = 0.02;
+  // How the cloud is thinned and where the outlier removal finds each point's k neighbours:
+  //  kImageWindow: the eroded pixels sampled on the image grid every voxel_m x fx / z pixels (z
+  //    the user's median depth), each sample's neighbours the k nearest in space among the samples
+  //    in a window of sor_window samples around it (geometry::organised_outlier_removal). About 5
+  //    times faster than the k-d tree; it decides like PCL's StatisticalOutlierRemoval on the same
+  //    samples for all but a fraction of a percent of them (tools/bench/users_bench.cpp).
+  //  kVoxelKdTree: a voxel grid of voxel_m, then exact neighbours from a k-d tree, as PCL does.
+  enum class OutlierSearch { kImageWindow, kVoxelKdTree };
+  OutlierSearch sor_search = OutlierSearch::kImageWindow;
+  int sor_window = 6;  // samples each way: a 13 x 13 window, widened to 25 x 25 where sparse
 
   // Empty when consistent, else a line per problem naming the field.
   std::vector<std::string> problems() const;
@@ -134,6 +145,7 @@ class UserSegmenter {
     std::uint32_t begin = 0;  // into pixels_
     std::uint32_t end = 0;
     float max_height = 0;  // m above the floor, over the component's pixels
+    int u_min = 0, u_max = 0, v_min = 0, v_max = 0;  // its pixels' bounding box
   };
 
   bool valid(const DepthFrame& frame) const;
@@ -142,6 +154,10 @@ class UserSegmenter {
   void label_components(const DepthFrame& frame);
   bool make_user(const DepthFrame& frame, const Component& c, std::int32_t label,
                  PersonDetection& det, std::vector<Eigen::Vector3f>& cloud);
+  // The user's eroded pixels as points: every one, or (stride > 1) those on the image grid's
+  // every stride-th column and row, with their cells (u / stride, v / stride).
+  void eroded_points(const DepthFrame& frame, const Component& c, std::int32_t label, int stride);
+  int sample_stride(const DepthFrame& frame, const Component& c);
 
   UserConfig config_;
   GroundPlane floor_;
@@ -168,7 +184,10 @@ class UserSegmenter {
   std::vector<Component> components_;
   std::vector<std::uint32_t> order_;
   std::vector<Eigen::Vector3f> scratch_cloud_;
+  std::vector<std::array<std::int32_t, 2>> scratch_cells_;
+  std::vector<float> scratch_depths_;
   geometry::OutlierRemovalWorkspace sor_;
+  geometry::OrganisedOutlierWorkspace organised_sor_;
 };
 
 }  // namespace ptg::detection
