@@ -13,7 +13,7 @@ ptg_library(ptg_process SOURCES process/child_process.cpp)
 # diagnostics are every file reader's (components/files).
 
 ptg_library(ptg_graph
-  SOURCES model/json.cpp model/message_kinds.cpp model/names.cpp model/wire_names.cpp loader/loader.cpp loader/calibration.cpp loader/inventory.cpp
+  SOURCES model/json.cpp model/message_kinds.cpp model/names.cpp model/wire_names.cpp loader/loader.cpp loader/node_reader.cpp loader/calibration.cpp loader/inventory.cpp
           validate/validator.cpp plan/planner.cpp plan/dot.cpp schema/schema.cpp docs/contract_tables.cpp check.cpp
   HEADERS model/diagnostics.hpp model/fnv1a.hpp model/graph_document.hpp model/resolved_graph.hpp
   DEPS ptg_component_api ptg_files

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "components/files/yaml_reading.hpp"
+#include "graph/loader/node_reader.hpp"
 #include "graph/model/names.hpp"
 
 namespace ptg::graph {
@@ -58,10 +59,10 @@ std::string declaration_difference(const ComponentDecl& a, const ComponentDecl& 
   return "";
 }
 
-class FileLoader {
+class FileLoader : private YamlNodeReader {
  public:
   FileLoader(GraphDocument& doc, Diagnostics& diags, const LoadLimits& limits)
-      : doc_(doc), diags_(diags), limits_(limits) {}
+      : YamlNodeReader(diags), doc_(doc), limits_(limits) {}
 
   void load_file(const fs::path& path, const SourceLocation& included_from) {
     const std::string name = path.lexically_normal().string();
@@ -184,197 +185,6 @@ class FileLoader {
   }
 
   bool top_file() const { return stack_.size() <= 1; }
-
-  SourceLocation at(const YAML::Mark& m) const { return copied_at_ ? *copied_at_ : yaml_->at(m); }
-
-  std::string scalar_key(const YAML::Node& key) {
-    if (!key.IsScalar()) {
-      diags_.error(at(key.Mark()), "", "keys must be plain names");
-      return "";
-    }
-    return key.Scalar();
-  }
-
-  void check_duplicate_keys(const YAML::Node& node, const std::string& path) {
-    if (node.IsMap()) {
-      std::map<std::string, YAML::Mark> seen;
-      for (const auto& kv : node) {
-        if (!kv.first.IsScalar()) continue;
-        const std::string& key = kv.first.Scalar();
-        const auto [it, inserted] = seen.emplace(key, kv.first.Mark());
-        if (!inserted) {
-          const auto first = at(it->second);
-          diags_.error(at(kv.first.Mark()), join(path, key), "duplicate key",
-                       "first given at line " + std::to_string(first.line) +
-                           "; YAML keeps only one of them");
-        }
-        check_duplicate_keys(kv.second, join(path, key));
-      }
-    } else if (node.IsSequence()) {
-      for (std::size_t i = 0; i < node.size(); ++i) {
-        check_duplicate_keys(node[i], path + "[" + std::to_string(i) + "]");
-      }
-    }
-  }
-
-  static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
-  std::string substitute(const std::string& text, const std::optional<int>& replica,
-                         const YAML::Node& node, const std::string& key) {
-    if (!replica) return text;
-    std::string out;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-      if (text[i] == '{') {
-        const auto end = text.find('}', i);
-        const std::string placeholder = text.substr(i, end == std::string::npos ? 1 : end - i + 1);
-        if (placeholder == "{i}") {
-          out += std::to_string(*replica);
-          i = end;
-          continue;
-        }
-        diags_.error(at(node.Mark()), key,
-                     "unknown placeholder '" + placeholder + "' in a replicate block",
-                     "only {i} is replaced (by the replica number)");
-        return text;
-      }
-      out += text[i];
-    }
-    return out;
-  }
-
-  std::string scalar(const YAML::Node& node, const std::string& key,
-                     const std::optional<int>& replica = std::nullopt) {
-    if (node.IsNull()) {
-      diags_.error(at(node.Mark()), key, "missing value");
-      return "";
-    }
-    if (!node.IsScalar()) {
-      diags_.error(at(node.Mark()), key, "expected a single value (a name or number)");
-      return "";
-    }
-    return substitute(node.Scalar(), replica, node, key);
-  }
-
-  // A scalar meant as a string: `host: 7` is an integer to YAML (and to the schema).
-  std::string text(const YAML::Node& node, const std::string& key,
-                   const std::optional<int>& replica = std::nullopt) {
-    std::string value = scalar(node, key, replica);
-    if (!node.IsScalar()) return value;
-    if (const auto kind = files::scalar_kind(node); kind != files::ScalarKind::kString) {
-      diags_.error(at(node.Mark()), key,
-                   std::string("expected a name, got ") + files::scalar_kind_name(kind) + " '" +
-                       node.Scalar() + "'",
-                   "quote it to mean the name: \"" + node.Scalar() + "\"");
-      return "";
-    }
-    return value;
-  }
-
-  // A topic, host or component name: text, and one that fits names.hpp's pattern.
-  std::string name(const YAML::Node& node, const std::string& key, NameKind kind,
-                   const std::optional<int>& replica = std::nullopt) {
-    std::string value = text(node, key, replica);
-    if (!node.IsScalar() || files::scalar_kind(node) != files::ScalarKind::kString) return value;
-    // substitute() leaves a '{' only where it reported an unknown placeholder.
-    if (replica && value.find('{') != std::string::npos) return "";
-    return checked_name(value, at(node.Mark()), key, kind) ? value : "";
-  }
-
-  bool checked_name(const std::string& value, const SourceLocation& where, const std::string& key,
-                    NameKind kind) {
-    const auto problem = name_problem(kind, value);
-    if (problem.empty()) return true;
-    diags_.error(where, key, std::string(name_kind_text(kind)) + " name '" + value + "' " + problem,
-                 kind == NameKind::kTopic ? "topic names are segments of letters, digits, '_', "
-                                            "'-', '.' joined by single '/': kinect1/points"
-                 : kind == NameKind::kHost
-                     ? "host names are letters, digits, '_', '-', '.': client1"
-                     : "component names have no spaces, '/', '{' or '}': detector_1");
-    return false;
-  }
-
-  std::optional<long> integer(const YAML::Node& node, const std::string& key) {
-    const std::string value = scalar(node, key);
-    if (value.empty()) return std::nullopt;
-    const auto kind = files::scalar_kind(node);
-    if (kind == files::ScalarKind::kInteger) {
-      const bool hex = value.starts_with("0x");
-      const bool octal = value.starts_with("0o");
-      try {
-        std::size_t used = 0;
-        const std::string digits = hex || octal ? value.substr(2) : value;
-        const long v = std::stol(digits, &used, hex ? 16 : octal ? 8 : 10);
-        if (used == digits.size()) return v;
-      } catch (const std::exception&) {
-      }
-    }
-    // 4.0 is an integer to JSON Schema, and so here.
-    if (kind == files::ScalarKind::kFloat) {
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(value, &used);
-        if (used == value.size() && std::isfinite(v) && std::floor(v) == v && std::abs(v) < 1e15) {
-          return static_cast<long>(v);
-        }
-      } catch (const std::exception&) {
-      }
-    }
-    diags_.error(at(node.Mark()), key, "expected an integer, got " + written(node, kind));
-    return std::nullopt;
-  }
-
-  std::optional<double> number(const YAML::Node& node, const std::string& key) {
-    const std::string value = scalar(node, key);
-    if (value.empty()) return std::nullopt;
-    const auto kind = files::scalar_kind(node);
-    if (kind == files::ScalarKind::kInteger || kind == files::ScalarKind::kFloat) {
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(value, &used);
-        if (used == value.size() && std::isfinite(v)) return v;
-      } catch (const std::exception&) {
-      }
-    }
-    diags_.error(at(node.Mark()), key, "expected a number, got " + written(node, kind));
-    return std::nullopt;
-  }
-
-  std::optional<bool> flag(const YAML::Node& node, const std::string& key) {
-    const std::string value = scalar(node, key);
-    if (value.empty()) return std::nullopt;
-    const auto kind = files::scalar_kind(node);
-    if (kind == files::ScalarKind::kBool) return files::plain_true(value);
-    diags_.error(at(node.Mark()), key, "expected true or false, got " + written(node, kind));
-    return std::nullopt;
-  }
-
-  // How a value was written, for a message: the string "2", the number 2.5, 'abc'.
-  static std::string written(const YAML::Node& node, files::ScalarKind kind) {
-    if (kind == files::ScalarKind::kString && node.Tag() == "!") {
-      return "the string \"" + node.Scalar() + "\"";
-    }
-    return "'" + node.Scalar() + "'";
-  }
-
-  bool expect_map(const YAML::Node& node, const std::string& key, const char* what) {
-    if (node.IsMap()) return true;
-    diags_.error(at(node.Mark()), key, std::string("expected a mapping of ") + what);
-    return false;
-  }
-
-  std::vector<YAML::Node> list_or_single(const YAML::Node& node, const std::string& key) {
-    std::vector<YAML::Node> items;
-    if (node.IsSequence()) {
-      for (const auto& item : node) items.push_back(item);
-    } else if (node.IsScalar()) {
-      items.push_back(node);
-    } else {
-      diags_.error(at(node.Mark()), key, "expected a list");
-    }
-    return items;
-  }
 
   // The top file names the graph; an included file's name is its own (a rig file's), kept only
   // when the top file gives none.
@@ -578,7 +388,7 @@ class FileLoader {
         } else if (k == "components") {
           components = kv.second;
         } else {
-          diags_.error(at(kv.first.Mark()), key + "." + k, "unknown key",
+          diags_.error(at(kv.first.Mark()), join(key, k), "unknown key",
                        suggestion(k, {"count", "start", "components"}));
         }
       }
@@ -617,7 +427,7 @@ class FileLoader {
       for (const auto& field : kv.second) {
         const std::string f = scalar_key(field.first);
         const YAML::Node& v = field.second;
-        const std::string fkey = key + "." + f;
+        const std::string fkey = join(key, f);
         const auto field_copy = value_of(field.first);
         if (f == "type") {
           c.type = {text(v, fkey, replica), at(v.Mark())};
@@ -706,7 +516,7 @@ class FileLoader {
             bad_topic = b.topic.empty();
           } else if ((o == "feedback" && inputs) || o == "external" || o == "reliable" ||
                      o == "transient_local") {
-            const auto value = flag(opt.second, pkey + "." + o);
+            const auto value = flag(opt.second, join(pkey, o));
             if (!value) continue;
             if (o == "feedback") b.feedback = *value;
             if (o == "external") b.external = *value;
@@ -734,7 +544,7 @@ class FileLoader {
             std::vector<std::string> keys = {"topic", "external", "reliable", "depth",
                                              "transient_local"};
             if (inputs) keys.insert(keys.end(), {"feedback", "drop"});
-            diags_.error(at(opt.first.Mark()), pkey + "." + o, "unknown key", suggestion(o, keys));
+            diags_.error(at(opt.first.Mark()), join(pkey, o), "unknown key", suggestion(o, keys));
           }
         }
         if (b.topic.empty()) {
@@ -755,13 +565,10 @@ class FileLoader {
   }
 
   GraphDocument& doc_;
-  Diagnostics& diags_;
   const LoadLimits& limits_;
-  std::vector<std::string> stack_;             // canonical paths of the files being loaded
-  const files::YamlDocument* yaml_ = nullptr;  // the file whose nodes are being read
-  std::optional<Located<long>> domain_;        // dds.domain where a file gives it
-  SourceLocation forbid_where_;                // lan.forbid where a file gives it
-  std::optional<SourceLocation> copied_at_;    // inside a value written as an alias: the alias
+  std::vector<std::string> stack_;       // canonical paths of the files being loaded
+  std::optional<Located<long>> domain_;  // dds.domain where a file gives it
+  SourceLocation forbid_where_;          // lan.forbid where a file gives it
 };
 
 }  // namespace
