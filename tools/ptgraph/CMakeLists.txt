@@ -17,8 +17,3 @@ ptg_executable(ptgraph SOURCES main.cpp command_line.cpp graph_commands.cpp run_
                     ptg::dep::opencv ptg_record_core)
 target_include_directories(ptgraph PRIVATE ${PTG_GENERATED_DIR})
 add_dependencies(ptgraph ptgraph_version)
-# The header as an explicit input of the files that include it: a header found only through
-# the compiler's depfile of an earlier build is not rechecked after the target above rewrites it,
-# and the binary kept the revision of its last compile while the package named the new one.
-set_source_files_properties(main.cpp run_commands.cpp deploy_commands.cpp
-                            PROPERTIES OBJECT_DEPENDS ${version_header})
