@@ -80,14 +80,15 @@ ptg_library(ptg_detector_hog SOURCES detector/hog_classifier.cpp
 # Each family's adapters: the contracts and the components that run them, on the family's own
 # libraries, the component API, util's shared algorithms and the message catalog.
 function(ptg_adapters family)
-  cmake_parse_arguments(ARG "" "" "MORE_SOURCES" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "MORE_SOURCES;HEADERS" ${ARGN})
   ptg_library(ptg_${family}_components
-    SOURCES ${family}/${family}_components.cpp ${ARG_MORE_SOURCES}
+    SOURCES ${family}/${family}_components.cpp ${ARG_MORE_SOURCES} HEADERS ${ARG_HEADERS}
     DEPS ptg_component_api ptg_msgs ${ARG_UNPARSED_ARGUMENTS})
 endfunction()
 ptg_adapters(sim ptg_sim_core ptg_sim_scenario MORE_SOURCES sim/sim_truth_components.cpp)
 ptg_adapters(detector ptg_detector_core ptg_detector_hog ptg_geometry_core
-             MORE_SOURCES detector/ground_based_components.cpp)
+             MORE_SOURCES detector/ground_based_components.cpp
+             HEADERS detector/adapter_support.hpp)
 ptg_adapters(fusion ptg_fusion_core)
 ptg_adapters(tof ptg_tof_core)
 ptg_adapters(marker ptg_marker_core ptg_marker_fusion ptg_marker_model)
