@@ -46,6 +46,20 @@ double sum_of_smallest_roots(const float* d2, std::size_t m, std::size_t count) 
          static_cast<double>(count - n_below) * std::sqrt(static_cast<double>(kth));
 }
 
+// Keeps the points (and their cells) for which keep(i) holds, in their order.
+template <class Keep>
+void keep_only(std::vector<Eigen::Vector3f>& points,
+               std::vector<std::array<std::int32_t, 2>>& cells, Keep keep) {
+  std::size_t to = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!keep(i)) continue;
+    points[to] = points[i];
+    cells[to++] = cells[i];
+  }
+  points.resize(to);
+  cells.resize(to);
+}
+
 }  // namespace
 
 std::size_t organised_outlier_removal(std::vector<Eigen::Vector3f>& points,
@@ -59,16 +73,7 @@ std::size_t organised_outlier_removal(std::vector<Eigen::Vector3f>& points,
     throw std::invalid_argument("organised_outlier_removal: need 1 <= radius <= max_radius");
   }
   const std::size_t before = points.size();
-  if (std::any_of(points.begin(), points.end(), [](const auto& p) { return !p.allFinite(); })) {
-    std::size_t to = 0;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      if (!points[i].allFinite()) continue;
-      points[to] = points[i];
-      cells[to++] = cells[i];
-    }
-    points.resize(to);
-    cells.resize(to);
-  }
+  keep_only(points, cells, [&](std::size_t i) { return points[i].allFinite(); });
   const std::size_t n = points.size();
   if (options.k == 0 || n < 3 || !std::isfinite(options.alpha)) return before - n;
 
@@ -142,31 +147,14 @@ std::size_t organised_outlier_removal(std::vector<Eigen::Vector3f>& points,
     sum_sq += mean * mean;
     ++counted;
   }
-  if (counted < 2) {
-    // Nothing to compare with: only the points without neighbours go.
-    std::size_t to = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(ws.mean_distance[i])) continue;
-      points[to] = points[i];
-      cells[to++] = cells[i];
-    }
-    points.resize(to);
-    cells.resize(to);
-    return before - to;
-  }
-  const double mu = sum / static_cast<double>(counted);
-  const double variance = std::max(0.0, (sum_sq - sum * mu) / static_cast<double>(counted - 1));
-  const double limit = mu + options.alpha * std::sqrt(variance);
-  ws.kept_points.clear();
-  ws.kept_cells.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (ws.mean_distance[i] <= limit) {
-      ws.kept_points.push_back(points[i]);
-      ws.kept_cells.push_back(cells[i]);
-    }
-  }
-  points.swap(ws.kept_points);
-  cells.swap(ws.kept_cells);
+  // With fewer than two mean distances there is nothing to compare: only the points without
+  // neighbours go (their mean distance is infinite).
+  const double mu = counted > 0 ? sum / static_cast<double>(counted) : 0.0;
+  const double variance =
+      counted < 2 ? 0.0 : std::max(0.0, (sum_sq - sum * mu) / static_cast<double>(counted - 1));
+  const double limit =
+      counted < 2 ? std::numeric_limits<double>::max() : mu + options.alpha * std::sqrt(variance);
+  keep_only(points, cells, [&](std::size_t i) { return ws.mean_distance[i] <= limit; });
   return before - points.size();
 }
 

@@ -27,8 +27,6 @@ struct OrganisedOutlierWorkspace {
   std::vector<std::int32_t> cell_point;  // per cell of the points' bounding box, -1: empty
   std::vector<float> squared_distances;
   std::vector<float> mean_distance;
-  std::vector<Eigen::Vector3f> kept_points;
-  std::vector<std::array<std::int32_t, 2>> kept_cells;
 };
 
 struct OrganisedOutlierOptions {
