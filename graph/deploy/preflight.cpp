@@ -284,6 +284,22 @@ std::vector<PreflightRow> evaluate_preflight(
                           files::size_text(limits.min_free_mb << 20) + ")"});
     }
   }
+  // Why a host's probe graph carried nothing, when it did not run to its end: its exit status
+  // and the last line of its log.
+  const auto probe_failure = [&](const HostFacts* f, const std::string& host) -> std::string {
+    if (f == nullptr || f->probe_rc == 0) return "";
+    std::string why = f->probe_rc < 0
+                          ? "the probe graph did not run on " + host
+                          : "the probe graph on " + host + " exited " + std::to_string(f->probe_rc);
+    if (!f->probe_log.empty()) why += ": " + f->probe_log.back();
+    return why;
+  };
+  const auto probe_failures = [&](const std::string& a, const std::string& b) {
+    std::string why = probe_failure(answered(a), a);
+    const std::string other = probe_failure(answered(b), b);
+    if (!other.empty()) why += (why.empty() ? "" : "; ") + other;
+    return why;
+  };
   // Discovery per host pair, then each edge's probe.
   std::map<std::pair<std::string, std::string>, bool> pairs;
   std::vector<PreflightRow> links;
@@ -324,7 +340,9 @@ std::vector<PreflightRow> evaluate_preflight(
     std::string detail =
         report.empty() ? std::string(reader == nullptr   ? "its reader's host did not answer"
                                      : writer == nullptr ? "its writer's host did not answer"
-                                                         : "no report from the probe's reader")
+                                     : !probe_failures(e.from, e.to).empty()
+                                         ? probe_failures(e.from, e.to)
+                                         : "no report from the probe's reader")
                        : std::to_string(received) + "/" + std::to_string(expected) + " at " +
                              fixed(rate, 1) + " msg/s x " + fixed(e.bytes_per_message, 0) + " B (" +
                              fixed(mbit, 2) + " Mbit/s, " + fixed(settings.rate_factor, 0) +
@@ -337,9 +355,11 @@ std::vector<PreflightRow> evaluate_preflight(
     links.push_back({"link", subject, ok, detail});
   }
   for (const auto& [pair, discovered] : pairs) {
+    const std::string why = probe_failures(pair.first, pair.second);
     rows.push_back({"discovery", pair.first + " -> " + pair.second, discovered,
-                    discovered ? "DDS endpoints matched"
-                               : "no probe message arrived: not discovered, or blocked"});
+                    discovered    ? "DDS endpoints matched"
+                    : why.empty() ? "no probe message arrived: not discovered, or blocked"
+                                  : "no probe message arrived: " + why});
   }
   rows.insert(rows.end(), links.begin(), links.end());
   return rows;

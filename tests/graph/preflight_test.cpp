@@ -60,6 +60,7 @@ struct Probed {
     m.current = "releases/" + plan.release;
     m.chrony_rc = 0;
     m.chrony = {"Reference ID    : 7F7F0101 ()", "Leap status     : Normal"};
+    m.probe_rc = 0;
     m.disks = {{"/var/lib/ptgraph/g", 50u << 20}};
     auto c = m;
     c.machine = "box-c";
@@ -230,6 +231,22 @@ TEST(Preflight, EachFaultFailsItsOwnRow) {
             std::string::npos);
   EXPECT_NE(deploy::format_preflight(rows, true).find("{\"check\": \"link\", \"subject\": "),
             std::string::npos);
+  // A probe graph that stopped early on a host: its rows say how, from its log.
+  rows = verdict([&](Facts& f) {
+    f["m"]->reports.clear();
+    f["c"]->probe_rc = 3;
+    f["c"]->probe_log = {"c: started 2 component(s)", "c: failed: no DDS interface 10.0.0.2"};
+  });
+  EXPECT_EQ(row(rows, "link", "q")->detail,
+            "the probe graph on c exited 3: c: failed: no DDS interface 10.0.0.2");
+  EXPECT_EQ(row(rows, "discovery", "c")->detail,
+            "no probe message arrived: the probe graph on c exited 3: c: failed: no DDS "
+            "interface 10.0.0.2");
+  rows = verdict([&](Facts& f) {
+    f["m"]->reports.clear();
+    f["m"]->probe_rc = -1;
+  });
+  EXPECT_EQ(row(rows, "link", "q")->detail, "the probe graph did not run on m");
 }
 
 TEST(Preflight, HostFactsAreReadAsThePlaybookWritesThem) {
