@@ -1,7 +1,7 @@
 # The per-user pipeline (seed 001) on one of the OR's corner Kinect v2: its depth into
 # detector.users, the user clouds into fusion.users, recorded with the truth for pteval:
 #
-#   ptgraph run configs/graphs/or_users.yaml --local --clock sim --duration 20
+#   ptgraph run configs/graphs/or_users.yaml --local --clock sim --speed 1 --duration 20
 #   pteval detections report/or_users.mcap --scenario configs/scenarios/or.yaml
 graph: or_users
 dds: { domain: 48 }
