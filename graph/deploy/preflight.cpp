@@ -337,12 +337,12 @@ std::vector<PreflightRow> evaluate_preflight(
         e.qos.reliable ? received >= expected && missing == 0 : delivered >= limits.min_delivered;
     const bool ok = !report.empty() && carried && p99 <= limits.max_latency_ms;
     const double mbit = rate * e.bytes_per_message * 8 / 1e6;
+    const std::string stopped = report.empty() ? probe_failures(e.from, e.to) : "";
     std::string detail =
         report.empty() ? std::string(reader == nullptr   ? "its reader's host did not answer"
                                      : writer == nullptr ? "its writer's host did not answer"
-                                     : !probe_failures(e.from, e.to).empty()
-                                         ? probe_failures(e.from, e.to)
-                                         : "no report from the probe's reader")
+                                     : !stopped.empty()  ? stopped
+                                                         : "no report from the probe's reader")
                        : std::to_string(received) + "/" + std::to_string(expected) + " at " +
                              fixed(rate, 1) + " msg/s x " + fixed(e.bytes_per_message, 0) + " B (" +
                              fixed(mbit, 2) + " Mbit/s, " + fixed(settings.rate_factor, 0) +

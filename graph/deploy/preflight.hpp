@@ -73,7 +73,7 @@ struct HostFacts {
 std::optional<HostFacts> read_host_facts(const std::filesystem::path& file, std::string& error);
 
 struct PreflightLimits {
-  double max_clock_offset_ms = 33;
+  double max_clock_offset_ms = graph::kDefaultMaxClockOffsetMs;
   double max_latency_ms = 100;
   std::uintmax_t min_free_mb = 1024;
   double min_delivered = 0.99;  // of the probe's messages (best-effort edges; reliable: all)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "components/api/contract.hpp"
+#include "graph/model/clock_limit.hpp"
 #include "graph/model/graph_document.hpp"
 
 namespace ptg::graph {
@@ -67,8 +68,8 @@ struct ResolvedGraph {
   std::vector<std::string> hosts;
   double lan_budget_mbps = 100;
   // Hosts whose clocks differ from the master's by more than this are warned about (run) and
-  // refused (preflight): one frame at 30 fps (seed 004).
-  double max_clock_offset_ms = 33;
+  // refused (preflight).
+  double max_clock_offset_ms = kDefaultMaxClockOffsetMs;
   std::set<std::string> forbidden_types;
   std::vector<ResolvedComponent> components;
   std::map<std::string, Topic> topics;

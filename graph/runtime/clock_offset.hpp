@@ -9,7 +9,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+
 #include <optional>
+#include "graph/model/clock_limit.hpp"
 
 namespace ptg::runtime {
 
@@ -22,7 +24,9 @@ struct ClockEstimate {
 
 class ClockOffsetEstimator {
  public:
-  explicit ClockOffsetEstimator(std::size_t window = 32, std::int64_t warn_above_ns = 33'000'000)
+  explicit ClockOffsetEstimator(std::size_t window = 32,
+                                std::int64_t warn_above_ns = static_cast<std::int64_t>(
+                                    graph::kDefaultMaxClockOffsetMs * 1'000'000))
       : window_(window == 0 ? 1 : window), warn_above_ns_(warn_above_ns) {}
 
   // Exchanges with t4 < t1 or t3 < t2 (a clock jump) are refused and counted.

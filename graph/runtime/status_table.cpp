@@ -116,9 +116,7 @@ std::string full_table(const std::vector<HostSnapshot>& hosts, std::int64_t now_
 
 // What one host's status comes to in the summary: its totals and what needs attention.
 struct HostTotals {
-  std::map<std::string, int> states;  // state name -> components in it
-  std::size_t components = 0;
-  std::size_t running = 0;
+  std::map<std::string, std::size_t> states;  // state name -> components in it
   double in_per_s = 0;
   double out_per_s = 0;
   unsigned long long drops = 0;
@@ -129,9 +127,7 @@ struct HostTotals {
 HostTotals totals_of(const ptg::msg::HostStatus& s) {
   HostTotals t;
   for (const auto& c : s.components()) {
-    ++t.components;
     ++t.states[state_name(c.state())];
-    if (c.state() == ptg::msg::COMPONENT_RUNNING) ++t.running;
     for (const auto& p : c.ports()) {
       if (!p.is_input()) {
         t.out_per_s += p.messages_per_s();
@@ -177,8 +173,11 @@ std::string summary_table(const std::vector<HostSnapshot>& hosts, std::int64_t n
     const bool clock_warn = std::fabs(s.clock_offset_ms()) > options.clock_limit_ms;
     const auto t = totals_of(s);
     up += lost ? 0 : 1;
-    components += t.components;
-    running += t.running;
+    components += s.components().size();
+    if (const auto it = t.states.find(state_name(ptg::msg::COMPONENT_RUNNING));
+        it != t.states.end()) {
+      running += it->second;
+    }
     drops += t.drops;
     if (t.worst_p99_ms > worst_p99) {
       worst_p99 = t.worst_p99_ms;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "graph/model/clock_limit.hpp"
 #include "idl/fastdds/system.h"
 
 namespace ptg::runtime {
@@ -31,7 +32,7 @@ inline constexpr std::size_t kFullUpToHosts = 4;
 
 struct StatusTableOptions {
   std::int64_t lost_after_ns = 2'000'000'000;
-  double clock_limit_ms = 33.0;
+  double clock_limit_ms = graph::kDefaultMaxClockOffsetMs;
   StatusView view = StatusView::kAuto;
 };
 

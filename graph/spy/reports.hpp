@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "graph/model/clock_limit.hpp"
 #include "graph/model/resolved_graph.hpp"
 #include "graph/plan/planner.hpp"
 #include "graph/spy/rig_view.hpp"
@@ -23,7 +24,7 @@ struct SpyContext {
   const graph::ResolvedGraph* graph = nullptr;  // the graph file, when one was given
   const graph::Plan* plan = nullptr;            // its plan
   std::int64_t now_ns = 0;                      // wall clock
-  double max_clock_offset_ms = 33;              // one frame at 30 fps (seed 004)
+  double max_clock_offset_ms = graph::kDefaultMaxClockOffsetMs;
   bool allow_mixed = false;  // hosts on other versions or graph files are fine (a rollout)
   // The graph host the spy shares a machine with, when known: the status and heartbeats every
   // other host sends to the spy itself count on the links to it.

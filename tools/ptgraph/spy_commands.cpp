@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "components/record/core/mcap_writer.hpp"
+#include "graph/model/clock_limit.hpp"
 #include "graph/model/wire_names.hpp"
 #include "graph/runtime/clock.hpp"
 #include "graph/spy/domain_watch.hpp"
@@ -46,7 +47,7 @@ struct Session {
   std::optional<graph::CheckedGraph> checked;
   spy::RigView view;
   std::unique_ptr<spy::DomainWatch> watch;
-  double max_offset_ms = 33;
+  double max_offset_ms = graph::kDefaultMaxClockOffsetMs;
   bool allow_mixed = false;
   std::vector<std::string> interfaces;  // the spy's own, as given
 
@@ -168,7 +169,7 @@ int listen_and_print(Session& s, const SpyOptions& o, const cli::ParsedArgs& arg
 // --max-offset-ms when given, else the graph's lan.max_clock_offset_ms, else 33 ms.
 double offset_limit_ms(const Session& s, const std::optional<double>& given) {
   if (given) return *given;
-  return s.checked ? s.checked->graph.max_clock_offset_ms : 33;
+  return s.checked ? s.checked->graph.max_clock_offset_ms : graph::kDefaultMaxClockOffsetMs;
 }
 
 }  // namespace
