@@ -15,7 +15,8 @@ ptg_library(ptg_process SOURCES process/child_process.cpp)
 ptg_library(ptg_graph
   SOURCES model/json.cpp model/message_kinds.cpp model/names.cpp model/wire_names.cpp loader/loader.cpp loader/node_reader.cpp loader/calibration.cpp loader/inventory.cpp
           validate/validator.cpp plan/planner.cpp plan/dot.cpp schema/schema.cpp docs/contract_tables.cpp check.cpp
-  HEADERS model/diagnostics.hpp model/fnv1a.hpp model/graph_document.hpp model/resolved_graph.hpp
+  HEADERS model/clock_limit.hpp model/diagnostics.hpp model/fnv1a.hpp model/graph_document.hpp
+          model/resolved_graph.hpp
   DEPS ptg_component_api ptg_files
   PRIVATE_DEPS ptg_msgs ptg_files_yaml)
 
